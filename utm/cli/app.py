@@ -1,0 +1,55 @@
+"""The Typer application and the one place where errors become text and exit codes.
+
+Exit codes scripts can rely on: 0 success, 1 invalid input or a failed run, 2 wrong usage
+(Typer's own), 130 interrupted.
+"""
+
+from __future__ import annotations
+
+import functools
+from collections.abc import Callable
+from typing import ParamSpec, TypeVar
+
+import typer
+from rich.console import Console
+
+from utm.errors import InputError, UTMError
+
+app = typer.Typer(
+    name="utm",
+    help="UAV traffic manager: virtual-tube airspaces, routing, fast-time simulation and Zenoh agents.",
+    no_args_is_help=True,
+    add_completion=False,
+    pretty_exceptions_enable=False,
+)
+
+out = Console()
+err = Console(stderr=True)
+
+EXIT_INVALID = 1
+
+P = ParamSpec("P")
+R = TypeVar("R")
+
+
+def report_errors(command: Callable[P, R]) -> Callable[P, R]:
+    """Turn a UTMError raised by ``command`` into a message on stderr and exit code 1."""
+
+    @functools.wraps(command)
+    def wrapper(*args: P.args, **kwargs: P.kwargs) -> R:
+        try:
+            return command(*args, **kwargs)
+        except InputError as e:
+            for problem in e.problems:
+                err.print(f"[red]error:[/red] {problem}", markup=True, highlight=False)
+            n = len(e.problems)
+            err.print(f"{n} problem{'s' if n != 1 else ''} found", highlight=False)
+            raise typer.Exit(EXIT_INVALID) from None
+        except UTMError as e:
+            err.print(f"[red]error:[/red] {e}", markup=True, highlight=False)
+            raise typer.Exit(EXIT_INVALID) from None
+        except KeyboardInterrupt:
+            err.print("interrupted")
+            raise typer.Exit(130) from None
+
+    return wrapper

@@ -1,0 +1,3 @@
+"""Commands of this group register on ``utm.cli.app.app``."""
+
+from utm.cli.app import app  # noqa: F401
