@@ -1,0 +1,114 @@
+"""The fleet log: WAL mode, commits at least once a second, survives a crash, marks outages."""
+
+from __future__ import annotations
+
+import signal
+import sqlite3
+import subprocess
+import sys
+import textwrap
+import time
+from pathlib import Path
+
+import pytest
+
+from utm.errors import FleetError
+from utm.fleet import recorder
+from utm.fleet.recorder import EventRow, Recorder, StateRow
+
+
+def _state(uav: str, t: float, wall: float) -> StateRow:
+    return StateRow(uav=uav, t=t, recv_wall=wall, px=t, py=0.0, vx=1.0, vy=0.0, xi_x=t, xi_y=0.0)
+
+
+def test_rows_are_committed_while_running(tmp_path: Path) -> None:
+    path = tmp_path / "log.sqlite"
+    with Recorder(path, listen="tcp/127.0.0.1:1", commit_interval=0.05) as rec:
+        rec.set_meta({"speedup": 4.0})
+        rec.state(_state("a", 1.0, time.time()))
+        rec.event(EventRow(wall=time.time(), kind="agent_appeared", uav="a"))
+        time.sleep(0.3)
+        # A second reader sees the rows before the recorder closes: they were committed.
+        reader = recorder.connect(path, readonly=True)
+        assert [s.uav for s in recorder.iter_states(reader)] == ["a"]
+        assert recorder.read_meta(reader)["speedup"] == 4.0
+        kinds = [e.kind for e in recorder.read_events(reader)]
+        assert kinds == ["manager_start", "agent_appeared"]
+        mode = reader.execute("PRAGMA journal_mode").fetchone()[0]
+        assert mode == "wal"
+        reader.close()
+    reader = recorder.connect(path, readonly=True)
+    assert recorder.read_events(reader)[-1].kind == "manager_stop"
+    ended = reader.execute("SELECT ended_wall FROM sessions").fetchone()[0]
+    assert ended is not None
+    reader.close()
+
+
+def test_unknown_event_kind_is_refused(tmp_path: Path) -> None:
+    with Recorder(tmp_path / "log.sqlite") as rec, pytest.raises(FleetError, match="unknown"):
+        rec.event(EventRow(wall=0.0, kind="gossip"))
+
+
+def test_not_a_log_is_refused(tmp_path: Path) -> None:
+    other = tmp_path / "other.sqlite"
+    db = sqlite3.connect(other)
+    db.execute("CREATE TABLE meta (key TEXT PRIMARY KEY, value TEXT NOT NULL)")
+    db.execute("INSERT INTO meta VALUES ('schema_version', '99')")
+    db.commit()
+    db.close()
+    with pytest.raises(FleetError, match="schema version"):
+        recorder.connect(other)
+    with pytest.raises(FleetError, match="no such log file"):
+        recorder.connect(tmp_path / "missing.sqlite", readonly=True)
+
+
+_WRITER = textwrap.dedent(
+    """
+    import sys, time
+    from utm.fleet.recorder import Recorder, StateRow
+    rec = Recorder(sys.argv[1], commit_interval=0.2)
+    print("ready", flush=True)
+    i = 0
+    while True:
+        now = time.time()
+        rec.state(StateRow("a", float(i), now, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0))
+        i += 1
+        time.sleep(0.01)
+    """
+)
+
+
+def test_a_crash_loses_at_most_the_last_second_and_a_restart_marks_the_outage(
+    tmp_path: Path,
+) -> None:
+    path = tmp_path / "log.sqlite"
+    writer = subprocess.Popen(
+        [sys.executable, "-c", _WRITER, str(path)], stdout=subprocess.PIPE, text=True
+    )
+    try:
+        assert writer.stdout is not None
+        assert writer.stdout.readline().strip() == "ready"
+        time.sleep(1.5)
+        killed_at = time.time()
+        writer.send_signal(signal.SIGKILL)
+    finally:
+        writer.kill()
+        writer.wait()
+    reader = recorder.connect(path, readonly=True)
+    last = max(s.recv_wall for s in recorder.iter_states(reader))
+    reader.close()
+    assert killed_at - last < 1.0
+    time.sleep(0.2)
+    with Recorder(path) as rec:
+        rec.state(_state("a", 1000.0, time.time()))
+    reader = recorder.connect(path, readonly=True)
+    (outage,) = recorder.read_events(reader, "outage")
+    assert outage.detail is not None
+    # The outage runs from the dead session's last commit to the new session's start.
+    assert outage.detail["from_wall"] <= last + 0.25
+    assert outage.detail["to_wall"] > killed_at
+    sessions = reader.execute("SELECT id, ended_wall FROM sessions ORDER BY id").fetchall()
+    assert [s[1] is None for s in sessions] == [True, False]
+    # Appended, not replaced: the first session's states are still there.
+    assert len(list(recorder.iter_states(reader))) > 50
+    reader.close()

@@ -1,0 +1,366 @@
+"""The traffic manager's durable log: every state and event, in SQLite (WAL mode).
+
+Producers (Zenoh callback threads) append rows to an in-memory batch; one writer thread owns
+the SQLite connection and commits the batch every ``commit_interval`` seconds (default 0.2 s),
+so a crash of the manager loses at most the rows of the last interval, well under the one second
+the fleet issue allows. WAL mode with ``synchronous=NORMAL`` makes every commit survive the death
+of the process (not a power cut, which would need ``FULL``), and lets ``utm report`` read the log
+while a run is still writing it.
+
+A restarted manager opens the same file and appends. Each manager process is one row of
+``sessions``; its ``heartbeat_wall`` is refreshed at every commit, so when a new session starts
+and finds the previous one never closed cleanly, the gap between that heartbeat and the new start
+is written as an ``outage`` event: the time during which nothing was recorded.
+
+Schema (version 1; wall times are Unix seconds, ``t`` is scenario time in s, lengths in m)::
+
+    meta(key TEXT PRIMARY KEY, value TEXT)          -- JSON values: schema_version, scenario,
+                                                    -- speedup, epoch_wall, drop_rate, delay_ms...
+    sessions(id INTEGER PRIMARY KEY, pid, listen, started_wall, heartbeat_wall,
+             ended_wall)                            -- ended_wall NULL: did not close cleanly
+    states(id INTEGER PRIMARY KEY, session, uav, t, recv_wall, px, py, vx, vy, xi_x, xi_y,
+           leg, area, completed)                    -- one row per state message received
+    events(id INTEGER PRIMARY KEY, session, wall, t, kind, uav, detail)
+                                                    -- detail: JSON object, kind-specific
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import sqlite3
+import threading
+import time
+from collections.abc import Iterator, Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from utm.errors import FleetError
+
+SCHEMA_VERSION = 1
+
+DEFAULT_COMMIT_INTERVAL = 0.2
+"""Seconds between commits; a crash loses at most this much of the log."""
+
+_SCHEMA = """
+CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
+CREATE TABLE IF NOT EXISTS sessions (
+    id INTEGER PRIMARY KEY,
+    pid INTEGER NOT NULL,
+    listen TEXT NOT NULL,
+    started_wall REAL NOT NULL,
+    heartbeat_wall REAL NOT NULL,
+    ended_wall REAL
+);
+CREATE TABLE IF NOT EXISTS states (
+    id INTEGER PRIMARY KEY,
+    session INTEGER NOT NULL,
+    uav TEXT NOT NULL,
+    t REAL NOT NULL,
+    recv_wall REAL NOT NULL,
+    px REAL NOT NULL, py REAL NOT NULL,
+    vx REAL NOT NULL, vy REAL NOT NULL,
+    xi_x REAL NOT NULL, xi_y REAL NOT NULL,
+    leg INTEGER,
+    area TEXT,
+    completed INTEGER NOT NULL DEFAULT 0
+);
+CREATE INDEX IF NOT EXISTS states_by_uav_t ON states (uav, t);
+CREATE TABLE IF NOT EXISTS events (
+    id INTEGER PRIMARY KEY,
+    session INTEGER NOT NULL,
+    wall REAL NOT NULL,
+    t REAL,
+    kind TEXT NOT NULL,
+    uav TEXT,
+    detail TEXT NOT NULL DEFAULT '{}'
+);
+CREATE INDEX IF NOT EXISTS events_by_kind ON events (kind);
+"""
+
+EVENT_KINDS = (
+    "manager_start",
+    "manager_stop",
+    "outage",
+    "agent_appeared",
+    "agent_vanished",
+    "agent_lost",
+    "route_served",
+    "route_refused",
+    "arrival",
+    "completed",
+    "conflict_start",
+    "conflict_end",
+    "conformance_lost",
+    "conformance_regained",
+)
+"""Every event kind the manager writes; docs/fleet.md describes each one's ``detail``."""
+
+
+@dataclass(frozen=True, slots=True)
+class StateRow:
+    """One received state message, as stored in ``states``.
+
+    Positions in m, velocities in m/s, ``t`` in scenario seconds, ``recv_wall`` Unix seconds.
+    """
+
+    uav: str
+    t: float
+    recv_wall: float
+    px: float
+    py: float
+    vx: float
+    vy: float
+    xi_x: float
+    xi_y: float
+    leg: int | None = None
+    area: str | None = None
+    completed: bool = False
+
+
+@dataclass(frozen=True, slots=True)
+class EventRow:
+    """One event, as stored in ``events``; ``detail`` is a JSON-serialisable mapping."""
+
+    wall: float
+    kind: str
+    t: float | None = None
+    uav: str | None = None
+    detail: Mapping[str, Any] | None = None
+
+
+def connect(path: str | os.PathLike[str], *, readonly: bool = False) -> sqlite3.Connection:
+    """Open a log file, in WAL mode, creating its schema if needed.
+
+    Raises
+    ------
+    FleetError
+        If the file cannot be opened or is not a utm log.
+    """
+    path = Path(path)
+    try:
+        if readonly:
+            if not path.is_file():
+                raise FleetError(f"{path}: no such log file")
+            db = sqlite3.connect(f"file:{path}?mode=ro", uri=True, timeout=5.0)
+        else:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            db = sqlite3.connect(path, timeout=5.0, check_same_thread=False)
+            db.execute("PRAGMA journal_mode=WAL")
+            db.execute("PRAGMA synchronous=NORMAL")
+            db.executescript(_SCHEMA)
+            db.execute(
+                "INSERT OR IGNORE INTO meta (key, value) VALUES ('schema_version', ?)",
+                (json.dumps(SCHEMA_VERSION),),
+            )
+            db.commit()
+        row = db.execute("SELECT value FROM meta WHERE key = 'schema_version'").fetchone()
+    except sqlite3.Error as error:
+        raise FleetError(f"{path}: cannot open the fleet log: {error}") from error
+    if row is None or json.loads(row[0]) != SCHEMA_VERSION:
+        db.close()
+        raise FleetError(f"{path}: not a utm fleet log of schema version {SCHEMA_VERSION}")
+    return db
+
+
+class Recorder:
+    """Append states and events to a log file from any thread; commit in the background.
+
+    Parameters
+    ----------
+    path : path-like
+        The SQLite file; created if missing, appended to if it exists.
+    listen : str
+        The endpoint the manager listens on (stored with the session).
+    commit_interval : float
+        Seconds between commits of the pending batch.
+    clock : callable
+        Wall clock (Unix seconds); tests may pass a fake one.
+
+    Use as a context manager, or call :meth:`close` (which commits what is pending).
+    """
+
+    def __init__(
+        self,
+        path: str | os.PathLike[str],
+        *,
+        listen: str = "",
+        commit_interval: float = DEFAULT_COMMIT_INTERVAL,
+        clock: Any = time.time,
+    ) -> None:
+        if not commit_interval > 0:
+            raise FleetError(f"commit interval must be positive, got {commit_interval}")
+        self.path = Path(path)
+        self._clock = clock
+        self._interval = commit_interval
+        self._db = connect(self.path)
+        self._lock = threading.Lock()
+        self._states: list[StateRow] = []
+        self._events: list[EventRow] = []
+        self._meta: dict[str, Any] = {}
+        self._closed = False
+        self._error: BaseException | None = None
+        self.session = self._open_session(listen)
+        self._stop = threading.Event()
+        self._writer = threading.Thread(target=self._run, name="utm-recorder", daemon=True)
+        self._writer.start()
+
+    def __enter__(self) -> Recorder:
+        return self
+
+    def __exit__(self, *_exc: object) -> None:
+        self.close()
+
+    def _open_session(self, listen: str) -> int:
+        now = self._clock()
+        db = self._db
+        previous = db.execute(
+            "SELECT id, heartbeat_wall, ended_wall FROM sessions ORDER BY id DESC LIMIT 1"
+        ).fetchone()
+        cursor = db.execute(
+            "INSERT INTO sessions (pid, listen, started_wall, heartbeat_wall) VALUES (?, ?, ?, ?)",
+            (os.getpid(), listen, now, now),
+        )
+        session = int(cursor.lastrowid or 0)
+        if previous is not None and previous[2] is None:
+            # The previous manager died without closing: nothing was recorded from its last
+            # commit until now.
+            detail = {"previous_session": previous[0], "from_wall": previous[1], "to_wall": now}
+            db.execute(
+                "INSERT INTO events (session, wall, kind, detail) VALUES (?, ?, 'outage', ?)",
+                (session, now, json.dumps(detail)),
+            )
+        db.execute(
+            "INSERT INTO events (session, wall, kind, detail) VALUES (?, ?, 'manager_start', ?)",
+            (session, now, json.dumps({"pid": os.getpid(), "listen": listen})),
+        )
+        db.commit()
+        return session
+
+    def set_meta(self, values: Mapping[str, Any]) -> None:
+        """Store run settings (JSON-serialisable), written with the next commit."""
+        with self._lock:
+            self._meta.update(values)
+
+    def state(self, row: StateRow) -> None:
+        """Queue one state row."""
+        with self._lock:
+            self._states.append(row)
+
+    def event(self, row: EventRow) -> None:
+        """Queue one event row."""
+        if row.kind not in EVENT_KINDS:
+            raise FleetError(f"unknown event kind {row.kind!r}")
+        with self._lock:
+            self._events.append(row)
+
+    def flush(self) -> None:
+        """Commit everything queued so far (normally done by the writer thread)."""
+        with self._lock:
+            states, self._states = self._states, []
+            events, self._events = self._events, []
+            meta, self._meta = self._meta, {}
+        db = self._db
+        with db:
+            db.executemany(
+                "INSERT OR REPLACE INTO meta (key, value) VALUES (?, ?)",
+                [(k, json.dumps(v)) for k, v in meta.items()],
+            )
+            db.executemany(
+                "INSERT INTO states (session, uav, t, recv_wall, px, py, vx, vy, xi_x, xi_y,"
+                " leg, area, completed) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                [
+                    (
+                        self.session,
+                        s.uav,
+                        s.t,
+                        s.recv_wall,
+                        s.px,
+                        s.py,
+                        s.vx,
+                        s.vy,
+                        s.xi_x,
+                        s.xi_y,
+                        s.leg,
+                        s.area,
+                        int(s.completed),
+                    )
+                    for s in states
+                ],
+            )
+            db.executemany(
+                "INSERT INTO events (session, wall, t, kind, uav, detail)"
+                " VALUES (?, ?, ?, ?, ?, ?)",
+                [
+                    (self.session, e.wall, e.t, e.kind, e.uav, json.dumps(dict(e.detail or {})))
+                    for e in events
+                ],
+            )
+            db.execute(
+                "UPDATE sessions SET heartbeat_wall = ? WHERE id = ?",
+                (self._clock(), self.session),
+            )
+
+    def _run(self) -> None:
+        while not self._stop.wait(self._interval):
+            try:
+                self.flush()
+            except sqlite3.Error as error:  # disk full, file removed: stop, report at close
+                self._error = error
+                return
+
+    def close(self) -> None:
+        """Commit what is pending, mark the session as ended cleanly, close the file.
+
+        Raises
+        ------
+        FleetError
+            If a background commit had failed.
+        """
+        if self._closed:
+            return
+        self._closed = True
+        self._stop.set()
+        self._writer.join()
+        try:
+            if self._error is None:
+                self.event(EventRow(wall=self._clock(), kind="manager_stop"))
+                self.flush()
+                with self._db:
+                    self._db.execute(
+                        "UPDATE sessions SET ended_wall = ? WHERE id = ?",
+                        (self._clock(), self.session),
+                    )
+        finally:
+            self._db.close()
+        if self._error is not None:
+            raise FleetError(f"{self.path}: writing the fleet log failed: {self._error}")
+
+
+def read_meta(db: sqlite3.Connection) -> dict[str, Any]:
+    """Every ``meta`` entry, decoded from JSON."""
+    return {k: json.loads(v) for k, v in db.execute("SELECT key, value FROM meta")}
+
+
+def iter_states(db: sqlite3.Connection) -> Iterator[StateRow]:
+    """Every stored state in scenario-time order (ties by arrival)."""
+    query = (
+        "SELECT uav, t, recv_wall, px, py, vx, vy, xi_x, xi_y, leg, area, completed"
+        " FROM states ORDER BY t, id"
+    )
+    for r in db.execute(query):
+        yield StateRow(*r[:11], completed=bool(r[11]))
+
+
+def read_events(db: sqlite3.Connection, kind: str | None = None) -> list[EventRow]:
+    """Stored events (of one ``kind`` if given) in the order they were written."""
+    query = "SELECT wall, kind, t, uav, detail FROM events"
+    args: tuple[str, ...] = ()
+    if kind is not None:
+        query += " WHERE kind = ?"
+        args = (kind,)
+    return [
+        EventRow(wall=w, kind=k, t=t, uav=u, detail=json.loads(d))
+        for w, k, t, u, d in db.execute(query + " ORDER BY id", args)
+    ]
