@@ -1,0 +1,221 @@
+"""The one implementation of the law and its two public reference views (SPEC sections 3, 4)."""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+from scipy.spatial import cKDTree
+
+from utm.control.areas import AREA_LABELS, active_tube, classify
+from utm.control.barriers import V_m, V_t, line_potential
+from utm.control.geometry import remove_along, to_tube_frame, tube_axes
+from utm.control.params import ControlParams
+from utm.control.remedy import check_period, remedy_factor
+from utm.control.smooth import Array
+from utm.control.tube import avoidance_sum, lateral, tube_law
+from utm.errors import ParameterError
+
+
+def _rows(name: str, a: ArrayLike, m: int) -> Array:
+    """``a`` as (m, 2) floats, broadcasting a single point."""
+    out = np.asarray(a, dtype=float)
+    if out.shape == (2,):
+        out = np.broadcast_to(out, (m, 2))
+    if out.shape != (m, 2):
+        raise ParameterError(f"{name} must have shape ({m}, 2) or (2,), got {out.shape}")
+    return out
+
+
+def _values(name: str, a: ArrayLike, m: int) -> Array:
+    """``a`` as (m,) floats, broadcasting a scalar; all must be > 0 and finite."""
+    out = np.asarray(a, dtype=float)
+    if out.ndim == 0:
+        out = np.broadcast_to(out, (m,))
+    if out.shape != (m,):
+        raise ParameterError(f"{name} must have shape ({m},) or be a scalar, got {out.shape}")
+    if not np.all(np.isfinite(out) & (out > 0)):
+        raise ParameterError(f"{name} must be finite and > 0, got {out}")
+    return out
+
+
+def _fleet(
+    xi: ArrayLike, v_max: ArrayLike, p_t1: ArrayLike, p_t2: ArrayLike, r_t: ArrayLike
+) -> tuple[Array, Array, Array, Array, Array]:
+    xi_a = np.asarray(xi, dtype=float)
+    if xi_a.ndim != 2 or xi_a.shape[1] != 2:
+        raise ParameterError(f"xi must have shape (M, 2), got {xi_a.shape}")
+    m = xi_a.shape[0]
+    if not np.all(np.isfinite(xi_a)):
+        raise ParameterError("xi must be finite")
+    p1, p2 = _rows("p_t1", p_t1, m), _rows("p_t2", p_t2, m)
+    if np.any(np.linalg.norm(p2 - p1, axis=-1) <= 0):
+        raise ParameterError("every tube needs p_t1 != p_t2")
+    return xi_a, _values("v_max", v_max, m), p1, p2, _values("r_t", r_t, m)
+
+
+def fleet_commands(
+    xi: ArrayLike,
+    v_max: ArrayLike,
+    p_t1: ArrayLike,
+    p_t2: ArrayLike,
+    r_t: ArrayLike,
+    pair_i: ArrayLike,
+    xi_j: ArrayLike,
+    params: ControlParams,
+    period: float | None = None,
+) -> tuple[Array, NDArray[np.int_]]:
+    """Commands of the general controller, eq. ``control_general``, each UAV in its own tube.
+
+    Parameters
+    ----------
+    xi : (M, 2) float
+        Filtered positions ``p + v / l`` (m), eq. ``FilteredPosition``.
+    v_max : (M,) float
+        Maximum speeds v_m,i (m/s).
+    p_t1, p_t2 : (M, 2) float
+        Start and end of the centreline of each UAV's current tube (m).
+    r_t : (M,) float
+        Half-width of each UAV's current tube (m), > r_s.
+    pair_i : (P,) int
+        Owner row of each neighbour pair.
+    xi_j : (P, 2) float
+        The neighbour's filtered position in each pair (pairs beyond r_a + r_s are harmless).
+    params : ControlParams
+    period : float or None
+        None: the paper's continuous-time law as printed. h (s): the same law with the
+        discrete-time safety remedy for a control period h (``utm.control.remedy``).
+
+    Returns
+    -------
+    v_c : (M, 2) float
+        Velocity commands (m/s), ``|v_c,i| <= v_m,i``.
+    area : (M,) int
+        ``Area`` of each UAV.
+    """
+    xi_a, vm, p1, p2, rt = _fleet(xi, v_max, p_t1, p_t2, r_t)
+    if np.any(rt <= params.r_s):
+        raise ParameterError(f"r_t must be > r_s={params.r_s!r} (a tube wider than a UAV)")
+    pairs = np.asarray(pair_i, dtype=np.intp).reshape(-1)
+    others = np.asarray(xi_j, dtype=float).reshape(-1, 2)
+    if pairs.shape[0] != others.shape[0]:
+        raise ParameterError(
+            f"pair_i and xi_j must have the same length, got {pairs.shape[0]} and "
+            f"{others.shape[0]}"
+        )
+    if pairs.size and (pairs.min() < 0 or pairs.max() >= xi_a.shape[0]):
+        raise ParameterError("pair_i must index rows of xi")
+    area = classify(xi_a, p1, p2, rt)
+    q1, q2, q3, width = active_tube(area, p1, p2, rt, params)
+    avoid = avoidance_sum(xi_a, pairs, others, params)
+    v_c = tube_law(xi_a, vm, q1, q2, q3, width, avoid, params)
+    if period is not None:
+        check_period(period, vm, width, params)
+        v_c = v_c * remedy_factor(v_c, xi_a, q1, q2, width, pairs, others, params, period)[
+            :, None
+        ]
+    return v_c, area
+
+
+def neighbour_pairs(xi: ArrayLike, radius: float) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
+    """Every ordered pair (i, j), i != j, with ``|xi_i - xi_j| <= radius`` (k-d tree).
+
+    Returns
+    -------
+    pair_i, pair_j : (P,) int
+    """
+    xi_a = np.asarray(xi, dtype=float)
+    if xi_a.shape[0] < 2:
+        empty = np.zeros(0, dtype=np.intp)
+        return empty, empty
+    half = cKDTree(xi_a).query_pairs(radius, output_type="ndarray").astype(np.intp)
+    return np.concatenate([half[:, 0], half[:, 1]]), np.concatenate([half[:, 1], half[:, 0]])
+
+
+def tube_commands(
+    xi: ArrayLike,
+    v_max: ArrayLike,
+    p_t1: ArrayLike,
+    p_t2: ArrayLike,
+    r_t: ArrayLike,
+    params: ControlParams,
+) -> Array:
+    """Reference: the basic problem, eq. ``control_highway_dis``, continuous-time law.
+
+    N UAVs all in the tube ``p_t1 -> p_t2`` (half-width r_t), each avoiding every other within
+    r_a + r_s.
+
+    Parameters
+    ----------
+    xi : (N, 2) float
+    v_max : (N,) float
+    p_t1, p_t2 : (2,) or (N, 2) float
+    r_t : float or (N,) float
+
+    Returns
+    -------
+    (N, 2) float
+    """
+    xi_a, vm, p1, p2, rt = _fleet(xi, v_max, p_t1, p_t2, r_t)
+    u, n, _ = tube_axes(p1, p2)
+    pi, pj = neighbour_pairs(xi_a, params.r_a + params.r_s)
+    avoid = avoidance_sum(xi_a, pi, xi_a[pj], params)
+    return tube_law(xi_a, vm, p1, p2, p2 + rt[:, None] * n, rt, avoid, params)
+
+
+def general_commands(
+    xi: ArrayLike,
+    v_max: ArrayLike,
+    p_t1: ArrayLike,
+    p_t2: ArrayLike,
+    r_t: ArrayLike,
+    params: ControlParams,
+) -> tuple[Array, NDArray[np.str_]]:
+    """Reference: the general problem, eq. ``control_general``, continuous-time law.
+
+    Returns
+    -------
+    commands : (N, 2) float
+    areas : (N,) str
+        ``"tube"``, ``"extension"``, ``"left_standby"``, ``"right_standby"``,
+        ``"left_ready"`` or ``"right_ready"``.
+    """
+    xi_a = np.asarray(xi, dtype=float)
+    pi, pj = neighbour_pairs(xi_a, params.r_a + params.r_s)
+    v_c, area = fleet_commands(xi_a, v_max, p_t1, p_t2, r_t, pi, xi_a[pj], params)
+    return v_c, AREA_LABELS[area]
+
+
+def arrived(
+    p: ArrayLike, p_t1: ArrayLike, p_t2: ArrayLike, r_t: ArrayLike, eps_0: float
+) -> NDArray[np.bool_]:
+    """Assumption 4, eq. ``arrivialairway``, on positions p (not xi), within the band.
+
+    True where ``|y| <= r_t`` in the tube frame and the along-axis offset from the finishing
+    line ``(p - p_t2) . u`` is ``>= -eps_0``.
+    """
+    p_a = np.asarray(p, dtype=float)
+    m = p_a.shape[0]
+    p1, p2 = _rows("p_t1", p_t1, m), _rows("p_t2", p_t2, m)
+    q = to_tube_frame(p_a, p1, p2)
+    _, _, length = tube_axes(p1, p2)
+    r = np.broadcast_to(np.asarray(r_t, dtype=float), (m,))
+    return np.asarray((np.abs(q[:, 1]) <= r) & (q[:, 0] - length >= -eps_0))
+
+
+def lyapunov(
+    xi: ArrayLike,
+    v_max: ArrayLike,
+    p_t1: ArrayLike,
+    p_t2: ArrayLike,
+    r_t: ArrayLike,
+    params: ControlParams,
+) -> float:
+    """V of Section IV-C for the basic problem: ``sum_i V_l,i + V_m,ij / 2 + V_t,i``."""
+    xi_a, vm, p1, p2, rt = _fleet(xi, v_max, p_t1, p_t2, r_t)
+    _, n, _ = tube_axes(p1, p2)
+    xi_l = remove_along(xi_a - p2, p2, p2 + rt[:, None] * n)
+    v_l = line_potential(np.linalg.norm(xi_l, axis=-1), params.k1, vm)
+    _, e = lateral(xi_a, p1, p2)
+    pi, pj = neighbour_pairs(xi_a, params.r_a + params.r_s)
+    d = np.linalg.norm(xi_a[pi] - xi_a[pj], axis=-1)
+    return float(np.sum(v_l) + 0.5 * np.sum(V_m(d, params)) + np.sum(V_t(e, rt, params)))

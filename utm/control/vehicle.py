@@ -1,0 +1,45 @@
+"""Vehicle model for simulation, eq. ``positionmodel_ab_con_i``, stepped exactly (SPEC section 5)."""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from utm.control.smooth import Array
+from utm.errors import ParameterError
+
+
+def step(p: ArrayLike, v: ArrayLike, v_c: ArrayLike, l: ArrayLike, h: float) -> tuple[Array, Array]:
+    """Advance ``dp/dt = v, dv/dt = -l (v - v_c)`` by h with v_c held (zero-order hold).
+
+    With ``a = exp(-l h)``: ``v' = v_c + (v - v_c) a`` and
+    ``p' = p + v_c h + (v - v_c)(1 - a) / l``, so the filtered position ``xi = p + v / l``
+    moves by exactly ``v_c h``.
+
+    Parameters
+    ----------
+    p, v, v_c : (M, 2) float
+        Positions (m), velocities and commands (m/s).
+    l : float or (M,) float
+        Autopilot gains l_i (1/s), > 0.
+    h : float
+        Step (s), > 0.
+
+    Returns
+    -------
+    p, v : (M, 2) float
+    """
+    if not (np.isfinite(h) and h > 0):
+        raise ParameterError(f"h must be a finite number > 0 s, got {h!r}")
+    p = np.asarray(p, dtype=float)
+    v = np.asarray(v, dtype=float)
+    v_c = np.asarray(v_c, dtype=float)
+    gain = np.asarray(l, dtype=float)
+    if not np.all(np.isfinite(gain) & (gain > 0)):
+        raise ParameterError(f"l must be finite and > 0, got {gain}")
+    if gain.ndim == 1:
+        gain = gain[:, None]
+    decay = np.exp(-gain * h)
+    lag = v - v_c
+    # -expm1 keeps (1 - a) / l accurate when l h is small.
+    return p + v_c * h + lag * (-np.expm1(-gain * h)) / gain, v_c + lag * decay
