@@ -1,0 +1,303 @@
+"""Read an airspace YAML file into an :class:`~utm.airspace.model.Airspace`, checking it whole.
+
+The format is described in ``docs/airspace-format.md``. Every problem found (syntax, unknown
+or missing keys, bad values, unknown node references, duplicate ids, zero-length tubes,
+crossing bands, unused nodes) is collected and raised at once as one ``AirspaceError``, each
+with its file, place (``tubes[3].half_width``) and line.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+from pathlib import Path
+
+from utm import yamlsource
+from utm.airspace.checks import crossing_pairs
+from utm.airspace.geo import GeoOrigin
+from utm.airspace.model import Airspace, Node, Tube
+from utm.errors import AirspaceError
+from utm.yamlsource import Document, Fields, Item, did_you_mean
+
+TOP_KEYS = ("name", "description", "origin", "defaults", "nodes", "tubes")
+DEFAULT_KEYS = ("half_width", "max_speed")
+NODE_KEYS = ("id", "x", "y", "lat", "lon")
+TUBE_KEYS = ("id", "from", "to", "half_width", "max_speed", "waypoints")
+POINT_KEYS = ("x", "y", "lat", "lon")
+
+# '.' is kept out of ids so that the ids made for the parts of an airway with waypoints
+# ("AB.1", "AB.2", ...) can never clash with an id the file gives.
+_ID = re.compile(r"[\w-]+")
+
+# Shorter than this, a tube has no usable direction.
+MIN_LENGTH = 1e-6
+
+
+def load_airspace(path: str | Path) -> Airspace:
+    """Read and check the airspace file at ``path``.
+
+    Raises
+    ------
+    AirspaceError
+        With every problem of the file, each naming file, place and line.
+    """
+    return _build(yamlsource.read(path), Path(path).stem)
+
+
+def parse_airspace(text: str | bytes, file: str = "<airspace>") -> Airspace:
+    """Check and build an airspace from YAML ``text``; problems are reported under ``file``."""
+    return _build(yamlsource.parse(text, file), Path(file).stem)
+
+
+@dataclass
+class _Airway:
+    """What one entry of ``tubes`` said, as far as it could be read."""
+
+    item: Item
+    id: str | None
+    from_node: str | None
+    to_node: str | None
+    half_width: float | None
+    max_speed: float | None
+    waypoints: list[tuple[Item, tuple[float, float] | None]]
+
+
+def _build(doc: Document, stem: str) -> Airspace:
+    top = doc.mapping(required=("nodes", "tubes"), optional=TOP_KEYS)
+    if top is None:
+        doc.raise_if_problems(AirspaceError)
+        raise AssertionError("unreachable: a document without a mapping has a problem")
+    name = top["name"].as_str() if "name" in top else stem
+    description = top["description"].as_str() if "description" in top else ""
+    origin, origin_given = _origin(top)
+    half_width, max_speed = _defaults(top)
+
+    nodes: dict[str, Node] = {}
+    node_items: dict[str, Item] = {}
+    for item in _entries(top, "nodes", "node"):
+        fields = item.as_mapping(required=("id",), optional=NODE_KEYS)
+        if fields is None:
+            continue
+        node_id = _id(fields)
+        point = _point(fields, origin, origin_given)
+        if node_id is None:
+            continue
+        if node_id in node_items:
+            fields["id"].problem(
+                f"duplicate node id {node_id!r} (first given on line {node_items[node_id].line})"
+            )
+            continue
+        node_items[node_id] = item
+        if point is not None:
+            nodes[node_id] = Node(node_id, *point)
+
+    airways = [
+        a
+        for item in _entries(top, "tubes", "tube")
+        if (a := _airway(item, node_items, half_width, max_speed, origin, origin_given))
+    ]
+
+    tubes: dict[str, Tube] = {}
+    parts_of: dict[str, tuple[str, ...]] = {}
+    tube_items: dict[str, Item] = {}
+    referenced: set[str] = set()
+    for airway in airways:
+        referenced.update(n for n in (airway.from_node, airway.to_node) if n is not None)
+        if airway.id is None:
+            continue
+        if airway.id in tube_items:
+            first = tube_items[airway.id].line
+            Item(doc, airway.item.node, airway.item.place + ".id").problem(
+                f"duplicate tube id {airway.id!r} (first given on line {first})"
+            )
+            continue
+        tube_items[airway.id] = airway.item
+        parts = _parts(airway, nodes)
+        if parts is None:
+            continue
+        parts_of[airway.id] = tuple(t.id for t, _, _ in parts)
+        for tube, where, zero_length in parts:
+            if tube.length < MIN_LENGTH:
+                where.problem(zero_length)
+            tubes[tube.id] = tube
+            tube_items[tube.id] = airway.item
+
+    for earlier, later in crossing_pairs(list(tubes.values())):
+        tube_items[later.id].problem(
+            f"band of tube {later.id!r} crosses the band of tube {earlier.id!r} "
+            f"(line {tube_items[earlier.id].line}) but they share no node; "
+            "meet at a common node or move them apart"
+        )
+    for node_id, item in node_items.items():
+        if node_id not in referenced:
+            item.problem(f"node {node_id!r} is not used by any tube")
+
+    doc.raise_if_problems(AirspaceError)
+    return Airspace(
+        name or stem,
+        nodes,
+        tubes,
+        airways=parts_of,
+        origin=origin,
+        description=description or "",
+    )
+
+
+def _entries(top: Fields, key: str, what: str) -> list[Item]:
+    if key not in top:
+        return []
+    items = top[key].as_list()
+    if items is not None and not items:
+        top[key].problem(f"must list at least one {what}")
+    return items or []
+
+
+def _origin(top: Fields) -> tuple[GeoOrigin | None, bool]:
+    if "origin" not in top:
+        return None, False
+    fields = top["origin"].as_mapping(required=("lat", "lon"))
+    if fields is None or "lat" not in fields or "lon" not in fields:
+        return None, True
+    lat = _degrees(fields["lat"], 89.0)
+    lon = _degrees(fields["lon"], 180.0)
+    if lat is None or lon is None:
+        return None, True
+    return GeoOrigin(lat, lon), True
+
+
+def _defaults(top: Fields) -> tuple[float | None, float | None]:
+    if "defaults" not in top:
+        return None, None
+    fields = top["defaults"].as_mapping(optional=DEFAULT_KEYS)
+    if fields is None:
+        return None, None
+    half_width = fields["half_width"].as_float(positive=True) if "half_width" in fields else None
+    max_speed = fields["max_speed"].as_float(positive=True) if "max_speed" in fields else None
+    return half_width, max_speed
+
+
+def _id(fields: Fields) -> str | None:
+    if "id" not in fields:
+        return None
+    return _name(fields["id"], "ids")
+
+
+def _name(item: Item, what: str) -> str | None:
+    text = item.as_str()
+    if text is not None and not _ID.fullmatch(text):
+        item.problem(f"{what} may hold only letters, digits, '_' and '-', got {text!r}")
+        return None
+    return text
+
+
+def _degrees(item: Item, limit: float) -> float | None:
+    value = item.as_float()
+    if value is not None and abs(value) > limit:
+        item.problem(f"must be between -{limit:g} and {limit:g} degrees, got {value:g}")
+        return None
+    return value
+
+
+def _point(
+    fields: Fields, origin: GeoOrigin | None, origin_given: bool
+) -> tuple[float, float] | None:
+    """(x, y) in metres from either ``x``/``y`` or ``lat``/``lon``; problems recorded."""
+    metric = [k for k in ("x", "y") if k in fields]
+    geographic = [k for k in ("lat", "lon") if k in fields]
+    if metric and geographic:
+        fields.item.problem("give either x and y (m) or lat and lon (deg), not both")
+        return None
+    if not metric and not geographic:
+        fields.item.problem("missing coordinates: give x and y (m) or lat and lon (deg)")
+        return None
+    pair, limits = (("x", "y"), None) if metric else (("lat", "lon"), (90.0, 180.0))
+    for key in pair:
+        if key not in fields:
+            fields.item.problem(f"missing required key {key!r} (coordinates come in pairs)")
+    if any(key not in fields for key in pair):
+        return None
+    if limits is None:
+        x, y = fields["x"].as_float(), fields["y"].as_float()
+        return None if x is None or y is None else (x, y)
+    lat, lon = _degrees(fields["lat"], limits[0]), _degrees(fields["lon"], limits[1])
+    if origin is None:
+        if not origin_given:
+            fields.item.problem("lat/lon coordinates need a top-level 'origin' (lat, lon)")
+        return None
+    return None if lat is None or lon is None else origin.to_local(lat, lon)
+
+
+def _airway(
+    item: Item,
+    node_items: dict[str, Item],
+    half_width: float | None,
+    max_speed: float | None,
+    origin: GeoOrigin | None,
+    origin_given: bool,
+) -> _Airway | None:
+    fields = item.as_mapping(required=("id", "from", "to"), optional=TUBE_KEYS)
+    if fields is None:
+        return None
+    ends = []
+    for key in ("from", "to"):
+        node_id = _name(fields[key], "node ids") if key in fields else None
+        if node_id is not None and node_id not in node_items:
+            fields[key].problem(f"unknown node {node_id!r}{did_you_mean(node_id, node_items)}")
+            node_id = None
+        ends.append(node_id)
+    if "half_width" in fields:
+        half_width = fields["half_width"].as_float(positive=True)
+    elif half_width is None:
+        item.problem("missing required key 'half_width' (and no defaults.half_width)")
+    if "max_speed" in fields:
+        max_speed = fields["max_speed"].as_float(positive=True)
+    waypoints: list[tuple[Item, tuple[float, float] | None]] = []
+    if "waypoints" in fields:
+        for point_item in fields["waypoints"].as_list() or []:
+            point_fields = point_item.as_mapping(optional=POINT_KEYS)
+            point = None if point_fields is None else _point(point_fields, origin, origin_given)
+            waypoints.append((point_item, point))
+    return _Airway(item, _id(fields), ends[0], ends[1], half_width, max_speed, waypoints)
+
+
+def _parts(airway: _Airway, nodes: dict[str, Node]) -> list[tuple[Tube, Item, str]] | None:
+    """The straight tubes of an airway, each with where and what to report if it has no length.
+
+    An airway with n waypoints becomes n + 1 tubes ``id.1`` ... ``id.(n+1)``; tube ``id.k``
+    ends at the implicit node ``id.k`` (its k-th waypoint), the last one at ``to``.
+    """
+    a, b = airway.from_node, airway.to_node
+    if airway.id is None or a not in nodes or b not in nodes or airway.half_width is None:
+        return None
+    if any(point is None for _, point in airway.waypoints):
+        return None
+    points = [(nodes[a].x, nodes[a].y)]
+    points += [p for _, p in airway.waypoints if p is not None]
+    points.append((nodes[b].x, nodes[b].y))
+    n = len(points) - 1
+    if n == 1:
+        tube = Tube(airway.id, a, b, points[0], points[1], airway.half_width, airway.max_speed)
+        return [
+            (tube, airway.item, f"tube {airway.id!r} has zero length: 'from' and 'to' coincide")
+        ]
+    ids = [a] + [f"{airway.id}.{k}" for k in range(1, n)] + [b]
+    for k in range(1, n):
+        nodes[ids[k]] = Node(ids[k], *points[k])
+    wheres = [
+        (w, "waypoint coincides with the point before it (zero-length tube)")
+        for w, _ in airway.waypoints
+    ]
+    wheres.append((airway.item, "'to' coincides with the last waypoint (zero-length tube)"))
+    parts = []
+    for k in range(n):
+        tube = Tube(
+            f"{airway.id}.{k + 1}",
+            ids[k],
+            ids[k + 1],
+            points[k],
+            points[k + 1],
+            airway.half_width,
+            airway.max_speed,
+        )
+        parts.append((tube, *wheres[k]))
+    return parts
