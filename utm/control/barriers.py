@@ -31,7 +31,7 @@ def _vm_parts(d: Array, p: ControlParams) -> tuple[Array, Array, Array, Array]:
     return sig, dsig, den, dden
 
 
-def V_m(d: ArrayLike, p: ControlParams) -> Array:
+def V_m(d: ArrayLike, p: ControlParams) -> Array:  # noqa: N802 (paper's name)
     """Inter-UAV barrier, eq. ``Vmij``, at filtered distance ``d = |xi_i - xi_j|`` (m).
 
     Returns ``k2 sigma(d, 2 r_s, r_a + r_s) / ((1 + eps_m) d - 2 r_s s(d / (2 r_s), eps_s))``
@@ -43,7 +43,7 @@ def V_m(d: ArrayLike, p: ControlParams) -> Array:
         return np.where(sig > 0.0, p.k2 * sig / den, 0.0)
 
 
-def dV_m(d: ArrayLike, p: ControlParams) -> Array:
+def dV_m(d: ArrayLike, p: ControlParams) -> Array:  # noqa: N802 (paper's name)
     """d V_m / dd (<= 0), analytic; ``-inf`` at d = 0."""
     d = np.asarray(d, dtype=float)
     sig, dsig, den, dden = _vm_parts(d, p)
@@ -75,7 +75,7 @@ def _vt_parts(e: Array, r_t: Array, p: ControlParams) -> tuple[Array, Array, Arr
     return sig, dsig, den, dden
 
 
-def V_t(e: ArrayLike, r_t: ArrayLike, p: ControlParams) -> Array:
+def V_t(e: ArrayLike, r_t: ArrayLike, p: ControlParams) -> Array:  # noqa: N802 (paper's name)
     """Tube barrier of Section IV-A-3 at lateral offset ``e = |xi_t,i|`` (m), half-width r_t.
 
     ``k3 sigma(r_t - e, r_s, r_a) / ((r_t - r_s) - e s((r_t - r_s) / (e + eps_t), eps_s))``.
@@ -86,7 +86,7 @@ def V_t(e: ArrayLike, r_t: ArrayLike, p: ControlParams) -> Array:
         return np.where(sig > 0.0, p.k3 * sig / den, 0.0)
 
 
-def dV_t(e: ArrayLike, r_t: ArrayLike, p: ControlParams) -> Array:
+def dV_t(e: ArrayLike, r_t: ArrayLike, p: ControlParams) -> Array:  # noqa: N802 (paper's name)
     """d V_t / de (>= 0), analytic."""
     e = np.asarray(e, dtype=float)
     sig, dsig, den, dden = _vt_parts(e, np.asarray(r_t, dtype=float), p)

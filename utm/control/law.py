@@ -99,8 +99,7 @@ def fleet_commands(
     others = np.asarray(xi_j, dtype=float).reshape(-1, 2)
     if pairs.shape[0] != others.shape[0]:
         raise ParameterError(
-            f"pair_i and xi_j must have the same length, got {pairs.shape[0]} and "
-            f"{others.shape[0]}"
+            f"pair_i and xi_j must have the same length, got {pairs.shape[0]} and {others.shape[0]}"
         )
     if pairs.size and (pairs.min() < 0 or pairs.max() >= xi_a.shape[0]):
         raise ParameterError("pair_i must index rows of xi")
@@ -110,9 +109,7 @@ def fleet_commands(
     v_c = tube_law(xi_a, vm, q1, q2, q3, width, avoid, params)
     if period is not None:
         check_period(period, vm, width, params)
-        v_c = v_c * remedy_factor(v_c, xi_a, q1, q2, width, pairs, others, params, period)[
-            :, None
-        ]
+        v_c = v_c * remedy_factor(v_c, xi_a, q1, q2, width, pairs, others, params, period)[:, None]
     return v_c, area
 
 
@@ -156,7 +153,7 @@ def tube_commands(
     (N, 2) float
     """
     xi_a, vm, p1, p2, rt = _fleet(xi, v_max, p_t1, p_t2, r_t)
-    u, n, _ = tube_axes(p1, p2)
+    _, n, _ = tube_axes(p1, p2)
     pi, pj = neighbour_pairs(xi_a, params.r_a + params.r_s)
     avoid = avoidance_sum(xi_a, pi, xi_a[pj], params)
     return tube_law(xi_a, vm, p1, p2, p2 + rt[:, None] * n, rt, avoid, params)

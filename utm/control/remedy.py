@@ -3,10 +3,10 @@
 With the command held over a period, ``xi' = xi + v_c h`` exactly (SPEC section 5). Each UAV
 scales its own command down, keeping its direction, until
 
-- towards every neighbour j with ``d_ij > 2 r_s``: ``h (v_c,i . u_ij)_+ <= gamma (d_ij - 2 r_s) / 2``
-  (u_ij the unit vector from xi_i to xi_j), and
-- outwards in its active tube while ``e_i < r - r_s``: ``h (v_c,i . n_i)_+ <= gamma (r - r_s - e_i)``
-  (n_i the unit lateral offset direction),
+- towards every neighbour j with ``d_ij > 2 r_s``:
+  ``h (v_c,i . u_ij)_+ <= gamma (d_ij - 2 r_s) / 2`` (u_ij the unit vector from xi_i to xi_j);
+- outwards in its active tube while ``e_i < r - r_s``:
+  ``h (v_c,i . n_i)_+ <= gamma (r - r_s - e_i)`` (n_i the unit lateral offset direction),
 
 with gamma = ``params.margin_share`` < 1. If both UAVs of a pair obey their share, the pair's
 filtered distance after the step is at least ``2 r_s + (1 - gamma)(d - 2 r_s) > 2 r_s``. A pair

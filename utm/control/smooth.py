@@ -49,17 +49,17 @@ def sigma(x: ArrayLike, d1: ArrayLike, d2: ArrayLike) -> Array:
     The cubic ``A x^3 + B x^2 + C x + D`` of the paper equals ``1 - 3 t^2 + 2 t^3`` with
     ``t = (x - d1) / (d2 - d1)``; this form is used because it does not cancel.
     """
-    x = np.asarray(x, dtype=float)
-    t = np.clip((x - d1) / (np.asarray(d2, dtype=float) - d1), 0.0, 1.0)
-    return 1.0 - t * t * (3.0 - 2.0 * t)
+    lo = np.asarray(d1, dtype=float)
+    t = np.clip((np.asarray(x, dtype=float) - lo) / (np.asarray(d2, dtype=float) - lo), 0.0, 1.0)
+    return np.asarray(1.0 - t * t * (3.0 - 2.0 * t), dtype=float)
 
 
 def dsigma(x: ArrayLike, d1: ArrayLike, d2: ArrayLike) -> Array:
     """d sigma / dx (1/m): ``6 t (t - 1) / (d2 - d1)`` between d1 and d2, 0 outside."""
-    x = np.asarray(x, dtype=float)
-    width = np.asarray(d2, dtype=float) - d1
-    t = np.clip((x - d1) / width, 0.0, 1.0)
-    return 6.0 * t * (t - 1.0) / width
+    lo = np.asarray(d1, dtype=float)
+    width = np.asarray(d2, dtype=float) - lo
+    t = np.clip((np.asarray(x, dtype=float) - lo) / width, 0.0, 1.0)
+    return np.asarray(6.0 * t * (t - 1.0) / width, dtype=float)
 
 
 def _knots(eps_s: float) -> tuple[float, float]:

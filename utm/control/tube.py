@@ -95,17 +95,13 @@ def tube_law(
     return -sat(line - np.asarray(avoid, dtype=float) + keep, v_max)
 
 
-def lateral(
-    xi: ArrayLike, q1: ArrayLike, q2: ArrayLike
-) -> tuple[Array, Array]:
+def lateral(xi: ArrayLike, q1: ArrayLike, q2: ArrayLike) -> tuple[Array, Array]:
     """Lateral offset ``xi_t,i = A_t12 (xi_i - q2)`` and its norm e (m), per row."""
     xi_t = remove_along(np.asarray(xi, dtype=float) - np.asarray(q2, dtype=float), q1, q2)
     return xi_t, np.linalg.norm(xi_t, axis=-1)
 
 
-def pair_offsets(
-    xi: ArrayLike, pair_i: NDArray[np.intp], xi_j: ArrayLike
-) -> tuple[Array, Array]:
+def pair_offsets(xi: ArrayLike, pair_i: NDArray[np.intp], xi_j: ArrayLike) -> tuple[Array, Array]:
     """``xi_j - xi_i`` per pair (P, 2) and its norm (P,)."""
     w = np.asarray(xi_j, dtype=float).reshape(-1, 2) - np.asarray(xi, dtype=float)[pair_i]
     return w, np.linalg.norm(w, axis=-1)

@@ -1,4 +1,4 @@
-"""Vehicle model for simulation, eq. ``positionmodel_ab_con_i``, stepped exactly (SPEC section 5)."""
+"""Vehicle model, eq. ``positionmodel_ab_con_i``, stepped exactly (SPEC section 5)."""
 
 from __future__ import annotations
 
@@ -9,7 +9,13 @@ from utm.control.smooth import Array
 from utm.errors import ParameterError
 
 
-def step(p: ArrayLike, v: ArrayLike, v_c: ArrayLike, l: ArrayLike, h: float) -> tuple[Array, Array]:
+def step(
+    p: ArrayLike,
+    v: ArrayLike,
+    v_c: ArrayLike,
+    l: ArrayLike,  # noqa: E741 (the paper's l_i)
+    h: float,
+) -> tuple[Array, Array]:
     """Advance ``dp/dt = v, dv/dt = -l (v - v_c)`` by h with v_c held (zero-order hold).
 
     With ``a = exp(-l h)``: ``v' = v_c + (v - v_c) a`` and
