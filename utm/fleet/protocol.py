@@ -1,0 +1,654 @@
+"""The fleet's wire protocol: key expressions, JSON payloads and the spatial cell scheme.
+
+docs/protocol.md is the reference for people; this module is the reference for code. Every key
+lives under ``utm/<fleet>/``:
+
+========================================  ==========================================  ==========
+key                                        payload                                     congestion
+========================================  ==========================================  ==========
+``utm/<fleet>/state/<cx>/<cy>``            :class:`State`, each control period          DROP
+``utm/<fleet>/alive/<uav>``                liveliness token, no payload                 --
+``utm/<fleet>/route``                      queryable: :class:`RouteRequest` in,
+                                           :class:`RouteReply` or :class:`ErrorReply` out  --
+``utm/<fleet>/event/<uav>``                :class:`Event`                               BLOCK
+``utm/<fleet>/status``                     :class:`Status`, about once a second          BLOCK
+========================================  ==========================================  ==========
+
+Payloads are UTF-8 JSON objects (Zenoh encoding ``application/json``). Decoders ignore fields
+they do not know, so that a newer sender can add fields without breaking older receivers; a
+missing or mistyped field raises :class:`~utm.errors.FleetError`.
+
+All positions are m in the airspace's local east-north frame, velocities m/s, times s.
+``t`` is scenario time (``(wall - epoch) * speedup``); ``wall`` is Unix time, only for latency.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import re
+from collections.abc import Mapping, Sequence
+from dataclasses import asdict, dataclass, field
+from typing import Any, Literal, Protocol
+
+from utm.errors import FleetError
+
+PREFIX = "utm"
+ENCODING = "application/json"
+
+_NAME = re.compile(r"^[A-Za-z0-9_.\-]+$")
+
+Vec2 = tuple[float, float]
+
+EventKind = Literal["ready", "departed", "arrived", "leg", "completed", "stopped", "failed"]
+EVENT_KINDS: tuple[str, ...] = (
+    "ready",
+    "departed",
+    "arrived",
+    "leg",
+    "completed",
+    "stopped",
+    "failed",
+)
+"""Event kinds, in the order they can happen to one UAV (docs/protocol.md, "Events")."""
+
+
+def check_name(name: str, what: str) -> str:
+    """Return ``name`` if it can be one chunk of a key expression, else raise FleetError.
+
+    Fleet names and UAV ids become key chunks: letters, digits, ``_ . -`` only (no ``/``, no
+    Zenoh wildcard or special characters ``* $ ? #``).
+    """
+    if not isinstance(name, str) or not _NAME.match(name):
+        raise FleetError(
+            f"invalid {what} {name!r}: use letters, digits, '_', '.' or '-' (it becomes part of a "
+            "Zenoh key)"
+        )
+    return name
+
+
+# -- key expressions ------------------------------------------------------------------------
+
+
+def fleet_prefix(fleet: str) -> str:
+    """``utm/<fleet>``."""
+    return f"{PREFIX}/{check_name(fleet, 'fleet name')}"
+
+
+def state_key(fleet: str, cell: tuple[int, int]) -> str:
+    """``utm/<fleet>/state/<cx>/<cy>``: where a UAV in ``cell`` publishes its state."""
+    return f"{fleet_prefix(fleet)}/state/{int(cell[0])}/{int(cell[1])}"
+
+
+def state_wildcard(fleet: str) -> str:
+    """``utm/<fleet>/state/**``: every state of the fleet (the manager, observers)."""
+    return f"{fleet_prefix(fleet)}/state/**"
+
+
+def alive_key(fleet: str, uav: str) -> str:
+    """``utm/<fleet>/alive/<uav>``: the liveliness token of one agent."""
+    return f"{fleet_prefix(fleet)}/alive/{check_name(uav, 'UAV id')}"
+
+
+def alive_wildcard(fleet: str) -> str:
+    """``utm/<fleet>/alive/*``: every agent's liveliness token."""
+    return f"{fleet_prefix(fleet)}/alive/*"
+
+
+def uav_of_alive_key(fleet: str, key: str) -> str:
+    """The UAV id in a liveliness key of ``fleet``; FleetError if ``key`` is not one."""
+    head = f"{fleet_prefix(fleet)}/alive/"
+    uav = key[len(head) :] if key.startswith(head) else ""
+    if not uav or not _NAME.match(uav):
+        raise FleetError(f"{key!r} is not a liveliness key of fleet {fleet!r}")
+    return uav
+
+
+def route_key(fleet: str) -> str:
+    """``utm/<fleet>/route``: the manager's route service (a queryable)."""
+    return f"{fleet_prefix(fleet)}/route"
+
+
+def event_key(fleet: str, uav: str) -> str:
+    """``utm/<fleet>/event/<uav>``: events of one UAV."""
+    return f"{fleet_prefix(fleet)}/event/{check_name(uav, 'UAV id')}"
+
+
+def event_wildcard(fleet: str) -> str:
+    """``utm/<fleet>/event/*``: events of every UAV."""
+    return f"{fleet_prefix(fleet)}/event/*"
+
+
+def status_key(fleet: str) -> str:
+    """``utm/<fleet>/status``: the manager's live summary."""
+    return f"{fleet_prefix(fleet)}/status"
+
+
+# -- the spatial cell scheme ----------------------------------------------------------------
+
+
+def cell_of(p: Sequence[float], side: float) -> tuple[int, int]:
+    """The cell ``(floor(x / side), floor(y / side))`` that contains position ``p``.
+
+    Parameters
+    ----------
+    p : (2,) float
+        Position, m.
+    side : float
+        Cell side, m: one value for the whole fleet (docs/protocol.md, "Cells").
+    """
+    _check_side(side)
+    return (math.floor(float(p[0]) / side), math.floor(float(p[1]) / side))
+
+
+def cells_within(p: Sequence[float], radius: float, side: float) -> list[tuple[int, int]]:
+    """Every cell whose closed square lies within ``radius`` of ``p``, sorted.
+
+    A UAV subscribes to these cells with ``radius = r_d``: any UAV whose position is within r_d
+    publishes on one of them, and no cell beyond r_d is subscribed. With ``side >= radius``
+    there are 4 to 9 cells.
+
+    Parameters
+    ----------
+    p : (2,) float
+        Position of the subscriber, m.
+    radius : float
+        Detection radius r_d, m (finite, >= 0).
+    side : float
+        Cell side, m.
+
+    Returns
+    -------
+    list of (int, int)
+    """
+    _check_side(side)
+    if not (math.isfinite(radius) and radius >= 0):
+        raise FleetError(f"the cell radius must be finite and >= 0, got {radius}")
+    x, y = float(p[0]), float(p[1])
+    cx, cy = cell_of(p, side)
+    reach = math.ceil(radius / side) + 1
+    cells = []
+    for i in range(cx - reach, cx + reach + 1):
+        dx = max(i * side - x, 0.0, x - (i + 1) * side)
+        if dx > radius:
+            continue
+        for j in range(cy - reach, cy + reach + 1):
+            dy = max(j * side - y, 0.0, y - (j + 1) * side)
+            if dx * dx + dy * dy <= radius * radius:
+                cells.append((i, j))
+    return cells
+
+
+def _check_side(side: float) -> None:
+    if not (math.isfinite(side) and side > 0):
+        raise FleetError(f"the cell side must be finite and positive, got {side}")
+
+
+# -- payloads ---------------------------------------------------------------------------------
+
+
+class _Payload(Protocol):
+    def to_dict(self) -> dict[str, Any]: ...
+
+
+def encode(payload: _Payload) -> bytes:
+    """UTF-8 JSON of a payload (compact, no NaN: JSON has none)."""
+    try:
+        return json.dumps(payload.to_dict(), separators=(",", ":"), allow_nan=False).encode()
+    except ValueError as error:
+        raise FleetError(f"cannot encode {type(payload).__name__}: {error}") from error
+
+
+def _load(data: bytes | str, what: str) -> Mapping[str, Any]:
+    try:
+        obj = json.loads(data)
+    except (ValueError, UnicodeDecodeError) as error:
+        raise FleetError(f"malformed {what} message: not JSON ({error})") from error
+    if not isinstance(obj, dict):
+        raise FleetError(f"malformed {what} message: a JSON object is expected")
+    return obj
+
+
+class _Fields:
+    """Typed access to a decoded JSON object, every error naming the message and the field."""
+
+    def __init__(self, obj: Mapping[str, Any], what: str) -> None:
+        self.obj = obj
+        self.what = what
+
+    def _bad(self, name: str, expected: str) -> FleetError:
+        got = self.obj.get(name, "<missing>")
+        return FleetError(
+            f"malformed {self.what} message: {name!r} must be {expected}, got {got!r}"
+        )
+
+    def number(self, name: str, *, optional: bool = False) -> float | None:
+        value = self.obj.get(name)
+        if value is None and optional:
+            return None
+        if isinstance(value, bool) or not isinstance(value, int | float):
+            raise self._bad(name, "a number")
+        if not math.isfinite(value):
+            raise self._bad(name, "a finite number")
+        return float(value)
+
+    def real(self, name: str) -> float:
+        value = self.number(name)
+        assert value is not None  # number() raises unless optional
+        return value
+
+    def integer(self, name: str) -> int:
+        value = self.obj.get(name)
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise self._bad(name, "an integer")
+        return value
+
+    def text(self, name: str, *, optional: bool = False) -> str | None:
+        value = self.obj.get(name)
+        if value is None and optional:
+            return None
+        if not isinstance(value, str):
+            raise self._bad(name, "a string")
+        return value
+
+    def string(self, name: str) -> str:
+        value = self.text(name)
+        assert value is not None
+        return value
+
+    def vec2(self, name: str) -> Vec2:
+        value = self.obj.get(name)
+        if (
+            not isinstance(value, list | tuple)
+            or len(value) != 2
+            or not all(
+                isinstance(c, int | float) and not isinstance(c, bool) and math.isfinite(c)
+                for c in value
+            )
+        ):
+            raise self._bad(name, "a pair of finite numbers [x, y]")
+        return (float(value[0]), float(value[1]))
+
+    def mapping(self, name: str) -> dict[str, Any]:
+        value = self.obj.get(name, {})
+        if not isinstance(value, dict):
+            raise self._bad(name, "a JSON object")
+        return dict(value)
+
+
+@dataclass(frozen=True, slots=True)
+class State:
+    """One UAV's state, published every control period on the key of the cell of ``p``.
+
+    The control law of a receiver uses ``xi`` only (and ``p`` for the detection radius);
+    ``uav`` is an opaque sender token, used to keep the latest state per sender, to measure
+    latency and loss and by the manager to attribute states; the law never reads it.
+
+    Attributes
+    ----------
+    uav : str
+        Sender token (the agent's UAV id).
+    seq : int
+        Sequence number, +1 per published state (loss and duplicate detection).
+    t : float
+        Scenario time of the measurement, s.
+    wall : float
+        Unix time when it was published, s (latency only; every host needs a synchronised clock).
+    p, v : (float, float)
+        Position, m, and velocity, m/s.
+    xi : (float, float)
+        Filtered position xi = p + v / l (eq. FilteredPosition), m.
+    l : float
+        Autopilot gain l of the sender, 1/s.
+    v_max : float
+        The sender's maximum speed v_m, m/s.
+    leg : int
+        Index of the current leg in the sender's route (0-based).
+    tube : str
+        Id of the tube of the current leg.
+    area : str
+        The sender's area in its tube's frame (``tube``, ``extension``, ``left_standby``...).
+    """
+
+    uav: str
+    seq: int
+    t: float
+    wall: float
+    p: Vec2
+    v: Vec2
+    xi: Vec2
+    l: float  # noqa: E741 (the paper's name)
+    v_max: float
+    leg: int
+    tube: str
+    area: str
+
+    def to_dict(self) -> dict[str, Any]:
+        """The JSON object (docs/protocol.md, "State")."""
+        return {
+            "uav": self.uav,
+            "seq": self.seq,
+            "t": self.t,
+            "wall": self.wall,
+            "p": list(self.p),
+            "v": list(self.v),
+            "xi": list(self.xi),
+            "l": self.l,
+            "v_max": self.v_max,
+            "leg": self.leg,
+            "tube": self.tube,
+            "area": self.area,
+        }
+
+    @classmethod
+    def decode(cls, data: bytes | str) -> State:
+        """Parse a state message; FleetError if malformed."""
+        f = _Fields(_load(data, "state"), "state")
+        return cls(
+            uav=f.string("uav"),
+            seq=f.integer("seq"),
+            t=f.real("t"),
+            wall=f.real("wall"),
+            p=f.vec2("p"),
+            v=f.vec2("v"),
+            xi=f.vec2("xi"),
+            l=f.real("l"),
+            v_max=f.real("v_max"),
+            leg=f.integer("leg"),
+            tube=f.string("tube"),
+            area=f.string("area"),
+        )
+
+
+@dataclass(frozen=True, slots=True)
+class RouteRequest:
+    """A mission sent to the route service: either ``origin`` and ``destination`` node ids
+    (routed by ``utm.routing.route`` with ``weight``) or an explicit ``tubes`` sequence."""
+
+    origin: str | None = None
+    destination: str | None = None
+    tubes: tuple[str, ...] | None = None
+    weight: str = "length"
+
+    def __post_init__(self) -> None:
+        by_nodes = self.origin is not None and self.destination is not None
+        if by_nodes == (self.tubes is not None) or (
+            (self.origin is None) != (self.destination is None)
+        ):
+            raise FleetError(
+                "a route request has either 'origin' and 'destination' or 'tubes', not both"
+            )
+        if self.tubes is not None and not self.tubes:
+            raise FleetError("a route request's 'tubes' must not be empty")
+
+    def to_dict(self) -> dict[str, Any]:
+        """The JSON object (docs/protocol.md, "Route service")."""
+        if self.tubes is not None:
+            return {"tubes": list(self.tubes)}
+        return {"origin": self.origin, "destination": self.destination, "weight": self.weight}
+
+    @classmethod
+    def decode(cls, data: bytes | str) -> RouteRequest:
+        """Parse a route request; FleetError if malformed."""
+        obj = _load(data, "route request")
+        f = _Fields(obj, "route request")
+        if "tubes" in obj:
+            tubes = obj["tubes"]
+            if not isinstance(tubes, list) or not all(isinstance(t, str) for t in tubes):
+                raise f._bad("tubes", "a list of tube ids")
+            return cls(tubes=tuple(tubes))
+        return cls(
+            origin=f.string("origin"),
+            destination=f.string("destination"),
+            weight=f.text("weight", optional=True) or "length",
+        )
+
+
+@dataclass(frozen=True, slots=True)
+class TubeSpec:
+    """The geometry of one leg, as the route service returns it (a ``utm.airspace.Tube``).
+
+    Attributes
+    ----------
+    id, from_node, to_node : str
+    start, end : (float, float)
+        Centreline p_t1 -> p_t2, m.
+    half_width : float
+        r_t, m.
+    max_speed : float or None
+        Speed limit, m/s.
+    """
+
+    id: str
+    from_node: str
+    to_node: str
+    start: Vec2
+    end: Vec2
+    half_width: float
+    max_speed: float | None = None
+
+    @classmethod
+    def from_tube(cls, tube: Any) -> TubeSpec:
+        """From a ``utm.airspace.Tube`` (any object with the same attributes)."""
+        return cls(
+            id=tube.id,
+            from_node=tube.from_node,
+            to_node=tube.to_node,
+            start=(float(tube.start[0]), float(tube.start[1])),
+            end=(float(tube.end[0]), float(tube.end[1])),
+            half_width=float(tube.half_width),
+            max_speed=None if tube.max_speed is None else float(tube.max_speed),
+        )
+
+    @property
+    def length(self) -> float:
+        """Centreline length, m."""
+        return math.hypot(self.end[0] - self.start[0], self.end[1] - self.start[1])
+
+    def to_dict(self) -> dict[str, Any]:
+        """The JSON object of one tube."""
+        return {
+            "id": self.id,
+            "from": self.from_node,
+            "to": self.to_node,
+            "start": list(self.start),
+            "end": list(self.end),
+            "half_width": self.half_width,
+            "max_speed": self.max_speed,
+        }
+
+    @classmethod
+    def from_dict(cls, obj: Any) -> TubeSpec:
+        """Parse one tube object; FleetError if malformed."""
+        if not isinstance(obj, dict):
+            raise FleetError("malformed route reply: each tube must be a JSON object")
+        f = _Fields(obj, "route reply tube")
+        spec = cls(
+            id=f.string("id"),
+            from_node=f.string("from"),
+            to_node=f.string("to"),
+            start=f.vec2("start"),
+            end=f.vec2("end"),
+            half_width=f.real("half_width"),
+            max_speed=f.number("max_speed", optional=True),
+        )
+        if spec.half_width <= 0 or spec.length <= 0:
+            raise FleetError(f"malformed route reply: tube {spec.id!r} has no width or length")
+        return spec
+
+
+@dataclass(frozen=True, slots=True)
+class RouteReply:
+    """The route service's answer: the legs in order."""
+
+    tubes: tuple[TubeSpec, ...]
+
+    @property
+    def length(self) -> float:
+        """Total centreline length, m."""
+        return sum(t.length for t in self.tubes)
+
+    def to_dict(self) -> dict[str, Any]:
+        """The JSON object (docs/protocol.md, "Route service")."""
+        return {"tubes": [t.to_dict() for t in self.tubes], "length_m": self.length}
+
+    @classmethod
+    def decode(cls, data: bytes | str) -> RouteReply:
+        """Parse a route reply; FleetError if malformed or empty."""
+        obj = _load(data, "route reply")
+        tubes = obj.get("tubes")
+        if not isinstance(tubes, list) or not tubes:
+            raise FleetError("malformed route reply: 'tubes' must be a non-empty list")
+        return cls(tubes=tuple(TubeSpec.from_dict(t) for t in tubes))
+
+
+@dataclass(frozen=True, slots=True)
+class ErrorReply:
+    """An error reply of the route service (Zenoh ``reply_err``).
+
+    ``kind`` is the exception class name (``NoRouteError``, ``UnknownNameError``,
+    ``FleetError`` for a malformed request); ``message`` is the text a user must see.
+    """
+
+    kind: str
+    message: str
+
+    def to_dict(self) -> dict[str, Any]:
+        """The JSON object ``{"error": kind, "message": message}``."""
+        return {"error": self.kind, "message": self.message}
+
+    @classmethod
+    def decode(cls, data: bytes | str) -> ErrorReply:
+        """Parse an error reply; FleetError if malformed."""
+        f = _Fields(_load(data, "error reply"), "error reply")
+        return cls(kind=f.string("error"), message=f.string("message"))
+
+
+@dataclass(frozen=True, slots=True)
+class Event:
+    """Something that happened to one UAV, published with congestion control BLOCK.
+
+    Attributes
+    ----------
+    uav : str
+    kind : str
+        One of :data:`EVENT_KINDS`: ``ready`` (route held, waiting to depart), ``departed``
+        (entered the airspace on leg 0), ``arrived`` (passed the finishing line of leg
+        ``leg``), ``leg`` (now flying leg ``leg``), ``completed`` (arrived at the end of its last
+        leg and left the airspace), ``stopped`` (stopped by a signal before completion: landed),
+        ``failed`` (could not fly; ``info["message"]`` says why).
+    t : float
+        Scenario time, s.
+    wall : float
+        Unix time, s.
+    leg : int
+        Leg index the event refers to (-1 before departure).
+    tube : str or None
+        Tube of that leg.
+    p : (float, float)
+        Position at the event, m.
+    info : dict
+        Kind-specific extras: ``ready`` carries ``route`` (tube ids) and ``departure``;
+        ``completed``/``stopped`` carry the agent's loop statistics (docs/agents.md).
+    """
+
+    uav: str
+    kind: str
+    t: float
+    wall: float
+    leg: int
+    tube: str | None
+    p: Vec2
+    info: dict[str, Any] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        if self.kind not in EVENT_KINDS:
+            raise FleetError(f"unknown event kind {self.kind!r} (known: {', '.join(EVENT_KINDS)})")
+
+    def to_dict(self) -> dict[str, Any]:
+        """The JSON object (docs/protocol.md, "Events")."""
+        return {
+            "uav": self.uav,
+            "kind": self.kind,
+            "t": self.t,
+            "wall": self.wall,
+            "leg": self.leg,
+            "tube": self.tube,
+            "p": list(self.p),
+            "info": self.info,
+        }
+
+    @classmethod
+    def decode(cls, data: bytes | str) -> Event:
+        """Parse an event; FleetError if malformed."""
+        f = _Fields(_load(data, "event"), "event")
+        return cls(
+            uav=f.string("uav"),
+            kind=f.string("kind"),
+            t=f.real("t"),
+            wall=f.real("wall"),
+            leg=f.integer("leg"),
+            tube=f.text("tube", optional=True),
+            p=f.vec2("p"),
+            info=f.mapping("info"),
+        )
+
+
+@dataclass(frozen=True, slots=True)
+class Status:
+    """The manager's live summary of a fleet, published on ``utm/<fleet>/status``.
+
+    Attributes
+    ----------
+    t : float
+        Scenario time, s.
+    wall : float
+        Unix time, s.
+    n_uav : int
+        UAVs the run expects.
+    waiting, flying, completed, lost, stopped : int
+        UAVs alive but not departed; in the air; done; whose agent vanished before completing;
+        stopped by a signal before completing.
+    conflicts : int
+        Pairs currently closer than 2 r_s (filtered positions).
+    conflicts_total : int
+        Conflict onsets seen since the start of the run.
+    nonconforming : int
+        UAVs currently outside their tube's band (lateral offset beyond r_t - r_s).
+    """
+
+    t: float
+    wall: float
+    n_uav: int
+    waiting: int
+    flying: int
+    completed: int
+    lost: int
+    stopped: int
+    conflicts: int
+    conflicts_total: int
+    nonconforming: int
+
+    def to_dict(self) -> dict[str, Any]:
+        """The JSON object (docs/protocol.md, "Status")."""
+        return asdict(self)
+
+    @classmethod
+    def decode(cls, data: bytes | str) -> Status:
+        """Parse a status message; FleetError if malformed."""
+        f = _Fields(_load(data, "status"), "status")
+        counts = {name: f.integer(name) for name in _STATUS_COUNTS}
+        return cls(t=f.real("t"), wall=f.real("wall"), **counts)
+
+
+_STATUS_COUNTS = (
+    "n_uav",
+    "waiting",
+    "flying",
+    "completed",
+    "lost",
+    "stopped",
+    "conflicts",
+    "conflicts_total",
+    "nonconforming",
+)
