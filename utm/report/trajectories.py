@@ -1,0 +1,171 @@
+"""Recorded trajectories of a run and their file format.
+
+A run directory holds two files (format documented in docs/simulator.md):
+
+``trajectories.npz`` (NumPy, compressed), T recorded frames of N UAVs:
+
+- ``t`` (T,) float64, s
+- ``p``, ``v``, ``xi`` (T, N, 2) float32: position (m), velocity (m/s), filtered position
+  xi = p + v / l (m, eq. FilteredPosition); NaN where the UAV is not flying
+- ``leg`` (T, N) int16: index of the current leg in the UAV's route (-1 before departure,
+  len(route) once completed)
+- ``area`` (T, N) int8: the ``utm.control.Area`` the UAV's xi was in when its command was
+  computed (-1 when not flying)
+- ``status`` (T, N) int8: 0 waiting, 1 flying, 2 completed (``utm.sim.Status``)
+
+``routes.json``: ``{"airspace": path, "r_s", "r_a", "control_period_s", "record_period_s",
+"uavs": [{"name", "route": [tube ids], "l", "v_max"}]}``.
+
+Positions are stored in single precision (about 1 mm at 10 km) to halve the file; the record
+rate is set by the scenario (``record_rate_hz``) so a long run of many UAVs stays small.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from utm.errors import InputError, Problem
+
+TRAJECTORIES_FILE = "trajectories.npz"
+ROUTES_FILE = "routes.json"
+
+
+@dataclass(frozen=True)
+class UAVRecord:
+    """What a trajectory file says about one UAV: name, route (tube ids), l (1/s), v_max (m/s)."""
+
+    name: str
+    route: tuple[str, ...]
+    l: float
+    v_max: float
+
+
+@dataclass(frozen=True)
+class Trajectories:
+    """Frames of a run (shapes in the module docstring) and the UAVs' descriptions."""
+
+    t: NDArray[np.float64]
+    p: NDArray[np.floating[Any]]
+    v: NDArray[np.floating[Any]]
+    xi: NDArray[np.floating[Any]]
+    leg: NDArray[np.integer[Any]]
+    area: NDArray[np.integer[Any]]
+    status: NDArray[np.integer[Any]]
+    uavs: tuple[UAVRecord, ...]
+    airspace: str
+    r_s: float
+    r_a: float
+    control_period_s: float
+    record_period_s: float
+
+    @property
+    def n_uav(self) -> int:
+        """Number of UAVs N."""
+        return len(self.uavs)
+
+    def save(self, directory: str | Path) -> tuple[Path, Path]:
+        """Write ``trajectories.npz`` and ``routes.json`` into ``directory`` (created)."""
+        out = Path(directory)
+        out.mkdir(parents=True, exist_ok=True)
+        npz = out / TRAJECTORIES_FILE
+        np.savez_compressed(
+            npz, t=self.t, p=self.p, v=self.v, xi=self.xi,
+            leg=self.leg, area=self.area, status=self.status,
+        )  # fmt: skip
+        meta = {
+            "airspace": self.airspace,
+            "r_s": self.r_s,
+            "r_a": self.r_a,
+            "control_period_s": self.control_period_s,
+            "record_period_s": self.record_period_s,
+            "uavs": [
+                {"name": u.name, "route": list(u.route), "l": u.l, "v_max": u.v_max}
+                for u in self.uavs
+            ],
+        }
+        routes = out / ROUTES_FILE
+        routes.write_text(json.dumps(meta, indent=2) + "\n")
+        return npz, routes
+
+
+def load_trajectories(directory: str | Path) -> Trajectories:
+    """Read the trajectory files of a run directory; raises InputError if they are unreadable."""
+    d = Path(directory)
+    try:
+        meta = json.loads((d / ROUTES_FILE).read_text())
+        with np.load(d / TRAJECTORIES_FILE) as z:
+            arrays = {k: z[k] for k in ("t", "p", "v", "xi", "leg", "area", "status")}
+        uavs = tuple(
+            UAVRecord(str(u["name"]), tuple(u["route"]), float(u["l"]), float(u["v_max"]))
+            for u in meta["uavs"]
+        )
+        return Trajectories(
+            **arrays,
+            uavs=uavs,
+            airspace=str(meta["airspace"]),
+            r_s=float(meta["r_s"]),
+            r_a=float(meta["r_a"]),
+            control_period_s=float(meta["control_period_s"]),
+            record_period_s=float(meta["record_period_s"]),
+        )
+    except (OSError, KeyError, ValueError, TypeError) as e:
+        raise InputError([Problem(str(d), "", f"not a readable trajectory record: {e}")]) from e
+
+
+class TrajectoryRecorder:
+    """Collects frames at its own rate: one kept for every ``every`` calls of :meth:`tick`.
+
+    Parameters
+    ----------
+    every : int
+        Keep one offered frame in ``every`` (>= 1); the first frame is always kept.
+    """
+
+    def __init__(self, every: int) -> None:
+        self.every = max(1, int(every))
+        self._offers = 0
+        self._frames: dict[str, list[NDArray[Any]]] = {
+            k: [] for k in ("t", "p", "v", "xi", "leg", "area", "status")
+        }
+
+    def tick(self) -> bool:
+        """Count one step; True if its frame is to be kept (every ``every``-th, from the first)."""
+        keep = self._offers % self.every == 0
+        self._offers += 1
+        return keep
+
+    def keep(
+        self,
+        t: float,
+        p: NDArray[np.float64],
+        v: NDArray[np.float64],
+        xi: NDArray[np.float64],
+        leg: NDArray[np.integer[Any]],
+        area: NDArray[np.integer[Any]],
+        status: NDArray[np.integer[Any]],
+    ) -> None:
+        """Keep one frame (full fleet: (N, 2) p, v, xi; (N,) leg, area, status).
+
+        A second frame at the time of the last one kept replaces it (the final state).
+        """
+        f = self._frames
+        if f["t"] and float(f["t"][-1]) == float(t):
+            for v_list in f.values():
+                v_list.pop()
+        flying = (status == 1)[:, None]
+        f["t"].append(np.asarray(t, dtype=np.float64))
+        for name, arr in (("p", p), ("v", v), ("xi", xi)):
+            f[name].append(np.where(flying, arr, np.nan).astype(np.float32))
+        f["leg"].append(np.asarray(leg, dtype=np.int16).copy())
+        f["area"].append(np.where(status == 1, area, -1).astype(np.int8))
+        f["status"].append(np.asarray(status, dtype=np.int8).copy())
+
+    def arrays(self) -> dict[str, NDArray[Any]]:
+        """The kept frames stacked: ``t`` (T,), ``p`` (T, N, 2), ..."""
+        return {k: np.stack(v) if v else np.empty(0) for k, v in self._frames.items()}

@@ -1,0 +1,443 @@
+"""Read and validate a scenario YAML file (format: docs/scenario-format.md).
+
+Every problem is collected with its file, place and line and raised at once as a
+:class:`~utm.errors.ScenarioError`; the airspace's own problems are passed on as they are.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+import numpy as np
+import yaml
+
+from utm import yamlsource
+from utm.airspace import Airspace, load_airspace
+from utm.control import ControlParams
+from utm.errors import AirspaceError, NoRouteError, ParameterError, ScenarioError, UnknownNameError
+from utm.routing import route as find_route
+from utm.scenario.model import Scenario, UAVSpec
+from utm.scenario.placement import StartRegion, draw_starts, loop_route
+from utm.yamlsource import Document, Fields, Item
+
+TOP_REQUIRED = {"airspace", "control", "vehicle", "uavs", "time_limit"}
+TOP_OPTIONAL = {"name", "description", "seed", "period", "r_d", "record_rate_hz", "record_every"}
+CONTROL_KEYS = {f.name for f in dataclasses.fields(ControlParams)}
+UAV_KEYS = {"name", "count", "start", "velocity", "v_max", "l", "route", "departure"}
+REGION_KEYS = {"x", "y", "around_tubes", "min_spacing", "edge_clearance"}
+DEFAULT_RECORD_RATE_HZ = 10.0
+
+
+def load_scenario(path: str | Path, *, seed: int | None = None) -> Scenario:
+    """Load the scenario file at ``path``.
+
+    Parameters
+    ----------
+    path : str or Path
+    seed : int, optional
+        Use this seed instead of the file's ``seed`` (another fair trial of the same file).
+
+    Raises
+    ------
+    ScenarioError
+        Every problem of the file, each with file, place and line.
+    AirspaceError
+        Problems of the airspace file it names.
+    """
+    doc = yamlsource.read(path)
+    top = doc.mapping(required=TOP_REQUIRED, optional=TOP_OPTIONAL)
+    if top is None:
+        doc.raise_if_problems(ScenarioError)
+        raise AssertionError("unreachable: a missing mapping is always a problem")
+    reader = _Reader(doc, top, Path(path), seed)
+    scenario = reader.scenario()
+    doc.raise_if_problems(ScenarioError)
+    assert scenario is not None
+    return scenario
+
+
+class _Reader:
+    """One pass over a scenario document, recording problems in ``doc``."""
+
+    def __init__(self, doc: Document, top: Fields, path: Path, seed: int | None) -> None:
+        self.doc = doc
+        self.top = top
+        self.path = path
+        self.seed_override = seed
+
+    def scenario(self) -> Scenario | None:
+        top = self.top
+        name = top["name"].as_str() if "name" in top else self.path.stem
+        if "description" in top:
+            top["description"].as_str()
+        seed = self.seed_override
+        if seed is None:
+            seed = top["seed"].as_int(minimum=0) if "seed" in top else 0
+        period = top["period"].as_float(positive=True) if "period" in top else 0.05
+        time_limit = top["time_limit"].as_float(positive=True)
+        airspace, airspace_file = self._airspace(top["airspace"])
+        vehicle = self._vehicle(top["vehicle"])
+        rng = np.random.default_rng(seed if seed is not None else 0)
+        uavs = self._uavs(top["uavs"], airspace, vehicle, rng)
+        params = self._params(top["control"], uavs)
+        record_period = self._record_period(period)
+        r_d = self._r_d(params, uavs)
+        if None in (name, seed, period, time_limit, airspace, params, record_period, r_d):
+            return None
+        if uavs is None or self.doc.problems:
+            return None
+        assert airspace is not None and params is not None
+        return Scenario(
+            name=str(name),
+            file=str(self.path),
+            airspace=airspace,
+            airspace_file=airspace_file,
+            params=params,
+            uavs=tuple(uavs),
+            seed=int(seed),  # type: ignore[arg-type]
+            period=float(period),  # type: ignore[arg-type]
+            time_limit=float(time_limit),  # type: ignore[arg-type]
+            r_d=float(r_d),  # type: ignore[arg-type]
+            record_period=float(record_period),  # type: ignore[arg-type]
+        )
+
+    # ------------------------------------------------------------------ sections
+    def _airspace(self, item: Item) -> tuple[Airspace | None, str]:
+        rel = item.as_str()
+        if rel is None:
+            return None, ""
+        file = self.path.parent / rel
+        if not file.is_file():
+            item.problem(f"airspace file {rel!r} not found (looked for {file})")
+            return None, str(file)
+        try:
+            return load_airspace(file), str(file)
+        except AirspaceError as e:
+            # The airspace's problems keep their own file and lines; the scenario says where
+            # the airspace was named.
+            self.doc.problems.extend(e.problems)
+            item.problem(f"the airspace {rel!r} has {len(e.problems)} problem(s), listed above")
+            return None, str(file)
+
+    def _vehicle(self, item: Item) -> dict[str, float | None]:
+        m = item.as_mapping(optional={"l", "v_max"})
+        out: dict[str, float | None] = {"l": None, "v_max": None}
+        if m is not None:
+            for key in ("l", "v_max"):
+                if key in m:
+                    out[key] = m[key].as_float(positive=True)
+        return out
+
+    def _params(self, item: Item, uavs: list[UAVSpec] | None) -> ControlParams | None:
+        m = item.as_mapping(required={"r_s", "r_a"}, optional=CONTROL_KEYS)
+        if m is None:
+            return None
+        given: dict[str, float] = {}
+        for key, value in m.items():
+            number = value.as_float()
+            if number is not None:
+                given[key] = number
+        if len(given) != len(m) or "r_s" not in given or "r_a" not in given or not uavs:
+            return None
+        v_max = max(u.v_max for u in uavs)
+        try:
+            defaults = ControlParams.for_scale(given["r_s"], given["r_a"], v_max)
+            return dataclasses.replace(defaults, **given)
+        except ParameterError as e:
+            item.problem(str(e))
+            return None
+
+    def _record_period(self, period: float | None) -> float | None:
+        top = self.top
+        if "record_rate_hz" in top and "record_every" in top:
+            top["record_every"].problem("give record_rate_hz or record_every, not both")
+            return None
+        if period is None:
+            return None
+        if "record_every" in top:
+            every = top["record_every"].as_int(minimum=1)
+            return None if every is None else every * period
+        rate = DEFAULT_RECORD_RATE_HZ
+        if "record_rate_hz" in top:
+            given = top["record_rate_hz"].as_float(positive=True)
+            if given is None:
+                return None
+            rate = given
+        return max(1, round(1.0 / (rate * period))) * period
+
+    def _r_d(self, params: ControlParams | None, uavs: list[UAVSpec] | None) -> float | None:
+        if params is None or not uavs:
+            return None
+        r_v = max(u.v_max / u.l for u in uavs)
+        needed = params.r_s + params.r_a + 2.0 * r_v
+        if "r_d" not in self.top:
+            return needed
+        item = self.top["r_d"]
+        r_d = item.as_float(positive=True)
+        if r_d is not None and r_d < needed:
+            item.problem(
+                f"detection radius {r_d:g} m is below r_s + r_a + 2 r_v = {needed:g} m, so a "
+                "UAV could miss a neighbour inside its avoidance area (SPEC section 1)"
+            )
+            return None
+        return r_d
+
+    # ------------------------------------------------------------------ UAVs
+    def _uavs(
+        self,
+        item: Item,
+        airspace: Airspace | None,
+        vehicle: dict[str, float | None],
+        rng: np.random.Generator,
+    ) -> list[UAVSpec] | None:
+        entries = item.as_list()
+        if entries is None:
+            return None
+        if not entries:
+            item.problem("must list at least one UAV")
+            return None
+        uavs: list[UAVSpec] = []
+        ok = True
+        for entry in entries:
+            group = self._uav_entry(entry, airspace, vehicle, rng, uavs)
+            if group is None:
+                ok = False
+            else:
+                uavs.extend(group)
+        names = [u.name for u in uavs]
+        if ok and len(set(names)) != len(names):
+            dup = sorted({n for n in names if names.count(n) > 1})
+            item.problem(f"UAV names must be unique; repeated: {', '.join(dup)}")
+            ok = False
+        return uavs if ok else None
+
+    def _uav_entry(
+        self,
+        entry: Item,
+        airspace: Airspace | None,
+        vehicle: dict[str, float | None],
+        rng: np.random.Generator,
+        before: list[UAVSpec],
+    ) -> list[UAVSpec] | None:
+        m = entry.as_mapping(required={"start", "route"}, optional=UAV_KEYS)
+        if m is None:
+            return None
+        count = 1
+        group = "count" in m
+        if group:
+            c = m["count"].as_int(minimum=1)
+            if c is None:
+                return None
+            count = c
+        n0 = len(before)
+        v_max = self._per_uav(m, "v_max", count, vehicle["v_max"], positive=True)
+        l = self._per_uav(m, "l", count, vehicle["l"], positive=True)
+        departure = self._per_uav(m, "departure", count, 0.0, positive=False)
+        velocity = self._point(m["velocity"]) if "velocity" in m else (0.0, 0.0)
+        names = self._names(m, count, n0)
+        starts = self._starts(m["start"], group, count, airspace, rng, before)
+        if None in (v_max, l, departure, velocity, names) or starts is None or airspace is None:
+            return None
+        routes = [self._route(m["route"], airspace, s) for s in starts]
+        if any(r is None for r in routes):
+            return None
+        assert v_max is not None and l is not None and departure is not None
+        assert names is not None and velocity is not None
+        return [
+            UAVSpec(
+                name=names[k],
+                start=(float(starts[k][0]), float(starts[k][1])),
+                velocity=velocity,
+                v_max=v_max[k],
+                l=l[k],
+                route=routes[k],  # type: ignore[arg-type]
+                departure=departure[k],
+            )
+            for k in range(count)
+        ]
+
+    def _per_uav(
+        self, m: Fields, key: str, count: int, default: float | None, *, positive: bool
+    ) -> list[float] | None:
+        """A value for each of ``count`` UAVs: one number for all, or a list of ``count``."""
+        if key not in m:
+            if default is None:
+                m.item.problem(f"missing {key!r} (give it here or under 'vehicle')")
+                return None
+            return [default] * count
+        item = m[key]
+        minimum = None if positive else 0.0
+        if count > 1 and isinstance(item.node, yaml.SequenceNode):
+            values = item.as_list() or []
+            if len(values) != count:
+                item.problem(f"must list {count} values (one per UAV of the group), got {len(values)}")
+                return None
+            got = [v.as_float(positive=positive, minimum=minimum) for v in values]
+            return None if None in got else [float(g) for g in got]  # type: ignore[arg-type]
+        value = item.as_float(positive=positive, minimum=minimum)
+        return None if value is None else [value] * count
+
+    def _names(self, m: Fields, count: int, n0: int) -> list[str] | None:
+        if "name" not in m:
+            return [f"uav{n0 + k + 1}" for k in range(count)]
+        name = m["name"].as_str()
+        if name is None:
+            return None
+        return [name] if count == 1 else [f"{name}{k + 1}" for k in range(count)]
+
+    def _point(self, item: Item) -> tuple[float, float] | None:
+        values = item.as_list()
+        if values is None:
+            return None
+        if len(values) != 2:
+            item.problem(f"must be [x, y] (2 numbers), got {len(values)} values")
+            return None
+        x, y = values[0].as_float(), values[1].as_float()
+        return None if x is None or y is None else (x, y)
+
+    def _starts(
+        self,
+        item: Item,
+        group: bool,
+        count: int,
+        airspace: Airspace | None,
+        rng: np.random.Generator,
+        before: list[UAVSpec],
+    ) -> list[tuple[float, float]] | None:
+        if not group:
+            if isinstance(item.node, yaml.MappingNode):
+                item.problem("a region of starts needs 'count' (how many UAVs to draw)")
+                return None
+            point = self._point(item)
+            return None if point is None else [point]
+        region = self._region(item)
+        if region is None or airspace is None:
+            return None
+        taken = np.array([u.start for u in before], dtype=float).reshape(-1, 2)
+        drawn = draw_starts(rng, count, region, airspace, taken)
+        if drawn is None:
+            item.problem(
+                f"cannot place {count} starts {region.min_spacing:g} m apart in this region "
+                "(make it larger, or lower min_spacing or count)"
+            )
+            return None
+        return [(float(x), float(y)) for x, y in drawn]
+
+    def _region(self, item: Item) -> StartRegion | None:
+        m = item.as_mapping(required={"min_spacing"}, optional=REGION_KEYS)
+        if m is None:
+            return None
+        spacing = m["min_spacing"].as_float(positive=True) if "min_spacing" in m else None
+        clearance = m["edge_clearance"].as_float(minimum=0.0) if "edge_clearance" in m else 0.0
+        around = m["around_tubes"].as_float(minimum=0.0) if "around_tubes" in m else None
+        box = None
+        if ("x" in m) != ("y" in m):
+            m.item.problem("give both 'x' and 'y' ranges for a box, or neither")
+            return None
+        if "x" in m:
+            xr, yr = self._range(m["x"]), self._range(m["y"])
+            if xr is None or yr is None:
+                return None
+            box = (xr[0], yr[0], xr[1], yr[1])
+        elif "around_tubes" not in m:
+            m.item.problem("a region needs 'x' and 'y' ranges, 'around_tubes', or both")
+            return None
+        if spacing is None or clearance is None or ("around_tubes" in m and around is None):
+            return None
+        return StartRegion(box, around, spacing, clearance)
+
+    def _range(self, item: Item) -> tuple[float, float] | None:
+        pair = self._point(item)
+        if pair is None:
+            return None
+        if pair[1] <= pair[0]:
+            item.problem(f"must be [low, high] with low < high, got [{pair[0]:g}, {pair[1]:g}]")
+            return None
+        return pair
+
+    def _route(
+        self, item: Item, airspace: Airspace, start: tuple[float, float]
+    ) -> tuple[str, ...] | None:
+        if isinstance(item.node, yaml.MappingNode):
+            keys = {k.value for k, _ in item.node.value}
+            if "loop" in keys:
+                return self._loop(item, airspace, start)
+            return self._od_route(item, airspace)
+        entries = item.as_list()
+        if entries is None:
+            return None
+        if not entries:
+            item.problem("a route needs at least one tube")
+            return None
+        ids = self._tube_ids(entries, airspace)
+        if ids is None:
+            return None
+        return self._connected(item, airspace, ids)
+
+    def _tube_ids(self, entries: list[Item], airspace: Airspace) -> list[str] | None:
+        ids: list[str] = []
+        ok = True
+        for e in entries:
+            tid = e.as_str()
+            if tid is None:
+                ok = False
+            elif tid in airspace.airways:
+                ids.extend(airspace.airways[tid])
+            elif tid in airspace.tubes:
+                ids.append(tid)
+            else:
+                e.problem(str(UnknownNameError("tube", tid, list(airspace.airways))))
+                ok = False
+        return ids if ok else None
+
+    def _connected(
+        self, item: Item, airspace: Airspace, ids: list[str]
+    ) -> tuple[str, ...] | None:
+        for a, b in zip(ids, ids[1:], strict=False):
+            ta, tb = airspace.tube(a), airspace.tube(b)
+            if ta.to_node != tb.from_node:
+                item.problem(
+                    f"route is not connected: tube {a!r} ends at node {ta.to_node!r} but the "
+                    f"next tube {b!r} starts at node {tb.from_node!r}"
+                )
+                return None
+        return tuple(ids)
+
+    def _od_route(self, item: Item, airspace: Airspace) -> tuple[str, ...] | None:
+        m = item.as_mapping(required={"origin", "destination"}, optional={"weight"})
+        if m is None or "origin" not in m or "destination" not in m:
+            return None
+        origin, destination = m["origin"].as_str(), m["destination"].as_str()
+        weight = m["weight"].as_str() if "weight" in m else "length"
+        if origin is None or destination is None or weight is None:
+            return None
+        if weight not in ("length", "time"):
+            m["weight"].problem(f"weight must be 'length' or 'time', got {weight!r}")
+            return None
+        try:
+            tubes = find_route(airspace, origin, destination, weight=weight)
+        except (NoRouteError, UnknownNameError) as e:
+            item.problem(str(e))
+            return None
+        return tuple(t.id for t in tubes)
+
+    def _loop(
+        self, item: Item, airspace: Airspace, start: tuple[float, float]
+    ) -> tuple[str, ...] | None:
+        m = item.as_mapping(required={"loop"}, optional={"laps"})
+        if m is None:
+            return None
+        laps = m["laps"].as_int(minimum=1) if "laps" in m else 1
+        entries = m["loop"].as_list()
+        if entries is None or laps is None:
+            return None
+        ids = self._tube_ids(entries, airspace)
+        if ids is None:
+            return None
+        if not ids:
+            m["loop"].problem("a loop needs at least one tube")
+            return None
+        if self._connected(m["loop"], airspace, [*ids, ids[0]]) is None:
+            return None
+        return loop_route(airspace, ids, laps, np.asarray(start, dtype=float))
+

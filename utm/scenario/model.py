@@ -1,0 +1,118 @@
+"""A loaded scenario: the airspace, the control parameters and every UAV, fully resolved.
+
+Everything random in a scenario file (drawn starts) is drawn once, at load time, from the
+file's ``seed``; a :class:`Scenario` is plain data and a run of it is reproducible.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+import numpy as np
+from numpy.typing import NDArray
+
+from utm.airspace import Airspace
+from utm.control import ControlParams
+
+
+@dataclass(frozen=True, slots=True)
+class UAVSpec:
+    """One UAV of a scenario.
+
+    Attributes
+    ----------
+    name : str
+        Label in reports (``uav1``... by default, 1-based as in the paper).
+    start : tuple of float
+        Position (x, y) where it enters the airspace, m.
+    velocity : tuple of float
+        Velocity at entry, m/s (at rest by default).
+    v_max : float
+        v_m,i, its maximum speed, m/s.
+    l : float
+        l_i, the autopilot gain of eq. positionmodel_ab_con_i, 1/s.
+    route : tuple of str
+        Ids of the straight tubes of its mission, in order (its legs).
+    departure : float
+        Time it enters, s. 0: in the air at the start of the run, as in the paper (initial
+        conflicts included); later: it enters at the first control step at or after this
+        time at which its start is clear of every flying UAV's safety area.
+    """
+
+    name: str
+    start: tuple[float, float]
+    velocity: tuple[float, float]
+    v_max: float
+    l: float
+    route: tuple[str, ...]
+    departure: float = 0.0
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """A scenario ready to simulate.
+
+    Attributes
+    ----------
+    name : str
+    file : str
+        Where it was read from ("" if built in code).
+    airspace : Airspace
+    airspace_file : str
+        The airspace's path, as resolved (relative to the scenario file).
+    params : ControlParams
+        The law's parameters (r_s, r_a, gains...), defaults filled by ``ControlParams.for_scale``.
+    uavs : tuple of UAVSpec
+    seed : int
+        The seed every random choice of the file was drawn from.
+    period : float
+        Control period h, s.
+    time_limit : float
+        Simulated time after which the run stops, s.
+    r_d : float
+        Detection radius, m: a UAV sees neighbours whose positions are within r_d.
+    record_period : float
+        Simulated time between recorded trajectory frames, s (a multiple of ``period``).
+    """
+
+    name: str
+    file: str
+    airspace: Airspace
+    airspace_file: str
+    params: ControlParams
+    uavs: tuple[UAVSpec, ...]
+    seed: int
+    period: float = 0.05
+    time_limit: float = 600.0
+    r_d: float = float("inf")
+    record_period: float = 0.1
+
+    @property
+    def n_uav(self) -> int:
+        """Number of UAVs N."""
+        return len(self.uavs)
+
+    @property
+    def r_v(self) -> float:
+        """r_v = max_i v_m,i / l_i, m (eq. rv)."""
+        return max((u.v_max / u.l for u in self.uavs), default=0.0)
+
+    def starts(self) -> NDArray[np.float64]:
+        """``(N, 2) float``: every UAV's start, m."""
+        return np.array([u.start for u in self.uavs], dtype=float).reshape(-1, 2)
+
+    def with_overrides(
+        self,
+        *,
+        period: float | None = None,
+        time_limit: float | None = None,
+    ) -> Scenario:
+        """A copy with another control period and/or time limit (the CLI's options).
+
+        The record period is kept in simulated time, rounded to a whole number of periods.
+        """
+        new = self
+        if period is not None:
+            new = replace(new, period=float(period))
+        if time_limit is not None:
+            new = replace(new, time_limit=float(time_limit))
+        return new

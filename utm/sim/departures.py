@@ -1,0 +1,44 @@
+"""Scheduled departures: a UAV enters when its start is clear of others' safety areas."""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy.spatial import cKDTree
+
+
+def clear_to_enter(
+    starts: NDArray[np.float64], xi_flying: NDArray[np.float64], r_s: float
+) -> NDArray[np.bool_]:
+    """Which of K UAVs due to depart may enter now.
+
+    A UAV at rest at its start has xi = start, so its safety area (radius r_s around xi)
+    overlaps no other when every flying UAV's xi is at least 2 r_s away. Two candidates
+    closer than 2 r_s to each other would conflict on entry: the one listed later waits.
+
+    Parameters
+    ----------
+    starts : (K, 2) float
+        Starts of the candidates, in UAV order, m.
+    xi_flying : (F, 2) float
+        Filtered positions of the flying UAVs, m.
+    r_s : float
+        Safety radius, m.
+
+    Returns
+    -------
+    (K,) bool
+    """
+    k = len(starts)
+    ok = np.ones(k, dtype=bool)
+    if k == 0:
+        return ok
+    if len(xi_flying):
+        d, _ = cKDTree(xi_flying).query(starts, k=1)
+        ok &= d >= 2.0 * r_s
+    if k > 1:
+        pairs = cKDTree(starts).query_pairs(2.0 * r_s, output_type="ndarray")
+        # Any candidate with a conflicting candidate before it waits: a conservative, order-
+        # stable rule that needs no loop over candidates.
+        ok[np.unique(pairs.max(axis=1))] = False
+    return ok
