@@ -40,14 +40,21 @@ Definitions (also in docs/simulator.md):
 
 from __future__ import annotations
 
+import json
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 from scipy.spatial import cKDTree
 
+from utm.errors import UTMError
+
 FloatArray = NDArray[np.float64]
+
+SMALL_FLEET = 32
+"""Up to this many flying UAVs, nearest distances come from the full table (faster)."""
 
 
 def lateral_offsets(
@@ -86,8 +93,15 @@ def nearest_distances(points: FloatArray) -> FloatArray:
     -------
     (M,) float
     """
-    if len(points) < 2:
-        return np.full(len(points), np.inf)
+    m = len(points)
+    if m < 2:
+        return np.full(m, np.inf)
+    if m <= SMALL_FLEET:
+        # A few UAVs: the full distance table is cheaper than building a tree.
+        gap = points[:, None, :] - points[None, :, :]
+        d2 = gap[..., 0] ** 2 + gap[..., 1] ** 2
+        np.fill_diagonal(d2, np.inf)
+        return np.sqrt(d2.min(axis=1))
     d, _ = cKDTree(points).query(points, k=2)
     return np.asarray(d[:, 1], dtype=float)
 
@@ -311,3 +325,21 @@ class MetricsAccumulator:
 
 def _finite(value: float) -> float | None:
     return float(value) if np.isfinite(value) else None
+
+
+def write_metrics(metrics: dict[str, Any], directory: str | Path) -> Path:
+    """Write ``metrics`` as ``DIR/metrics.json`` (directory created); returns the path.
+
+    Raises
+    ------
+    UTMError
+        The file cannot be written.
+    """
+    out = Path(directory)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        path = out / "metrics.json"
+        path.write_text(json.dumps(metrics, indent=2) + "\n")
+    except OSError as e:
+        raise UTMError(f"cannot write metrics to {out}: {e.strerror or e}") from e
+    return path

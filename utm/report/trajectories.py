@@ -30,7 +30,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from utm.airspace import Airspace
 from utm.errors import InputError, Problem
+from utm.report.metrics import MetricsAccumulator
 
 TRAJECTORIES_FILE = "trajectories.npz"
 ROUTES_FILE = "routes.json"
@@ -169,3 +171,48 @@ class TrajectoryRecorder:
     def arrays(self) -> dict[str, NDArray[Any]]:
         """The kept frames stacked: ``t`` (T,), ``p`` (T, N, 2), ..."""
         return {k: np.stack(v) if v else np.empty(0) for k, v in self._frames.items()}
+
+
+def leg_frames(
+    traj: Trajectories, airspace: Airspace
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+    """Every UAV's legs as padded arrays: p_t1, p_t2 (N, L, 2) and r_t (N, L), m.
+
+    Raises
+    ------
+    UnknownNameError
+        A route names a tube the airspace does not have (wrong airspace for the record).
+    """
+    width = max((len(u.route) for u in traj.uavs), default=1)
+    n = traj.n_uav
+    p_t1, p_t2, r_t = np.zeros((n, width, 2)), np.zeros((n, width, 2)), np.ones((n, width))
+    for i, u in enumerate(traj.uavs):
+        tubes = [airspace.tube(t) for t in u.route]
+        tubes += [tubes[-1]] * (width - len(tubes))
+        p_t1[i] = [t.start for t in tubes]
+        p_t2[i] = [t.end for t in tubes]
+        r_t[i] = [t.half_width for t in tubes]
+    return p_t1, p_t2, r_t
+
+
+def replay_metrics(traj: Trajectories, airspace: Airspace) -> MetricsAccumulator:
+    """Feed a metrics accumulator with the recorded frames (completions from ``status``).
+
+    The minima are those of the recorded frames, i.e. at the record rate; ``utm sim``'s own
+    ``metrics.json`` is accumulated every control step.
+    """
+    p_t1, p_t2, r_t = leg_frames(traj, airspace)
+    n_legs = np.array([len(u.route) for u in traj.uavs])
+    acc = MetricsAccumulator(traj.n_uav, traj.r_s, control_period_s=traj.control_period_s)
+    rows_all = np.arange(traj.n_uav)
+    for k, t in enumerate(traj.t):
+        status = traj.status[k]
+        acc.complete(np.flatnonzero(status == 2), float(t))
+        rows = np.flatnonzero(status == 1)
+        leg = np.clip(traj.leg[k][rows].astype(np.int64), 0, n_legs[rows] - 1)
+        acc.update_rows(
+            float(t), rows_all[rows],
+            traj.p[k][rows].astype(float), traj.xi[k][rows].astype(float),
+            p_t1[rows, leg], p_t2[rows, leg], r_t[rows, leg], leg,
+        )  # fmt: skip
+    return acc
