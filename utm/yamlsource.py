@@ -36,6 +36,7 @@ from utm.errors import InputError, Problem
 
 _TAG = "tag:yaml.org,2002:"
 _PLAIN_TAGS = {_TAG + t for t in ("str", "int", "float", "bool", "null")}
+_KNOWN_TAGS = _PLAIN_TAGS | {_TAG + "seq", _TAG + "map"}
 
 
 @dataclass
@@ -126,9 +127,15 @@ class Item:
             _TAG + "null": "empty value",
         }.get(self.node.tag, f"value tagged {self.node.tag}")
 
+    def _unsupported_tag(self) -> bool:
+        """Record a problem and say True if the value carries a tag such as !!python/object."""
+        if self.node.tag in _KNOWN_TAGS:
+            return False
+        self.problem(f"unsupported YAML tag {self.node.tag}; use a plain value")
+        return True
+
     def _expected(self, what: str) -> None:
-        if isinstance(self.node, yaml.ScalarNode) and self.node.tag not in _PLAIN_TAGS:
-            self.problem(f"unsupported YAML tag {self.node.tag}; use a plain value")
+        if self._unsupported_tag():
             return
         self.problem(f"must be {what}, got {_a(self.kind)}")
 
@@ -231,7 +238,7 @@ class Item:
 
     def as_list(self) -> list[Item] | None:
         """The items of a list, each with its place (``tubes[3]``), or None (and a problem)."""
-        if not isinstance(self.node, yaml.SequenceNode):
+        if not isinstance(self.node, yaml.SequenceNode) or self.node.tag != _TAG + "seq":
             self._expected("a list")
             return None
         return [self.child(i, n) for i, n in enumerate(self.node.value)]
@@ -252,7 +259,7 @@ class Item:
             The keys that must be present, and those that may be. If both are empty, any
             string key is allowed.
         """
-        if not isinstance(self.node, yaml.MappingNode):
+        if not isinstance(self.node, yaml.MappingNode) or self.node.tag != _TAG + "map":
             self._expected("a mapping of keys")
             return None
         allowed = set(required) | set(optional)
@@ -294,11 +301,16 @@ class Fields(Mapping[str, Item]):
 
 
 def did_you_mean(word: str, choices: Collection[str]) -> str:
-    """``"; did you mean 'half_width'?"`` for the closest choice, or ``""`` if none is close."""
-    close = difflib.get_close_matches(word, sorted(choices), n=1, cutoff=0.6)
+    """``"; did you mean 'half_width'?"`` for the closest choice, else a short list or ``""``."""
+    if not choices:
+        return ""
+    by_lower = {c.lower(): c for c in sorted(choices)}
+    close = difflib.get_close_matches(word.lower(), list(by_lower), n=1, cutoff=0.6)
     if close:
-        return f"; did you mean {close[0]!r}?"
-    return f"; expected one of {', '.join(sorted(choices))}"
+        return f"; did you mean {by_lower[close[0]]!r}?"
+    listed = sorted(choices)
+    more = ", ..." if len(listed) > 10 else ""
+    return f"; expected one of {', '.join(listed[:10])}{more}"
 
 
 def parse(text: str | bytes, file: str) -> Document:
@@ -322,7 +334,13 @@ def parse(text: str | bytes, file: str) -> Document:
         node = yaml.compose(text, Loader=yaml.SafeLoader)
     except yaml.MarkedYAMLError as e:
         mark = e.problem_mark or e.context_mark
-        message = " ".join(str(s) for s in (e.context, e.problem) if s) or "invalid YAML"
+        message = str(e.problem or e.context or "invalid YAML")
+        if e.problem and e.context:
+            # The context mark is often where the real mistake is (an unclosed bracket).
+            started = ""
+            if e.context_mark is not None and e.context_mark.line != getattr(mark, "line", None):
+                started = f" started on line {e.context_mark.line + 1}"
+            message += f" ({e.context}{started})"
         line = mark.line + 1 if mark is not None else None
         column = mark.column + 1 if mark is not None else None
         doc.add("", f"YAML syntax error: {message}", line, column)

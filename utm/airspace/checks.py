@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
+import numpy as np
 import shapely
 
 from utm.airspace.model import Tube
@@ -31,7 +32,9 @@ def crossing_pairs(tubes: Sequence[Tube]) -> list[tuple[Tube, Tube]]:
         Each pair once, the earlier tube of ``tubes`` first, in order.
     """
     usable = [t for t in tubes if t.length > 0.0]
-    polygons = [t.polygon for t in usable]
+    if len(usable) < 2:
+        return []
+    polygons = np.array([t.polygon for t in usable], dtype=object)
     tree = shapely.STRtree(polygons)
     left, right = tree.query(polygons, predicate="intersects")
     pairs = []

@@ -12,6 +12,8 @@ import re
 from dataclasses import dataclass
 from pathlib import Path
 
+import yaml
+
 from utm import yamlsource
 from utm.airspace.checks import crossing_pairs
 from utm.airspace.geo import GeoOrigin
@@ -91,16 +93,25 @@ def _build(doc: Document, stem: str) -> Airspace:
         if point is not None:
             nodes[node_id] = Node(node_id, *point)
 
+    entries = _entries(top, "tubes", "tube")
     airways = [
         a
-        for item in _entries(top, "tubes", "tube")
+        for item in entries
         if (a := _airway(item, node_items, half_width, max_speed, origin, origin_given))
     ]
+    # A tube that could not be read may well use a node; don't call that node unused then.
+    every_end_known = (
+        "tubes" in top
+        and isinstance(top["tubes"].node, yaml.SequenceNode)
+        and len(airways) == len(entries)
+        and all(a.from_node is not None and a.to_node is not None for a in airways)
+    )
 
     tubes: dict[str, Tube] = {}
     parts_of: dict[str, tuple[str, ...]] = {}
     tube_items: dict[str, Item] = {}
     referenced: set[str] = set()
+    degenerate: set[str] = set()
     for airway in airways:
         referenced.update(n for n in (airway.from_node, airway.to_node) if n is not None)
         if airway.id is None:
@@ -119,17 +130,21 @@ def _build(doc: Document, stem: str) -> Airspace:
         for tube, where, zero_length in parts:
             if tube.length < MIN_LENGTH:
                 where.problem(zero_length)
+                degenerate.add(airway.id)
             tubes[tube.id] = tube
             tube_items[tube.id] = airway.item
 
-    for earlier, later in crossing_pairs(list(tubes.values())):
+    # The parts of an airway with a zero-length part do not meet at one node: leave them out
+    # rather than report them as crossing each other too.
+    checkable = [t for a, ids in parts_of.items() if a not in degenerate for t in ids]
+    for earlier, later in crossing_pairs([tubes[t] for t in checkable]):
         tube_items[later.id].problem(
             f"band of tube {later.id!r} crosses the band of tube {earlier.id!r} "
             f"(line {tube_items[earlier.id].line}) but they share no node; "
             "meet at a common node or move them apart"
         )
     for node_id, item in node_items.items():
-        if node_id not in referenced:
+        if every_end_known and node_id not in referenced:
             item.problem(f"node {node_id!r} is not used by any tube")
 
     doc.raise_if_problems(AirspaceError)

@@ -1,0 +1,3 @@
+# expect: :2: missing required key 'tubes'
+nodes:
+  - {id: A, x: 0, y: 0}

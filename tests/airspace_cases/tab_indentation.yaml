@@ -1,0 +1,4 @@
+# expect: :4: YAML syntax error
+nodes:
+  - id: A
+	x: 0
