@@ -18,19 +18,23 @@ from utm.fleet.recorder import EventRow, Recorder, StateRow
 
 
 def _state(uav: str, t: float, wall: float) -> StateRow:
-    return StateRow(uav=uav, t=t, recv_wall=wall, px=t, py=0.0, vx=1.0, vy=0.0, xi_x=t, xi_y=0.0)
+    return StateRow(
+        uav=uav, seq=int(t), t=t, sent_wall=wall, recv_wall=wall, px=t, py=0.0, vx=1.0, vy=0.0,
+        xi_x=t + 0.2, xi_y=0.0, l=5.0, v_max=1.0, leg=0, tube="AB", area="tube",
+    )
 
 
 def test_rows_are_committed_while_running(tmp_path: Path) -> None:
     path = tmp_path / "log.sqlite"
     with Recorder(path, listen="tcp/127.0.0.1:1", commit_interval=0.05) as rec:
         rec.set_meta({"speedup": 4.0})
-        rec.state(_state("a", 1.0, time.time()))
+        row = _state("a", 1.0, time.time())
+        rec.state(row)
         rec.event(EventRow(wall=time.time(), kind="agent_appeared", uav="a"))
         time.sleep(0.3)
         # A second reader sees the rows before the recorder closes: they were committed.
         reader = recorder.connect(path, readonly=True)
-        assert [s.uav for s in recorder.iter_states(reader)] == ["a"]
+        assert list(recorder.iter_states(reader)) == [row]
         assert recorder.read_meta(reader)["speedup"] == 4.0
         kinds = [e.kind for e in recorder.read_events(reader)]
         assert kinds == ["manager_start", "agent_appeared"]
@@ -71,7 +75,7 @@ _WRITER = textwrap.dedent(
     i = 0
     while True:
         now = time.time()
-        rec.state(StateRow("a", float(i), now, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0))
+        rec.state(StateRow("a", i, float(i), now, now, 0, 0, 0, 0, 0, 0, 5, 1, 0, "AB", "tube"))
         i += 1
         time.sleep(0.01)
     """

@@ -18,10 +18,11 @@ Schema (version 1; wall times are Unix seconds, ``t`` is scenario time in s, len
                                                     -- speedup, epoch_wall, drop_rate, delay_ms...
     sessions(id INTEGER PRIMARY KEY, pid, listen, started_wall, heartbeat_wall,
              ended_wall)                            -- ended_wall NULL: did not close cleanly
-    states(id INTEGER PRIMARY KEY, session, uav, t, recv_wall, px, py, vx, vy, xi_x, xi_y,
-           leg, area, completed)                    -- one row per state message received
+    states(id INTEGER PRIMARY KEY, session, uav, seq, t, sent_wall, recv_wall, px, py, vx, vy,
+           xi_x, xi_y, l, v_max, leg, tube, area)   -- one row per state message received
     events(id INTEGER PRIMARY KEY, session, wall, t, kind, uav, detail)
-                                                    -- detail: JSON object, kind-specific
+                                                    -- detail: JSON object, kind-specific;
+                                                    -- agents' own events keep their kind
 """
 
 from __future__ import annotations
@@ -37,6 +38,8 @@ from pathlib import Path
 from typing import Any
 
 from utm.errors import FleetError
+from utm.fleet import protocol
+from utm.fleet.protocol import State
 
 SCHEMA_VERSION = 1
 
@@ -57,14 +60,18 @@ CREATE TABLE IF NOT EXISTS states (
     id INTEGER PRIMARY KEY,
     session INTEGER NOT NULL,
     uav TEXT NOT NULL,
+    seq INTEGER NOT NULL,
     t REAL NOT NULL,
+    sent_wall REAL NOT NULL,
     recv_wall REAL NOT NULL,
     px REAL NOT NULL, py REAL NOT NULL,
     vx REAL NOT NULL, vy REAL NOT NULL,
     xi_x REAL NOT NULL, xi_y REAL NOT NULL,
-    leg INTEGER,
-    area TEXT,
-    completed INTEGER NOT NULL DEFAULT 0
+    l REAL NOT NULL,
+    v_max REAL NOT NULL,
+    leg INTEGER NOT NULL,
+    tube TEXT NOT NULL,
+    area TEXT NOT NULL
 );
 CREATE INDEX IF NOT EXISTS states_by_uav_t ON states (uav, t);
 CREATE TABLE IF NOT EXISTS events (
@@ -79,7 +86,7 @@ CREATE TABLE IF NOT EXISTS events (
 CREATE INDEX IF NOT EXISTS events_by_kind ON events (kind);
 """
 
-EVENT_KINDS = (
+MANAGER_EVENT_KINDS = (
     "manager_start",
     "manager_stop",
     "outage",
@@ -88,25 +95,29 @@ EVENT_KINDS = (
     "agent_lost",
     "route_served",
     "route_refused",
-    "arrival",
-    "completed",
     "conflict_start",
     "conflict_end",
     "conformance_lost",
     "conformance_regained",
 )
-"""Every event kind the manager writes; docs/fleet.md describes each one's ``detail``."""
+"""Event kinds the manager derives itself; docs/fleet.md describes each one's ``detail``."""
+
+EVENT_KINDS = MANAGER_EVENT_KINDS + protocol.EVENT_KINDS
+"""Every kind in ``events``: the manager's, and the agents' own (``utm.fleet.protocol``)."""
 
 
 @dataclass(frozen=True, slots=True)
 class StateRow:
-    """One received state message, as stored in ``states``.
+    """One received state message (``utm.fleet.protocol.State``), as stored in ``states``.
 
-    Positions in m, velocities in m/s, ``t`` in scenario seconds, ``recv_wall`` Unix seconds.
+    Positions in m, velocities in m/s, ``l`` in 1/s, ``t`` in scenario seconds, walls in Unix
+    seconds (``sent_wall`` by the agent's clock, ``recv_wall`` by the manager's).
     """
 
     uav: str
+    seq: int
     t: float
+    sent_wall: float
     recv_wall: float
     px: float
     py: float
@@ -114,9 +125,33 @@ class StateRow:
     vy: float
     xi_x: float
     xi_y: float
-    leg: int | None = None
-    area: str | None = None
-    completed: bool = False
+    l: float  # noqa: E741 (the paper's name)
+    v_max: float
+    leg: int
+    tube: str
+    area: str
+
+    @classmethod
+    def from_state(cls, state: State, recv_wall: float) -> StateRow:
+        """The row of a decoded state message received at ``recv_wall``."""
+        return cls(
+            uav=state.uav,
+            seq=state.seq,
+            t=state.t,
+            sent_wall=state.wall,
+            recv_wall=recv_wall,
+            px=state.p[0],
+            py=state.p[1],
+            vx=state.v[0],
+            vy=state.v[1],
+            xi_x=state.xi[0],
+            xi_y=state.xi[1],
+            l=state.l,
+            v_max=state.v_max,
+            leg=state.leg,
+            tube=state.tube,
+            area=state.area,
+        )
 
 
 @dataclass(frozen=True, slots=True)
@@ -128,6 +163,9 @@ class EventRow:
     t: float | None = None
     uav: str | None = None
     detail: Mapping[str, Any] | None = None
+
+
+_STATE_COLUMNS = ", ".join(StateRow.__slots__)
 
 
 def connect(path: str | os.PathLike[str], *, readonly: bool = False) -> sqlite3.Connection:
@@ -268,26 +306,9 @@ class Recorder:
                 [(k, json.dumps(v)) for k, v in meta.items()],
             )
             db.executemany(
-                "INSERT INTO states (session, uav, t, recv_wall, px, py, vx, vy, xi_x, xi_y,"
-                " leg, area, completed) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
-                [
-                    (
-                        self.session,
-                        s.uav,
-                        s.t,
-                        s.recv_wall,
-                        s.px,
-                        s.py,
-                        s.vx,
-                        s.vy,
-                        s.xi_x,
-                        s.xi_y,
-                        s.leg,
-                        s.area,
-                        int(s.completed),
-                    )
-                    for s in states
-                ],
+                f"INSERT INTO states (session, {_STATE_COLUMNS})"
+                f" VALUES ({', '.join('?' * (len(StateRow.__slots__) + 1))})",
+                [(self.session, *(getattr(s, c) for c in StateRow.__slots__)) for s in states],
             )
             db.executemany(
                 "INSERT INTO events (session, wall, t, kind, uav, detail)"
@@ -345,12 +366,8 @@ def read_meta(db: sqlite3.Connection) -> dict[str, Any]:
 
 def iter_states(db: sqlite3.Connection) -> Iterator[StateRow]:
     """Every stored state in scenario-time order (ties by arrival)."""
-    query = (
-        "SELECT uav, t, recv_wall, px, py, vx, vy, xi_x, xi_y, leg, area, completed"
-        " FROM states ORDER BY t, id"
-    )
-    for r in db.execute(query):
-        yield StateRow(*r[:11], completed=bool(r[11]))
+    for r in db.execute(f"SELECT {_STATE_COLUMNS} FROM states ORDER BY t, id"):
+        yield StateRow(*r)
 
 
 def read_events(db: sqlite3.Connection, kind: str | None = None) -> list[EventRow]:

@@ -1,0 +1,395 @@
+"""The traffic manager: the fleet's Zenoh router, its route service, its monitor and its log.
+
+Run as its own process (``utm serve SCENARIO`` or ``python -m utm.fleet.manager``), so that it
+can be killed and restarted while the agents fly on. One :class:`Manager`:
+
+- opens a Zenoh session in ``router`` mode listening on ``listen`` (default
+  ``tcp/127.0.0.1:7447``): agents connect to it (docs/protocol.md, "Sessions");
+- answers the route service ``utm/<fleet>/route`` from ``utm.routing`` on the scenario's
+  airspace;
+- subscribes to every state, event and liveliness token of the fleet, feeds them to a
+  :class:`~utm.fleet.monitor.Monitor` and logs them all with a
+  :class:`~utm.fleet.recorder.Recorder` (SQLite, committed every 0.2 s);
+- checks conflicts ten times a second and publishes the live :class:`~utm.fleet.protocol.Status`
+  on ``utm/<fleet>/status`` once a second (congestion control BLOCK).
+
+A restarted manager appends to the same log (the recorder marks the outage) and replays the
+agents' events logged before, so that completed, stopped and lost UAVs keep their status.
+"""
+
+from __future__ import annotations
+
+import argparse
+import itertools
+import os
+import signal
+import sys
+import threading
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from types import FrameType
+from typing import Any
+
+import zenoh
+
+from utm.errors import FleetError, NoRouteError, ParameterError, UnknownNameError, UTMError
+from utm.fleet import protocol, recorder
+from utm.fleet.monitor import STATUSES, Monitor
+from utm.fleet.protocol import ErrorReply, Event, RouteReply, RouteRequest, State, Status, TubeSpec
+from utm.fleet.recorder import EventRow, Recorder, StateRow
+from utm.fleet.zenoh_config import DEFAULT_ENDPOINT, session_config
+from utm.routing import route as find_route
+from utm.scenario import Scenario, load_scenario
+
+CONFLICT_CHECK_PERIOD = 0.1
+"""Wall seconds between conflict checks."""
+
+STATUS_PERIOD = 1.0
+"""Wall seconds between status messages."""
+
+
+@dataclass(frozen=True, slots=True)
+class ManagerConfig:
+    """Everything a manager process is told.
+
+    Attributes
+    ----------
+    scenario : Path
+        Scenario file: its airspace backs the route service, its r_s defines conflicts, its
+        UAV count is the ``n_uav`` of the status.
+    log : Path
+        SQLite log file (created, or appended to).
+    listen : str
+        Zenoh endpoint to listen on.
+    fleet : str
+        Fleet name (the ``<fleet>`` of every key).
+    epoch : float or None
+        Unix time of scenario time 0 (None: the manager's start).
+    speedup : float
+        Scenario seconds per wall second.
+    meta : dict
+        Extra run settings to store in the log's ``meta`` table.
+    """
+
+    scenario: Path
+    log: Path
+    listen: str = DEFAULT_ENDPOINT
+    fleet: str = "utm"
+    epoch: float | None = None
+    speedup: float = 1.0
+    meta: dict[str, Any] | None = None
+
+
+class Manager:
+    """A running traffic manager (see the module docstring). Use :func:`serve` to run one."""
+
+    def __init__(self, config: ManagerConfig, scenario: Scenario) -> None:
+        protocol.check_name(config.fleet, "fleet name")
+        if not config.speedup > 0:
+            raise FleetError(f"the speed-up must be positive, got {config.speedup}")
+        self.config = config
+        self.scenario = scenario
+        self.epoch = config.epoch if config.epoch is not None else time.time()
+        self.monitor = Monitor(scenario.params.r_s, scenario.airspace.tubes)
+        self._lock = threading.Lock()
+        self.recorder = Recorder(config.log, listen=config.listen)
+        self.received = {"states": 0, "events": 0, "malformed": 0, "routes": 0}
+        self._replay()
+        self.recorder.set_meta(
+            {
+                "fleet": config.fleet,
+                "scenario": str(config.scenario.resolve()),
+                "n_uav": scenario.n_uav,
+                "uavs": [u.name for u in scenario.uavs],
+                "epoch_wall": self.epoch,
+                "speedup": config.speedup,
+                "control_period_s": scenario.period,
+                "r_s": scenario.params.r_s,
+                **(config.meta or {}),
+            }
+        )
+        self._session: zenoh.Session | None = None
+        self._publisher: zenoh.Publisher | None = None
+        self._entities: list[Any] = []
+
+    def scenario_time(self, wall: float) -> float:
+        """Scenario time of Unix time ``wall``, s."""
+        return (wall - self.epoch) * self.config.speedup
+
+    # ------------------------------------------------------------------ lifecycle
+    def _replay(self) -> None:
+        """Feed the agents' events of earlier sessions of this log to the monitor."""
+        db = recorder.connect(self.config.log, readonly=True)
+        try:
+            for row in recorder.read_events(db):
+                if row.kind in protocol.EVENT_KINDS and row.uav is not None:
+                    detail = dict(row.detail or {})
+                    self.monitor.agent_event(
+                        Event(
+                            uav=row.uav,
+                            kind=row.kind,
+                            t=row.t or 0.0,
+                            wall=row.wall,
+                            leg=int(detail.get("leg", -1)),
+                            tube=detail.get("tube"),
+                            p=tuple(detail.get("p", (0.0, 0.0))),
+                            info=detail.get("info", {}),
+                        )
+                    )
+                elif row.kind == "agent_lost" and row.uav is not None:
+                    self.monitor.mark_lost(row.uav)
+        finally:
+            db.close()
+
+    def open(self) -> None:
+        """Open the router session and declare the route service and the subscriptions.
+
+        Raises
+        ------
+        FleetError
+            If the endpoint cannot be listened on (port in use, malformed endpoint).
+        """
+        config = session_config("router", listen=[self.config.listen])
+        try:
+            session = zenoh.open(config)
+        except zenoh.ZError as error:
+            text = str(error)
+            reason = "port in use" if "in use" in text else text.split(" at /")[0]
+            raise FleetError(f"cannot listen on {self.config.listen}: {reason}") from error
+        self._session = session
+        fleet = self.config.fleet
+        self._entities = [
+            session.declare_queryable(protocol.route_key(fleet), self._on_route),
+            session.declare_subscriber(protocol.state_wildcard(fleet), self._on_state),
+            session.declare_subscriber(protocol.event_wildcard(fleet), self._on_event),
+            session.liveliness().declare_subscriber(
+                protocol.alive_wildcard(fleet), self._on_alive, history=True
+            ),
+        ]
+        self._publisher = session.declare_publisher(
+            protocol.status_key(fleet),
+            encoding=zenoh.Encoding(protocol.ENCODING),
+            congestion_control=zenoh.CongestionControl.BLOCK,
+        )
+
+    def run(self, stop: threading.Event) -> None:
+        """Check conflicts and publish the status until ``stop`` is set."""
+        next_status = time.monotonic()
+        while not stop.wait(CONFLICT_CHECK_PERIOD):
+            wall = time.time()
+            with self._lock:
+                events = self.monitor.check_conflicts(wall)
+            self._log_events(events)
+            if time.monotonic() >= next_status:
+                self.publish_status()
+                next_status += STATUS_PERIOD
+
+    def close(self) -> None:
+        """Publish a last status, close the session and the log (idempotent)."""
+        if self._session is not None:
+            try:
+                self.publish_status()
+                for entity in self._entities:
+                    entity.undeclare()
+                if self._publisher is not None:
+                    self._publisher.undeclare()
+            finally:
+                self._session.close()
+                self._session = None
+        self.recorder.set_meta({"manager_received": dict(self.received)})
+        self.recorder.close()
+
+    # ------------------------------------------------------------------ status
+    def status(self) -> Status:
+        """The live summary now."""
+        wall = time.time()
+        with self._lock:
+            counts = self.monitor.counts()
+        return Status(
+            t=self.scenario_time(wall),
+            wall=wall,
+            n_uav=self.scenario.n_uav,
+            waiting=counts["waiting"],
+            flying=counts["flying"],
+            completed=counts["completed"],
+            lost=counts["lost"],
+            stopped=counts["stopped"] + counts["failed"],
+            conflicts=counts["conflicts"],
+            conflicts_total=counts["conflicts_total"],
+            nonconforming=counts["nonconforming"],
+        )
+
+    def publish_status(self) -> None:
+        """Publish :meth:`status` on the status key."""
+        if self._publisher is not None:
+            self._publisher.put(protocol.encode(self.status()))
+
+    # ------------------------------------------------------------------ callbacks
+    def _log_events(self, events: Sequence[EventRow]) -> None:
+        for event in events:
+            self.recorder.event(event)
+
+    def _on_state(self, sample: zenoh.Sample) -> None:
+        wall = time.time()
+        try:
+            state = State.decode(sample.payload.to_bytes())
+        except FleetError:
+            self.received["malformed"] += 1
+            return
+        row = StateRow.from_state(state, wall)
+        self.received["states"] += 1
+        with self._lock:
+            events = self.monitor.state(row)
+        self.recorder.state(row)
+        self._log_events(events)
+
+    def _on_event(self, sample: zenoh.Sample) -> None:
+        try:
+            event = Event.decode(sample.payload.to_bytes())
+        except FleetError:
+            self.received["malformed"] += 1
+            return
+        self.received["events"] += 1
+        with self._lock:
+            derived = self.monitor.agent_event(event)
+        detail = {"leg": event.leg, "tube": event.tube, "p": list(event.p), "info": event.info}
+        self.recorder.event(
+            EventRow(wall=event.wall, kind=event.kind, t=event.t, uav=event.uav, detail=detail)
+        )
+        self._log_events(derived)
+
+    def _on_alive(self, sample: zenoh.Sample) -> None:
+        wall = time.time()
+        try:
+            uav = protocol.uav_of_alive_key(self.config.fleet, str(sample.key_expr))
+        except FleetError:
+            self.received["malformed"] += 1
+            return
+        with self._lock:
+            if sample.kind == zenoh.SampleKind.PUT:
+                events = self.monitor.appeared(uav, wall)
+            else:
+                events = self.monitor.vanished(uav, wall)
+        t = self.scenario_time(wall)
+        self._log_events([EventRow(e.wall, e.kind, t, e.uav, e.detail) for e in events])
+        if events:
+            self.publish_status()  # losses and arrivals of agents are news: say it now
+
+    def _on_route(self, query: zenoh.Query) -> None:
+        wall = time.time()
+        self.received["routes"] += 1
+        payload = query.payload
+        try:
+            request = RouteRequest.decode(payload.to_bytes() if payload is not None else b"")
+            tubes = self.route(request)
+        except (FleetError, NoRouteError, UnknownNameError, ParameterError) as error:
+            reply = ErrorReply(type(error).__name__, str(error))
+            query.reply_err(protocol.encode(reply), encoding=zenoh.Encoding(protocol.ENCODING))
+            self.recorder.event(
+                EventRow(wall, "route_refused", self.scenario_time(wall), None, reply.to_dict())
+            )
+            return
+        answer = RouteReply(tuple(TubeSpec.from_tube(t) for t in tubes))
+        query.reply(
+            query.key_expr, protocol.encode(answer), encoding=zenoh.Encoding(protocol.ENCODING)
+        )
+        detail = {"request": request.to_dict(), "tubes": [t.id for t in tubes]}
+        self.recorder.event(EventRow(wall, "route_served", self.scenario_time(wall), None, detail))
+
+    def route(self, request: RouteRequest) -> list[Any]:
+        """The tubes of a route request on the scenario's airspace.
+
+        Raises
+        ------
+        UnknownNameError, NoRouteError, ParameterError
+            From ``utm.routing`` or for an unknown tube id.
+        FleetError
+            If explicit tubes do not join end to start.
+        """
+        airspace = self.scenario.airspace
+        if request.tubes is None:
+            assert request.origin is not None and request.destination is not None
+            return find_route(airspace, request.origin, request.destination, request.weight)
+        tubes = [airspace.tube(t) for t in request.tubes]
+        for a, b in itertools.pairwise(tubes):
+            if a.to_node != b.from_node:
+                raise FleetError(f"tube {b.id!r} does not start where tube {a.id!r} ends")
+        return tubes
+
+
+def serve(
+    config: ManagerConfig,
+    stop: threading.Event,
+    *,
+    ready_file: Path | None = None,
+) -> Manager:
+    """Run a manager until ``stop`` is set; returns it (closed) for inspection.
+
+    Parameters
+    ----------
+    config : ManagerConfig
+    stop : threading.Event
+        Set it (e.g. from a signal handler) to stop.
+    ready_file : Path, optional
+        Written (with this process id) once the router listens and every declaration is
+        made: a parent process waits for it.
+
+    Raises
+    ------
+    ScenarioError, AirspaceError
+        The scenario cannot be loaded.
+    FleetError
+        The endpoint cannot be listened on, or the log cannot be opened.
+    """
+    scenario = load_scenario(config.scenario)
+    manager = Manager(config, scenario)
+    try:
+        manager.open()
+        if ready_file is not None:
+            ready_file.write_text(f"{os.getpid()}\n")
+        manager.run(stop)
+    finally:
+        manager.close()
+    return manager
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """``python -m utm.fleet.manager``: run a manager until SIGTERM or SIGINT; exit code."""
+    parser = argparse.ArgumentParser(prog="python -m utm.fleet.manager", description=__doc__)
+    parser.add_argument("scenario", type=Path)
+    parser.add_argument("--log", type=Path, required=True, help="SQLite log file")
+    parser.add_argument("--listen", default=DEFAULT_ENDPOINT, help="Zenoh endpoint")
+    parser.add_argument("--fleet", default="utm", help="fleet name (key prefix)")
+    parser.add_argument("--epoch", type=float, default=None, help="Unix time of t = 0")
+    parser.add_argument("--speedup", type=float, default=1.0, help="scenario s per wall s")
+    parser.add_argument("--ready-file", type=Path, default=None)
+    args = parser.parse_args(argv)
+    stop = threading.Event()
+
+    def on_signal(_signum: int, _frame: FrameType | None) -> None:
+        stop.set()
+
+    signal.signal(signal.SIGTERM, on_signal)
+    signal.signal(signal.SIGINT, on_signal)
+    config = ManagerConfig(
+        scenario=args.scenario,
+        log=args.log,
+        listen=args.listen,
+        fleet=args.fleet,
+        epoch=args.epoch,
+        speedup=args.speedup,
+    )
+    try:
+        serve(config, stop, ready_file=args.ready_file)
+    except UTMError as error:
+        print(f"error: {error}", file=sys.stderr, flush=True)
+        return 1
+    return 0
+
+
+__all__ = ["STATUSES", "Manager", "ManagerConfig", "main", "serve"]
+
+if __name__ == "__main__":
+    sys.exit(main())
