@@ -13,7 +13,7 @@ import yaml
 
 from utm import yamlsource
 from utm.airspace import Airspace, load_airspace
-from utm.control import ControlParams
+from utm.control import ControlParams, max_period
 from utm.errors import AirspaceError, NoRouteError, ParameterError, ScenarioError, UnknownNameError
 from utm.routing import route as find_route
 from utm.scenario.model import Scenario, UAVSpec
@@ -64,6 +64,7 @@ class _Reader:
         self.top = top
         self.path = path
         self.seed_override = seed
+        self.bad_defaults: set[str] = set()
 
     def scenario(self) -> Scenario | None:
         top = self.top
@@ -74,6 +75,8 @@ class _Reader:
         if seed is None:
             seed = top["seed"].as_int(minimum=0) if "seed" in top else 0
         period = top["period"].as_float(positive=True) if "period" in top else 0.05
+        if not TOP_REQUIRED <= set(top):
+            return None  # each missing key is already a problem; the rest depends on them
         time_limit = top["time_limit"].as_float(positive=True)
         airspace, airspace_file = self._airspace(top["airspace"])
         vehicle = self._vehicle(top["vehicle"])
@@ -82,6 +85,15 @@ class _Reader:
         params = self._params(top["control"], uavs)
         record_period = self._record_period(period)
         r_d = self._r_d(params, uavs)
+        if params is not None and uavs and period is not None:
+            limit = max_period(params, max(u.v_max for u in uavs))
+            if period >= limit:
+                (top["period"] if "period" in top else top.item).problem(
+                    f"control period {period:g} s is too long: UAVs at up to "
+                    f"{max(u.v_max for u in uavs):g} m/s could close r_a - r_s in one step; "
+                    f"need period < {limit:g} s"
+                )
+                return None
         if None in (name, seed, period, time_limit, airspace, params, record_period, r_d):
             return None
         if uavs is None or self.doc.problems:
@@ -126,6 +138,8 @@ class _Reader:
             for key in ("l", "v_max"):
                 if key in m:
                     out[key] = m[key].as_float(positive=True)
+                    if out[key] is None:
+                        self.bad_defaults.add(key)  # reported once, there
         return out
 
     def _params(self, item: Item, uavs: list[UAVSpec] | None) -> ControlParams | None:
@@ -262,6 +276,8 @@ class _Reader:
         """A value for each of ``count`` UAVs: one number for all, or a list of ``count``."""
         if key not in m:
             if default is None:
+                if key in self.bad_defaults:
+                    return None
                 m.item.problem(f"missing {key!r} (give it here or under 'vehicle')")
                 return None
             return [default] * count

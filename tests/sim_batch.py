@@ -1,0 +1,54 @@
+"""Test helper: many independent trials of a scenario flown side by side in one simulation.
+
+Each trial's airspace and UAVs are translated by a multiple of ``spacing`` (far beyond the
+detection radius), so no UAV ever sees another trial's UAVs: the trials stay independent,
+and the simulator's arrays serve them all at once, which keeps seed sweeps fast.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from utm.airspace import Airspace, Node, Tube
+from utm.scenario import Scenario
+
+
+def side_by_side(trials: list[Scenario], spacing: float) -> tuple[Scenario, list[slice]]:
+    """One scenario holding every trial; and the slice of each trial's UAVs in it."""
+    nodes: dict[str, Node] = {}
+    tubes: dict[str, Tube] = {}
+    uavs = []
+    slices = []
+    for k, sc in enumerate(trials):
+        dx = k * spacing
+        for n in sc.airspace.nodes.values():
+            nodes[f"{n.id}#{k}"] = Node(f"{n.id}#{k}", n.x + dx, n.y)
+        for t in sc.airspace.tubes.values():
+            tubes[f"{t.id}#{k}"] = dataclasses.replace(
+                t,
+                id=f"{t.id}#{k}",
+                from_node=f"{t.from_node}#{k}",
+                to_node=f"{t.to_node}#{k}",
+                start=(t.start[0] + dx, t.start[1]),
+                end=(t.end[0] + dx, t.end[1]),
+            )
+        first = len(uavs)
+        for u in sc.uavs:
+            uavs.append(
+                dataclasses.replace(
+                    u,
+                    name=f"{u.name}#{k}",
+                    start=(u.start[0] + dx, u.start[1]),
+                    route=tuple(f"{r}#{k}" for r in u.route),
+                )
+            )
+        slices.append(slice(first, len(uavs)))
+    base = trials[0]
+    assert all(np.isclose(sc.r_d, base.r_d) and sc.params == base.params for sc in trials)
+    combined = dataclasses.replace(
+        base, name=f"{base.name} x{len(trials)}", airspace=Airspace("batch", nodes, tubes),
+        uavs=tuple(uavs),
+    )  # fmt: skip
+    return combined, slices
