@@ -27,9 +27,12 @@ from __future__ import annotations
 import json
 import math
 import re
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 from dataclasses import asdict, dataclass, field
 from typing import Any, Literal, Protocol
+
+import numpy as np
+from numpy.typing import ArrayLike
 
 from utm.errors import FleetError
 
@@ -127,7 +130,7 @@ def status_key(fleet: str) -> str:
 # -- the spatial cell scheme ----------------------------------------------------------------
 
 
-def cell_of(p: Sequence[float], side: float) -> tuple[int, int]:
+def cell_of(p: ArrayLike, side: float) -> tuple[int, int]:
     """The cell ``(floor(x / side), floor(y / side))`` that contains position ``p``.
 
     Parameters
@@ -138,10 +141,11 @@ def cell_of(p: Sequence[float], side: float) -> tuple[int, int]:
         Cell side, m: one value for the whole fleet (docs/protocol.md, "Cells").
     """
     _check_side(side)
-    return (math.floor(float(p[0]) / side), math.floor(float(p[1]) / side))
+    x, y = _xy(p)
+    return (math.floor(x / side), math.floor(y / side))
 
 
-def cells_within(p: Sequence[float], radius: float, side: float) -> list[tuple[int, int]]:
+def cells_within(p: ArrayLike, radius: float, side: float) -> list[tuple[int, int]]:
     """Every cell whose closed square lies within ``radius`` of ``p``, sorted.
 
     A UAV subscribes to these cells with ``radius = r_d``: any UAV whose position is within r_d
@@ -164,7 +168,7 @@ def cells_within(p: Sequence[float], radius: float, side: float) -> list[tuple[i
     _check_side(side)
     if not (math.isfinite(radius) and radius >= 0):
         raise FleetError(f"the cell radius must be finite and >= 0, got {radius}")
-    x, y = float(p[0]), float(p[1])
+    x, y = _xy(p)
     cx, cy = cell_of(p, side)
     reach = math.ceil(radius / side) + 1
     cells = []
@@ -177,6 +181,13 @@ def cells_within(p: Sequence[float], radius: float, side: float) -> list[tuple[i
             if dx * dx + dy * dy <= radius * radius:
                 cells.append((i, j))
     return cells
+
+
+def _xy(p: ArrayLike) -> tuple[float, float]:
+    a = np.asarray(p, dtype=float).reshape(-1)
+    if a.shape != (2,) or not np.all(np.isfinite(a)):
+        raise FleetError(f"a position must be two finite numbers, got {p!r}")
+    return float(a[0]), float(a[1])
 
 
 def _check_side(side: float) -> None:
@@ -298,6 +309,10 @@ class State:
         Position, m, and velocity, m/s.
     xi : (float, float)
         Filtered position xi = p + v / l (eq. FilteredPosition), m.
+    v_c : (float, float)
+        The velocity command the sender holds from ``t`` until its next step, m/s. Since
+        d(xi)/dt = v_c exactly (SPEC section 5), a receiver knows the sender's filtered position
+        at any later time of that step: ``xi + v_c (t_now - t)``.
     l : float
         Autopilot gain l of the sender, 1/s.
     v_max : float
@@ -317,6 +332,7 @@ class State:
     p: Vec2
     v: Vec2
     xi: Vec2
+    v_c: Vec2
     l: float  # noqa: E741 (the paper's name)
     v_max: float
     leg: int
@@ -333,6 +349,7 @@ class State:
             "p": list(self.p),
             "v": list(self.v),
             "xi": list(self.xi),
+            "v_c": list(self.v_c),
             "l": self.l,
             "v_max": self.v_max,
             "leg": self.leg,
@@ -352,6 +369,7 @@ class State:
             p=f.vec2("p"),
             v=f.vec2("v"),
             xi=f.vec2("xi"),
+            v_c=f.vec2("v_c"),
             l=f.real("l"),
             v_max=f.real("v_max"),
             leg=f.integer("leg"),

@@ -1,0 +1,828 @@
+"""One UAV as its own process: ``python -m agents.agent UAV [options]`` (docs/agents.md).
+
+The agent opens a Zenoh peer session (docs/protocol.md, "Sessions"), declares its liveliness
+token, gets its route (from the manager's route service, or given), waits for its departure
+time and a clear start, then runs a fixed-rate control loop in scenario time with the same law
+as ``utm sim`` (``utm.control.fleet_commands`` with M = 1), on its own state and the latest
+states of the neighbours it hears in the cells within its detection radius. It publishes its
+state every period and its events with congestion control BLOCK; on completing its last leg it
+publishes ``completed`` and exits 0. SIGTERM or SIGINT: it lands, says ``stopped``, closes its
+session and exits 0 within a second.
+
+Exit codes: 0 completed or stopped on request; 1 could not fly (bad input, no route, manager
+unreachable, time limit passed); 2 wrong usage.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import signal
+import sys
+import threading
+import time
+import zlib
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from types import FrameType
+from typing import Any
+
+import numpy as np
+import zenoh
+
+from agents.vehicle import SimulatedVehicle, Vehicle
+from utm.control import Area, ControlParams, arrived, fleet_commands
+from utm.errors import FleetError, UTMError
+from utm.fleet import protocol as proto
+from utm.fleet.neighbours import DEFAULT_TIMEOUT_PERIODS, Inbox, NeighbourTable
+from utm.fleet.zenoh_config import DEFAULT_ENDPOINT, session_config
+
+Vec = np.ndarray
+VehicleFactory = Callable[[Vec, Vec, float, float], Vehicle]
+"""``factory(p, v, l, t0)``: the vehicle, at rest or moving, at its start at departure."""
+
+ROUTE_TIMEOUT = 10.0
+"""Wall seconds to wait for the route service before giving up (it may be starting)."""
+
+HANDSHAKE_TIMEOUT = 3.0
+"""Wall seconds to wait for a subscriber of our events (the manager) before going on."""
+
+FLUSH_TIMEOUT = 0.5
+"""Wall seconds to wait at exit for queued events to reach a subscriber."""
+
+
+@dataclass(frozen=True)
+class AgentConfig:
+    """Everything an agent needs, resolved from its command line (and scenario).
+
+    Times are scenario time (s) unless named ``wall``; lengths m; speeds m/s.
+
+    Attributes
+    ----------
+    uav, fleet : str
+        UAV id and fleet name (key chunks, docs/protocol.md).
+    connect : tuple of str
+        Zenoh endpoints to connect to (the manager's router).
+    mode : str
+        Zenoh mode of the agent's session, ``peer`` (default) or ``client``.
+    start, velocity : (float, float)
+        Position and velocity at departure.
+    v_max, l : float
+        Maximum speed v_m (m/s) and autopilot gain l (1/s).
+    params : ControlParams
+    r_d : float
+        Detection radius; inf: hear the whole fleet.
+    cell_side : float
+        Side of the fleet's state cells (docs/protocol.md, "Cells").
+    mission : RouteRequest or None
+        Asked of the route service when ``route`` is None.
+    route : tuple of TubeSpec or None
+        The legs, when given.
+    departure : float
+        Scheduled departure; <= 0: in the air at t = 0 (no clear-start check, as ``utm sim``).
+    epoch : float
+        Unix time of scenario t = 0 (shared by every process of a run).
+    speedup : float
+        K: scenario time runs K times faster than the wall clock.
+    rate_hz : float
+        Control rate in scenario time; the period is h = 1 / rate_hz.
+    neighbour_timeout : float
+        Neighbour states older than this are dropped.
+    drop_rate, delay : float
+        Injected loss probability and delay (scenario s) of received states.
+    seed : int
+        Seed of the injected loss (mixed with the UAV id).
+    time_limit : float
+        Scenario time after which the agent stops and exits 1 (inf: none).
+    """
+
+    uav: str
+    fleet: str
+    connect: tuple[str, ...]
+    mode: str
+    start: tuple[float, float]
+    velocity: tuple[float, float]
+    v_max: float
+    l: float  # noqa: E741 (the paper's l_i)
+    params: ControlParams
+    r_d: float
+    cell_side: float
+    mission: proto.RouteRequest | None
+    route: tuple[proto.TubeSpec, ...] | None
+    departure: float
+    epoch: float
+    speedup: float = 1.0
+    rate_hz: float = 20.0
+    neighbour_timeout: float = DEFAULT_TIMEOUT_PERIODS / 20.0
+    drop_rate: float = 0.0
+    delay: float = 0.0
+    seed: int = 0
+    time_limit: float = math.inf
+
+    @property
+    def period(self) -> float:
+        """Control period h, s of scenario time."""
+        return 1.0 / self.rate_hz
+
+
+# -- loop statistics ----------------------------------------------------------------------
+
+
+@dataclass
+class LoopStats:
+    """Timing of the control loop, in wall time.
+
+    A step misses its deadline when its work ends after the next step is due, or when it is
+    skipped because the loop fell more than a period behind.
+    """
+
+    steps: int = 0
+    missed: int = 0
+    skipped: int = 0
+    lateness: list[float] = field(default_factory=list)
+    work: list[float] = field(default_factory=list)
+    latency: list[float] = field(default_factory=list)
+    max_neighbours: int = 0
+
+    def summary(self, inbox: Inbox, table: NeighbourTable) -> dict[str, Any]:
+        """The statistics as a JSON-ready dict (the ``info`` of a completed/stopped event)."""
+
+        def ms(values: list[float], q: float) -> float | None:
+            values = list(values)  # the latency list grows on Zenoh's threads
+            return round(float(np.quantile(values, q)) * 1e3, 4) if values else None
+
+        due = self.steps + self.skipped
+        return {
+            "steps": self.steps,
+            "missed_deadlines": self.missed + self.skipped,
+            "skipped_steps": self.skipped,
+            "missed_fraction": (self.missed + self.skipped) / due if due else 0.0,
+            "jitter_p50_ms": ms(self.lateness, 0.5),
+            "jitter_p99_ms": ms(self.lateness, 0.99),
+            "jitter_max_ms": ms(self.lateness, 1.0),
+            "work_p50_ms": ms(self.work, 0.5),
+            "work_p99_ms": ms(self.work, 0.99),
+            "latency_p50_ms": ms(self.latency, 0.5),
+            "latency_p99_ms": ms(self.latency, 0.99),
+            "states_received": inbox.counts.received,
+            "states_dropped": inbox.counts.dropped,
+            "states_malformed": inbox.counts.malformed,
+            "states_duplicate": table.duplicates,
+            "neighbours_expired": table.expired,
+            "max_neighbours": self.max_neighbours,
+        }
+
+
+# -- the agent ----------------------------------------------------------------------------
+
+
+class Agent:
+    """The agent's state and its Zenoh entities; :meth:`run` is the whole life of the process.
+
+    Parameters
+    ----------
+    config : AgentConfig
+    stop : threading.Event
+        Set (by a signal handler) to make the agent land and exit.
+    vehicle_factory : callable
+        Builds the vehicle at departure (default :class:`SimulatedVehicle`).
+    """
+
+    def __init__(
+        self,
+        config: AgentConfig,
+        stop: threading.Event,
+        vehicle_factory: VehicleFactory = SimulatedVehicle,
+    ) -> None:
+        self.cfg = config
+        self.stop = stop
+        self.vehicle_factory = vehicle_factory
+        seed = (config.seed * 1_000_003 + zlib.crc32(config.uav.encode())) % 2**32
+        self.inbox = Inbox(config.drop_rate, config.delay, seed)
+        self.table = NeighbourTable(config.neighbour_timeout)
+        self.stats = LoopStats()
+        self.route: tuple[proto.TubeSpec, ...] = ()
+        self.leg = -1
+        self.vehicle: Vehicle | None = None
+        self.seq = 0
+        self.session: zenoh.Session | None = None
+        self._subs: dict[tuple[int, int] | None, zenoh.Subscriber] = {}
+        self._state_pub: tuple[tuple[int, int], zenoh.Publisher] | None = None
+        self._event_pub: zenoh.Publisher | None = None
+        self._pending: list[proto.Event] = []
+        self._last_p = np.asarray(config.start, dtype=float)
+
+    # -- clock ---------------------------------------------------------------------------
+
+    def now(self) -> float:
+        """Scenario time now, s: ``(wall - epoch) * K``."""
+        return (time.time() - self.cfg.epoch) * self.cfg.speedup
+
+    def _wall_of_step(self, k: int) -> float:
+        return self.cfg.epoch + k * self.cfg.period / self.cfg.speedup
+
+    # -- life --------------------------------------------------------------------------------
+
+    def run(self) -> int:
+        """Open the session, fly, close; the process exit code."""
+        cfg = self.cfg
+        conf = session_config(
+            "peer" if cfg.mode == "peer" else "client",
+            listen=["tcp/127.0.0.1:0"] if cfg.mode == "peer" else [],
+            connect=cfg.connect,
+        )
+        try:
+            session = zenoh.open(conf)
+        except zenoh.ZError as error:
+            raise FleetError(
+                f"cannot open a Zenoh session to {', '.join(cfg.connect)}: {error}"
+            ) from error
+        self.session = session
+        token = None
+        try:
+            token = session.liveliness().declare_token(proto.alive_key(cfg.fleet, cfg.uav))
+            self._event_pub = session.declare_publisher(
+                proto.event_key(cfg.fleet, cfg.uav),
+                encoding=proto.ENCODING,
+                congestion_control=zenoh.CongestionControl.BLOCK,
+            )
+            self._wait_matching(HANDSHAKE_TIMEOUT)
+            return self._fly()
+        finally:
+            for sub in self._subs.values():
+                sub.undeclare()
+            self._subs.clear()
+            if token is not None:
+                token.undeclare()
+            session.close()
+
+    def _fly(self) -> int:
+        cfg = self.cfg
+        try:
+            self.route = cfg.route if cfg.route is not None else self._ask_route()
+            self._check_route()
+        except UTMError as error:
+            self._event("failed", self.now(), info={"message": str(error)})
+            self._flush(FLUSH_TIMEOUT)
+            raise
+        if self.stop.is_set():
+            return 0
+        self._event(
+            "ready",
+            self.now(),
+            info={"route": [t.id for t in self.route], "departure": cfg.departure},
+        )
+        self._subscribe_around(np.asarray(cfg.start, dtype=float))
+        try:
+            outcome = self._loop()
+        except UTMError as error:
+            self._event("failed", self.now(), info={"message": str(error)})
+            self._flush(FLUSH_TIMEOUT)
+            raise
+        t = self.now()
+        if self.vehicle is not None and outcome != "completed":
+            self.vehicle.land(t)
+        info = self.stats.summary(self.inbox, self.table)
+        if outcome == "completed":
+            self._flush(FLUSH_TIMEOUT)
+            return 0
+        info["reason"] = outcome
+        self._event("stopped", t, info=info)
+        self._flush(FLUSH_TIMEOUT if outcome == "time_limit" else 0.2)
+        return 1 if outcome == "time_limit" else 0
+
+    def _loop(self) -> str:
+        """The fixed-rate loop; returns ``completed``, ``signal`` or ``time_limit``."""
+        cfg = self.cfg
+        h_wall = cfg.period / cfg.speedup
+        k = max(0, math.ceil(self.now() / cfg.period))
+        while not self.stop.is_set():
+            due = self._wall_of_step(k)
+            if self.stop.wait(max(0.0, due - time.time())):
+                break
+            begin = time.time()
+            t = k * cfg.period
+            if t > cfg.time_limit:
+                return "time_limit"
+            done = self._step(t)
+            end = time.time()
+            self.stats.steps += 1
+            self.stats.lateness.append(begin - due)
+            self.stats.work.append(end - begin)
+            if end > due + h_wall:
+                self.stats.missed += 1
+            if done:
+                return "completed"
+            k += 1
+            behind = math.floor((time.time() - cfg.epoch) / h_wall)
+            if behind > k:  # more than a whole period late: run the latest due step now
+                self.stats.skipped += behind - k
+                k = behind
+        return "signal"
+
+    # -- one control step ------------------------------------------------------------------
+
+    def _step(self, t: float) -> bool:
+        """Control step at scenario time ``t``; True once the mission is completed."""
+        cfg = self.cfg
+        self._ingest(t)
+        self._flush(0.0)
+        if self.vehicle is None:
+            if not self._may_depart(t):
+                return False
+            self.vehicle = self.vehicle_factory(
+                np.asarray(cfg.start, dtype=float), np.asarray(cfg.velocity, dtype=float), cfg.l, t
+            )
+            self.leg = 0
+            self._event("departed", t)
+            p, v = self.vehicle.state(t)
+        else:
+            p, v = self.vehicle.state(t)
+            if self._arrival(t, p):
+                return True
+        self._last_p = p
+        xi = p + v / cfg.l
+        self._subscribe_around(p)
+        tube = self.route[self.leg]
+        xi_j = self._neighbours(t, p, xi)
+        v_max = min(cfg.v_max, tube.max_speed) if tube.max_speed is not None else cfg.v_max
+        v_c, area = fleet_commands(
+            xi[None],
+            np.array([v_max]),
+            np.array([tube.start]),
+            np.array([tube.end]),
+            np.array([tube.half_width]),
+            np.zeros(len(xi_j), dtype=np.intp),
+            xi_j,
+            cfg.params,
+            period=cfg.period,
+        )
+        self.vehicle.command(t, v_c[0])
+        self._publish_state(t, p, v, xi, v_c[0], tube.id, Area(int(area[0])).label)
+        return False
+
+    def _arrival(self, t: float, p: Vec) -> bool:
+        """Leg switching on Assumption 4 (one leg per step, as ``utm sim``); True if completed."""
+        tube = self.route[self.leg]
+        ends = (np.array([tube.start]), np.array([tube.end]), np.array([tube.half_width]))
+        if not arrived(p[None], *ends, self.cfg.params.eps_0)[0]:
+            return False
+        self._event("arrived", t, p=p)
+        self.leg += 1
+        if self.leg >= len(self.route):
+            self.leg = len(self.route) - 1
+            if self.vehicle is not None:
+                self.vehicle.land(t)
+            info = self.stats.summary(self.inbox, self.table)
+            self._event("completed", t, p=p, info=info)
+            return True
+        self._event("leg", t, p=p)
+        return False
+
+    def _may_depart(self, t: float) -> bool:
+        """Due, and (unless departing at t = 0, as ``utm sim``) the start is clear."""
+        cfg = self.cfg
+        if t < cfg.departure - 1e-9:
+            return False
+        if cfg.departure <= 0.0:
+            return True
+        xi_n, _ = self.table.arrays(t)
+        gap = np.hypot(*(xi_n - np.asarray(cfg.start)).T) if len(xi_n) else np.zeros(0)
+        # utm.sim.departures.clear_to_enter: every flying UAV's xi at least 2 r_s away.
+        return bool(np.all(gap >= 2.0 * cfg.params.r_s))
+
+    def _neighbours(self, t: float, p: Vec, xi: Vec) -> np.ndarray:
+        """``(P, 2)`` filtered positions of the neighbours the law must see (as ``utm sim``)."""
+        xi_n, p_n = self.table.arrays(t)
+        self.stats.max_neighbours = max(self.stats.max_neighbours, len(xi_n))
+        if not len(xi_n):
+            return xi_n
+        r = self.cfg.params.r_a + self.cfg.params.r_s
+        keep = np.sum((xi_n - xi) ** 2, axis=1) <= r * r
+        if math.isfinite(self.cfg.r_d):
+            keep &= np.sum((p_n - p) ** 2, axis=1) <= self.cfg.r_d**2
+        return xi_n[keep]
+
+    # -- Zenoh -----------------------------------------------------------------------------
+
+    def _ask_route(self) -> tuple[proto.TubeSpec, ...]:
+        """The route service's answer to our mission, retried until ROUTE_TIMEOUT."""
+        assert self.session is not None and self.cfg.mission is not None
+        request = proto.encode(self.cfg.mission)
+        key = proto.route_key(self.cfg.fleet)
+        deadline = time.time() + ROUTE_TIMEOUT
+        while time.time() < deadline and not self.stop.is_set():
+            for reply in self.session.get(key, payload=request, encoding=proto.ENCODING, timeout=2):
+                if reply.ok is not None:
+                    return proto.RouteReply.decode(reply.ok.payload.to_bytes()).tubes
+                err = reply.err
+                assert err is not None  # a reply is either ok or err
+                try:
+                    message = proto.ErrorReply.decode(err.payload.to_bytes()).message
+                except FleetError:
+                    message = err.payload.to_string()
+                raise FleetError(f"the route service refused the mission: {message}")
+            self.stop.wait(0.2)
+        if self.stop.is_set():
+            return ()
+        raise FleetError(
+            f"no route service answered on {key} within {ROUTE_TIMEOUT:.0f} s "
+            f"(is the manager running at {', '.join(self.cfg.connect)}?)"
+        )
+
+    def _check_route(self) -> None:
+        if self.stop.is_set() and not self.route:
+            return
+        if not self.route:
+            raise FleetError("the route is empty")
+        for tube in self.route:
+            if tube.half_width <= self.cfg.params.r_s:
+                raise FleetError(
+                    f"tube {tube.id!r} is too narrow: half-width {tube.half_width} m "
+                    f"<= r_s = {self.cfg.params.r_s} m"
+                )
+
+    def _on_state(self, sample: zenoh.Sample) -> None:
+        """Zenoh callback thread: decode, then hand over through the inbox."""
+        wall = time.time()
+        try:
+            state = proto.State.decode(sample.payload.to_bytes())
+        except FleetError:
+            self.inbox.malformed()
+            return
+        self.stats.latency.append(wall - state.wall)
+        self.inbox.put(state, (wall - self.cfg.epoch) * self.cfg.speedup, wall)
+
+    def _ingest(self, t: float) -> None:
+        for state, _ in self.inbox.take(t):
+            self.table.offer(state, t)
+
+    def _subscribe_around(self, p: Vec) -> None:
+        """Subscribe to the cells within r_d of ``p`` (new ones first), drop the others."""
+        assert self.session is not None
+        cfg = self.cfg
+        wanted: set[tuple[int, int] | None]
+        if math.isfinite(cfg.r_d):
+            wanted = set(proto.cells_within(p, cfg.r_d, cfg.cell_side))
+        else:
+            wanted = {None}
+        if wanted == set(self._subs):
+            return
+        for cell in wanted - set(self._subs):
+            key = (
+                proto.state_wildcard(cfg.fleet)
+                if cell is None
+                else proto.state_key(cfg.fleet, cell)
+            )
+            # REMOTE: our own states are not neighbours (no identity needed to tell).
+            self._subs[cell] = self.session.declare_subscriber(
+                key, self._on_state, allowed_origin=zenoh.Locality.REMOTE
+            )
+        for cell in set(self._subs) - wanted:
+            self._subs.pop(cell).undeclare()
+
+    def _publish_state(
+        self, t: float, p: Vec, v: Vec, xi: Vec, v_c: Vec, tube: str, area: str
+    ) -> None:
+        assert self.session is not None
+        cell = proto.cell_of(p, self.cfg.cell_side)
+        if self._state_pub is None or self._state_pub[0] != cell:
+            if self._state_pub is not None:
+                self._state_pub[1].undeclare()
+            # DROP (default): a lost state is superseded one period later (docs/protocol.md).
+            pub = self.session.declare_publisher(
+                proto.state_key(self.cfg.fleet, cell), encoding=proto.ENCODING, express=True
+            )
+            self._state_pub = (cell, pub)
+        state = proto.State(
+            uav=self.cfg.uav,
+            seq=self.seq,
+            t=t,
+            wall=time.time(),
+            p=(float(p[0]), float(p[1])),
+            v=(float(v[0]), float(v[1])),
+            xi=(float(xi[0]), float(xi[1])),
+            v_c=(float(v_c[0]), float(v_c[1])),
+            l=self.cfg.l,
+            v_max=self.cfg.v_max,
+            leg=self.leg,
+            tube=tube,
+            area=area,
+        )
+        self.seq += 1
+        self._state_pub[1].put(proto.encode(state))
+
+    def _event(
+        self, kind: str, t: float, *, p: Vec | None = None, info: dict[str, Any] | None = None
+    ) -> None:
+        """Queue an event; it is sent at once if a subscriber is there, else when one is."""
+        where = self._last_p if p is None else p
+        tube = self.route[self.leg].id if 0 <= self.leg < len(self.route) else None
+        self._pending.append(
+            proto.Event(
+                uav=self.cfg.uav,
+                kind=kind,
+                t=t,
+                wall=time.time(),
+                leg=self.leg,
+                tube=tube,
+                p=(float(where[0]), float(where[1])),
+                info=info or {},
+            )
+        )
+        self._flush(0.0)
+
+    def _matching(self) -> bool:
+        if self._event_pub is None:
+            return False
+        # At run time a MatchingStatus with .matching (the 1.10 stub says bool).
+        status = self._event_pub.matching_status
+        return bool(getattr(status, "matching", status))
+
+    def _wait_matching(self, timeout: float) -> bool:
+        deadline = time.time() + timeout
+        while not self._matching():
+            if time.time() >= deadline or self.stop.wait(0.01):
+                return False
+        return True
+
+    def _flush(self, timeout: float) -> None:
+        """Send queued events (BLOCK) once someone listens: events survive a manager outage."""
+        if not self._pending or not self._wait_matching(timeout):
+            return
+        assert self._event_pub is not None
+        for event in self._pending:
+            self._event_pub.put(proto.encode(event))
+        self._pending.clear()
+
+
+# -- command line -------------------------------------------------------------------------
+
+
+def _pair(text: str) -> tuple[float, float]:
+    try:
+        x, y = (float(v) for v in text.split(","))
+    except ValueError as error:
+        raise argparse.ArgumentTypeError(f"expected X,Y (two numbers), got {text!r}") from error
+    if not (math.isfinite(x) and math.isfinite(y)):
+        raise argparse.ArgumentTypeError(f"expected finite numbers, got {text!r}")
+    return (x, y)
+
+
+def _positive(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError as error:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from error
+    if not (value > 0 and math.isfinite(value)):
+        raise argparse.ArgumentTypeError(f"expected a finite number > 0, got {text!r}")
+    return value
+
+
+def _fraction(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError as error:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from error
+    if not 0.0 <= value <= 1.0:
+        raise argparse.ArgumentTypeError(f"expected a probability in [0, 1], got {text!r}")
+    return value
+
+
+def _nonnegative(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError as error:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from error
+    if not (value >= 0 and math.isfinite(value)):
+        raise argparse.ArgumentTypeError(f"expected a finite number >= 0, got {text!r}")
+    return value
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The agent's argument parser (``python -m agents.agent --help``)."""
+    ap = argparse.ArgumentParser(
+        prog="python -m agents.agent",
+        description="Fly one UAV as a Zenoh agent with the virtual-tube control law.",
+    )
+    ap.add_argument(
+        "uav", help="UAV id (letters, digits, _ . -); with --scenario, default: its name"
+    )
+    ap.add_argument("--fleet", default="utm", help="fleet name, the key prefix utm/<fleet>/")
+    ap.add_argument(
+        "--connect",
+        action="append",
+        metavar="ENDPOINT",
+        help=f"Zenoh endpoint of the manager's router (repeatable; default {DEFAULT_ENDPOINT})",
+    )
+    ap.add_argument(
+        "--mode",
+        choices=("peer", "client"),
+        default="peer",
+        help="peer (default: keeps hearing neighbours while the manager is down) or client",
+    )
+    src = ap.add_argument_group("mission from a scenario file")
+    src.add_argument("--scenario", type=Path, help="scenario YAML (docs/scenario-format.md)")
+    src.add_argument("--index", type=int, help="0-based index of this UAV in the scenario")
+    src.add_argument(
+        "--local-route",
+        action="store_true",
+        help="take the route's geometry from the scenario's airspace, not the route service",
+    )
+    exp = ap.add_argument_group("explicit mission (without --scenario)")
+    exp.add_argument("--start", type=_pair, metavar="X,Y", help="start position, m")
+    exp.add_argument("--velocity", type=_pair, default=(0.0, 0.0), metavar="VX,VY", help="m/s")
+    exp.add_argument("--v-max", type=_positive, help="maximum speed v_m, m/s")
+    exp.add_argument("--l", type=_positive, default=5.0, help="autopilot gain l, 1/s (5)")
+    exp.add_argument("--r-s", type=_positive, help="safety radius r_s, m")
+    exp.add_argument("--r-a", type=_positive, help="avoidance radius r_a, m")
+    exp.add_argument("--r-d", type=_positive, help="detection radius r_d, m (default: no limit)")
+    exp.add_argument(
+        "--scale-v-max",
+        type=_positive,
+        help="the fleet's largest v_m, for the scale-aware gains (default: --v-max)",
+    )
+    exp.add_argument("--tubes", help="route as tube ids t1,t2,... asked of the route service")
+    exp.add_argument("--origin", help="route from this node (with --destination), via the service")
+    exp.add_argument("--destination", help="route to this node")
+    exp.add_argument(
+        "--route-json", help="the route itself: a route reply JSON object (docs/protocol.md)"
+    )
+    exp.add_argument("--departure", type=float, default=0.0, help="departure time, s (0)")
+    run = ap.add_argument_group("clock, rate and faults")
+    run.add_argument("--epoch", type=float, help="Unix time of scenario t = 0 (default: now)")
+    run.add_argument("--speedup", type=_positive, default=1.0, help="K, scenario/wall time (1)")
+    run.add_argument(
+        "--rate-hz",
+        type=_positive,
+        help="control rate, Hz of scenario time (20, or the scenario's)",
+    )
+    run.add_argument("--cell-size", type=_positive, help="state cell side, m (default: r_d)")
+    run.add_argument(
+        "--neighbour-timeout",
+        type=_positive,
+        help=f"drop neighbour states older than this, s ({DEFAULT_TIMEOUT_PERIODS} periods)",
+    )
+    run.add_argument("--drop-rate", type=_fraction, default=0.0, help="injected loss, 0..1")
+    run.add_argument(
+        "--delay-ms", type=_nonnegative, default=0.0, help="injected delay, ms of scenario time"
+    )
+    run.add_argument("--seed", type=int, default=0, help="seed of the injected loss (0)")
+    run.add_argument("--time-limit", type=_positive, help="stop and exit 1 after this time, s")
+    run.add_argument(
+        "--print-stats", action="store_true", help="print the loop statistics as JSON at exit"
+    )
+    return ap
+
+
+def config_from_args(args: argparse.Namespace) -> AgentConfig:
+    """Resolve the parsed command line (and scenario file) into an :class:`AgentConfig`.
+
+    Raises
+    ------
+    UTMError
+        Bad scenario, unknown index or tube, inconsistent options.
+    """
+    epoch = time.time() if args.epoch is None else args.epoch
+    connect = tuple(args.connect or [DEFAULT_ENDPOINT])
+    if args.scenario is not None:
+        cfg = _from_scenario(args, epoch, connect)
+    else:
+        cfg = _from_explicit(args, epoch, connect)
+    rate = args.rate_hz if args.rate_hz is not None else cfg.rate_hz
+    timeout = args.neighbour_timeout or DEFAULT_TIMEOUT_PERIODS / rate
+    cell = args.cell_size or cfg.cell_side
+    cfg = replace(
+        cfg,
+        speedup=args.speedup,
+        rate_hz=rate,
+        neighbour_timeout=timeout,
+        cell_side=cell,
+        drop_rate=args.drop_rate,
+        delay=args.delay_ms / 1e3,
+        seed=args.seed,
+        time_limit=args.time_limit or cfg.time_limit,
+    )
+    proto.check_name(cfg.uav, "UAV id")
+    proto.check_name(cfg.fleet, "fleet name")
+    return cfg
+
+
+def _default_cell(r_d: float, params: ControlParams) -> float:
+    # With r_d infinite the cells only shape the keys (everyone subscribes to state/**).
+    return r_d if math.isfinite(r_d) else 4.0 * (params.r_a + params.r_s)
+
+
+def _from_scenario(args: argparse.Namespace, epoch: float, connect: tuple[str, ...]) -> AgentConfig:
+    from utm.scenario import load_scenario  # only agents started from a scenario need it
+
+    if args.index is None:
+        raise FleetError("--scenario needs --index I (0-based) to pick this UAV")
+    scenario = load_scenario(args.scenario)
+    if not 0 <= args.index < scenario.n_uav:
+        raise FleetError(
+            f"{args.scenario}: --index {args.index} is out of range: the scenario has "
+            f"{scenario.n_uav} UAVs (0..{scenario.n_uav - 1})"
+        )
+    spec = scenario.uavs[args.index]
+    route = None
+    if args.local_route:
+        route = tuple(proto.TubeSpec.from_tube(scenario.airspace.tube(t)) for t in spec.route)
+    return AgentConfig(
+        uav=args.uav,
+        fleet=args.fleet,
+        connect=connect,
+        mode=args.mode,
+        start=spec.start,
+        velocity=spec.velocity,
+        v_max=spec.v_max,
+        l=spec.l,
+        params=scenario.params,
+        r_d=scenario.r_d,
+        cell_side=_default_cell(scenario.r_d, scenario.params),
+        mission=proto.RouteRequest(tubes=spec.route),
+        route=route,
+        departure=spec.departure,
+        epoch=epoch,
+        rate_hz=1.0 / scenario.period,
+        time_limit=scenario.time_limit,
+    )
+
+
+def _from_explicit(args: argparse.Namespace, epoch: float, connect: tuple[str, ...]) -> AgentConfig:
+    missing = [
+        opt
+        for opt, value in (
+            ("--start", args.start),
+            ("--v-max", args.v_max),
+            ("--r-s", args.r_s),
+            ("--r-a", args.r_a),
+        )
+        if value is None
+    ]
+    if missing:
+        raise FleetError(f"without --scenario, give {', '.join(missing)}")
+    ways = [x for x in (args.route_json, args.tubes, args.origin or args.destination) if x]
+    if len(ways) != 1:
+        raise FleetError(
+            "give the route one way: --route-json, --tubes, or --origin and --destination"
+        )
+    route = None
+    mission = None
+    if args.route_json:
+        route = proto.RouteReply.decode(args.route_json).tubes
+    elif args.tubes:
+        mission = proto.RouteRequest(tubes=tuple(t for t in args.tubes.split(",") if t))
+    else:
+        if not (args.origin and args.destination):
+            raise FleetError("--origin and --destination go together")
+        mission = proto.RouteRequest(origin=args.origin, destination=args.destination)
+    params = ControlParams.for_scale(
+        r_s=args.r_s, r_a=args.r_a, v_max=args.scale_v_max or args.v_max
+    )
+    r_d = args.r_d if args.r_d is not None else math.inf
+    return AgentConfig(
+        uav=args.uav,
+        fleet=args.fleet,
+        connect=connect,
+        mode=args.mode,
+        start=args.start,
+        velocity=args.velocity,
+        v_max=args.v_max,
+        l=args.l,
+        params=params,
+        r_d=r_d,
+        cell_side=_default_cell(r_d, params),
+        mission=mission,
+        route=route,
+        departure=args.departure,
+        epoch=epoch,
+    )
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run one agent; the process exit code (see the module docstring)."""
+    args = build_parser().parse_args(argv)
+    stop = threading.Event()
+
+    def on_signal(signum: int, frame: FrameType | None) -> None:
+        stop.set()
+
+    signal.signal(signal.SIGTERM, on_signal)
+    signal.signal(signal.SIGINT, on_signal)
+    try:
+        config = config_from_args(args)
+        agent = Agent(config, stop)
+        code = agent.run()
+    except UTMError as error:
+        print(f"agent {args.uav}: {error}", file=sys.stderr)
+        return 1
+    if args.print_stats:
+        print(json.dumps({"uav": config.uav, **agent.stats.summary(agent.inbox, agent.table)}))
+    return code
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,173 @@
+"""What an agent knows of its neighbours: received states, fault injection, and expiry.
+
+Two pieces, split by thread. :class:`Inbox` is fed from Zenoh's callback threads; it applies the
+injected faults (seeded message loss and delay, docs/agents.md) and hands states over to the
+control loop when they are due. :class:`NeighbourTable` belongs to the control loop alone: it
+keeps the latest state per sender and forgets a sender whose latest state is older than the
+time-out, all in scenario time.
+"""
+
+from __future__ import annotations
+
+import heapq
+import itertools
+import threading
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from utm.errors import FleetError
+from utm.fleet.protocol import State
+
+DEFAULT_TIMEOUT_PERIODS = 5
+"""Default neighbour time-out in control periods (docs/protocol.md, "Neighbour time-out")."""
+
+
+@dataclass
+class InboxCounts:
+    """What happened to received state messages.
+
+    Attributes
+    ----------
+    received : int
+        Well-formed states that arrived.
+    dropped : int
+        Of those, discarded by the injected loss (``drop_rate``).
+    malformed : int
+        Messages that failed to decode (never acted upon).
+    """
+
+    received: int = 0
+    dropped: int = 0
+    malformed: int = 0
+
+
+class Inbox:
+    """Thread-safe hand-over of received states from Zenoh callbacks to the control loop.
+
+    Parameters
+    ----------
+    drop_rate : float
+        Probability in [0, 1] that a received state is discarded (fault injection).
+    delay : float
+        Extra delay, s of scenario time, before a received state is handed over (fault
+        injection); 0 for none.
+    seed : int
+        Seed of the loss draws (``numpy.random.default_rng``).
+    """
+
+    def __init__(self, drop_rate: float = 0.0, delay: float = 0.0, seed: int = 0) -> None:
+        if not 0.0 <= drop_rate <= 1.0:
+            raise FleetError(f"the drop rate must be in [0, 1], got {drop_rate}")
+        if not delay >= 0.0:
+            raise FleetError(f"the injected delay must be >= 0 s, got {delay}")
+        self.drop_rate = float(drop_rate)
+        self.delay = float(delay)
+        self.counts = InboxCounts()
+        self._rng = np.random.default_rng(seed)
+        self._lock = threading.Lock()
+        self._order = itertools.count()  # tie-breaker: the heap never compares States
+        self._due: list[tuple[float, int, State, float]] = []
+
+    def put(self, state: State, t_received: float, wall_received: float) -> bool:
+        """Accept one state received at scenario time ``t_received``; False if dropped."""
+        with self._lock:
+            self.counts.received += 1
+            if self.drop_rate > 0.0 and self._rng.random() < self.drop_rate:
+                self.counts.dropped += 1
+                return False
+            item = (t_received + self.delay, next(self._order), state, wall_received)
+            heapq.heappush(self._due, item)
+            return True
+
+    def malformed(self) -> None:
+        """Count a message that could not be decoded."""
+        with self._lock:
+            self.counts.malformed += 1
+
+    def take(self, t_now: float) -> list[tuple[State, float]]:
+        """Every state due by scenario time ``t_now``, with its wall receive time, in order."""
+        out = []
+        with self._lock:
+            while self._due and self._due[0][0] <= t_now:
+                _, _, state, wall = heapq.heappop(self._due)
+                out.append((state, wall))
+        return out
+
+
+class NeighbourTable:
+    """The latest state of each neighbour, forgotten after ``timeout`` s of scenario time.
+
+    Parameters
+    ----------
+    timeout : float
+        A neighbour whose latest state was measured more than ``timeout`` s before now is
+        dropped (s, scenario time, > 0).
+    """
+
+    def __init__(self, timeout: float) -> None:
+        if not timeout > 0:
+            raise FleetError(f"the neighbour time-out must be > 0 s, got {timeout}")
+        self.timeout = float(timeout)
+        self._latest: dict[str, State] = {}
+        self.duplicates = 0
+        self.expired = 0
+
+    def __len__(self) -> int:
+        return len(self._latest)
+
+    def offer(self, state: State, t_now: float) -> bool:
+        """Keep ``state`` if it is newer than what is held for its sender and not stale.
+
+        Returns
+        -------
+        bool
+            True if kept; False for a stale, duplicate or out-of-order state.
+        """
+        if t_now - state.t > self.timeout:
+            return False
+        held = self._latest.get(state.uav)
+        if held is not None and (state.t, state.seq) <= (held.t, held.seq):
+            self.duplicates += 1
+            return False
+        self._latest[state.uav] = state
+        return True
+
+    def expire(self, t_now: float) -> int:
+        """Drop every neighbour older than the time-out at ``t_now``; how many were dropped."""
+        old = [k for k, s in self._latest.items() if t_now - s.t > self.timeout]
+        for k in old:
+            del self._latest[k]
+        self.expired += len(old)
+        return len(old)
+
+    def forget(self, uav: str) -> None:
+        """Drop one sender (e.g. it announced it left the airspace)."""
+        self._latest.pop(uav, None)
+
+    def states(self, t_now: float) -> list[State]:
+        """The fresh neighbours at ``t_now`` (expired ones dropped first)."""
+        self.expire(t_now)
+        return list(self._latest.values())
+
+    def arrays(self, t_now: float) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """Filtered positions of the fresh neighbours brought to ``t_now``, and positions.
+
+        A neighbour's filtered position moves at exactly its held command (d(xi)/dt = v_c,
+        SPEC section 5), so ``xi + v_c (t_now - t)`` is exact while the neighbour is still on
+        the step it published, and the best estimate after a lost message.
+
+        Returns
+        -------
+        xi : (P, 2) float
+            Filtered positions at ``t_now``, m.
+        p : (P, 2) float
+            Positions as last published, m (only compared with the detection radius).
+        """
+        states = self.states(t_now)
+        xi = np.array([s.xi for s in states], dtype=float).reshape(-1, 2)
+        v_c = np.array([s.v_c for s in states], dtype=float).reshape(-1, 2)
+        age = np.array([t_now - s.t for s in states], dtype=float)
+        p = np.array([s.p for s in states], dtype=float).reshape(-1, 2)
+        return xi + v_c * np.maximum(age, 0.0)[:, None], p
