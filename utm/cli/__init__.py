@@ -8,6 +8,7 @@ from utm.cli.app import app
 from utm.cli import airspace_commands as _airspace_commands  # noqa: F401, E402
 from utm.cli import sim_commands as _sim_commands  # noqa: F401, E402
 from utm.cli import fleet_commands as _fleet_commands  # noqa: F401, E402
+from utm.cli import planning_commands as _planning_commands  # noqa: F401, E402
 
 
 def main() -> None:

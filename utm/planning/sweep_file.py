@@ -12,6 +12,7 @@ from pathlib import Path
 from typing import TypeVar
 
 from utm import yamlsource
+from utm.control import ControlParams, max_period
 from utm.errors import ScenarioError
 from utm.planning.receding_horizon import COUPLINGS, Coupling
 
@@ -34,20 +35,26 @@ TOP_OPTIONAL = {
 
 @dataclass(frozen=True, slots=True)
 class Sweep:
-    """Which settings to run: N at the baseline r_s, and r_s at the baseline N.
+    """Which settings to run: N at a fixed r_s, and r_s at a fixed N.
 
     Attributes
     ----------
     n_uav : tuple of int
-        Fleet sizes, each run at the baseline r_s.
+        Fleet sizes, each run at ``at_r_s``.
     r_s : tuple of float
-        Safety radii (m), each run at the baseline N.
+        Safety radii (m), each run at ``at_n_uav``.
+    at_n_uav : int
+        Fleet size of the r_s sweep (default: the file's baseline ``n_uav``).
+    at_r_s : float
+        Safety radius of the N sweep, m (default: the baseline ``radii.r_s``).
     trials : int
         Random initial configurations per setting.
     """
 
     n_uav: tuple[int, ...]
     r_s: tuple[float, ...]
+    at_n_uav: int
+    at_r_s: float
     trials: int
 
 
@@ -208,7 +215,13 @@ class _Reader:
             self.ok = False
         return fields
 
-    def _sweep(self, fields: yamlsource.Fields | None, trials_default: int | None) -> Sweep | None:
+    def _sweep(
+        self,
+        fields: yamlsource.Fields | None,
+        trials_default: int | None,
+        n_default: int | None,
+        r_s_default: float | None,
+    ) -> Sweep | None:
         if fields is None:
             self.ok = False
             return None
@@ -217,10 +230,16 @@ class _Reader:
         if None in n_uav or None in r_s:
             self.ok = False
         trials = self._int(fields, "trials", trials_default, 1)
-        if not self.ok or trials is None:
+        at_n_uav = self._int(fields, "at_n_uav", n_default, 1)
+        at_r_s = self._float(fields, "at_r_s", r_s_default)
+        if not self.ok or trials is None or at_n_uav is None or at_r_s is None:
             return None
         return Sweep(
-            tuple(n for n in n_uav if n is not None), tuple(r for r in r_s if r is not None), trials
+            n_uav=tuple(n for n in n_uav if n is not None),
+            r_s=tuple(r for r in r_s if r is not None),
+            at_n_uav=at_n_uav,
+            at_r_s=at_r_s,
+            trials=trials,
         )
 
     def _items(self, fields: yamlsource.Fields, key: str) -> list[yamlsource.Item]:
@@ -273,10 +292,13 @@ class _Reader:
                     if value is not None:
                         gains[key] = value
 
-        full = self._sweep(self._mapping("sweep", {"n_uav", "r_s"}, set()), trials)
+        sweep_keys = {"at_n_uav", "at_r_s"}
+        full = self._sweep(self._mapping("sweep", {"n_uav", "r_s"}, sweep_keys), trials, n_uav, r_s)
         quick = full
         if "quick" in top:
-            quick = self._sweep(self._mapping("quick", {"n_uav", "r_s"}, {"trials"}), 1)
+            quick = self._sweep(
+                self._mapping("quick", {"n_uav", "r_s"}, {*sweep_keys, "trials"}), 1, n_uav, r_s
+            )
 
         planner_fields = self._mapping(
             "planner", {"horizon"}, {"effort_weight", "margin", "max_iter", "ftol", "couplings"}
@@ -289,7 +311,10 @@ class _Reader:
         couplings: list[Coupling] = ["centralised", "sequential"]
         if planner_fields is not None and "couplings" in planner_fields:
             couplings = []
-            for item in planner_fields["couplings"].as_list() or []:
+            listed = planner_fields["couplings"].as_list()
+            if listed == []:
+                planner_fields["couplings"].problem("must list at least one coupling")
+            for item in listed or []:
                 text = item.as_str()
                 if text is None:
                     self.ok = False
@@ -306,11 +331,24 @@ class _Reader:
 
         if radii is not None and r_a is not None and r_d is not None and v_max and l_gain:
             r_v = v_max / l_gain
-            sweep_r_s = [] if full is None or quick is None else [*full.r_s, *quick.r_s]
+            sweep_r_s = []
+            for sweep in (full, quick):
+                if sweep is not None:
+                    sweep_r_s += [*sweep.r_s, sweep.at_r_s]
             for value in sorted({*sweep_r_s, *([r_s] if r_s else [])}):
                 if r_a <= value:
                     radii["r_a"].problem(
                         f"must be > every r_s of the sweep, got r_a={r_a:g} <= r_s={value:g}"
+                    )
+                    self.ok = False
+                elif period is not None and period >= max_period(
+                    ControlParams.for_scale(r_s=value, r_a=r_a, v_max=v_max), v_max
+                ):
+                    where = top["control_period"] if "control_period" in top else radii["r_a"]
+                    where.problem(
+                        f"the control period {period:g} s must be < (r_a - r_s) / (2 v_max) = "
+                        f"{(r_a - value) / (2 * v_max):g} s for the law's discrete-time safety "
+                        f"(r_s={value:g})"
                     )
                     self.ok = False
                 elif r_d <= value + r_a + 2 * r_v:
