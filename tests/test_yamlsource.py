@@ -121,3 +121,16 @@ def test_arbitrary_text_never_raises(text: str | bytes) -> None:
             item.scalar()
             item.as_float()
             item.as_str()
+
+
+def test_yaml11_booleans_are_text_where_text_is_expected() -> None:
+    # The "Norway problem": PyYAML reads a plain NO, ON, yes as booleans.
+    doc = yamlsource.parse("on: NO\nflag: yes\nok: true\nid: 'yes'\n", "f.yaml")
+    top = doc.mapping(optional={"on", "flag", "ok", "id"})
+    assert top is not None and set(top) == {"on", "flag", "ok", "id"}
+    assert top["on"].as_str() == "NO"
+    assert top["id"].as_str() == "yes"
+    assert top["ok"].as_bool() is True
+    assert top["flag"].as_bool() is None
+    assert [p.message for p in doc.problems] == ["must be true or false, got 'yes'"]
+    assert top["ok"].as_str() is None  # true is a boolean in YAML 1.2 too

@@ -154,9 +154,25 @@ class Item:
             return None
         return value
 
+    def _is_text(self) -> bool:
+        """Whether the value is a string as YAML 1.2 reads it.
+
+        YAML 1.1 (PyYAML) reads plain yes/no/on/off/y/n as booleans, so that a node called
+        ON (Ontario) or a key ``on`` would not be text; YAML 1.2 and users read them as text.
+        """
+        if not isinstance(self.node, yaml.ScalarNode):
+            return False
+        if self.node.tag == _TAG + "str":
+            return True
+        return (
+            self.node.tag == _TAG + "bool"
+            and self.node.style is None
+            and str(self.node.value).lower() not in {"true", "false"}
+        )
+
     def as_str(self) -> str | None:
         """The value as a non-empty string, or None (and a problem)."""
-        if not (isinstance(self.node, yaml.ScalarNode) and self.node.tag == _TAG + "str"):
+        if not self._is_text():
             hint = ""
             if isinstance(self.node, yaml.ScalarNode) and self.node.tag in _PLAIN_TAGS:
                 hint = f" (quote it if you mean the text: '{self.node.value}')"
@@ -233,6 +249,9 @@ class Item:
         if not (isinstance(self.node, yaml.ScalarNode) and self.node.tag == _TAG + "bool"):
             self._expected("true or false")
             return None
+        if self._is_text():  # yes/no/on/off: text in YAML 1.2, see _is_text
+            self.problem(f"must be true or false, got {self.node.value!r}")
+            return None
         raw = self.scalar()
         return raw if isinstance(raw, bool) else None
 
@@ -266,7 +285,7 @@ class Item:
         items: dict[str, Item] = {}
         for key_node, value_node in self.node.value:
             key_item = Item(self.doc, key_node, self.place)
-            if not (isinstance(key_node, yaml.ScalarNode) and key_node.tag == _TAG + "str"):
+            if not key_item._is_text():
                 key_item.problem(f"keys must be plain names, got {_a(key_item.kind)}")
                 continue
             key = str(key_node.value)
