@@ -3,6 +3,7 @@ an AirspaceError (never another exception)."""
 
 from __future__ import annotations
 
+import contextlib
 from pathlib import Path
 from typing import Any
 
@@ -85,10 +86,8 @@ scalars = st.one_of(
     st.text(max_size=8),
     st.sampled_from(["A", "B", "x", "1e3", ".nan", "yes"]),
 )
-keys = st.sampled_from(
-    ["name", "nodes", "tubes", "defaults", "origin", "id", "x", "y", "lat", "lon", "from", "to"]
-    + ["half_width", "max_speed", "waypoints", "colour"]
-)
+KEYS = ("name", "nodes", "tubes", "defaults", "origin", "id", "x", "y", "lat", "lon")
+keys = st.sampled_from([*KEYS, "from", "to", "half_width", "max_speed", "waypoints", "colour"])
 documents = st.recursive(
     scalars,
     lambda inner: st.one_of(st.lists(inner, max_size=4), st.dictionaries(keys, inner, max_size=6)),
@@ -99,10 +98,8 @@ documents = st.recursive(
 @settings(max_examples=200, deadline=None)
 @given(documents)
 def test_arbitrary_documents_give_airspace_error(document: Any) -> None:
-    try:
+    with contextlib.suppress(AirspaceError):
         parse_airspace(yaml.safe_dump(document), "doc.yaml")
-    except AirspaceError:
-        pass
 
 
 @settings(max_examples=200, deadline=None)

@@ -3,6 +3,7 @@ NetworkX (attribute name or callable), and specific errors."""
 
 from __future__ import annotations
 
+import itertools
 import math
 from pathlib import Path
 from typing import Any
@@ -109,7 +110,7 @@ def test_route_agrees_with_networkx(document: dict[str, Any], data: st.DataObjec
         return
     tubes = route(a, origin, destination)
     assert tubes[0].from_node == origin and tubes[-1].to_node == destination
-    for before, after in zip(tubes, tubes[1:], strict=False):
+    for before, after in itertools.pairwise(tubes):
         assert before.to_node == after.from_node
     expected = nx.shortest_path_length(g, origin, destination, weight="w")
     assert route_length(tubes) == pytest.approx(expected, rel=1e-12)
