@@ -149,8 +149,8 @@ def cells_within(p: ArrayLike, radius: float, side: float) -> list[tuple[int, in
     """Every cell whose closed square lies within ``radius`` of ``p``, sorted.
 
     A UAV subscribes to these cells with ``radius = r_d``: any UAV whose position is within r_d
-    publishes on one of them, and no cell beyond r_d is subscribed. With ``side >= radius``
-    there are 4 to 9 cells.
+    publishes on one of them, and no cell beyond r_d is subscribed. With ``side > radius``
+    there are at most 9 cells.
 
     Parameters
     ----------
@@ -178,7 +178,7 @@ def cells_within(p: ArrayLike, radius: float, side: float) -> list[tuple[int, in
             continue
         for j in range(cy - reach, cy + reach + 1):
             dy = max(j * side - y, 0.0, y - (j + 1) * side)
-            if dx * dx + dy * dy <= radius * radius:
+            if math.hypot(dx, dy) <= radius:
                 cells.append((i, j))
     return cells
 
