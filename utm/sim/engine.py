@@ -23,15 +23,14 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from utm.control import arrived, fleet_commands
-from utm.control.vehicle import step as vehicle_step
+from utm.control import arrived
 from utm.report.metrics import MetricsAccumulator
 from utm.report.trajectories import Trajectories, TrajectoryRecorder, UAVRecord
 from utm.scenario import Scenario
 from utm.sim.departures import clear_to_enter
 from utm.sim.fleet import FleetState, Status
 from utm.sim.legs import Legs
-from utm.sim.neighbours import neighbour_pairs
+from utm.sim.step import control_step
 
 Progress = Callable[[float, int, int], None]
 """``progress(t, completed, n_uav)``: called now and then with the simulated time (s)."""
@@ -87,7 +86,6 @@ def simulate(
     """
     h = scenario.period
     params = scenario.params
-    r_avoid = params.r_a + params.r_s
     n = scenario.n_uav
     n_steps = math.ceil(scenario.time_limit / h - 1e-9)
     if max_steps is not None:
@@ -118,22 +116,23 @@ def simulate(
         rows = np.flatnonzero(state.flying)
         if rows.size == 0 and not (state.status == Status.WAITING).any():
             break
-        p = state.p[rows]
-        v = state.v[rows]
-        l = state.l[rows]
-        xi = p + v / l[:, None]
-        pair_i, pair_j = neighbour_pairs(xi, p, r_avoid, scenario.r_d)
         p1, p2, r_t, limit = legs.current(rows, state.leg[rows])
-        v_max = np.minimum(state.v_max[rows], limit)
-        v_c, area = fleet_commands(xi, v_max, p1, p2, r_t, pair_i, xi[pair_j], params, period=h)
-        state.area[rows] = area
+        if rows.size:
+            v_max = np.minimum(state.v_max[rows], limit)
+            p, v, area = control_step(
+                state.p[rows], state.v[rows], state.l[rows], v_max, p1, p2, r_t,
+                params, scenario.r_d, h,
+            )  # fmt: skip
+            state.area[rows] = area
         if recorder.tick():
             recorder.keep(t, state.p, state.v, state.xi, state.leg, state.area, state.status)
-        p, v = vehicle_step(p, v, v_c, l, h)
-        state.p[rows] = p
-        state.v[rows] = v
         steps = k + 1
         t = steps * h
+        if rows.size == 0:
+            measure(t)
+            continue
+        state.p[rows] = p
+        state.v[rows] = v
         done = arrived(p, p1, p2, r_t, params.eps_0)
         if done.any():
             switched = rows[done]

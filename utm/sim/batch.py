@@ -1,4 +1,4 @@
-"""Test helper: many independent trials of a scenario flown side by side in one simulation.
+"""Many independent trials of a scenario flown side by side in one simulation (seed sweeps).
 
 Each trial's airspace and UAVs are translated by a multiple of ``spacing`` (far beyond the
 detection radius), so no UAV ever sees another trial's UAVs: the trials stay independent,
@@ -9,14 +9,27 @@ from __future__ import annotations
 
 import dataclasses
 
-import numpy as np
-
 from utm.airspace import Airspace, Node, Tube
+from utm.errors import ParameterError
 from utm.scenario import Scenario
 
 
 def side_by_side(trials: list[Scenario], spacing: float) -> tuple[Scenario, list[slice]]:
-    """One scenario holding every trial; and the slice of each trial's UAVs in it."""
+    """One scenario holding every trial, and the slice of each trial's UAVs in it.
+
+    Parameters
+    ----------
+    trials : list of Scenario
+        Same control parameters and detection radius (e.g. one file loaded with many seeds).
+    spacing : float
+        Offset in x between consecutive trials, m; it must exceed the extent of a trial's
+        airspace and UAVs plus r_d, so that no trial sees another.
+
+    Raises
+    ------
+    ParameterError
+        The trials do not share parameters, period and detection radius.
+    """
     nodes: dict[str, Node] = {}
     tubes: dict[str, Tube] = {}
     uavs = []
@@ -46,7 +59,9 @@ def side_by_side(trials: list[Scenario], spacing: float) -> tuple[Scenario, list
             )
         slices.append(slice(first, len(uavs)))
     base = trials[0]
-    assert all(np.isclose(sc.r_d, base.r_d) and sc.params == base.params for sc in trials)
+    for sc in trials:
+        if sc.params != base.params or sc.r_d != base.r_d or sc.period != base.period:
+            raise ParameterError("trials flown side by side must share params, r_d and period")
     combined = dataclasses.replace(
         base, name=f"{base.name} x{len(trials)}", airspace=Airspace("batch", nodes, tubes),
         uavs=tuple(uavs),

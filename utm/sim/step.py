@@ -1,0 +1,78 @@
+"""One control step of the flying UAVs: neighbours, the law, the vehicles (no bookkeeping)."""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+from utm.control import ControlParams, fleet_commands
+from utm.control.vehicle import step as vehicle_step
+from utm.sim.neighbours import neighbour_pairs
+
+FloatArray = NDArray[np.float64]
+
+
+def commands(
+    p: FloatArray,
+    v: FloatArray,
+    l: FloatArray,
+    v_max: FloatArray,
+    p_t1: FloatArray,
+    p_t2: FloatArray,
+    r_t: FloatArray,
+    params: ControlParams,
+    r_d: float,
+    period: float | None,
+) -> tuple[FloatArray, NDArray[np.int_]]:
+    """Velocity commands of M flying UAVs, each in the frame of its current leg.
+
+    Parameters
+    ----------
+    p, v : (M, 2) float
+        Positions (m) and velocities (m/s).
+    l, v_max : (M,) float
+        Autopilot gains (1/s) and maximum speeds on the current leg (m/s).
+    p_t1, p_t2 : (M, 2) float
+        Current legs' centreline ends, m.
+    r_t : (M,) float
+        Current legs' half-widths, m.
+    params : ControlParams
+    r_d : float
+        Detection radius, m (inf: no limit).
+    period : float or None
+        Control period h for the discrete-time remedy; None for the paper's law as printed.
+
+    Returns
+    -------
+    v_c : (M, 2) float
+    area : (M,) int
+    """
+    xi = p + v / l[:, None]
+    pair_i, pair_j = neighbour_pairs(xi, p, params.r_a + params.r_s, r_d)
+    return fleet_commands(xi, v_max, p_t1, p_t2, r_t, pair_i, xi[pair_j], params, period=period)
+
+
+def control_step(
+    p: FloatArray,
+    v: FloatArray,
+    l: FloatArray,
+    v_max: FloatArray,
+    p_t1: FloatArray,
+    p_t2: FloatArray,
+    r_t: FloatArray,
+    params: ControlParams,
+    r_d: float,
+    h: float,
+) -> tuple[FloatArray, FloatArray, NDArray[np.int_]]:
+    """:func:`commands` with the remedy for period ``h``, then the exact vehicle step.
+
+    Returns
+    -------
+    p, v : (M, 2) float
+        State after h.
+    area : (M,) int
+        Area of each UAV when its command was computed.
+    """
+    v_c, area = commands(p, v, l, v_max, p_t1, p_t2, r_t, params, r_d, h)
+    p_new, v_new = vehicle_step(p, v, v_c, l, h)
+    return p_new, v_new, area
