@@ -1,0 +1,311 @@
+"""From a fleet log to the simulator's report: time-aligned frames, metrics and figures.
+
+``utm report DIR`` and the end of ``utm run`` go through :func:`write_log_report`:
+
+1. read every state and event of ``DIR/fleet.sqlite`` (:mod:`utm.fleet.recorder`);
+2. build :class:`~utm.report.trajectories.Trajectories` frames at the scenario's record period:
+   at frame time t_k each UAV shows its latest state with t <= t_k, brought to t_k along its
+   velocity (states arrive up to a control period apart; the shift is at most that), and counts
+   as flying only if that state is at most :data:`MAX_STATE_AGE_PERIODS` control periods old,
+   so a UAV the manager did not hear (an outage, a lost agent) is a gap, never a stale ghost;
+3. feed them to the simulator's own metrics accumulator (``utm.report.trajectories
+   .replay_metrics``), with the exact completion times of the agents' ``completed`` events, and
+   draw the simulator's figures, so ``utm run`` and ``utm sim`` write the same keys and figures;
+4. add the fleet's own keys (:func:`fleet_metrics`): lost UAVs, manager outages, state loss,
+   fault settings.
+"""
+
+from __future__ import annotations
+
+import itertools
+import json
+import sqlite3
+from collections import defaultdict
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from utm.control import Area
+from utm.errors import FleetError
+from utm.fleet import recorder
+from utm.fleet.recorder import EventRow, StateRow
+from utm.report.figures import write_figures
+from utm.report.metrics import write_metrics
+from utm.report.trajectories import Trajectories, UAVRecord, replay_metrics
+from utm.scenario import Scenario, load_scenario
+
+LOG_FILE = "fleet.sqlite"
+RUN_FILE = "run.json"
+
+MAX_STATE_AGE_PERIODS = 5
+"""A state older than this many control periods at a frame time is not shown (the neighbour
+time-out of docs/protocol.md)."""
+
+_AREA_OF = {a.label: int(a) for a in Area}
+_WAITING, _FLYING, _COMPLETED = 0, 1, 2
+
+
+def read_log(path: Path) -> tuple[dict[str, Any], list[StateRow], list[EventRow]]:
+    """Meta, states (scenario-time order) and events of a log file.
+
+    Raises
+    ------
+    FleetError
+        The file is missing or not a fleet log.
+    """
+    db = recorder.connect(path, readonly=True)
+    try:
+        return recorder.read_meta(db), list(recorder.iter_states(db)), recorder.read_events(db)
+    except sqlite3.Error as error:
+        raise FleetError(f"{path}: cannot read the fleet log: {error}") from error
+    finally:
+        db.close()
+
+
+def frames(
+    scenario: Scenario, states: list[StateRow], events: list[EventRow], *, t_end: float | None
+) -> Trajectories:
+    """Time-aligned frames of a logged run (see the module docstring).
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The run's scenario: UAV names (the log's ``uav`` tokens), routes, l, v_max.
+    states, events : list
+        From :func:`read_log`.
+    t_end : float or None
+        Last frame time, s; None: the last logged state or completion.
+    """
+    names = [u.name for u in scenario.uavs]
+    index = {name: i for i, name in enumerate(names)}
+    n = len(names)
+    h = scenario.period
+    completed_at = np.full(n, np.inf)
+    for e in events:
+        if e.kind == "completed" and e.uav in index and e.t is not None:
+            i = index[e.uav]
+            completed_at[i] = min(completed_at[i], e.t)
+    last_t = max([s.t for s in states] + [c for c in completed_at if np.isfinite(c)], default=0.0)
+    end = last_t if t_end is None else t_end
+    step = scenario.record_period
+    t = np.arange(0.0, end + 0.5 * step, step)
+    if t.size == 0 or t[-1] < end:
+        t = np.append(t, end)
+    T = t.size
+    p = np.full((T, n, 2), np.nan)
+    v = np.full((T, n, 2), np.nan)
+    xi = np.full((T, n, 2), np.nan)
+    leg = np.full((T, n), -1, dtype=np.int16)
+    area = np.full((T, n), -1, dtype=np.int8)
+    status = np.zeros((T, n), dtype=np.int8)
+    by_uav: dict[int, list[StateRow]] = defaultdict(list)
+    for s in states:
+        if s.uav in index:
+            by_uav[index[s.uav]].append(s)
+    for i, rows in by_uav.items():
+        ts = np.array([r.t for r in rows])
+        k = np.searchsorted(ts, t, side="right") - 1  # latest state at or before each frame
+        has = k >= 0
+        kk = np.where(has, k, 0)
+        age = np.where(has, t - ts[kk], np.inf)
+        shown = has & (age <= MAX_STATE_AGE_PERIODS * h + 1e-9) & (t < completed_at[i])
+        pos = np.array([(r.px, r.py) for r in rows])[kk]
+        vel = np.array([(r.vx, r.vy) for r in rows])[kk]
+        fil = np.array([(r.xi_x, r.xi_y) for r in rows])[kk]
+        dt = np.where(shown, age, 0.0)[:, None]
+        p[shown, i] = (pos + vel * dt)[shown]
+        v[shown, i] = vel[shown]
+        xi[shown, i] = (fil + vel * dt)[shown]
+        legs = np.array([r.leg for r in rows])[kk]
+        areas = np.array([_AREA_OF.get(r.area, -1) for r in rows])[kk]
+        leg[shown, i] = legs[shown]
+        area[shown, i] = areas[shown]
+        status[shown, i] = _FLYING
+    done = t[:, None] >= completed_at[None, :]
+    status[done] = _COMPLETED
+    for i, u in enumerate(scenario.uavs):
+        leg[done[:, i], i] = len(u.route)
+    return Trajectories(
+        t=t,
+        p=p.astype(np.float32),
+        v=v.astype(np.float32),
+        xi=xi.astype(np.float32),
+        leg=leg,
+        area=area,
+        status=status,
+        uavs=tuple(UAVRecord(u.name, u.route, u.l, u.v_max) for u in scenario.uavs),
+        airspace=scenario.airspace_file,
+        r_s=scenario.params.r_s,
+        r_a=scenario.params.r_a,
+        control_period_s=h,
+        record_period_s=step,
+    )
+
+
+def outages(meta: Mapping[str, Any], events: list[EventRow]) -> list[dict[str, float]]:
+    """Manager outages marked in the log, in wall and scenario time (s)."""
+    epoch = float(meta.get("epoch_wall", 0.0))
+    speedup = float(meta.get("speedup", 1.0))
+    found = []
+    for e in events:
+        if e.kind == "outage" and e.detail is not None:
+            a, b = float(e.detail["from_wall"]), float(e.detail["to_wall"])
+            found.append(
+                {
+                    "from_wall": a,
+                    "to_wall": b,
+                    "from_t_s": (a - epoch) * speedup,
+                    "to_t_s": (b - epoch) * speedup,
+                    "duration_wall_s": b - a,
+                }
+            )
+    return found
+
+
+def state_gaps(
+    scenario: Scenario,
+    states: list[StateRow],
+    events: list[EventRow],
+    spans: list[dict[str, float]],
+) -> dict[str, Any]:
+    """How many states each UAV's stream lacks, in and out of the outages.
+
+    Every agent numbers its states (``seq`` +1 per control period), so a hole in the logged
+    sequence numbers is a state the manager never logged. Returns the counts, and the longest
+    hole outside the outages in scenario seconds.
+    """
+    by_uav: dict[str, list[StateRow]] = defaultdict(list)
+    for s in states:
+        by_uav[s.uav].append(s)
+    missing_in, missing_out, longest_out = 0, 0, 0.0
+    for rows in by_uav.values():
+        rows.sort(key=lambda r: r.seq)
+        for a, b in itertools.pairwise(rows):
+            hole = b.seq - a.seq - 1
+            if hole <= 0:
+                continue
+            inside = any(
+                o["from_t_s"] - 2 * scenario.period <= a.t and b.t <= o["to_t_s"] + 2.0
+                for o in spans
+            )
+            if inside:
+                missing_in += hole
+            else:
+                missing_out += hole
+                longest_out = max(longest_out, b.t - a.t)
+    return {
+        "states_logged": len(states),
+        "states_missing_in_outages": missing_in,
+        "states_missing_outside_outages": missing_out,
+        "longest_state_gap_outside_outages_s": longest_out,
+    }
+
+
+def fleet_metrics(
+    scenario: Scenario,
+    meta: Mapping[str, Any],
+    states: list[StateRow],
+    events: list[EventRow],
+    run: Mapping[str, Any] | None = None,
+) -> dict[str, Any]:
+    """The keys a fleet run adds to the simulator's (docs/fleet.md, "Metrics")."""
+    names = [u.name for u in scenario.uavs]
+    lost = sorted({e.uav for e in events if e.kind == "agent_lost" and e.uav is not None})
+    lost_at = {e.uav: e.t for e in events if e.kind == "agent_lost" and e.uav is not None}
+    completed = {e.uav for e in events if e.kind == "completed"}
+    still_lost = [u for u in lost if u not in completed]
+    spans = outages(meta, events)
+    ready: dict[str, float] = {}
+    for e in events:
+        if e.kind == "ready" and e.uav is not None and e.t is not None:
+            ready.setdefault(e.uav, e.t)
+    count: defaultdict[str, int] = defaultdict(int)
+    for e in events:
+        count[e.kind] += 1
+    fleet: dict[str, Any] = {
+        "lost_uavs": still_lost,
+        "n_lost": len(still_lost),
+        "lost_at_s": {u: lost_at[u] for u in still_lost},
+        "stopped_uavs": sorted({e.uav for e in events if e.kind == "stopped" and e.uav}),
+        "failed_uavs": sorted({e.uav for e in events if e.kind == "failed" and e.uav}),
+        "never_seen_uavs": sorted(set(names) - {s.uav for s in states} - completed),
+        "manager_sessions": count["manager_start"],
+        "outages": spans,
+        "n_outages": len(spans),
+        "late_start_max_s": max([0.0, *(t - d for t, d in _ready_vs_departure(scenario, ready))]),
+        "conflict_events": count["conflict_start"],
+        "conformance_lost_events": count["conformance_lost"],
+        "speedup": meta.get("speedup"),
+        "drop_rate": meta.get("drop_rate", 0.0),
+        "delay_ms": meta.get("delay_ms", 0.0),
+        **state_gaps(scenario, states, events, spans),
+    }
+    if run:
+        fleet["faults"] = run.get("faults", [])
+        fleet["agent_exit_codes"] = run.get("agent_exit_codes", {})
+        fleet["run_wall_s"] = run.get("wall_s")
+    return fleet
+
+
+def _ready_vs_departure(
+    scenario: Scenario, ready: Mapping[str, float]
+) -> list[tuple[float, float]]:
+    """(time each agent was ready, its scheduled departure), s: ready later is a late start."""
+    return [(ready[u.name], u.departure) for u in scenario.uavs if u.name in ready]
+
+
+def write_log_report(directory: Path, *, figures: bool = True) -> dict[str, Any]:
+    """Turn ``DIR/fleet.sqlite`` (and ``DIR/run.json`` if present) into ``DIR/metrics.json``,
+    ``trajectories.npz``, ``routes.json`` and the figures; returns the metrics.
+
+    Raises
+    ------
+    FleetError
+        No readable log in ``directory``, or its scenario cannot be found.
+    ScenarioError, AirspaceError
+        The scenario the log names no longer loads.
+    """
+    directory = Path(directory)
+    log = directory / LOG_FILE
+    if not log.is_file():
+        raise FleetError(f"{directory}: no fleet log ({LOG_FILE}) in this directory")
+    meta, states, events = read_log(log)
+    run: dict[str, Any] = {}
+    run_file = directory / RUN_FILE
+    if run_file.is_file():
+        try:
+            run = json.loads(run_file.read_text())
+        except (OSError, ValueError) as error:
+            raise FleetError(f"{run_file}: unreadable: {error}") from error
+    scenario_path = meta.get("scenario")
+    if not scenario_path:
+        raise FleetError(f"{log}: the log does not name its scenario")
+    if not Path(scenario_path).is_file():
+        raise FleetError(f"{log}: its scenario {scenario_path} is gone")
+    scenario = load_scenario(scenario_path, seed=meta.get("seed"))
+    t_end = run.get("t_end_s")
+    traj = frames(scenario, states, events, t_end=t_end)
+    acc = replay_metrics(traj, scenario.airspace)
+    # Exact completion times from the agents' events, not rounded to the frame period.
+    for e in events:
+        if e.kind == "completed" and e.t is not None and e.uav in traj_index(traj):
+            i = traj_index(traj)[e.uav]
+            acc.completion_times[i] = e.t
+    wall = run.get("wall_s")
+    if wall is None:
+        walls = [s.recv_wall for s in states]
+        wall = (max(walls) - min(walls)) if walls else 0.0
+    metrics = acc.result(steps=len(traj.t), wall_s=float(wall))
+    metrics.update(fleet_metrics(scenario, meta, states, events, run))
+    write_metrics(metrics, directory)
+    traj.save(directory)
+    if figures:
+        write_figures(traj, scenario.airspace, directory)
+    return metrics
+
+
+def traj_index(traj: Trajectories) -> dict[str, int]:
+    """UAV name -> row of a trajectory record."""
+    return {u.name: i for i, u in enumerate(traj.uavs)}

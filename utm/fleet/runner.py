@@ -1,0 +1,494 @@
+"""``utm run``: a whole fleet as OS processes, from start to report.
+
+:class:`FleetRun` checks its input (scenario, port, output directory) before it starts
+anything, then:
+
+1. starts the traffic manager (``python -m utm.fleet.manager``) and waits until it listens;
+2. picks the run epoch (scenario t = 0) a moment ahead, so every agent has started before it,
+   and starts one agent process per UAV (``python -m agents.agent``), each told the scenario,
+   its index, the epoch, the speed-up and the injected loss and delay;
+3. watches: the manager's status messages (over its own Zenoh client session) for progress,
+   the agent processes for exits, and the clock for faults to inject and for the time limit;
+   a manager that dies is restarted on the same log (after the planned outage, if the death was
+   an injected fault), so the agents reconnect to it by themselves;
+4. when every agent has exited (completed, stopped or lost) or the time limit has passed, stops
+   every process it started (SIGTERM, then SIGKILL after a grace period; the same on Ctrl-C or
+   SIGTERM to the runner), writes ``run.json`` and turns the log into the report
+   (:func:`utm.fleet.logreport.write_log_report`).
+
+Processes are spawned, never forked (Zenoh's threads do not survive a fork); the runner opens
+its own Zenoh session only after the manager is up and closes it before it returns.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import math
+import os
+import re
+import signal
+import socket
+import threading
+import time
+from collections.abc import Callable, Iterator, Sequence
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from types import FrameType
+from typing import Any
+
+import zenoh
+
+from utm.errors import FleetError
+from utm.fleet import processes, protocol
+from utm.fleet.logreport import LOG_FILE, RUN_FILE, write_log_report
+from utm.fleet.processes import Child
+from utm.fleet.protocol import Status
+from utm.fleet.zenoh_config import DEFAULT_ENDPOINT, session_config
+from utm.scenario import Scenario, load_scenario
+
+MANAGER_READY_TIMEOUT = 20.0
+"""Wall seconds the manager gets to start listening."""
+
+IMPORT_S = 1.0
+"""CPU seconds an agent process takes to start (Python, NumPy, SciPy, Shapely and Zenoh
+imports, the scenario loaded): measured 0.7 s user + 0.2 s system here."""
+
+POLL = 0.05
+"""Wall seconds between checks of the processes and the faults."""
+
+
+@dataclass(frozen=True, slots=True)
+class Fault:
+    """A fault to inject, at scenario time ``at`` (s).
+
+    ``kill-agent:UAV@T``: SIGKILL the agent of UAV (its name, or its 0-based index) at T.
+    ``kill-manager@T:D``: SIGKILL the manager at T and start it again D scenario seconds later.
+    """
+
+    kind: str
+    at: float
+    uav: str | None = None
+    down: float = 0.0
+
+    @classmethod
+    def parse(cls, text: str) -> Fault:
+        """Parse the command-line form (above); FleetError if malformed."""
+        m = re.fullmatch(r"kill-agent:([A-Za-z0-9_.\-]+)@([0-9.eE+]+)", text.strip())
+        if m:
+            return cls("kill-agent", _number(m.group(2), text), uav=m.group(1))
+        m = re.fullmatch(r"kill-manager@([0-9.eE+]+)(?::([0-9.eE+]+))?", text.strip())
+        if m:
+            down = _number(m.group(2), text) if m.group(2) else 0.0
+            return cls("kill-manager", _number(m.group(1), text), down=down)
+        raise FleetError(
+            f"malformed fault {text!r}: use kill-agent:UAV@T or kill-manager@T:DOWN "
+            "(T and DOWN in scenario seconds)"
+        )
+
+
+def _number(text: str, whole: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise FleetError(f"malformed fault {whole!r}: {text!r} is not a number") from None
+    if not (math.isfinite(value) and value >= 0):
+        raise FleetError(f"malformed fault {whole!r}: times must be >= 0")
+    return value
+
+
+@dataclass(frozen=True)
+class RunOptions:
+    """What ``utm run`` is asked to do.
+
+    Attributes
+    ----------
+    scenario : Path
+    out : Path
+        Report directory (created): ``metrics.json``, ``fleet.sqlite``, ``run.json``,
+        ``trajectories.npz``, ``routes.json``, figures, ``logs/`` (one file per process).
+    speedup : float
+        K: scenario seconds per wall second.
+    listen : str
+        The manager's Zenoh endpoint.
+    drop_rate : float
+        Fraction of received neighbour states every agent drops (0..1).
+    delay_ms : float
+        Delay every agent adds to received neighbour states, ms of scenario time.
+    faults : tuple of Fault
+    time_limit : float or None
+        Scenario seconds (default: the scenario's).
+    fleet : str
+        Fleet name (key prefix).
+    figures : bool
+        Draw the figures.
+    grace : float
+        Wall seconds a process gets after SIGTERM.
+    """
+
+    scenario: Path
+    out: Path
+    speedup: float = 1.0
+    listen: str = DEFAULT_ENDPOINT
+    drop_rate: float = 0.0
+    delay_ms: float = 0.0
+    faults: tuple[Fault, ...] = ()
+    time_limit: float | None = None
+    fleet: str = "utm"
+    figures: bool = True
+    grace: float = processes.DEFAULT_GRACE
+
+
+@dataclass
+class Progress:
+    """What the runner shows while it runs (passed to the progress callback)."""
+
+    t: float
+    t_limit: float
+    n_uav: int
+    agents_running: int
+    status: Status | None = None
+    notes: list[str] = field(default_factory=list)
+
+
+@dataclass
+class RunResult:
+    """The outcome of a run: the metrics written and where."""
+
+    metrics: dict[str, Any]
+    out: Path
+    wall_s: float
+
+
+def check_endpoint_free(endpoint: str) -> None:
+    """Raise FleetError if a TCP endpoint's port is already taken on its host.
+
+    Checked before any process starts, so a port in use costs nothing to clean up; the manager
+    checks again when it listens (another program may take the port in between).
+    """
+    m = re.fullmatch(r"tcp/([^:/]+|\[[0-9a-fA-F:]+\]):(\d+)", endpoint)
+    if m is None:
+        raise FleetError(
+            f"unsupported endpoint {endpoint!r}: use tcp/HOST:PORT, e.g. {DEFAULT_ENDPOINT}"
+        )
+    host, port = m.group(1).strip("[]"), int(m.group(2))
+    family = socket.AF_INET6 if ":" in host else socket.AF_INET
+    with socket.socket(family, socket.SOCK_STREAM) as s:
+        try:
+            s.bind((host, port))
+        except OSError as error:
+            reason = "port in use" if error.errno == 98 else (error.strerror or str(error))
+            raise FleetError(f"cannot listen on {endpoint}: {reason}") from None
+
+
+def startup_margin(n_agents: int) -> float:
+    """Wall seconds from now to the epoch: enough for the manager and ``n_agents`` agents to
+    start on this machine's cores under its current load (agents late anyway start late, and
+    the report says by how much: ``late_start_max_s``)."""
+    cores = max(1, os.cpu_count() or 1)
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else 0.0
+    return 1.0 + IMPORT_S * (1.0 + n_agents / cores) * (1.0 + load / cores)
+
+
+class FleetRun:
+    """One ``utm run`` (see the module docstring).
+
+    Parameters
+    ----------
+    options : RunOptions
+    progress : callable, optional
+        Called about ten times a second with a :class:`Progress`.
+    """
+
+    def __init__(
+        self, options: RunOptions, progress: Callable[[Progress], None] | None = None
+    ) -> None:
+        if not options.speedup > 0:
+            raise FleetError(f"--speedup must be positive, got {options.speedup}")
+        if not 0.0 <= options.drop_rate <= 1.0:
+            raise FleetError(f"--drop-rate must be in [0, 1], got {options.drop_rate}")
+        if not options.delay_ms >= 0:
+            raise FleetError(f"--delay-ms must be >= 0, got {options.delay_ms}")
+        protocol.check_name(options.fleet, "fleet name")
+        self.options = options
+        self.progress = progress
+        self.scenario: Scenario = load_scenario(options.scenario)
+        self.t_limit = (
+            options.time_limit if options.time_limit is not None else self.scenario.time_limit
+        )
+        names = [u.name for u in self.scenario.uavs]
+        for fault in options.faults:
+            uav = fault.uav
+            if (
+                uav is not None
+                and uav not in names
+                and not (uav.isdigit() and int(uav) < len(names))
+            ):
+                raise FleetError(
+                    f"fault {fault.kind}: no UAV {fault.uav!r} in the scenario "
+                    f"(names {names[0]}..{names[-1]}, or indices 0..{len(names) - 1})"
+                )
+        self.out = options.out
+        self.logs = self.out / "logs"
+        self.manager: Child | None = None
+        self.agents: dict[str, Child] = {}
+        self.epoch = 0.0
+        self.applied: list[dict[str, Any]] = []
+        self._status: Status | None = None
+        self._interrupted = threading.Event()
+
+    # ------------------------------------------------------------------ public
+    def run(self) -> RunResult:
+        """Run the fleet and write the report; KeyboardInterrupt after cleaning up if
+        interrupted (Ctrl-C, SIGTERM).
+
+        Raises
+        ------
+        FleetError
+            Port in use, manager or agents failed to start, output not writable.
+        """
+        check_endpoint_free(self.options.listen)
+        self._prepare_out()
+        began = time.time()
+        with self._signals():
+            try:
+                self._start_manager()
+                with self._watch() as _session:
+                    self._start_agents()
+                    self._supervise()
+            finally:
+                codes = processes.stop(self._children(), grace=self.options.grace)
+                self._write_run_file(codes, began)
+        metrics = write_log_report(self.out, figures=self.options.figures)
+        if self._interrupted.is_set():
+            raise KeyboardInterrupt
+        return RunResult(metrics=metrics, out=self.out, wall_s=time.time() - began)
+
+    def scenario_time(self) -> float:
+        """Scenario time now, s."""
+        return (time.time() - self.epoch) * self.options.speedup
+
+    # ------------------------------------------------------------------ steps
+    def _prepare_out(self) -> None:
+        try:
+            self.logs.mkdir(parents=True, exist_ok=True)
+            for name in (LOG_FILE, LOG_FILE + "-wal", LOG_FILE + "-shm", RUN_FILE):
+                (self.out / name).unlink(missing_ok=True)  # a new run, a new log
+        except OSError as error:
+            raise FleetError(f"cannot write the report to {self.out}: {error}") from error
+
+    def _manager_args(self) -> list[str]:
+        o = self.options
+        return [
+            str(o.scenario),
+            "--log", str(self.out / LOG_FILE),
+            "--listen", o.listen,
+            "--fleet", o.fleet,
+            "--epoch", repr(self.epoch),
+            "--speedup", repr(o.speedup),
+            "--ready-file", str(self.out / "manager.ready"),
+        ]  # fmt: skip
+
+    def _start_manager(self) -> None:
+        # The epoch is fixed now, before the manager starts, so that its scenario times and
+        # the agents' agree; it lies far enough ahead for every agent to be up by then.
+        self.epoch = time.time() + startup_margin(self.scenario.n_uav)
+        ready = self.out / "manager.ready"
+        ready.unlink(missing_ok=True)
+        child = processes.spawn(
+            "manager", "utm.fleet.manager", self._manager_args(), log=self.logs / "manager.log"
+        )
+        self.manager = child
+        deadline = time.monotonic() + MANAGER_READY_TIMEOUT
+        while not ready.exists():
+            if not child.alive():
+                raise FleetError(f"the manager did not start:\n{_errors(child)}")
+            if time.monotonic() > deadline:
+                raise FleetError(f"the manager did not listen within {MANAGER_READY_TIMEOUT} s")
+            time.sleep(0.02)
+        ready.unlink(missing_ok=True)
+
+    def _start_agents(self) -> None:
+        o = self.options
+        common = [
+            "--fleet", o.fleet,
+            "--connect", o.listen,
+            "--scenario", str(o.scenario),
+            "--epoch", repr(self.epoch),
+            "--speedup", repr(o.speedup),
+            "--drop-rate", repr(o.drop_rate),
+            "--delay-ms", repr(o.delay_ms),
+            "--time-limit", repr(self.t_limit),
+        ]  # fmt: skip
+        for i, uav in enumerate(self.scenario.uavs):
+            args = [uav.name, "--index", str(i), "--seed", str(i), *common]
+            self.agents[uav.name] = processes.spawn(
+                f"agent {uav.name}", "agents.agent", args, log=self.logs / f"{uav.name}.log"
+            )
+        if time.time() > self.epoch:
+            self._note(f"agents started {time.time() - self.epoch:.1f} s after the epoch")
+
+    def _supervise(self) -> None:
+        o = self.options
+        pending = sorted(o.faults, key=lambda f: f.at)
+        restart_at: float | None = None
+        deadline = self.epoch + self.t_limit / o.speedup + 2.0 * o.grace
+        while not self._interrupted.is_set():
+            now = time.time()
+            t = self.scenario_time()
+            while pending and t >= pending[0].at:
+                fault = pending.pop(0)
+                restart_at = self._inject(fault, now) or restart_at
+            manager = self.manager
+            if manager is not None and not manager.alive() and restart_at is None:
+                code = manager.popen.returncode
+                self._note(f"the manager exited ({code}); restarting it")
+                restart_at = now
+            if restart_at is not None and now >= restart_at:
+                self._restart_manager()
+                restart_at = None
+            running = sum(1 for a in self.agents.values() if a.alive())
+            if self.progress is not None:
+                self.progress(Progress(t, self.t_limit, self.scenario.n_uav, running, self._status))
+            if running == 0:
+                return
+            if now > deadline:
+                self._note("time limit passed: stopping the agents still flying")
+                return
+            time.sleep(POLL)
+
+    def _inject(self, fault: Fault, now: float) -> float | None:
+        """Apply one fault; the wall time to restart the manager at, if it killed it."""
+        record: dict[str, Any] = {**asdict(fault), "wall": now, "t_s": self.scenario_time()}
+        self.applied.append(record)
+        if fault.kind == "kill-agent":
+            assert fault.uav is not None
+            name = fault.uav
+            if name not in self.agents:
+                name = self.scenario.uavs[int(name)].name
+            record["uav"] = name
+            processes.kill(self.agents[name])
+            self._note(f"fault: killed agent {name} at t = {record['t_s']:.2f} s")
+            return None
+        if self.manager is not None:
+            processes.kill(self.manager)
+        self._note(f"fault: killed the manager at t = {record['t_s']:.2f} s")
+        return now + fault.down / self.options.speedup
+
+    def _restart_manager(self) -> None:
+        old = self.manager
+        if old is not None:
+            processes.stop([old], grace=0.0)
+        ready = self.out / "manager.ready"
+        ready.unlink(missing_ok=True)
+        self.manager = processes.spawn(
+            "manager", "utm.fleet.manager", self._manager_args(), log=self.logs / "manager.log"
+        )
+        self.applied.append({"kind": "manager-restarted", "wall": time.time(),
+                             "t_s": self.scenario_time()})  # fmt: skip
+        deadline = time.monotonic() + MANAGER_READY_TIMEOUT
+        while not ready.exists():
+            if not self.manager.alive():
+                raise FleetError(f"the manager did not restart:\n{_errors(self.manager)}")
+            if time.monotonic() > deadline:
+                raise FleetError("the restarted manager did not listen in time")
+            time.sleep(0.02)
+        ready.unlink(missing_ok=True)
+
+    def _write_run_file(self, codes: dict[str, int], began: float) -> None:
+        ended = time.time()
+        o = self.options
+        document = {
+            "scenario": str(o.scenario.resolve()),
+            "speedup": o.speedup,
+            "listen": o.listen,
+            "fleet": o.fleet,
+            "drop_rate": o.drop_rate,
+            "delay_ms": o.delay_ms,
+            "time_limit_s": self.t_limit,
+            "epoch_wall": self.epoch,
+            "wall_s": ended - began,
+            "t_end_s": max(0.0, min(self.t_limit, (ended - self.epoch) * o.speedup)),
+            "faults": self.applied,
+            "agent_exit_codes": {
+                name.removeprefix("agent "): code
+                for name, code in codes.items()
+                if name != "manager"
+            },
+            "manager_exit_code": codes.get("manager"),
+            "interrupted": self._interrupted.is_set(),
+        }
+        try:
+            (self.out / RUN_FILE).write_text(json.dumps(document, indent=2) + "\n")
+        except OSError as error:
+            raise FleetError(f"cannot write {self.out / RUN_FILE}: {error}") from error
+
+    # ------------------------------------------------------------------ helpers
+    def _children(self) -> list[Child]:
+        # Agents first, so the manager still logs their last events; the manager last.
+        return [*self.agents.values(), *([self.manager] if self.manager is not None else [])]
+
+    def _note(self, text: str) -> None:
+        if self.progress is not None:
+            self.progress(
+                Progress(self.scenario_time(), self.t_limit, self.scenario.n_uav,
+                         sum(1 for a in self.agents.values() if a.alive()), self._status,
+                         notes=[text])
+            )  # fmt: skip
+
+    @contextlib.contextmanager
+    def _watch(self) -> Iterator[zenoh.Session]:
+        """A client session subscribed to the manager's status (reconnects by itself)."""
+        conf = session_config("client", connect=[self.options.listen])
+        try:
+            session = zenoh.open(conf)
+        except zenoh.ZError as error:
+            raise FleetError(f"cannot connect to the manager at {self.options.listen}") from error
+        try:
+            session.declare_subscriber(protocol.status_key(self.options.fleet), self._on_status)
+            yield session
+        finally:
+            session.close()
+
+    def _on_status(self, sample: zenoh.Sample) -> None:
+        with contextlib.suppress(FleetError):
+            self._status = Status.decode(sample.payload.to_bytes())
+
+    @contextlib.contextmanager
+    def _signals(self) -> Iterator[None]:
+        """SIGTERM stops the run like Ctrl-C does: processes stopped, report written."""
+        if threading.current_thread() is not threading.main_thread():
+            yield
+            return
+
+        def on_signal(_signum: int, _frame: FrameType | None) -> None:
+            self._interrupted.set()
+
+        previous = {s: signal.getsignal(s) for s in (signal.SIGTERM, signal.SIGINT)}
+        for s in previous:
+            signal.signal(s, on_signal)
+        try:
+            yield
+        finally:
+            for s, handler in previous.items():
+                signal.signal(s, handler)
+
+
+def _errors(child: Child) -> str:
+    """The error lines of a child's log (its last lines if none look like errors)."""
+    text = child.tail(40)
+    errors = [line for line in text.splitlines() if line.startswith("error")]
+    return "\n".join(errors) if errors else text
+
+
+def run_fleet(options: RunOptions, progress: Callable[[Progress], None] | None = None) -> RunResult:
+    """Run a fleet (see :class:`FleetRun`)."""
+    return FleetRun(options, progress).run()
+
+
+__all__ = ["Fault", "FleetRun", "Progress", "RunOptions", "RunResult", "run_fleet"]
+
+
+def parse_faults(texts: Sequence[str]) -> tuple[Fault, ...]:
+    """Parse ``--fault`` options."""
+    return tuple(Fault.parse(t) for t in texts)
