@@ -192,3 +192,15 @@ def test_three_tubes_is_a_clockwise_loop_in_the_lab() -> None:
     assert x1 - x0 <= 6.0 and y1 - y0 <= 5.0  # a 6 m x 5 m motion-capture room
     # r_t > 2 r_a for two lanes with r_a = 0.4 m (SPEC section 1).
     assert all(t.half_width > 2 * 0.4 for t in lap)
+
+
+def test_documented_example_is_valid() -> None:
+    doc = (ROOT / "docs" / "airspace-format.md").read_text(encoding="utf-8")
+    example = doc.split("```yaml\n", 1)[1].split("```", 1)[0]
+    a = parse_airspace(example, "harbour.yaml")
+    assert a.name == "harbour"
+    assert a.airways["out2"] == ("out2.1", "out2.2", "out2.3")
+    assert a.tube("back").half_width == 15.0 and a.tube("out1").half_width == 20.0
+    assert a.tube("out2.2").max_speed == 6.0
+    assert [t.id for t in route(a, "gate", "pier2")] == ["out1", "out2.1", "out2.2", "out2.3"]
+    assert [t.id for t in route(a, "gate", "gate")][-1] == "back"
