@@ -6,6 +6,7 @@ Every value type is an immutable, hashable ``@dataclass(frozen=True, slots=True)
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -89,9 +90,7 @@ class Tube:
     @property
     def polygon(self) -> shapely.Polygon:
         """The band as a Shapely rectangle: 0 <= x <= L and |y| <= r_t in the tube frame."""
-        s, e = np.asarray(self.start, dtype=float), np.asarray(self.end, dtype=float)
-        w = self.half_width * self.normal
-        return shapely.Polygon([s - w, e - w, e + w, s + w])
+        return _band(self)
 
     def frame(self, points: ArrayLike) -> NDArray[np.float64]:
         """Tube-frame coordinates of points (SPEC section 4).
@@ -123,6 +122,14 @@ class Tube:
         xy = self.frame(points)
         x, y = xy[..., 0], xy[..., 1]
         return (x >= 0.0) & (x <= self.length) & (np.abs(y) <= self.half_width)
+
+
+@functools.lru_cache(maxsize=4096)
+def _band(tube: Tube) -> shapely.Polygon:
+    # Cached per (immutable, hashable) tube: placement and drawing ask for it repeatedly.
+    s, e = np.asarray(tube.start, dtype=float), np.asarray(tube.end, dtype=float)
+    w = tube.half_width * tube.normal
+    return shapely.Polygon([s - w, e - w, e + w, s + w])
 
 
 class Airspace:
