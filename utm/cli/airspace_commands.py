@@ -40,7 +40,8 @@ def validate(
         except AirspaceError as e:
             problems += e.problems
             continue
-        out.print(f"ok: {path} ({a.name}: {len(a.nodes)} nodes, {len(a.tubes)} tubes)")
+        summary = f"ok: {path} ({a.name}: {len(a.nodes)} nodes, {len(a.tubes)} tubes)"
+        out.print(summary, markup=False, highlight=False, soft_wrap=True)
     if problems:
         raise AirspaceError(problems)
 
@@ -58,7 +59,7 @@ def show(
 ) -> None:
     """Draw an airspace: tubes as bands with their direction, nodes labelled, a scale."""
     written = save_airspace_figure(load_airspace(airspace), out_file)
-    out.print(f"wrote {written}")
+    out.print(f"wrote {written}", markup=False, highlight=False, soft_wrap=True)
 
 
 @app.command()
