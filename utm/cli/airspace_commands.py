@@ -9,6 +9,7 @@ from typing import Annotated
 
 import typer
 from rich.table import Table
+from rich.text import Text
 
 from utm.airspace import load_airspace
 from utm.cli.app import app, out, report_errors
@@ -81,7 +82,7 @@ def route(
     if as_json:
         typer.echo(json.dumps(summary))
         return
-    table = Table(title=f"Route {origin} -> {destination} in {airspace}")
+    table = Table(title=Text(f"Route {origin} -> {destination} in {airspace}"))
     for column in ("#", "tube", "from", "to", "length (m)", "max speed (m/s)", "min time (s)"):
         table.add_column(column, justify="right" if "(" in column or column == "#" else "left")
     for i, tube in enumerate(tubes, start=1):
