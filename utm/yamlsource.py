@@ -4,12 +4,18 @@ Any input file of utm (airspaces, scenarios) is read the same way::
 
     doc = yamlsource.read(path)                      # never raises on bad content
     top = doc.mapping(required={"nodes"}, optional={"name"})
-    if top is not None:
+    if top is not None and "nodes" in top:           # a missing key is already a Problem
         for item in top["nodes"].as_list() or []:    # item.place == "nodes[0]", ...
             node = item.as_mapping(required={"id", "x", "y"})
-            if node is not None:
+            if node is not None and "x" in node:
                 x = node["x"].as_float()             # None (and a Problem) if not a number
     doc.raise_if_problems(AirspaceError)             # every Problem at once, in file order
+
+The pieces: :func:`read` / :func:`parse` give a :class:`Document`; :meth:`Document.mapping`
+and :meth:`Item.as_mapping` check keys and give :class:`Fields` (a mapping of key to
+:class:`Item`); ``Item.as_list``, ``as_str``, ``as_float``, ``as_int``, ``as_bool`` check one
+value; :meth:`Item.problem` records a problem of the caller's own (a cross-reference, a
+geometric check) at that item's place and line; :func:`did_you_mean` words the hint.
 
 The text is composed with PyYAML into its node graph, not constructed into Python objects,
 so every key and value keeps its line and column, and nothing but plain scalars (strings,
@@ -79,7 +85,7 @@ class Document:
             ordered = sorted(
                 self.problems, key=lambda p: (p.line is None, p.line or 0, p.column or 0)
             )
-            raise error(ordered)
+            raise error(list(dict.fromkeys(ordered)))  # a value checked twice: said once
 
 
 @dataclass(frozen=True)
