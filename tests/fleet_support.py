@@ -41,11 +41,15 @@ UAVS = [
 ]
 
 
-def write_scenario(directory: Path, n_uav: int = 3, time_limit: float = 120.0) -> Path:
-    """Write the small two-leg scenario (and its airspace) into ``directory``; its path."""
+def write_scenario(
+    directory: Path, uavs: tuple[int, ...] = (0, 1, 2), time_limit: float = 120.0
+) -> Path:
+    """Write the small two-leg scenario with the UAVS picked by index (and its airspace)
+    into ``directory``; its path. The default three take about 52 s of scenario time."""
     (directory / "line.yaml").write_text(AIRSPACE)
     path = directory / "small.yaml"
-    path.write_text(SCENARIO.format(time_limit=time_limit, uavs="\n".join(UAVS[:n_uav])))
+    chosen = "\n".join(UAVS[i] for i in uavs)
+    path.write_text(SCENARIO.format(time_limit=time_limit, uavs=chosen))
     return path
 
 
@@ -69,6 +73,6 @@ def wait_no_descendants(timeout: float = 5.0) -> list[int]:
 def plain_client_config(port: int) -> str:
     """JSON5 of a plain Zenoh client session to 127.0.0.1:port, multicast scouting off."""
     return (
-        '{mode: "client", connect: {endpoints: ["tcp/127.0.0.1:%d"]},'
-        " scouting: {multicast: {enabled: false}, delay: 0}}" % port
+        f'{{mode: "client", connect: {{endpoints: ["tcp/127.0.0.1:{port}"]}},'
+        " scouting: {multicast: {enabled: false}, delay: 0}}"
     )

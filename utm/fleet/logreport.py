@@ -3,7 +3,8 @@
 ``utm report DIR`` and the end of ``utm run`` go through :func:`write_log_report`:
 
 1. read every state and event of ``DIR/fleet.sqlite`` (:mod:`utm.fleet.recorder`);
-2. build :class:`~utm.report.trajectories.Trajectories` frames at the scenario's record period:
+2. build :class:`~utm.report.trajectories.Trajectories` frames at the control period (the rate
+   at which agents publish, and at which ``utm sim`` accumulates its metrics):
    at frame time t_k each UAV shows its latest state with t <= t_k, brought to t_k along its
    velocity (states arrive up to a control period apart; the shift is at most that), and counts
    as flying only if that state is at most :data:`MAX_STATE_AGE_PERIODS` control periods old,
@@ -89,7 +90,7 @@ def frames(
             completed_at[i] = min(completed_at[i], e.t)
     last_t = max([s.t for s in states] + [c for c in completed_at if np.isfinite(c)], default=0.0)
     end = last_t if t_end is None else t_end
-    step = scenario.record_period
+    step = h
     t = np.arange(0.0, end + 0.5 * step, step)
     if t.size == 0 or t[-1] < end:
         t = np.append(t, end)
