@@ -57,6 +57,7 @@ class _Airway:
 
     item: Item
     id: str | None
+    id_item: Item | None
     from_node: str | None
     to_node: str | None
     half_width: float | None
@@ -118,9 +119,8 @@ def _build(doc: Document, stem: str) -> Airspace:
             continue
         if airway.id in tube_items:
             first = tube_items[airway.id].line
-            Item(doc, airway.item.node, airway.item.place + ".id").problem(
-                f"duplicate tube id {airway.id!r} (first given on line {first})"
-            )
+            where = airway.id_item or airway.item
+            where.problem(f"duplicate tube id {airway.id!r} (first given on line {first})")
             continue
         tube_items[airway.id] = airway.item
         parts = _parts(airway, nodes)
@@ -272,7 +272,8 @@ def _airway(
             point_fields = point_item.as_mapping(optional=POINT_KEYS)
             point = None if point_fields is None else _point(point_fields, origin, origin_given)
             waypoints.append((point_item, point))
-    return _Airway(item, _id(fields), ends[0], ends[1], half_width, max_speed, waypoints)
+    id_item = fields.get("id")
+    return _Airway(item, _id(fields), id_item, ends[0], ends[1], half_width, max_speed, waypoints)
 
 
 def _parts(airway: _Airway, nodes: dict[str, Node]) -> list[tuple[Tube, Item, str]] | None:
