@@ -86,25 +86,33 @@ def draw_airspace(airspace: Airspace, ax: Axes | None = None) -> Figure:
                 fontsize=9,
                 fontweight="bold",
             )
-    margin = 0.05 * span
+    margin = 0.1 * span  # room for labels at the edge and for the scale bar
     ax.set_xlim(x0 - margin, x1 + margin)
     ax.set_ylim(y0 - margin, y1 + margin)
     ax.set_aspect("equal")
     ax.set_xlabel("x, east (m)")
     ax.set_ylabel("y, north (m)")
-    ax.set_title(f"{airspace.name}: {len(airspace.nodes)} nodes, {len(airspace.tubes)} tubes")
-    length = nice_length(span)
-    ax.add_artist(
-        AnchoredSizeBar(
-            ax.transData,
-            length,
-            f"{length:g} m",
-            "lower right",
-            frameon=False,
-            size_vertical=span / 200,
-        )
+    ax.set_title(
+        f"{airspace.name}: {_count(len(airspace.nodes), 'node')}, "
+        f"{_count(len(airspace.tubes), 'tube')}"
     )
+    length = nice_length(span)
+    scale = AnchoredSizeBar(
+        ax.transData,
+        length,
+        f"{length:g} m",
+        "lower right",
+        frameon=True,
+        size_vertical=span / 200,
+        borderpad=0.5,
+    )
+    scale.patch.set_alpha(0.8)
+    ax.add_artist(scale)
     return fig
+
+
+def _count(n: int, word: str) -> str:
+    return f"{n} {word}{'' if n == 1 else 's'}"
 
 
 def save_airspace_figure(airspace: Airspace, path: str | Path, dpi: int = 150) -> Path:
