@@ -32,7 +32,7 @@ FLEET_KEYS = {"lost_uavs", "n_lost", "outages", "n_outages", "drop_rate", "delay
 
 def _run(args: list[str]) -> tuple[int, str]:
     result = runner.invoke(app, args)
-    return result.exit_code, result.output
+    return result.exit_code, " ".join(result.output.split())  # undo Rich's line wrapping
 
 
 def test_run_completes_and_writes_the_simulators_keys(tmp_path: Path) -> None:
