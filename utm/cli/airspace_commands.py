@@ -41,7 +41,11 @@ def validate(
         except AirspaceError as e:
             problems += e.problems
             continue
-        summary = f"ok: {path} ({a.name}: {len(a.nodes)} nodes, {len(a.tubes)} tubes)"
+        nodes, tubes = len(a.nodes), len(a.tubes)
+        summary = (
+            f"ok: {path} ({a.name}: {nodes} node{'s' * (nodes != 1)}, "
+            f"{tubes} tube{'s' * (tubes != 1)})"
+        )
         out.print(summary, markup=False, highlight=False, soft_wrap=True)
     if problems:
         raise AirspaceError(problems)
