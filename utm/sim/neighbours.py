@@ -31,7 +31,9 @@ def neighbour_pairs(
     if len(xi) < 2:
         empty = np.empty(0, dtype=np.intp)
         return empty, empty
-    pairs = cKDTree(xi).query_pairs(r_avoid, output_type="ndarray")
+    # An unbalanced, uncompacted tree builds faster; it is rebuilt every step anyway.
+    tree = cKDTree(xi, balanced_tree=False, compact_nodes=False)
+    pairs = tree.query_pairs(r_avoid, output_type="ndarray")
     a, b = pairs[:, 0], pairs[:, 1]
     if np.isfinite(r_d):
         gap = p[a] - p[b]
