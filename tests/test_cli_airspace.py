@@ -167,11 +167,6 @@ def test_show_unknown_format_exits_1(tmp_path: Path) -> None:
     assert "Traceback" not in result.output
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="utm/cli/app.py prints problems with Rich markup unescaped (lead's file): a key "
-    "like '[/x]' raises MarkupError; fix: rich.markup.escape(str(problem))",
-)
 def test_user_text_in_a_problem_is_not_rich_markup(tmp_path: Path) -> None:
     path = tmp_path / "markup.yaml"
     path.write_text('nodes: []\ntubes: []\n"[/x]": 1\n', encoding="utf-8")

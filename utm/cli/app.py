@@ -12,12 +12,13 @@ from typing import ParamSpec, TypeVar
 
 import typer
 from rich.console import Console
+from rich.markup import escape
 
 from utm.errors import InputError, UTMError
 
 app = typer.Typer(
     name="utm",
-    help="UAV traffic manager: virtual-tube airspaces, routing, fast-time simulation and Zenoh agents.",
+    help="UAV traffic manager: virtual tubes, routing, fast-time simulation, Zenoh agents.",
     no_args_is_help=True,
     add_completion=False,
     pretty_exceptions_enable=False,
@@ -41,12 +42,14 @@ def report_errors(command: Callable[P, R]) -> Callable[P, R]:
             return command(*args, **kwargs)
         except InputError as e:
             for problem in e.problems:
-                err.print(f"[red]error:[/red] {problem}", markup=True, highlight=False)
+                err.print(
+                    f"[red]error:[/red] {escape(str(problem))}", highlight=False, soft_wrap=True
+                )
             n = len(e.problems)
-            err.print(f"{n} problem{'s' if n != 1 else ''} found", highlight=False)
+            err.print(f"{n} problem{'s' if n != 1 else ''} found", highlight=False, soft_wrap=True)
             raise typer.Exit(EXIT_INVALID) from None
         except UTMError as e:
-            err.print(f"[red]error:[/red] {e}", markup=True, highlight=False)
+            err.print(f"[red]error:[/red] {escape(str(e))}", highlight=False, soft_wrap=True)
             raise typer.Exit(EXIT_INVALID) from None
         except KeyboardInterrupt:
             err.print("interrupted")
