@@ -141,3 +141,17 @@ def test_airspace_problems_are_passed_on(tmp_path: Path) -> None:
     text = str(info.value)
     assert "a.yaml:4:1: bogus: unknown key 'bogus'" in text
     assert "s.yaml:1:11: airspace: the airspace 'a.yaml' has" in text
+
+
+def test_the_documented_example_loads(tmp_path: Path) -> None:
+    doc = (ROOT / "docs" / "scenario-format.md").read_text()
+    example = doc.split("```yaml\n", 1)[1].split("```", 1)[0]
+    example = example.replace("../airspaces/", f"{ROOT / 'airspaces'}/")
+    f = tmp_path / "example.yaml"
+    f.write_text(example)
+    sc = load_scenario(f)
+    assert sc.n_uav == 22 and sc.seed == 42 and sc.r_d == 30
+    od = [sc.airspace.tube(t) for t in sc.uavs[1].route]
+    assert od[0].from_node == "b1" and od[-1].to_node == "d4"
+    assert all(len(u.route) == 8 for u in sc.uavs[2:])
+    assert simulate(sc, max_steps=5).metrics["steps"] == 5
