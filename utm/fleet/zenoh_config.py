@@ -85,7 +85,12 @@ def session_config(
     document = {
         "mode": mode,
         "listen": {"endpoints": list(listen)},
-        "connect": {"endpoints": list(connect)},
+        "connect": {
+            "endpoints": list(connect),
+            # Zenoh's default retry backs off 1, 2, 4 s: after a manager restart, agents would
+            # stay cut off from it for seconds. Retry every 0.1 to 0.25 s instead.
+            "retry": {"period_init_ms": 100, "period_max_ms": 250, "period_increase_factor": 1.5},
+        },
         "scouting": {
             # Scouting delay 0: otherwise open() waits 0.5 s for scouting answers.
             "delay": 0,
