@@ -168,31 +168,31 @@ def outages(meta: Mapping[str, Any], events: list[EventRow]) -> list[dict[str, f
 def state_gaps(
     scenario: Scenario,
     states: list[StateRow],
-    events: list[EventRow],
     spans: list[dict[str, float]],
 ) -> dict[str, Any]:
-    """How many states each UAV's stream lacks, in and out of the outages.
+    """How many states each UAV's stream lacks, because of the outages and otherwise.
 
     Every agent numbers its states (``seq`` +1 per control period), so a hole in the logged
-    sequence numbers is a state the manager never logged. Returns the counts, and the longest
-    hole outside the outages in scenario seconds.
+    sequence numbers is a state the manager never logged. A hole that overlaps an outage is
+    the outage's (it includes the agents' reconnection to the restarted manager, measured as
+    ``reconnect_max_s``: from the restart to the first state heard again); any other hole is
+    a loss the log should not have.
     """
     by_uav: dict[str, list[StateRow]] = defaultdict(list)
     for s in states:
         by_uav[s.uav].append(s)
-    missing_in, missing_out, longest_out = 0, 0, 0.0
+    missing_in, missing_out, longest_out, reconnect = 0, 0, 0.0, 0.0
+    h = scenario.period
     for rows in by_uav.values():
         rows.sort(key=lambda r: r.seq)
         for a, b in itertools.pairwise(rows):
             hole = b.seq - a.seq - 1
             if hole <= 0:
                 continue
-            inside = any(
-                o["from_t_s"] - 2 * scenario.period <= a.t and b.t <= o["to_t_s"] + 2.0
-                for o in spans
-            )
-            if inside:
+            spanned = [o for o in spans if a.t <= o["to_t_s"] and b.t >= o["from_t_s"] - h]
+            if spanned:
                 missing_in += hole
+                reconnect = max(reconnect, b.t - max(o["to_t_s"] for o in spanned))
             else:
                 missing_out += hole
                 longest_out = max(longest_out, b.t - a.t)
@@ -201,6 +201,7 @@ def state_gaps(
         "states_missing_in_outages": missing_in,
         "states_missing_outside_outages": missing_out,
         "longest_state_gap_outside_outages_s": longest_out,
+        "reconnect_max_s": reconnect,
     }
 
 
@@ -241,11 +242,17 @@ def fleet_metrics(
         "speedup": meta.get("speedup"),
         "drop_rate": meta.get("drop_rate", 0.0),
         "delay_ms": meta.get("delay_ms", 0.0),
-        **state_gaps(scenario, states, events, spans),
+        **state_gaps(scenario, states, spans),
     }
     if run:
         fleet["faults"] = run.get("faults", [])
         fleet["agent_exit_codes"] = run.get("agent_exit_codes", {})
+        ended = completed | set(fleet["stopped_uavs"]) | set(fleet["failed_uavs"])
+        # An agent that exited 0 by itself completed; if the log lacks its `completed` event,
+        # the event was sent while no manager listened.
+        fleet["completed_unlogged"] = sorted(
+            u for u in run.get("agents_exited_by_themselves", {}) if u not in ended
+        )
         fleet["run_wall_s"] = run.get("wall_s")
     return fleet
 

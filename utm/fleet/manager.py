@@ -324,7 +324,8 @@ def serve(
     stop: threading.Event,
     *,
     ready_file: Path | None = None,
-) -> Manager:
+    standby_file: Path | None = None,
+) -> Manager | None:
     """Run a manager until ``stop`` is set; returns it (closed) for inspection.
 
     Parameters
@@ -335,6 +336,11 @@ def serve(
     ready_file : Path, optional
         Written (with this process id) once the router listens and every declaration is
         made: a parent process waits for it.
+    standby_file : Path, optional
+        Hot standby: load everything, then wait until this file exists before opening the log
+        and listening. A runner keeps one standby so that a dead manager is replaced in a
+        fraction of a second instead of the seconds a fresh interpreter takes to start.
+        Returns None if ``stop`` is set while waiting.
 
     Raises
     ------
@@ -344,6 +350,10 @@ def serve(
         The endpoint cannot be listened on, or the log cannot be opened.
     """
     scenario = load_scenario(config.scenario)
+    if standby_file is not None:
+        while not standby_file.exists():
+            if stop.wait(0.02):
+                return None
     manager = Manager(config, scenario)
     try:
         manager.open()
@@ -364,7 +374,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--fleet", default="utm", help="fleet name (key prefix)")
     parser.add_argument("--epoch", type=float, default=None, help="Unix time of t = 0")
     parser.add_argument("--speedup", type=float, default=1.0, help="scenario s per wall s")
-    parser.add_argument("--ready-file", type=Path, default=None)
+    parser.add_argument("--ready-file", type=Path, default=None, help="written once listening")
+    parser.add_argument(
+        "--standby-file", type=Path, default=None, help="wait for this file before starting"
+    )
     args = parser.parse_args(argv)
     stop = threading.Event()
 
@@ -382,7 +395,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         speedup=args.speedup,
     )
     try:
-        serve(config, stop, ready_file=args.ready_file)
+        serve(config, stop, ready_file=args.ready_file, standby_file=args.standby_file)
     except UTMError as error:
         print(f"error: {error}", file=sys.stderr, flush=True)
         return 1

@@ -35,11 +35,14 @@ class Child:
         The process.
     log : Path or None
         File receiving its stdout and stderr, if any.
+    generation : int
+        For a process restarted several times (the manager): which start this is.
     """
 
     name: str
     popen: subprocess.Popen[bytes]
     log: Path | None = None
+    generation: int = 0
     _log_file: object = field(default=None, repr=False)
 
     @property

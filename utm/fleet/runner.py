@@ -231,9 +231,12 @@ class FleetRun:
         self.out = options.out
         self.logs = self.out / "logs"
         self.manager: Child | None = None
+        self.standby: Child | None = None
+        self._generation = 0
         self.agents: dict[str, Child] = {}
         self.epoch = 0.0
         self.applied: list[dict[str, Any]] = []
+        self.exited: dict[str, dict[str, Any]] = {}
         self._status: Status | None = None
         self._interrupted = threading.Event()
 
@@ -277,36 +280,60 @@ class FleetRun:
         except OSError as error:
             raise FleetError(f"cannot write the report to {self.out}: {error}") from error
 
-    def _manager_args(self) -> list[str]:
+    def _manager_args(self, generation: int, standby: bool) -> list[str]:
         o = self.options
-        return [
+        args = [
             str(o.scenario),
             "--log", str(self.out / LOG_FILE),
             "--listen", o.listen,
             "--fleet", o.fleet,
             "--epoch", repr(self.epoch),
             "--speedup", repr(o.speedup),
-            "--ready-file", str(self.out / "manager.ready"),
+            "--ready-file", str(self._ready_file(generation)),
         ]  # fmt: skip
+        if standby:
+            args += ["--standby-file", str(self._go_file(generation))]
+        return args
+
+    def _ready_file(self, generation: int) -> Path:
+        return self.out / f".manager-{generation}.ready"
+
+    def _go_file(self, generation: int) -> Path:
+        return self.out / f".manager-{generation}.go"
+
+    def _spawn_manager(self, standby: bool) -> Child:
+        self._generation += 1
+        g = self._generation
+        self._ready_file(g).unlink(missing_ok=True)
+        self._go_file(g).unlink(missing_ok=True)
+        child = processes.spawn(
+            f"manager-{g}",
+            "utm.fleet.manager",
+            self._manager_args(g, standby),
+            log=self.logs / "manager.log",
+        )
+        child.generation = g
+        return child
+
+    def _wait_ready(self, child: Child, what: str) -> None:
+        ready = self._ready_file(child.generation)
+        deadline = time.monotonic() + MANAGER_READY_TIMEOUT
+        while not ready.exists():
+            if not child.alive():
+                raise FleetError(f"the manager did not {what}:\n{_errors(child)}")
+            if time.monotonic() > deadline:
+                raise FleetError(f"the manager did not listen within {MANAGER_READY_TIMEOUT} s")
+            time.sleep(0.01)
+        ready.unlink(missing_ok=True)
 
     def _start_manager(self) -> None:
         # The epoch is fixed now, before the manager starts, so that its scenario times and
         # the agents' agree; it lies far enough ahead for every agent to be up by then.
         self.epoch = time.time() + startup_margin(self.scenario.n_uav)
-        ready = self.out / "manager.ready"
-        ready.unlink(missing_ok=True)
-        child = processes.spawn(
-            "manager", "utm.fleet.manager", self._manager_args(), log=self.logs / "manager.log"
-        )
-        self.manager = child
-        deadline = time.monotonic() + MANAGER_READY_TIMEOUT
-        while not ready.exists():
-            if not child.alive():
-                raise FleetError(f"the manager did not start:\n{_errors(child)}")
-            if time.monotonic() > deadline:
-                raise FleetError(f"the manager did not listen within {MANAGER_READY_TIMEOUT} s")
-            time.sleep(0.02)
-        ready.unlink(missing_ok=True)
+        self.manager = self._spawn_manager(standby=False)
+        self._wait_ready(self.manager, "start")
+        # A hot standby (imports done, scenario loaded) replaces a dead manager at once.
+        self.standby = self._spawn_manager(standby=True)
 
     def _start_agents(self) -> None:
         o = self.options
@@ -347,7 +374,10 @@ class FleetRun:
             if restart_at is not None and now >= restart_at:
                 self._restart_manager()
                 restart_at = None
-            running = sum(1 for a in self.agents.values() if a.alive())
+            for name, agent in self.agents.items():
+                if name not in self.exited and not agent.alive():
+                    self.exited[name] = {"wall": now, "t_s": t, "code": agent.popen.returncode}
+            running = len(self.agents) - len(self.exited)
             if self.progress is not None:
                 self.progress(Progress(t, self.t_limit, self.scenario.n_uav, running, self._status))
             if running == 0:
@@ -379,21 +409,19 @@ class FleetRun:
         old = self.manager
         if old is not None:
             processes.stop([old], grace=0.0)
-        ready = self.out / "manager.ready"
-        ready.unlink(missing_ok=True)
-        self.manager = processes.spawn(
-            "manager", "utm.fleet.manager", self._manager_args(), log=self.logs / "manager.log"
+        standby = self.standby
+        if standby is not None and standby.alive():
+            self._go_file(standby.generation).touch()
+            self.manager = standby
+        else:
+            self.manager = self._spawn_manager(standby=False)
+        self.standby = None
+        self._wait_ready(self.manager, "restart")
+        self.applied.append(
+            {"kind": "manager-restarted", "wall": time.time(), "t_s": self.scenario_time()}
         )
-        self.applied.append({"kind": "manager-restarted", "wall": time.time(),
-                             "t_s": self.scenario_time()})  # fmt: skip
-        deadline = time.monotonic() + MANAGER_READY_TIMEOUT
-        while not ready.exists():
-            if not self.manager.alive():
-                raise FleetError(f"the manager did not restart:\n{_errors(self.manager)}")
-            if time.monotonic() > deadline:
-                raise FleetError("the restarted manager did not listen in time")
-            time.sleep(0.02)
-        ready.unlink(missing_ok=True)
+        self._note(f"manager restarted at t = {self.scenario_time():.2f} s")
+        self.standby = self._spawn_manager(standby=True)
 
     def _write_run_file(self, codes: dict[str, int], began: float) -> None:
         ended = time.time()
@@ -413,9 +441,12 @@ class FleetRun:
             "agent_exit_codes": {
                 name.removeprefix("agent "): code
                 for name, code in codes.items()
-                if name != "manager"
+                if name.startswith("agent ")
             },
-            "manager_exit_code": codes.get("manager"),
+            "agents_exited_by_themselves": {
+                name: e for name, e in self.exited.items() if e["code"] == 0
+            },
+            "manager_exit_codes": {k: v for k, v in codes.items() if k.startswith("manager")},
             "interrupted": self._interrupted.is_set(),
         }
         try:
@@ -426,7 +457,8 @@ class FleetRun:
     # ------------------------------------------------------------------ helpers
     def _children(self) -> list[Child]:
         # Agents first, so the manager still logs their last events; the manager last.
-        return [*self.agents.values(), *([self.manager] if self.manager is not None else [])]
+        managers = [m for m in (self.manager, self.standby) if m is not None]
+        return [*self.agents.values(), *managers]
 
     def _note(self, text: str) -> None:
         if self.progress is not None:
