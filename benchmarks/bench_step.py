@@ -28,13 +28,13 @@ from pathlib import Path
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
-import numpy as np  # noqa: E402
+import numpy as np
 
-from utm.airspace import load_airspace  # noqa: E402
-from utm.control import ControlParams, fleet_commands  # noqa: E402
-from utm.control.vehicle import step as vehicle_step  # noqa: E402
-from utm.sim.neighbours import neighbour_pairs  # noqa: E402
-from utm.sim.step import control_step  # noqa: E402
+from utm.airspace import load_airspace
+from utm.control import ControlParams, fleet_commands
+from utm.control.vehicle import step as vehicle_step
+from utm.sim.neighbours import neighbour_pairs
+from utm.sim.step import control_step
 
 ROOT = Path(__file__).resolve().parent.parent
 H = 0.05
@@ -59,37 +59,37 @@ def fleet(n: int, seed: int = 0) -> State:
     p = start + x[:, None] * d + y[:, None] * nrm
     v_max = rng.uniform(8.0, V_TOP, n)
     v = rng.uniform(0.0, 1.0, n)[:, None] * v_max[:, None] * d
-    l = np.full(n, L_GAIN)
+    gain = np.full(n, L_GAIN)
     ends = np.array([t.end for t in tubes])[pick]
-    return p, v, l, v_max, start, ends, r_t
+    return p, v, gain, v_max, start, ends, r_t
 
 
 def all_pairs_step(
-    p: np.ndarray, v: np.ndarray, l: np.ndarray, v_max: np.ndarray,
+    p: np.ndarray, v: np.ndarray, gain: np.ndarray, v_max: np.ndarray,
     p_t1: np.ndarray, p_t2: np.ndarray, r_t: np.ndarray,
     params: ControlParams, r_d: float, h: float,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:  # fmt: skip
     """The same step with the neighbour search on the full N x N distance tables."""
-    xi = p + v / l[:, None]
+    xi = p + v / gain[:, None]
     dxi = np.hypot(xi[:, None, 0] - xi[None, :, 0], xi[:, None, 1] - xi[None, :, 1])
     dp = np.hypot(p[:, None, 0] - p[None, :, 0], p[:, None, 1] - p[None, :, 1])
     near = (dxi <= params.r_a + params.r_s) & (dp <= r_d)
     np.fill_diagonal(near, False)
     pair_i, pair_j = np.nonzero(near)
     v_c, area = fleet_commands(xi, v_max, p_t1, p_t2, r_t, pair_i, xi[pair_j], params, period=h)
-    p_new, v_new = vehicle_step(p, v, v_c, l, h)
+    p_new, v_new = vehicle_step(p, v, v_c, gain, h)
     return p_new, v_new, area
 
 
 def time_steps(step: Callable[..., tuple[np.ndarray, ...]], state: State, params: ControlParams,
                r_d: float, budget_s: float) -> tuple[float, float]:  # fmt: skip
     """Median and minimum wall time of one step (s), stepping the fleet forward."""
-    p, v, l, v_max, p1, p2, r_t = state
+    p, v, gain, v_max, p1, p2, r_t = state
     times = []
     t_end = time.perf_counter() + budget_s
     while len(times) < 5 or (time.perf_counter() < t_end and len(times) < 200):
         t0 = time.perf_counter()
-        p, v, _ = step(p, v, l, v_max, p1, p2, r_t, params, r_d, H)
+        p, v, _ = step(p, v, gain, v_max, p1, p2, r_t, params, r_d, H)
         times.append(time.perf_counter() - t0)
     return float(np.median(times)), float(np.min(times))
 
@@ -97,20 +97,20 @@ def time_steps(step: Callable[..., tuple[np.ndarray, ...]], state: State, params
 def peak_bytes(step: Callable[..., tuple[np.ndarray, ...]], state: State, params: ControlParams,
                r_d: float) -> int:  # fmt: skip
     """Peak memory allocated during one step (tracemalloc; NumPy reports its buffers)."""
-    p, v, l, v_max, p1, p2, r_t = state
+    p, v, gain, v_max, p1, p2, r_t = state
     tracemalloc.start()
     tracemalloc.reset_peak()
-    step(p, v, l, v_max, p1, p2, r_t, params, r_d, H)
+    step(p, v, gain, v_max, p1, p2, r_t, params, r_d, H)
     _, peak = tracemalloc.get_traced_memory()
     tracemalloc.stop()
     return int(peak)
 
 
 def _search_only(
-    p: np.ndarray, v: np.ndarray, l: np.ndarray, *_: object
+    p: np.ndarray, v: np.ndarray, gain: np.ndarray, *_: object
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Only the neighbour search of the step (its share of the time); the state stays."""
-    xi = p + v / l[:, None]
+    xi = p + v / gain[:, None]
     pair_i, _ = neighbour_pairs(xi, p, R_A + R_S, R_S + R_A + 2 * V_TOP / L_GAIN)
     return p, v, pair_i
 

@@ -50,7 +50,7 @@ def test_separation_violations_count_episodes_after_recovery() -> None:
     assert m["min_filtered_separation_m"] == pytest.approx(0.2)
     assert m["min_filtered_separation_after_recovery_m"] == pytest.approx(30.0)
     assert m["first_violation_s"] == 2.0
-    assert KEYS <= set(m)
+    assert set(m) >= KEYS
 
 
 def test_initial_conflict_alone_is_no_violation() -> None:
@@ -132,7 +132,7 @@ def test_utm_sim_writes_the_report(tmp_path: Path) -> None:
     assert res.exit_code == 0, res.output
     assert "report written to" in res.output
     m = json.loads((out / "metrics.json").read_text())
-    assert KEYS <= set(m)
+    assert set(m) >= KEYS
     assert m["steps"] == 60 and m["n_uav"] == 6
     assert len(m["deadlocked"]) == 6 - m["completed"] > 0
     for name in ("trajectories.npz", "routes.json", "motion.png", "distance.png", "speed.png"):

@@ -59,7 +59,16 @@ def test_paper_scenario_is_the_papers() -> None:
     np.testing.assert_allclose([u.v_max for u in sc.uavs], [5 + i / 4 for i in range(1, 41)])
     assert all(u.l == 5 and u.velocity == (0.0, 0.0) for u in sc.uavs)
     p = sc.params
-    assert (p.r_s, p.r_a, p.k1, p.k2, p.k3, p.r_b, p.r_sr, p.r_rt) == (20, 30, 1, 1, 1, 30, 1e4, 1e4)
+    assert (p.r_s, p.r_a, p.k1, p.k2, p.k3, p.r_b, p.r_sr, p.r_rt) == (
+        20,
+        30,
+        1,
+        1,
+        1,
+        30,
+        1e4,
+        1e4,
+    )
     assert p.eps_m == p.eps_t == p.eps_s == 1e-6
     assert sc.r_d == 80 and sc.period == 0.05
     # The only initial conflicts are the paper's: the 37 drawn starts are 50 m apart.

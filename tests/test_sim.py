@@ -5,7 +5,6 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
-import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -67,22 +66,22 @@ def test_one_tube_commands_agree_with_general_commands() -> None:
     state = simulate(sc, max_steps=400).state
     rows = np.flatnonzero(state.status == Status.FLYING)
     tube = sc.airspace.tube("tube")
-    p, v, l = state.p[rows], state.v[rows], state.l[rows]
-    xi = p + v / l[:, None]
+    p, v, gain = state.p[rows], state.v[rows], state.l[rows]
+    xi = p + v / gain[:, None]
     m = len(rows)
     p1, p2 = np.tile(tube.start, (m, 1)), np.tile(tube.end, (m, 1))
     r_t = np.full(m, tube.half_width)
     v_max = state.v_max[rows]
     want, labels = general_commands(xi, v_max, tube.start, tube.end, tube.half_width, sc.params)
-    got, area = commands(p, v, l, v_max, p1, p2, r_t, sc.params, np.inf, None)
+    got, area = commands(p, v, gain, v_max, p1, p2, r_t, sc.params, np.inf, None)
     np.testing.assert_allclose(got, want, rtol=0, atol=1e-12)
     from utm.control import Area
 
     assert [Area(a).label for a in area] == list(labels)
-    small, _ = commands(p, v, l, v_max, p1, p2, r_t, sc.params, np.inf, 1e-6)
+    small, _ = commands(p, v, gain, v_max, p1, p2, r_t, sc.params, np.inf, 1e-6)
     np.testing.assert_allclose(small, want, rtol=0, atol=1e-6)
     # The paper's r_d = 80 m > r_s + r_a + 2 r_v hides no neighbour the law needs.
-    seen, _ = commands(p, v, l, v_max, p1, p2, r_t, sc.params, sc.r_d, None)
+    seen, _ = commands(p, v, gain, v_max, p1, p2, r_t, sc.params, sc.r_d, None)
     np.testing.assert_allclose(seen, want, rtol=0, atol=1e-12)
 
 
@@ -125,7 +124,7 @@ def test_scheduled_departure_enters_when_clear(tmp_path: Path) -> None:
     tr = r.trajectories
     entered = int(np.argmax(tr.status[:, 1] == Status.FLYING))
     assert tr.t[entered] > 1.0
-    assert np.all(tr.status[: entered, 1] == Status.WAITING)
+    assert np.all(tr.status[:entered, 1] == Status.WAITING)
     gap = np.linalg.norm(tr.xi[entered, 0] - tr.xi[entered, 1])
     assert gap >= 2 * 20 - 10 * 0.05  # clear when it entered, up to one step of motion
     assert r.metrics["all_completed"]

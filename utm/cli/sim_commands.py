@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Annotated
+from typing import Annotated, Any
 
 import typer
 from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
@@ -48,29 +48,32 @@ def sim(
     _summary(result.metrics, out_dir)
 
 
-def _summary(m: dict[str, object], out_dir: Path) -> None:
-    def f(x: object, unit: str) -> str:
-        return "n/a" if x is None else f"{x:.4g} {unit}"  # type: ignore[str-format]
+def _summary(m: dict[str, Any], out_dir: Path) -> None:
+    """A few lines: completion, the two safety minima against their bounds, violations."""
 
-    done = f"{m['completed']}/{m['n_uav']} completed"
+    def f(x: float | None) -> str:
+        return "n/a" if x is None else f"{x:.4g} m"
+
+    r_s = m["safety_radius_m"]
     when = m["t_all_completed_s"]
-    out.print(done + (f", all at {when:.2f} s" if when is not None else "") +  # type: ignore[str-format]
-              f" ({m['steps']} steps of {m['control_period_s']} s, {m['wall_s']:.1f} s wall)")  # fmt: skip
     out.print(
-        f"min filtered separation {f(m['min_filtered_separation_m'], 'm')} "
-        f"(after recovery {f(m['min_filtered_separation_after_recovery_m'], 'm')}, "
-        f"bound 2 r_s = {2 * m['safety_radius_m']:g} m); "  # type: ignore[operator]
-        f"min physical {f(m['min_separation_m'], 'm')}"
+        f"{m['completed']}/{m['n_uav']} completed"
+        + (f", all at {when:.2f} s" if when is not None else "")
+        + f" ({m['steps']} steps of {m['control_period_s']} s, {m['wall_s']:.1f} s wall)"
     )
     out.print(
-        f"min tube-edge distance {f(m['min_tube_edge_distance_m'], 'm')} "
-        f"(after recovery {f(m['min_tube_edge_distance_after_recovery_m'], 'm')}, "
-        f"bound r_s = {m['safety_radius_m']:g} m)"
+        f"min filtered separation {f(m['min_filtered_separation_m'])} (after recovery "
+        f"{f(m['min_filtered_separation_after_recovery_m'])}, bound 2 r_s = {2 * r_s:g} m); "
+        f"min physical {f(m['min_separation_m'])}"
     )
-    sv, tv, dl = m["separation_violations"], m["tube_violations"], m["deadlocked"]
-    style = "green" if sv == tv == 0 and not dl else "yellow"
+    out.print(
+        f"min tube-edge distance {f(m['min_tube_edge_distance_m'])} (after recovery "
+        f"{f(m['min_tube_edge_distance_after_recovery_m'])}, bound r_s = {r_s:g} m)"
+    )
+    sv, tv, stuck = m["separation_violations"], m["tube_violations"], len(m["deadlocked"])
+    style = "green" if sv == tv == stuck == 0 else "yellow"
     out.print(
         f"[{style}]violations after recovery: separation {sv}, tube {tv}; "
-        f"not completed at the time limit: {len(dl)}[/{style}]"  # type: ignore[arg-type]
+        f"not completed at the time limit: {stuck}[/{style}]"
     )
     out.print(f"report written to {out_dir}/ (metrics.json, trajectories.npz, routes.json, *.png)")

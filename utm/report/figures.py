@@ -45,7 +45,7 @@ def _draw_bands(ax: Axes, airspace: Airspace) -> None:
         )
 
 
-def _speed_colours(traj: Trajectories) -> list[str]:
+def _speed_colours(traj: Trajectories) -> list[tuple[float, float, float, float]]:
     """Slower UAVs blue, faster red, on the range of v_m,i."""
     from matplotlib import colormaps
 

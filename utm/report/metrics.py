@@ -300,8 +300,10 @@ class MetricsAccumulator:
             "n_uav": self.n_uav,
             "completed": int(done.sum()),
             "all_completed": all_done,
-            "t_all_completed_s": float(self.completion_times.max()) if all_done else None,
-            "completion_times_s": [None if np.isnan(c) else float(c) for c in self.completion_times],
+            "t_all_completed_s": _time(self.completion_times.max()) if all_done else None,
+            "completion_times_s": [
+                None if np.isnan(c) else _time(c) for c in self.completion_times
+            ],
             "min_filtered_separation_m": _finite(self.min_filtered_separation),
             "min_filtered_separation_after_recovery_m": _finite(
                 self.min_filtered_separation_after_recovery
@@ -321,6 +323,11 @@ class MetricsAccumulator:
             "snapshots": self.snapshots,
             "wall_s": float(wall_s),
         }
+
+
+def _time(t: float) -> float:
+    """A time for the report, rounded to the microsecond (k h carries float noise)."""
+    return round(float(t), 6)
 
 
 def _finite(value: float) -> float | None:

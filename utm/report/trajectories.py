@@ -44,7 +44,7 @@ class UAVRecord:
 
     name: str
     route: tuple[str, ...]
-    l: float
+    l: float  # noqa: E741 (the paper's l_i)
     v_max: float
 
 

@@ -7,7 +7,9 @@ Every problem is collected with its file, place and line and raised at once as a
 from __future__ import annotations
 
 import dataclasses
+import itertools
 from pathlib import Path
+
 import numpy as np
 import yaml
 
@@ -75,7 +77,7 @@ class _Reader:
         if seed is None:
             seed = top["seed"].as_int(minimum=0) if "seed" in top else 0
         period = top["period"].as_float(positive=True) if "period" in top else 0.05
-        if not TOP_REQUIRED <= set(top):
+        if not set(top) >= TOP_REQUIRED:
             return None  # each missing key is already a problem; the rest depends on them
         time_limit = top["time_limit"].as_float(positive=True)
         airspace, airspace_file = self._airspace(top["airspace"])
@@ -88,7 +90,7 @@ class _Reader:
         if params is not None and uavs and period is not None:
             limit = max_period(params, max(u.v_max for u in uavs))
             if period >= limit:
-                (top["period"] if "period" in top else top.item).problem(
+                top.get("period", top.item).problem(
                     f"control period {period:g} s is too long: UAVs at up to "
                     f"{max(u.v_max for u in uavs):g} m/s could close r_a - r_s in one step; "
                     f"need period < {limit:g} s"
@@ -245,17 +247,17 @@ class _Reader:
             count = c
         n0 = len(before)
         v_max = self._per_uav(m, "v_max", count, vehicle["v_max"], positive=True)
-        l = self._per_uav(m, "l", count, vehicle["l"], positive=True)
+        gain = self._per_uav(m, "l", count, vehicle["l"], positive=True)
         departure = self._per_uav(m, "departure", count, 0.0, positive=False)
         velocity = self._point(m["velocity"]) if "velocity" in m else (0.0, 0.0)
         names = self._names(m, count, n0)
         starts = self._starts(m["start"], group, count, airspace, rng, before)
-        if None in (v_max, l, departure, velocity, names) or starts is None or airspace is None:
+        if None in (v_max, gain, departure, velocity, names) or starts is None or airspace is None:
             return None
         routes = [self._route(m["route"], airspace, s) for s in starts]
         if any(r is None for r in routes):
             return None
-        assert v_max is not None and l is not None and departure is not None
+        assert v_max is not None and gain is not None and departure is not None
         assert names is not None and velocity is not None
         return [
             UAVSpec(
@@ -263,7 +265,7 @@ class _Reader:
                 start=(float(starts[k][0]), float(starts[k][1])),
                 velocity=velocity,
                 v_max=v_max[k],
-                l=l[k],
+                l=gain[k],
                 route=routes[k],  # type: ignore[arg-type]
                 departure=departure[k],
             )
@@ -286,7 +288,9 @@ class _Reader:
         if count > 1 and isinstance(item.node, yaml.SequenceNode):
             values = item.as_list() or []
             if len(values) != count:
-                item.problem(f"must list {count} values (one per UAV of the group), got {len(values)}")
+                item.problem(
+                    f"must list {count} values (one per UAV of the group), got {len(values)}"
+                )
                 return None
             got = [v.as_float(positive=positive, minimum=minimum) for v in values]
             return None if None in got else [float(g) for g in got]  # type: ignore[arg-type]
@@ -406,10 +410,8 @@ class _Reader:
                 ok = False
         return ids if ok else None
 
-    def _connected(
-        self, item: Item, airspace: Airspace, ids: list[str]
-    ) -> tuple[str, ...] | None:
-        for a, b in zip(ids, ids[1:], strict=False):
+    def _connected(self, item: Item, airspace: Airspace, ids: list[str]) -> tuple[str, ...] | None:
+        for a, b in itertools.pairwise(ids):
             ta, tb = airspace.tube(a), airspace.tube(b)
             if ta.to_node != tb.from_node:
                 item.problem(
@@ -456,4 +458,3 @@ class _Reader:
         if self._connected(m["loop"], airspace, [*ids, ids[0]]) is None:
             return None
         return loop_route(airspace, ids, laps, np.asarray(start, dtype=float))
-

@@ -7,6 +7,7 @@ file's ``seed``; a :class:`Scenario` is plain data and a run of it is reproducib
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+
 import numpy as np
 from numpy.typing import NDArray
 
@@ -42,7 +43,7 @@ class UAVSpec:
     start: tuple[float, float]
     velocity: tuple[float, float]
     v_max: float
-    l: float
+    l: float  # noqa: E741 (the paper's l_i)
     route: tuple[str, ...]
     departure: float = 0.0
 

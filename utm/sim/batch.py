@@ -11,7 +11,7 @@ import dataclasses
 
 from utm.airspace import Airspace, Node, Tube
 from utm.errors import ParameterError
-from utm.scenario import Scenario
+from utm.scenario import Scenario, UAVSpec
 
 
 def side_by_side(trials: list[Scenario], spacing: float) -> tuple[Scenario, list[slice]]:
@@ -32,7 +32,7 @@ def side_by_side(trials: list[Scenario], spacing: float) -> tuple[Scenario, list
     """
     nodes: dict[str, Node] = {}
     tubes: dict[str, Tube] = {}
-    uavs = []
+    uavs: list[UAVSpec] = []
     slices = []
     for k, sc in enumerate(trials):
         dx = k * spacing

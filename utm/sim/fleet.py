@@ -44,7 +44,7 @@ class FleetState:
 
     p: NDArray[np.float64]
     v: NDArray[np.float64]
-    l: NDArray[np.float64]
+    l: NDArray[np.float64]  # noqa: E741 (the paper's l_i)
     v_max: NDArray[np.float64]
     leg: NDArray[np.int64]
     status: NDArray[np.int8]

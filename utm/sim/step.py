@@ -15,7 +15,7 @@ FloatArray = NDArray[np.float64]
 def commands(
     p: FloatArray,
     v: FloatArray,
-    l: FloatArray,
+    l: FloatArray,  # noqa: E741 (the paper's l_i)
     v_max: FloatArray,
     p_t1: FloatArray,
     p_t2: FloatArray,
@@ -55,7 +55,7 @@ def commands(
 def control_step(
     p: FloatArray,
     v: FloatArray,
-    l: FloatArray,
+    l: FloatArray,  # noqa: E741 (the paper's l_i)
     v_max: FloatArray,
     p_t1: FloatArray,
     p_t2: FloatArray,
