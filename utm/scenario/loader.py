@@ -254,7 +254,13 @@ class _Reader:
         starts = self._starts(m["start"], group, count, airspace, rng, before)
         if None in (v_max, gain, departure, velocity, names) or starts is None or airspace is None:
             return None
-        routes = [self._route(m["route"], airspace, s) for s in starts]
+        # Checked (and its problems reported) once; a loop is then rotated to each start.
+        first = self._route(m["route"], airspace, starts[0])
+        if first is None:
+            return None
+        routes = [first] * len(starts)
+        if self._is_loop(m["route"]):
+            routes = [first] + [self._route(m["route"], airspace, s) for s in starts[1:]]
         if any(r is None for r in routes):
             return None
         assert v_max is not None and gain is not None and departure is not None
@@ -375,13 +381,18 @@ class _Reader:
             return None
         return pair
 
+    @staticmethod
+    def _is_loop(item: Item) -> bool:
+        return isinstance(item.node, yaml.MappingNode) and any(
+            isinstance(k, yaml.ScalarNode) and k.value == "loop" for k, _ in item.node.value
+        )
+
     def _route(
         self, item: Item, airspace: Airspace, start: tuple[float, float]
     ) -> tuple[str, ...] | None:
+        if self._is_loop(item):
+            return self._loop(item, airspace, start)
         if isinstance(item.node, yaml.MappingNode):
-            keys = {k.value for k, _ in item.node.value}
-            if "loop" in keys:
-                return self._loop(item, airspace, start)
             return self._od_route(item, airspace)
         entries = item.as_list()
         if entries is None:
