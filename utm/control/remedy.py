@@ -21,6 +21,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike
 
+from utm.control.geometry import unit
 from utm.control.params import ControlParams
 from utm.control.smooth import Array
 from utm.control.tube import lateral, pair_offsets
@@ -93,13 +94,13 @@ def remedy_factor(
     w, d = pair_offsets(xi, pair_i, xi_j)
     gap = d - 2.0 * params.r_s
     safe = (gap > 0) & (d > 0)
-    step = period * np.sum(v_c[pair_i] * w, axis=-1) / np.where(d > 0, d, 1.0)
+    step = period * np.sum(v_c[pair_i] * unit(w), axis=-1)
     limit = 0.5 * gamma * gap
     bind = safe & (step > limit)
     np.minimum.at(factor, pair_i[bind], limit[bind] / step[bind])
     xi_t, e = lateral(xi, q1, q2)
     margin = np.asarray(half_width, dtype=float) - params.r_s - e
-    out = period * np.sum(v_c * xi_t, axis=-1) / np.where(e > 0, e, 1.0)
+    out = period * np.sum(v_c * unit(xi_t), axis=-1)
     limit_t = gamma * margin
     bind_t = (margin > 0) & (e > 0) & (out > limit_t)
     factor[bind_t] = np.minimum(factor[bind_t], limit_t[bind_t] / out[bind_t])

@@ -10,7 +10,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from utm.control.barriers import dV_m, dV_t
-from utm.control.geometry import remove_along
+from utm.control.geometry import remove_along, unit
 from utm.control.params import ControlParams
 from utm.control.smooth import Array, sat
 
@@ -45,9 +45,9 @@ def avoidance_sum(
     d = np.linalg.norm(w, axis=-1)
     # b_ij xi_m,ij = (-dV_m/dd) * xi_m,ij / d: the unit vector keeps the product finite.
     mag = np.minimum(-dV_m(d, params), _HUGE)
-    scale = np.divide(mag, d, out=np.zeros_like(d), where=(d > 0) & (mag > 0))
+    push = unit(w) * np.where(d > 0, mag, 0.0)[:, None]
     out = np.zeros_like(xi)
-    np.add.at(out, pair_i, w * scale[:, None])
+    np.add.at(out, pair_i, push)
     return out
 
 
@@ -90,8 +90,7 @@ def tube_law(
     e = np.linalg.norm(xi_t, axis=-1)
     # c_i A_12 xi_t,i = (dV_t/de) xi_t,i / e; A_12 xi_t = xi_t since A_12 is a projector.
     mag = np.minimum(dV_t(e, half_width, params), _HUGE)
-    scale = np.divide(mag, e, out=np.zeros_like(e), where=(e > 0) & (mag > 0))
-    keep = xi_t * scale[:, None]
+    keep = unit(xi_t) * np.where(e > 0, mag, 0.0)[:, None]
     return -sat(line - np.asarray(avoid, dtype=float) + keep, v_max)
 
 
