@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import re
 from pathlib import Path
 
@@ -53,10 +54,8 @@ def test_any_corrupted_value_gives_a_scenario_error(tmp_path: Path, which: int, 
 def test_arbitrary_text_gives_a_scenario_error(tmp_path: Path, text: str) -> None:
     f = tmp_path / "any.yaml"
     f.write_text(text, encoding="utf-8", errors="surrogatepass")
-    try:
+    with contextlib.suppress(ScenarioError):
         load_scenario(f)
-    except ScenarioError:
-        pass
 
 
 def test_the_fuzz_base_is_valid(tmp_path: Path) -> None:

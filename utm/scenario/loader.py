@@ -260,9 +260,11 @@ class _Reader:
             return None
         routes = [first] * len(starts)
         if self._is_loop(m["route"]):
-            routes = [first] + [self._route(m["route"], airspace, s) for s in starts[1:]]
-        if any(r is None for r in routes):
-            return None
+            for k, s in enumerate(starts[1:], start=1):
+                rotated = self._route(m["route"], airspace, s)
+                if rotated is None:
+                    return None
+                routes[k] = rotated
         assert v_max is not None and gain is not None and departure is not None
         assert names is not None and velocity is not None
         return [
@@ -272,7 +274,7 @@ class _Reader:
                 velocity=velocity,
                 v_max=v_max[k],
                 l=gain[k],
-                route=routes[k],  # type: ignore[arg-type]
+                route=routes[k],
                 departure=departure[k],
             )
             for k in range(count)
