@@ -240,8 +240,9 @@ def fleet_metrics(
         "conflict_events": count["conflict_start"],
         "conformance_lost_events": count["conformance_lost"],
         "speedup": meta.get("speedup"),
-        "drop_rate": meta.get("drop_rate", 0.0),
-        "delay_ms": meta.get("delay_ms", 0.0),
+        # Fault settings are the runner's (run.json); a bare `utm serve` log has none.
+        "drop_rate": (run or {}).get("drop_rate", 0.0),
+        "delay_ms": (run or {}).get("delay_ms", 0.0),
         **state_gaps(scenario, states, spans),
     }
     if run:

@@ -187,7 +187,7 @@ def startup_margin(n_agents: int) -> float:
     the report says by how much: ``late_start_max_s``)."""
     cores = max(1, os.cpu_count() or 1)
     load = os.getloadavg()[0] if hasattr(os, "getloadavg") else 0.0
-    return 1.0 + IMPORT_S * (1.0 + n_agents / cores) * (1.0 + load / cores)
+    return 1.0 + IMPORT_S * (1.0 + n_agents / cores) * (1.0 + 0.5 * load / cores)
 
 
 class FleetRun:
