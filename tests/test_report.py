@@ -151,5 +151,10 @@ def test_utm_sim_bad_input_exits_1(tmp_path: Path) -> None:
         app, ["sim", str(ROOT / "scenarios" / "experiment1.yaml"), "--out", str(tmp_path),
               "--period", "5"],
     )  # fmt: skip
-    assert res.exit_code == 1 and "period" in res.output
+    assert res.exit_code == 1 and "control period 5 s is too long" in res.output
+    res = runner.invoke(
+        app, ["sim", str(ROOT / "scenarios" / "experiment1.yaml"), "--out", str(tmp_path),
+              "--time-limit", "-3"],
+    )  # fmt: skip
+    assert res.exit_code == 1 and "time limit must be a finite number > 0" in res.output
     assert not (tmp_path / "metrics.json").exists()

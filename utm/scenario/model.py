@@ -6,13 +6,15 @@ file's ``seed``; a :class:`Scenario` is plain data and a run of it is reproducib
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, replace
 
 import numpy as np
 from numpy.typing import NDArray
 
 from utm.airspace import Airspace
-from utm.control import ControlParams
+from utm.control import ControlParams, max_period
+from utm.errors import ParameterError
 
 
 @dataclass(frozen=True, slots=True)
@@ -110,7 +112,24 @@ class Scenario:
         """A copy with another control period and/or time limit (the CLI's options).
 
         The record period is kept in simulated time, rounded to a whole number of periods.
+
+        Raises
+        ------
+        ParameterError
+            A period or time limit that is not a finite number > 0, or a period too long for
+            the discrete-time remedy (``utm.control.max_period``).
         """
+        for name, value in (("period", period), ("time limit", time_limit)):
+            if value is not None and not (math.isfinite(value) and value > 0):
+                raise ParameterError(f"the {name} must be a finite number > 0 s, got {value!r}")
+        if period is not None:
+            fastest = max(u.v_max for u in self.uavs)
+            limit = max_period(self.params, fastest)
+            if period >= limit:
+                raise ParameterError(
+                    f"control period {period:g} s is too long: UAVs at up to {fastest:g} m/s "
+                    f"could close r_a - r_s in one step; need period < {limit:g} s"
+                )
         new = self
         if period is not None:
             new = replace(new, period=float(period))
