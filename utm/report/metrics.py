@@ -154,6 +154,7 @@ class MetricsAccumulator:
         self.min_filtered_separation = np.inf
         self.min_filtered_separation_after_recovery = np.inf
         self.min_separation = np.inf
+        self.min_separation_after_recovery = np.inf
         self.min_tube_edge_distance = np.inf
         self.min_tube_edge_distance_after_recovery = np.inf
         self.first_violation_t: float | None = None
@@ -194,8 +195,10 @@ class MetricsAccumulator:
         """:meth:`update` given only the M flying UAVs: ``rows`` (M,) their indices, the
         other arrays (M, 2) or (M,) their rows (what the simulator has at hand)."""
         self.snapshots += 1
-        sep, sep_after = self._separation(t, rows, xi)
+        sep, sep_after, recovered = self._separation(t, rows, xi)
         phys = _min(nearest_distances(p))
+        phys_after = phys if recovered.all() else _min(nearest_distances(p[recovered]))
+        self.min_separation_after_recovery = min(self.min_separation_after_recovery, phys_after)
         edge, edge_after = self._tube(t, rows, xi, p_t1, p_t2, r_t, leg)
         self.min_filtered_separation = min(self.min_filtered_separation, sep)
         self.min_filtered_separation_after_recovery = min(
@@ -222,7 +225,9 @@ class MetricsAccumulator:
         first = uavs[np.isnan(self.completion_times[uavs])]
         self.completion_times[first] = t
 
-    def _separation(self, t: float, idx: NDArray[np.intp], xi_f: FloatArray) -> tuple[float, float]:
+    def _separation(
+        self, t: float, idx: NDArray[np.intp], xi_f: FloatArray
+    ) -> tuple[float, float, NDArray[np.bool_]]:
         two_rs = 2.0 * self.r_s
         nn = nearest_distances(xi_f)
         sep = _min(nn)
@@ -242,8 +247,8 @@ class MetricsAccumulator:
         recovered = recovered_before | ~conflicted
         self._sep_recovered[idx] = recovered
         if recovered.all():
-            return sep, sep
-        return sep, _min(nearest_distances(xi_f[recovered]))
+            return sep, sep, recovered
+        return sep, _min(nearest_distances(xi_f[recovered])), recovered
 
     def _tube(
         self,
@@ -309,6 +314,7 @@ class MetricsAccumulator:
                 self.min_filtered_separation_after_recovery
             ),
             "min_separation_m": _finite(self.min_separation),
+            "min_separation_after_recovery_m": _finite(self.min_separation_after_recovery),
             "min_tube_edge_distance_m": _finite(self.min_tube_edge_distance),
             "min_tube_edge_distance_after_recovery_m": _finite(
                 self.min_tube_edge_distance_after_recovery
