@@ -83,7 +83,11 @@ def all_pairs_step(
 
 def time_steps(step: Callable[..., tuple[np.ndarray, ...]], state: State, params: ControlParams,
                r_d: float, budget_s: float) -> tuple[float, float]:  # fmt: skip
-    """Median and minimum wall time of one step (s), stepping the fleet forward."""
+    """Median and minimum wall time of one step (s), stepping the fleet forward.
+
+    On a shared machine the median carries other processes' load; the minimum is the best
+    estimate of the step's own cost.
+    """
     p, v, gain, v_max, p1, p2, r_t = state
     times = []
     t_end = time.perf_counter() + budget_s
@@ -125,7 +129,8 @@ def main() -> None:
     params = ControlParams.for_scale(R_S, R_A, V_TOP)
     r_d = R_S + R_A + 2 * V_TOP / L_GAIN
     print(f"control step, city_grid, r_s={R_S} r_a={R_A} r_d={r_d} h={H}; one core")
-    head = (f"{'N':>6} {'nbrs/UAV':>8} | {'kd ms/step':>10} {'search ms':>9} {'us/UAV':>7} "
+    head = (f"{'N':>6} {'nbrs/UAV':>8} | {'kd ms/step':>10} {'best ms':>7} {'search ms':>9} "
+            f"{'us/UAV':>7} "
             f"{'peak MB':>8} | "
             f"{'all-pairs ms':>12} {'us/UAV':>7} {'peak MB':>8} | {'speed-up':>8}")  # fmt: skip
     print(head)
@@ -134,7 +139,7 @@ def main() -> None:
         state = fleet(n)
         xi = state[0] + state[1] / state[2][:, None]
         nbrs = len(neighbour_pairs(xi, state[0], R_A + R_S, r_d)[0]) / n
-        kd_med, _ = time_steps(control_step, state, params, r_d, args.budget)
+        kd_med, kd_best = time_steps(control_step, state, params, r_d, args.budget)
         nb_med, _ = time_steps(_search_only, state, params, r_d, args.budget / 3)
         kd_peak = peak_bytes(control_step, state, params, r_d)
         # Three float64 and two bool N x N tables live at once in the all-pairs search.
@@ -149,7 +154,7 @@ def main() -> None:
                      f"{ap_med / kd_med:7.1f}x")  # fmt: skip
         else:
             right = f"{'skipped: ~' + format(dense_gb, '.1f') + ' GB of tables':>30} | {'':>8}"
-        print(f"{n:6d} {nbrs:8.2f} | {kd_med * 1e3:10.2f} {nb_med * 1e3:9.2f} "
+        print(f"{n:6d} {nbrs:8.2f} | {kd_med * 1e3:10.2f} {kd_best * 1e3:7.2f} {nb_med * 1e3:9.2f} "
               f"{kd_med / n * 1e6:7.2f} "
               f"{kd_peak / 1e6:8.1f} | {right}")  # fmt: skip
 
