@@ -37,8 +37,9 @@ def _start_manager(scenario: Path, log: Path, port: int, ready: Path) -> subproc
             FLEET,
             "--speedup",
             "1",
-        ]
-        + ["--ready-file", str(ready)],
+            "--ready-file",
+            str(ready),
+        ],
         stderr=subprocess.PIPE,
         text=True,
     )

@@ -249,6 +249,10 @@ class Monitor:
         )
         return counts
 
+    def conflict_pairs(self) -> list[tuple[str, str]]:
+        """The pairs now in conflict, each sorted, in order."""
+        return sorted(self._conflicts)
+
     def latest_t(self) -> float | None:
         """The newest scenario time of any state received, s."""
         return max((tr.last.t for tr in self._tracks.values() if tr.last is not None), default=None)
