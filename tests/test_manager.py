@@ -86,6 +86,7 @@ def _state(uav: str, seq: int, t: float, x: float, y: float, leg: int = 0) -> by
         p=(x, y),
         v=(1.0, 0.0),
         xi=(x + 0.2, y),
+        v_c=(1.0, 0.0),
         l=5.0,
         v_max=1.0,
         leg=leg,
@@ -236,3 +237,31 @@ def test_port_in_use_is_a_clear_error(tmp_path: Path) -> None:
     assert result.returncode == 1
     assert f"cannot listen on tcp/127.0.0.1:{port}: port in use" in result.stderr
     assert "Traceback" not in result.stderr
+
+
+def test_utm_serve_stops_cleanly_on_sigterm(tmp_path: Path) -> None:
+    scenario = write_scenario(tmp_path)
+    port = free_port()
+    log = tmp_path / "serve.sqlite"
+    utm = str(Path(sys.executable).with_name("utm"))
+    args = [utm, "serve", str(scenario), "--log", str(log), "--listen", f"tcp/127.0.0.1:{port}"]
+    for _ in range(2):  # twice on the same log: a clean stop leaves no outage behind
+        proc = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        try:
+            deadline = time.monotonic() + 20
+            while True:
+                try:
+                    with zenoh.open(session_config("client", connect=[f"tcp/127.0.0.1:{port}"])):
+                        break
+                except zenoh.ZError:
+                    assert proc.poll() is None, proc.stderr.read() if proc.stderr else ""
+                    assert time.monotonic() < deadline
+                    time.sleep(0.1)
+        finally:
+            code = _stop(proc)
+        assert code == 0
+    db = recorder.connect(log, readonly=True)
+    kinds = [e.kind for e in recorder.read_events(db)]
+    db.close()
+    assert kinds == ["manager_start", "manager_stop"] * 2
+    assert wait_no_descendants() == []

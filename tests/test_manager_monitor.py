@@ -25,8 +25,8 @@ R_S = 0.3
 
 def row(uav: str, t: float, xi: tuple[float, float], leg: int = 0, v=(0.0, 0.0)) -> StateRow:
     tube = ("ab", "bc")[leg]
-    return StateRow(uav, int(t * 20), t, t, t, xi[0], xi[1], v[0], v[1], xi[0], xi[1], 5.0,
-                    1.0, leg, tube, "tube")  # fmt: skip
+    return StateRow(uav, int(t * 20), t, t, t, xi[0], xi[1], v[0], v[1], xi[0], xi[1],
+                    v[0], v[1], 5.0, 1.0, leg, tube, "tube")  # fmt: skip
 
 
 def event(uav: str, kind: str, t: float = 0.0, leg: int = 0) -> Event:

@@ -19,8 +19,24 @@ from utm.fleet.recorder import EventRow, Recorder, StateRow
 
 def _state(uav: str, t: float, wall: float) -> StateRow:
     return StateRow(
-        uav=uav, seq=int(t), t=t, sent_wall=wall, recv_wall=wall, px=t, py=0.0, vx=1.0, vy=0.0,
-        xi_x=t + 0.2, xi_y=0.0, l=5.0, v_max=1.0, leg=0, tube="AB", area="tube",
+        uav=uav,
+        seq=int(t),
+        t=t,
+        sent_wall=wall,
+        recv_wall=wall,
+        px=t,
+        py=0.0,
+        vx=1.0,
+        vy=0.0,
+        xi_x=t + 0.2,
+        xi_y=0.0,
+        vc_x=1.0,
+        vc_y=0.0,
+        l=5.0,
+        v_max=1.0,
+        leg=0,
+        tube="AB",
+        area="tube",
     )
 
 
@@ -75,7 +91,7 @@ _WRITER = textwrap.dedent(
     i = 0
     while True:
         now = time.time()
-        rec.state(StateRow("a", i, float(i), now, now, 0, 0, 0, 0, 0, 0, 5, 1, 0, "AB", "tube"))
+        rec.state(StateRow("a", i, i, now, now, 0, 0, 0, 0, 0, 0, 0, 0, 5, 1, 0, "AB", "tube"))
         i += 1
         time.sleep(0.01)
     """

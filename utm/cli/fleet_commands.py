@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import signal
 import threading
 import time
 from pathlib import Path
@@ -12,6 +13,7 @@ from rich.progress import BarColumn, TextColumn, TimeElapsedColumn
 from rich.progress import Progress as Bar
 
 from utm.cli.app import app, err, out, report_errors
+from utm.errors import FleetError
 from utm.fleet.logreport import write_log_report
 from utm.fleet.manager import ManagerConfig
 from utm.fleet.manager import serve as serve_manager
@@ -44,6 +46,8 @@ def serve(
     """Run the traffic manager: Zenoh router, route service, monitor, status and log."""
     config = ManagerConfig(scenario, log, listen, fleet, epoch, speedup)
     stop = threading.Event()
+    # SIGTERM closes the log cleanly, as Ctrl-C does (else the next start logs an outage).
+    signal.signal(signal.SIGTERM, lambda _signum, _frame: stop.set())
     out.print(f"traffic manager on {listen}, fleet {fleet!r}, log {log} (Ctrl-C to stop)")
     try:
         serve_manager(config, stop)
@@ -104,7 +108,12 @@ def demo(
         f"utm demo: {DEMO_SCENARIO.name}, the manager and 6 agent processes at "
         f"{DEMO_SPEEDUP:g}x speed-up"
     )
+    if not DEMO_SCENARIO.is_file():
+        raise FleetError(
+            f"the demo scenario {DEMO_SCENARIO} is missing: run utm demo from a source checkout"
+        )
     _run(RunOptions(scenario=DEMO_SCENARIO, out=out_dir, speedup=DEMO_SPEEDUP, listen=listen))
+    out.print(f"[bold]demo report: {out_dir.resolve()}[/bold]")
 
 
 @app.command()

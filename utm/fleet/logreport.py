@@ -5,8 +5,9 @@
 1. read every state and event of ``DIR/fleet.sqlite`` (:mod:`utm.fleet.recorder`);
 2. build :class:`~utm.report.trajectories.Trajectories` frames at the control period (the rate
    at which agents publish, and at which ``utm sim`` accumulates its metrics):
-   at frame time t_k each UAV shows its latest state with t <= t_k, brought to t_k along its
-   velocity (states arrive up to a control period apart; the shift is at most that), and counts
+   at frame time t_k each UAV shows its latest state with t <= t_k, brought to t_k (xi exactly,
+   along the command v_c it carries, as d(xi)/dt = v_c; p along v; the shift is at most a
+   period, since states arrive every period), and counts
    as flying only if that state is at most :data:`MAX_STATE_AGE_PERIODS` control periods old,
    so a UAV the manager did not hear (an outage, a lost agent) is a gap, never a stale ghost;
 3. feed them to the simulator's own metrics accumulator (``utm.report.trajectories
@@ -115,10 +116,11 @@ def frames(
         pos = np.array([(r.px, r.py) for r in rows])[kk]
         vel = np.array([(r.vx, r.vy) for r in rows])[kk]
         fil = np.array([(r.xi_x, r.xi_y) for r in rows])[kk]
+        com = np.array([(r.vc_x, r.vc_y) for r in rows])[kk]
         dt = np.where(shown, age, 0.0)[:, None]
         p[shown, i] = (pos + vel * dt)[shown]
         v[shown, i] = vel[shown]
-        xi[shown, i] = (fil + vel * dt)[shown]
+        xi[shown, i] = (fil + com * dt)[shown]
         legs = np.array([r.leg for r in rows])[kk]
         areas = np.array([_AREA_OF.get(r.area, -1) for r in rows])[kk]
         leg[shown, i] = legs[shown]

@@ -15,8 +15,9 @@ Definitions (also in docs/fleet.md):
   leg at a corner, crossing the edge zone by design); from the first state at which it conforms,
   every state outside is *nonconforming* (``conformance_lost``, then ``conformance_regained``).
 - *Conflict*: two flying UAVs whose filtered positions are closer than 2 r_s. Their latest
-  states are brought to a common time (the newest) along their velocities first, because their
-  messages were sent up to a control period apart.
+  states are brought to a common time (the newest) first, because their messages were sent up
+  to a control period apart: xi moves exactly with the command v_c a state carries
+  (d(xi)/dt = v_c, SPEC section 5).
 """
 
 from __future__ import annotations
@@ -202,7 +203,7 @@ class Monitor:
         t_now = max(r.t for r in rows)
         fresh = [r for r in rows if t_now - r.t <= self.stale_after]
         xi = np.array(
-            [(r.xi_x + r.vx * (t_now - r.t), r.xi_y + r.vy * (t_now - r.t)) for r in fresh],
+            [(r.xi_x + r.vc_x * (t_now - r.t), r.xi_y + r.vc_y * (t_now - r.t)) for r in fresh],
             dtype=float,
         ).reshape(-1, 2)
         now: dict[tuple[str, str], float] = {}

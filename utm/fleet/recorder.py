@@ -19,7 +19,8 @@ Schema (version 1; wall times are Unix seconds, ``t`` is scenario time in s, len
     sessions(id INTEGER PRIMARY KEY, pid, listen, started_wall, heartbeat_wall,
              ended_wall)                            -- ended_wall NULL: did not close cleanly
     states(id INTEGER PRIMARY KEY, session, uav, seq, t, sent_wall, recv_wall, px, py, vx, vy,
-           xi_x, xi_y, l, v_max, leg, tube, area)   -- one row per state message received
+           xi_x, xi_y, vc_x, vc_y, l, v_max, leg, tube, area)
+                                            -- one row per state message received
     events(id INTEGER PRIMARY KEY, session, wall, t, kind, uav, detail)
                                                     -- detail: JSON object, kind-specific;
                                                     -- agents' own events keep their kind
@@ -67,6 +68,7 @@ CREATE TABLE IF NOT EXISTS states (
     px REAL NOT NULL, py REAL NOT NULL,
     vx REAL NOT NULL, vy REAL NOT NULL,
     xi_x REAL NOT NULL, xi_y REAL NOT NULL,
+    vc_x REAL NOT NULL, vc_y REAL NOT NULL,
     l REAL NOT NULL,
     v_max REAL NOT NULL,
     leg INTEGER NOT NULL,
@@ -110,8 +112,9 @@ EVENT_KINDS = MANAGER_EVENT_KINDS + protocol.EVENT_KINDS
 class StateRow:
     """One received state message (``utm.fleet.protocol.State``), as stored in ``states``.
 
-    Positions in m, velocities in m/s, ``l`` in 1/s, ``t`` in scenario seconds, walls in Unix
-    seconds (``sent_wall`` by the agent's clock, ``recv_wall`` by the manager's).
+    Positions in m, velocities (v, the command v_c) in m/s, ``l`` in 1/s, ``t`` in scenario
+    seconds, walls in Unix seconds (``sent_wall`` by the agent's clock, ``recv_wall`` by the
+    manager's).
     """
 
     uav: str
@@ -125,6 +128,8 @@ class StateRow:
     vy: float
     xi_x: float
     xi_y: float
+    vc_x: float
+    vc_y: float
     l: float  # noqa: E741 (the paper's name)
     v_max: float
     leg: int
@@ -146,6 +151,8 @@ class StateRow:
             vy=state.v[1],
             xi_x=state.xi[0],
             xi_y=state.xi[1],
+            vc_x=state.v_c[0],
+            vc_y=state.v_c[1],
             l=state.l,
             v_max=state.v_max,
             leg=state.leg,

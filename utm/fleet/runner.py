@@ -319,6 +319,8 @@ class FleetRun:
         ready = self._ready_file(child.generation)
         deadline = time.monotonic() + MANAGER_READY_TIMEOUT
         while not ready.exists():
+            if self._interrupted.is_set():
+                raise KeyboardInterrupt
             if not child.alive():
                 raise FleetError(f"the manager did not {what}:\n{_errors(child)}")
             if time.monotonic() > deadline:
