@@ -174,6 +174,9 @@ def check_endpoint_free(endpoint: str) -> None:
     host, port = m.group(1).strip("[]"), int(m.group(2))
     family = socket.AF_INET6 if ":" in host else socket.AF_INET
     with socket.socket(family, socket.SOCK_STREAM) as s:
+        # As Zenoh does: connections of a previous run still in TIME_WAIT do not hold the port,
+        # a listener does.
+        s.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
         try:
             s.bind((host, port))
         except OSError as error:
