@@ -32,9 +32,12 @@ SHORT = {LAW: "law", "planner_centralised": "RH central", "planner_sequential": 
 
 
 def table_rows(result: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
-    """Column headers and one row per setting: mean time per step in ms for each method (the
-    standard deviations are in the JSON), each planner's ratio to the law, the trials in which UAV 1 passed (all
-    methods), and the smallest filtered separation of any method."""
+    """Column headers and one row per setting.
+
+    Mean time per step in ms for each method (the standard deviations are in the JSON), each
+    planner's ratio to the law, the trials in which UAV 1 passed (all methods together), and
+    the smallest filtered separation of any method.
+    """
     methods: list[str] = result["methods"]
     headers = ["N", "r_s m"]
     for m in methods:

@@ -46,9 +46,16 @@ from utm.planning.horizon_problem import (
 Coupling = Literal["sequential", "centralised"]
 COUPLINGS: tuple[Coupling, ...] = ("sequential", "centralised")
 
-# A solution whose scaled constraints are all above -FEASIBILITY_TOL is accepted; the margin
-# on 2 r_s is far larger, so an accepted plan never brings a pair below 2 r_s.
-FEASIBILITY_TOL = 1e-7
+# A solution whose scaled constraints are all above -FEASIBILITY_TOL is accepted (SLSQP ends
+# a few 1e-7 outside active constraints). The margin on 2 r_s and on r_t - r_s is far larger
+# than what that tolerance allows (1e-5 of D or of the half-width), so an accepted plan never
+# brings a pair below 2 r_s nor a UAV beyond r_t - r_s.
+FEASIBILITY_TOL = 1e-5
+
+# A UAV whose first command makes less than this share of v_max progress along the tube is
+# held back, and the planner also tries to pass on either side (RecedingHorizonPlanner._detour).
+DETOUR_TRIGGER = 0.9
+DETOUR_ANGLE = np.radians(30.0)
 
 
 @dataclass(frozen=True, slots=True)
@@ -66,7 +73,8 @@ class PlannerParams:
     effort_weight : float
         rho, weight of the control effort against progress (dimensionless).
     margin : float
-        Added to ``2 r_s`` in the separation constraint, m, to absorb the solver's tolerance.
+        Added to ``2 r_s`` in the separation constraint and taken from ``r_t - r_s`` in the
+        tube constraint, m, to absorb the solver's tolerance (FEASIBILITY_TOL); > 0.
     coupling : {"sequential", "centralised"}
         One problem per UAV in priority order, or one over the whole fleet.
     max_iter : int
@@ -90,8 +98,8 @@ class PlannerParams:
             value = getattr(self, name)
             if not (np.isfinite(value) and value > 0):
                 problems.append(f"{name} must be a positive number, got {value!r}")
-        if not (np.isfinite(self.margin) and self.margin >= 0):
-            problems.append(f"margin must be >= 0, got {self.margin!r}")
+        if not (np.isfinite(self.margin) and self.margin > 0):
+            problems.append(f"margin must be > 0, got {self.margin!r}")
         if self.horizon < 1:
             problems.append(f"horizon must be at least 1 step, got {self.horizon!r}")
         if self.max_iter < 1:
@@ -106,13 +114,19 @@ class PlannerParams:
 
 @dataclass(slots=True)
 class PlannerStats:
-    """What the solver did over a run (counts over every solve)."""
+    """What the solver did over a run.
+
+    ``solves`` counts every SLSQP call (detour solves included), ``not_converged`` those that
+    stopped without success, ``fallbacks`` the steps that kept the shifted previous plan,
+    ``infeasible`` the steps where neither it nor the solution was feasible (never expected).
+    """
 
     solves: int = 0
     iterations: int = 0
     not_converged: int = 0
     fallbacks: int = 0
     infeasible: int = 0
+    detour_solves: int = 0
 
     def as_dict(self) -> dict[str, int]:
         """The counts as a plain dict (for JSON)."""
@@ -122,6 +136,7 @@ class PlannerStats:
             "not_converged": self.not_converged,
             "fallbacks": self.fallbacks,
             "infeasible": self.infeasible,
+            "detour_solves": self.detour_solves,
         }
 
 
@@ -187,13 +202,17 @@ class RecedingHorizonPlanner:
             return v_c
         # Shift each plan by one step and end it with a stop: the recursively feasible warm start.
         warm = np.concatenate([self.plans[:, 1:], np.zeros((self.n_uav, 1, 2))], axis=1)
-        frame = _Frame(direction, normal, p_t1, r_t - self.params.r_s)
+        frame = _Frame(direction, normal, p_t1, r_t - self.params.r_s - self.params.margin)
         if self.params.coupling == "centralised":
             new = self._solve(xi[rows], v_max[rows], warm[rows], frame, None, None)
             self.plans[rows] = new
         else:
             self._sequential(xi, v_max, rows, warm, frame)
-        v_c[rows] = self.plans[rows, 0]
+        # Accepted plans may exceed v_max by a relative 1e-5 (FEASIBILITY_TOL): saturate.
+        first = self.plans[rows, 0]
+        speed = np.linalg.norm(first, axis=1)
+        scale = np.minimum(1.0, v_max[rows] / np.maximum(speed, 1e-300))
+        v_c[rows] = first * scale[:, None]
         return v_c
 
     def _sequential(
@@ -262,6 +281,17 @@ class RecedingHorizonPlanner:
             horizon=H,
         )
         z0 = warm.reshape(-1)
+        z, feasible = self._minimise(prob, z0)
+        if not feasible:
+            if _feasible(z0, prob):
+                self.stats.fallbacks += 1
+                z = z0
+            else:
+                self.stats.infeasible += 1
+        return self._detour(prob, z.reshape(M, H, 2))
+
+    def _minimise(self, prob: HorizonProblem, z0: FloatArray) -> tuple[FloatArray, bool]:
+        """SLSQP from ``z0``; the point it returns and whether every constraint holds there."""
         result = minimize(
             objective,
             z0,
@@ -271,20 +301,42 @@ class RecedingHorizonPlanner:
             constraints=[
                 {"type": "ineq", "fun": constraints, "jac": constraints_jac, "args": (prob,)}
             ],
-            options={"maxiter": p.max_iter, "ftol": p.ftol},
+            options={"maxiter": self.params.max_iter, "ftol": self.params.ftol},
         )
         self.stats.solves += 1
         self.stats.iterations += int(result.get("nit", 0))
         if not result.success:
             self.stats.not_converged += 1
         z = np.asarray(result.x, dtype=float)
-        if np.min(constraints(z, prob)) < -FEASIBILITY_TOL:
-            if np.min(constraints(z0, prob)) >= -FEASIBILITY_TOL:
-                self.stats.fallbacks += 1
-                z = z0
-            else:
-                self.stats.infeasible += 1
-        return z.reshape(M, H, 2)
+        return z, _feasible(z, prob)
+
+    def _detour(self, prob: HorizonProblem, u: FloatArray) -> FloatArray:
+        """Try passing on either side when a UAV is held back (commands ``u`` (M, H, 2)).
+
+        Right behind a slower UAV the straight plan is a stationary point of the problem
+        (the constraint's gradient points along the tube), so a local solver warm-started
+        from it follows for ever. Two more solves, from full-speed commands turned
+        DETOUR_ANGLE to the left and to the right for the held-back UAVs, find the way past;
+        the feasible plan with the lowest objective is kept.
+        """
+        blocked = u[:, 0] @ prob.direction < DETOUR_TRIGGER * prob.v_max
+        if not blocked.any():
+            return u
+        best, best_j = u, objective(u.reshape(-1), prob)
+        for sign in (1.0, -1.0):
+            angle = sign * DETOUR_ANGLE
+            heading = np.cos(angle) * prob.direction + np.sin(angle) * prob.normal
+            start = u.copy()
+            start[blocked] = prob.v_max[blocked, None, None] * heading
+            self.stats.detour_solves += 1
+            z, feasible = self._minimise(prob, start.reshape(-1))
+            if feasible and (j := objective(z, prob)) < best_j - 1e-12:
+                best, best_j = z.reshape(u.shape), j
+        return best
+
+
+def _feasible(z: FloatArray, prob: HorizonProblem) -> bool:
+    return bool(np.min(constraints(z, prob)) >= -FEASIBILITY_TOL)
 
 
 @dataclass(frozen=True, slots=True)

@@ -305,7 +305,7 @@ class _Reader:
         )
         horizon = self._int(planner_fields, "horizon", None, 1)
         effort = self._float(planner_fields, "effort_weight", 0.1)
-        margin = self._float(planner_fields, "margin", 0.01, positive=False, minimum=0.0)
+        margin = self._float(planner_fields, "margin", 0.01)
         max_iter = self._int(planner_fields, "max_iter", 100, 1)
         ftol = self._float(planner_fields, "ftol", 1e-6)
         couplings: list[Coupling] = ["centralised", "sequential"]
