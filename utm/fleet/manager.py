@@ -20,6 +20,7 @@ agents' events logged before, so that completed, stopped and lost UAVs keep thei
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import itertools
 import os
 import signal
@@ -340,7 +341,10 @@ def serve(
         Hot standby: load everything, then wait until this file exists before opening the log
         and listening. A runner keeps one standby so that a dead manager is replaced in a
         fraction of a second instead of the seconds a fresh interpreter takes to start.
-        Returns None if ``stop`` is set while waiting.
+        While waiting, ``<standby_file>.waiting`` exists (so the runner can time how long this
+        machine takes to start a process). If the go file holds a number, it is the epoch
+        (the runner fixes the first epoch only once it knows that time). Returns None if
+        ``stop`` is set while waiting.
 
     Raises
     ------
@@ -351,9 +355,17 @@ def serve(
     """
     scenario = load_scenario(config.scenario)
     if standby_file is not None:
+        waiting = standby_file.with_name(standby_file.name + ".waiting")
+        waiting.write_text(f"{os.getpid()}\n")
         while not standby_file.exists():
-            if stop.wait(0.02):
+            if stop.wait(0.01):
                 return None
+        text = standby_file.read_text().strip()
+        if text:
+            try:
+                config = dataclasses.replace(config, epoch=float(text))
+            except ValueError:
+                raise FleetError(f"{standby_file}: not an epoch: {text!r}") from None
     manager = Manager(config, scenario)
     try:
         manager.open()

@@ -50,10 +50,6 @@ from utm.scenario import Scenario, load_scenario
 MANAGER_READY_TIMEOUT = 20.0
 """Wall seconds the manager gets to start listening."""
 
-IMPORT_S = 1.0
-"""CPU seconds an agent process takes to start (Python, NumPy, SciPy, Shapely and Zenoh
-imports, the scenario loaded): measured 0.7 s user + 0.2 s system here."""
-
 POLL = 0.05
 """Wall seconds between checks of the processes and the faults."""
 
@@ -184,13 +180,16 @@ def check_endpoint_free(endpoint: str) -> None:
             raise FleetError(f"cannot listen on {endpoint}: {reason}") from None
 
 
-def startup_margin(n_agents: int) -> float:
-    """Wall seconds from now to the epoch: enough for the manager and ``n_agents`` agents to
-    start on this machine's cores under its current load (agents late anyway start late, and
-    the report says by how much: ``late_start_max_s``)."""
+def startup_margin(n_agents: int, process_start_s: float) -> float:
+    """Wall seconds from now to the epoch, for ``n_agents`` agents to be up by then.
+
+    ``process_start_s`` is how long the manager took to start just now (interpreter, imports,
+    scenario): the agents take about as long each, and this machine's cores start them a few
+    at a time. Agents late anyway start late; the report says by how much
+    (``late_start_max_s``).
+    """
     cores = max(1, os.cpu_count() or 1)
-    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else 0.0
-    return 1.0 + IMPORT_S * (1.0 + n_agents / cores) * (1.0 + 0.5 * load / cores)
+    return 0.5 + 2.5 * process_start_s * max(1.0, n_agents / cores)
 
 
 class FleetRun:
@@ -236,6 +235,7 @@ class FleetRun:
         self.manager: Child | None = None
         self.standby: Child | None = None
         self._generation = 0
+        self.process_start_s = float("nan")
         self.agents: dict[str, Child] = {}
         self.epoch = 0.0
         self.applied: list[dict[str, Any]] = []
@@ -290,10 +290,11 @@ class FleetRun:
             "--log", str(self.out / LOG_FILE),
             "--listen", o.listen,
             "--fleet", o.fleet,
-            "--epoch", repr(self.epoch),
             "--speedup", repr(o.speedup),
             "--ready-file", str(self._ready_file(generation)),
         ]  # fmt: skip
+        if math.isfinite(self.epoch):  # else the go file will say it
+            args += ["--epoch", repr(self.epoch)]
         if standby:
             args += ["--standby-file", str(self._go_file(generation))]
         return args
@@ -304,11 +305,14 @@ class FleetRun:
     def _go_file(self, generation: int) -> Path:
         return self.out / f".manager-{generation}.go"
 
+    def _waiting_file(self, generation: int) -> Path:
+        return self.out / f".manager-{generation}.go.waiting"
+
     def _spawn_manager(self, standby: bool) -> Child:
         self._generation += 1
         g = self._generation
-        self._ready_file(g).unlink(missing_ok=True)
-        self._go_file(g).unlink(missing_ok=True)
+        for stale in (self._ready_file(g), self._go_file(g), self._waiting_file(g)):
+            stale.unlink(missing_ok=True)
         child = processes.spawn(
             f"manager-{g}",
             "utm.fleet.manager",
@@ -332,11 +336,27 @@ class FleetRun:
         ready.unlink(missing_ok=True)
 
     def _start_manager(self) -> None:
-        # The epoch is fixed now, before the manager starts, so that its scenario times and
-        # the agents' agree; it lies far enough ahead for every agent to be up by then.
-        self.epoch = time.time() + startup_margin(self.scenario.n_uav)
-        self.manager = self._spawn_manager(standby=False)
-        self._wait_ready(self.manager, "start")
+        # The first manager starts as a standby, which times how long this machine takes to
+        # start a process now; the epoch (given to the manager through its go file, and to
+        # every agent) is then fixed far enough ahead for all agents to be up by then.
+        self.epoch = float("nan")
+        began = time.monotonic()
+        child = self._spawn_manager(standby=True)
+        waiting = self._waiting_file(child.generation)
+        deadline = began + MANAGER_READY_TIMEOUT
+        while not waiting.exists():
+            if self._interrupted.is_set():
+                raise KeyboardInterrupt
+            if not child.alive():
+                raise FleetError(f"the manager did not start:\n{_errors(child)}")
+            if time.monotonic() > deadline:
+                raise FleetError(f"the manager did not start within {MANAGER_READY_TIMEOUT} s")
+            time.sleep(0.01)
+        self.process_start_s = time.monotonic() - began
+        self.epoch = time.time() + startup_margin(self.scenario.n_uav, self.process_start_s)
+        self._go_file(child.generation).write_text(repr(self.epoch))
+        self.manager = child
+        self._wait_ready(child, "start")
         # A hot standby (imports done, scenario loaded) replaces a dead manager at once.
         self.standby = self._spawn_manager(standby=True)
 
@@ -440,6 +460,7 @@ class FleetRun:
             "delay_ms": o.delay_ms,
             "time_limit_s": self.t_limit,
             "epoch_wall": self.epoch,
+            "process_start_s": self.process_start_s,
             "wall_s": ended - began,
             "t_end_s": max(0.0, min(self.t_limit, (ended - self.epoch) * o.speedup)),
             "faults": self.applied,
