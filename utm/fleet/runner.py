@@ -50,6 +50,17 @@ from utm.scenario import Scenario, load_scenario
 MANAGER_READY_TIMEOUT = 20.0
 """Wall seconds the manager gets to start listening."""
 
+_REPORT_FILES = (
+    *(LOG_FILE + suffix for suffix in ("", "-wal", "-shm")),
+    RUN_FILE,
+    "metrics.json",
+    "trajectories.npz",
+    "routes.json",
+    "motion.png",
+    "distance.png",
+    "speed.png",
+)
+
 POLL = 0.05
 """Wall seconds between checks of the processes and the faults."""
 
@@ -264,6 +275,8 @@ class FleetRun:
                     self._supervise()
             finally:
                 codes = processes.stop(self._children(), grace=self.options.grace)
+                for handshake in self.out.glob(".manager-*"):
+                    handshake.unlink(missing_ok=True)
                 self._write_run_file(codes, began)
         metrics = write_log_report(self.out, figures=self.options.figures)
         if self._interrupted.is_set():
@@ -278,8 +291,12 @@ class FleetRun:
     def _prepare_out(self) -> None:
         try:
             self.logs.mkdir(parents=True, exist_ok=True)
-            for name in (LOG_FILE, LOG_FILE + "-wal", LOG_FILE + "-shm", RUN_FILE):
-                (self.out / name).unlink(missing_ok=True)  # a new run, a new log
+            # A new run, a new log and report: nothing of an earlier run in DIR may pass for
+            # this one's if it fails half-way.
+            for name in _REPORT_FILES:
+                (self.out / name).unlink(missing_ok=True)
+            for old in [*self.logs.glob("*.log"), *self.out.glob(".manager-*")]:
+                old.unlink()
         except OSError as error:
             raise FleetError(f"cannot write the report to {self.out}: {error}") from error
 
