@@ -40,8 +40,9 @@ from utm.fleet.neighbours import DEFAULT_TIMEOUT_PERIODS, Inbox, NeighbourTable
 from utm.fleet.zenoh_config import DEFAULT_ENDPOINT, session_config
 
 Vec = np.ndarray
-VehicleFactory = Callable[[Vec, Vec, float, float], Vehicle]
-"""``factory(p, v, l, t0)``: the vehicle, at rest or moving, at its start at departure."""
+VehicleFactory = Callable[[Vec, Vec, float, float, float], Vehicle]
+"""``factory(p, v, l, t0, hold)``: the vehicle at its start at departure, with a command
+time-out ``hold`` (the control period)."""
 
 ROUTE_TIMEOUT = 10.0
 """Wall seconds to wait for the route service before giving up (it may be starting)."""
@@ -333,7 +334,11 @@ class Agent:
             if not self._may_depart(t):
                 return False
             self.vehicle = self.vehicle_factory(
-                np.asarray(cfg.start, dtype=float), np.asarray(cfg.velocity, dtype=float), cfg.l, t
+                np.asarray(cfg.start, dtype=float),
+                np.asarray(cfg.velocity, dtype=float),
+                cfg.l,
+                t,
+                cfg.period,
             )
             self.leg = 0
             self._event("departed", t)
@@ -810,8 +815,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     def on_signal(signum: int, frame: FrameType | None) -> None:
         stop.set()
 
-    signal.signal(signal.SIGTERM, on_signal)
-    signal.signal(signal.SIGINT, on_signal)
+    previous = {sig: signal.signal(sig, on_signal) for sig in (signal.SIGTERM, signal.SIGINT)}
     try:
         config = config_from_args(args)
         agent = Agent(config, stop)
@@ -819,6 +823,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except UTMError as error:
         print(f"agent {args.uav}: {error}", file=sys.stderr)
         return 1
+    finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
     if args.print_stats:
         print(json.dumps({"uav": config.uav, **agent.stats.summary(agent.inbox, agent.table)}))
     return code

@@ -34,7 +34,13 @@ class Vehicle(Protocol):
         ...
 
     def command(self, t: float, v_c: Vec) -> None:
-        """Hold velocity command ``v_c`` ``(2,)`` from time ``t`` until the next command."""
+        """Hold velocity command ``v_c`` ``(2,)`` from time ``t`` until the next command, or
+        until the vehicle's command time-out, after which it must brake (command zero).
+
+        The time-out is what makes a missed control step safe: with v_c = 0 the filtered
+        position stops (d(xi)/dt = v_c), instead of running on for several periods on a
+        command the law computed for one.
+        """
         ...
 
     def land(self, t: float) -> None:
@@ -45,8 +51,10 @@ class Vehicle(Protocol):
 class SimulatedVehicle:
     """SPEC section 5: ``dp/dt = v, dv/dt = -l (v - v_c)``, v_c held between commands.
 
-    The state is advanced exactly (zero-order hold) to whatever time it is asked about, so a
-    late or missed control step is simulated as what it is: the previous command held longer.
+    The state is advanced exactly (zero-order hold) to whatever time it is asked about. A
+    command is held for at most ``hold`` s, then replaced by zero (an autopilot's off-board
+    command time-out), so a skipped control step freezes the filtered position instead of
+    letting it run on.
 
     Parameters
     ----------
@@ -56,18 +64,37 @@ class SimulatedVehicle:
         Autopilot gain l (1/s), > 0.
     t0 : float
         Scenario time of ``p`` and ``v``, s.
+    hold : float
+        Command time-out, s (inf: hold a command until the next one). The agent sets it to
+        its control period h.
     """
 
-    def __init__(self, p: ArrayLike, v: ArrayLike, l: float, t0: float) -> None:  # noqa: E741
+    def __init__(
+        self,
+        p: ArrayLike,
+        v: ArrayLike,
+        l: float,  # noqa: E741
+        t0: float,
+        hold: float = np.inf,
+    ) -> None:
         if not (np.isfinite(l) and l > 0):
             raise ParameterError(f"l must be finite and > 0, got {l!r}")
+        if not hold > 0:
+            raise ParameterError(f"the command time-out must be > 0 s, got {hold!r}")
         self.l = float(l)
+        self.hold = float(hold)
+        self._t_command = float(t0)
         self._p = np.asarray(p, dtype=float).reshape(1, 2).copy()
         self._v = np.asarray(v, dtype=float).reshape(1, 2).copy()
         self._v_c = np.zeros((1, 2))
         self._t = float(t0)
 
     def _advance(self, t: float) -> None:
+        expiry = self._t_command + self.hold
+        if self._t < expiry < t - 1e-9 and np.any(self._v_c):
+            self._p, self._v = step(self._p, self._v, self._v_c, self.l, expiry - self._t)
+            self._t = expiry
+            self._v_c = np.zeros((1, 2))
         if t > self._t:
             self._p, self._v = step(self._p, self._v, self._v_c, self.l, t - self._t)
             self._t = t
@@ -78,9 +105,10 @@ class SimulatedVehicle:
         return self._p[0].copy(), self._v[0].copy()
 
     def command(self, t: float, v_c: Vec) -> None:
-        """Hold ``v_c`` from ``t`` on."""
+        """Hold ``v_c`` from ``t`` on (for at most ``hold`` s)."""
         self._advance(t)
         self._v_c = np.asarray(v_c, dtype=float).reshape(1, 2).copy()
+        self._t_command = max(t, self._t)
 
     def land(self, t: float) -> None:
         """Command zero velocity from ``t``: the simulated UAV brakes and hovers."""
