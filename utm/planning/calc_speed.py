@@ -216,7 +216,17 @@ class TrialResult:
 
 
 def run_trial(controller: Controller, p: FloatArray, v: FloatArray, fleet: Fleet) -> TrialResult:
-    """Fly ``controller`` from (p, v) (N, 2) until UAV 1 passes or the time limit."""
+    """Fly ``controller`` from (p, v) (N, 2) until UAV 1 passes or the time limit.
+
+    BLAS is held to one thread meanwhile: both methods then run on one core, as the law does
+    anyway; on a shared machine multi-threaded OpenBLAS inside SLSQP measured 5 to 15 times
+    slower per step.
+    """
+    with threadpool_limits(limits=1, user_api="blas"):
+        return _run_trial(controller, p, v, fleet)
+
+
+def _run_trial(controller: Controller, p: FloatArray, v: FloatArray, fleet: Fleet) -> TrialResult:
     p, v = np.array(p, dtype=float), np.array(v, dtype=float)
     n = len(p)
     flying = np.ones(n, dtype=bool)
@@ -383,11 +393,8 @@ def run_comparison(
     if n_trials < 1:
         raise ParameterError(f"trials must be at least 1, got {n_trials}")
     names = methods(config)
-    # One BLAS thread: both methods then run on one core, as the law does anyway. On a shared
-    # machine, multi-threaded OpenBLAS inside SLSQP measured 5 to 15 times slower per step.
-    with threadpool_limits(limits=1, user_api="blas"):
-        warm_up(config, names)
-        rows = [_setting_row(config, sweep, s, names, n_trials, on_trial) for s in settings(sweep)]
+    warm_up(config, names)
+    rows = [_setting_row(config, sweep, s, names, n_trials, on_trial) for s in settings(sweep)]
     return {
         "name": config.name,
         "file": config.file,

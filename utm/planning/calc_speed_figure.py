@@ -11,6 +11,7 @@ from pathlib import Path
 from typing import Any
 
 from matplotlib.figure import Figure
+from matplotlib.ticker import MaxNLocator
 
 LABELS = {
     "law": "distributed law (ours, utm.control)",
@@ -55,9 +56,10 @@ def plot_calc_speed(result: dict[str, Any], path: str | Path) -> None:
         yscale="log",
         title=f"(b) N = {sweep['at_n_uav']}",
     )
+    ax_n.xaxis.set_major_locator(MaxNLocator(integer=True))
     for ax in (ax_n, ax_r):
         ax.grid(True, which="both", alpha=0.3)
-    ax_n.legend(fontsize=8)
+    ax_n.legend(fontsize=8, loc="best")
     fig.suptitle(
         f"Calculation speed until UAV 1 passes ({trials} trial{'s' if trials != 1 else ''} "
         f"per point, control period {result['control_period_s']:g} s)",
