@@ -7,7 +7,7 @@ from enum import IntEnum
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from utm.control.geometry import from_tube_frame, to_tube_frame, tube_axes
+from utm.control.geometry import to_tube_frame, tube_axes
 from utm.control.params import ControlParams
 from utm.control.smooth import Array
 
@@ -80,26 +80,33 @@ def active_tube(
         Centreline start, centreline end and finishing-line point, world frame.
     half_width : (M,) float
     """
-    area = np.asarray(area)
+    area = np.asarray(area, dtype=np.intp)
     r_t = np.broadcast_to(np.asarray(r_t, dtype=float), area.shape)
-    _, _, length = tube_axes(p_t1, p_t2)
-    length = np.broadcast_to(length, area.shape)
-    zero = np.zeros(area.shape)
+    u, n, length = tube_axes(p_t1, p_t2)
+    coeff = _helper_table(params)[area]  # (M, 7, 3): coefficients of L, r_t and 1
+    vals = coeff[..., 0] * length[..., None] + coeff[..., 1] * r_t[..., None] + coeff[..., 2]
+    origin = np.asarray(p_t1, dtype=float)
+
+    def world(k: int) -> Array:
+        return origin + vals[..., k, None] * u + vals[..., k + 1, None] * n
+
+    return world(0), world(2), world(4), vals[..., 6]
+
+
+def _helper_table(params: ControlParams) -> Array:
+    """Tube-frame coordinates x1, y1, x2, y2, x3, y3 and half-width of each area's tube.
+
+    Each entry is ``(a, b, c)`` meaning ``a L + b r_t + c``; rows follow ``Area``.
+    """
     sr, rt, rb = params.r_sr, params.r_rt, params.r_b
-    # Tube-frame points of every candidate tube, shape (6 areas, M); right = mirror of left.
-    x1 = np.stack([zero, zero, length, length, zero - rt, zero - rt])
-    y1 = np.stack([zero, zero, r_t + sr, -(r_t + sr), r_t + rt, -(r_t + rt)])
-    x2 = np.stack([length, length, zero - rb, zero - rb, zero - rt, zero - rt])
-    y2 = np.stack([zero, zero, r_t + sr, -(r_t + sr), r_t - rb, -(r_t - rb)])
-    x3 = np.stack([length, length, zero - rb, zero - rb, zero, zero])
-    y3 = np.stack([r_t, r_t, r_t, -r_t, r_t - rb, -(r_t - rb)])
-    width = np.stack([r_t, r_t, zero + sr, zero + sr, zero + rt, zero + rt])
-    pick = area[None, ...]
+    band = [(0, 0, 0), (0, 0, 0), (1, 0, 0), (0, 0, 0), (1, 0, 0), (0, 1, 0), (0, 1, 0)]
 
-    def chosen(a: Array) -> Array:
-        return np.take_along_axis(a, pick, axis=0)[0]
+    def standby(side: int) -> list[tuple[float, float, float]]:
+        return [(1, 0, 0), (0, side, side * sr), (0, 0, -rb), (0, side, side * sr),
+                (0, 0, -rb), (0, side, 0), (0, 0, sr)]  # fmt: skip
 
-    def world(xs: Array, ys: Array) -> Array:
-        return from_tube_frame(np.stack([chosen(xs), chosen(ys)], axis=-1), p_t1, p_t2)
+    def ready(side: int) -> list[tuple[float, float, float]]:
+        return [(0, 0, -rt), (0, side, side * rt), (0, 0, -rt), (0, side, -side * rb),
+                (0, 0, 0), (0, side, -side * rb), (0, 0, rt)]  # fmt: skip
 
-    return world(x1, y1), world(x2, y2), world(x3, y3), chosen(width)
+    return np.array([band, band, standby(1), standby(-1), ready(1), ready(-1)], dtype=float)
