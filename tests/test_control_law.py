@@ -168,11 +168,12 @@ def safe_crowd(rng, n, x_range, r_t, params, margin=2.0):
 def test_lyapunov_function_does_not_increase_along_the_flow(paper, seed):
     # Section IV-C, eq. dV2: V is non-increasing along the continuous-time flow xi' = v_c
     rng = np.random.default_rng(seed)
-    xi = safe_crowd(rng, 8, (0.0, 250.0), 80.0, paper)
+    xi = safe_crowd(rng, 8, (0.0, 160.0), 80.0, paper)
+    assert neighbour_pairs(xi, paper.r_a + paper.r_s)[0].size > 0  # the barriers take part
     v_max = rng.uniform(5.0, 15.0, 8)
-    h = 2e-4  # fine explicit integration of xi' = v_c (exact for the filtered model)
+    h = 1e-3  # fine explicit integration of xi' = v_c (the filtered model is exact)
     values = [lyapunov(xi, v_max, P1, P2, 80.0, paper)]
-    for _ in range(2000):
+    for _ in range(1000):
         xi = xi + h * tube_commands(xi, v_max, P1, P2, 80.0, paper)
         values.append(lyapunov(xi, v_max, P1, P2, 80.0, paper))
     v = np.array(values)
