@@ -1,8 +1,8 @@
 """The figure of the calculation-speed comparison, in the layout of the paper's Fig. "compare".
 
-Two panels, log time axis: mean controller time per control step against the number of UAVs
-(at fixed r_s) and against the safety radius r_s (at fixed N), one line per method, with the
-standard deviation over trials as error bars.
+Two panels, log time axis: mean controller wall time per control step against the number of
+UAVs (at fixed r_s) and against the safety radius r_s (at fixed N), one line per method, with
+the standard deviation over trials as error bars and the CPU time dotted.
 """
 
 from __future__ import annotations
@@ -35,7 +35,7 @@ def plot_calc_speed(result: dict[str, Any], path: str | Path) -> None:
             x = [r[key] for r in rows]
             y = [1e3 * r["methods"][method]["mean_step_s"] for r in rows]
             e = [1e3 * r["methods"][method]["std_step_s"] for r in rows]
-            ax.errorbar(
+            line = ax.errorbar(
                 x,
                 y,
                 yerr=e,
@@ -43,6 +43,9 @@ def plot_calc_speed(result: dict[str, Any], path: str | Path) -> None:
                 capsize=3,
                 label=LABELS.get(method, method),
             )
+            # CPU time of the same work: the steadier measure on a shared machine.
+            cpu = [1e3 * r["methods"][method]["mean_step_cpu_s"] for r in rows]
+            ax.plot(x, cpu, ls=":", lw=1, color=line.lines[0].get_color())
     trials = result["trials"]
     ax_n.set(
         xlabel="number of UAVs N",
@@ -61,8 +64,9 @@ def plot_calc_speed(result: dict[str, Any], path: str | Path) -> None:
         ax.grid(True, which="both", alpha=0.3)
     ax_n.legend(fontsize=8, loc="best")
     fig.suptitle(
-        f"Calculation speed until UAV 1 passes ({trials} trial{'s' if trials != 1 else ''} "
-        f"per point, control period {result['control_period_s']:g} s)",
+        f"Controller time per step until UAV 1 passes: wall time, mean ± std over {trials} "
+        f"trial{'s' if trials != 1 else ''} (dotted: CPU time), control period "
+        f"{result['control_period_s']:g} s",
         fontsize=10,
     )
     fig.savefig(path, dpi=120)

@@ -34,14 +34,15 @@ SHORT = {LAW: "law", "planner_centralised": "RH central", "planner_sequential": 
 def table_rows(result: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
     """Column headers and one row per setting.
 
-    Mean time per step in ms for each method (the standard deviations are in the JSON), each
-    planner's ratio to the law, the trials in which UAV 1 passed (all methods together), and
-    the smallest filtered separation of any method.
+    Mean wall time per step in ms for each method with its CPU time in brackets (the
+    standard deviations are in the JSON), each planner's ratio to the law (wall time), the
+    trials in which UAV 1 passed (all methods together), and the smallest filtered
+    separation of any method.
     """
     methods: list[str] = result["methods"]
     headers = ["N", "r_s m"]
     for m in methods:
-        headers.append(f"{SHORT.get(m, m)} ms")
+        headers.append(f"{SHORT.get(m, m)} ms (cpu)")
         if m != LAW:
             headers.append("x law")
     headers += ["passed", "min sep m"]
@@ -51,7 +52,8 @@ def table_rows(result: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
         law = stats[LAW]["mean_step_s"]
         cells = [str(row["n_uav"]), f"{row['r_s']:g}"]
         for m in methods:
-            cells.append(f"{1e3 * stats[m]['mean_step_s']:.2f}")
+            wall, cpu = 1e3 * stats[m]["mean_step_s"], 1e3 * stats[m]["mean_step_cpu_s"]
+            cells.append(f"{wall:.2f} ({cpu:.2f})")
             if m != LAW:
                 cells.append(f"{stats[m]['mean_step_s'] / law:.1f}")
         passed = sum(stats[m]["passed"] for m in methods)

@@ -22,8 +22,8 @@ Constraints (SLSQP's convention ``g(u) >= 0``), each scaled to be dimensionless:
 - separation on filtered positions, for each listed pair and step:
   ``(|X[a, k] - X[b, k]|^2 - D^2) / D^2 >= 0`` with ``D = 2 r_s + margin``, where b is another
   own UAV or a fixed (already planned) trajectory ``Y[f, k]``;
-- tube keeping: ``(r_t - r_s) -/+ n . (X[i, k] - p_t1) >= 0`` (scaled by ``r_t - r_s``) for the
-  listed UAVs, n the tube's unit normal.
+- tube keeping: ``w -/+ n . (X[i, k] - p_t1) >= 0`` (scaled by w) for the listed UAVs, n the
+  tube's unit normal, w the allowed lateral offset (the planner uses ``r_t - r_s - margin``).
 """
 
 from __future__ import annotations
@@ -54,7 +54,7 @@ class HorizonProblem:
     p_t1 : (2,) float
         Centreline start, m.
     half_width : float
-        Allowed lateral offset ``r_t - r_s``, m.
+        Allowed lateral offset w of the filtered position, m.
     separation : float
         Required filtered separation ``D = 2 r_s + margin``, m.
     own_pairs : (P, 2) int
