@@ -16,6 +16,8 @@ from typer.testing import CliRunner
 from tests.fleet_support import free_port, wait_no_descendants, write_scenario
 from utm.cli import app
 from utm.fleet.processes import descendants
+from utm.scenario import load_scenario
+from utm.sim import simulate
 
 runner = CliRunner()
 UTM = str(Path(sys.executable).with_name("utm"))  # the console script of this environment
@@ -46,7 +48,11 @@ def test_run_completes_and_writes_the_simulators_keys(tmp_path: Path) -> None:
     assert "3/3 completed" in text
     assert wait_no_descendants() == []
     metrics = json.loads((out / "metrics.json").read_text())
-    assert SIM_KEYS | FLEET_KEYS <= set(metrics)
+    assert set(metrics) >= SIM_KEYS | FLEET_KEYS
+    # Every key utm sim writes for the same scenario, with the same meaning.
+    sim = simulate(load_scenario(scenario)).metrics
+    assert set(metrics) >= set(sim)
+    assert sim["all_completed"] and metrics["n_uav"] == sim["n_uav"]
     assert metrics["all_completed"] and metrics["deadlocked"] == []
     assert metrics["separation_violations"] == 0 and metrics["tube_violations"] == 0
     assert metrics["n_lost"] == 0 and metrics["n_outages"] == 0
