@@ -1,0 +1,136 @@
+"""Session configurations, and the Zenoh 1.10 behaviour docs/protocol.md relies on.
+
+Real sessions on 127.0.0.1, multicast scouting off, random free ports; every session closed.
+"""
+
+from __future__ import annotations
+
+import json
+import socket
+import threading
+import time
+from collections.abc import Callable, Iterator
+from contextlib import ExitStack
+
+import pytest
+import zenoh
+
+from utm.errors import FleetError
+from utm.fleet.zenoh_config import session_config
+
+
+def free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return int(s.getsockname()[1])
+
+
+def wait_until(predicate: Callable[[], bool], timeout: float) -> bool:
+    deadline = time.time() + timeout
+    while time.time() < deadline:
+        if predicate():
+            return True
+        time.sleep(0.02)
+    return predicate()
+
+
+@pytest.fixture
+def sessions() -> Iterator[ExitStack]:
+    with ExitStack() as stack:
+        yield stack
+
+
+def test_config_fields() -> None:
+    conf = session_config("peer", listen=["tcp/127.0.0.1:0"], connect=["tcp/127.0.0.1:7447"])
+    scouting = json.loads(conf.get_json("scouting"))
+    assert scouting["multicast"]["enabled"] is False
+    assert scouting["delay"] == 0
+    assert scouting["gossip"]["enabled"] is True
+    assert json.loads(conf.get_json("transport/link/tx/lease")) == 1000
+    assert json.loads(conf.get_json("listen/endpoints")) == ["tcp/127.0.0.1:0"]
+    client = session_config("client", connect=["tcp/127.0.0.1:7447"], lease=2.5)
+    assert json.loads(client.get_json("scouting/gossip/enabled")) is False
+    assert json.loads(client.get_json("transport/link/tx/lease")) == 2500
+    router = session_config("router", listen=["tcp/127.0.0.1:7447"])
+    assert json.loads(router.get_json("scouting/gossip/enabled")) is True
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "message"),
+    [
+        ({"mode": "broker"}, "unknown Zenoh mode"),
+        ({"mode": "peer", "lease": 0.0}, "lease must be positive"),
+        ({"mode": "peer", "connect": ["127.0.0.1:7447"]}, "malformed Zenoh endpoint"),
+    ],
+)
+def test_bad_config_is_a_fleet_error(kwargs: dict, message: str) -> None:
+    with pytest.raises(FleetError, match=message):
+        session_config(**kwargs)
+
+
+def test_opening_is_fast(sessions: ExitStack) -> None:
+    """Scouting delay 0: a session opens in well under the default 0.5 s scouting wait."""
+    begin = time.perf_counter()
+    sessions.enter_context(zenoh.open(session_config("peer", listen=["tcp/127.0.0.1:0"])))
+    assert time.perf_counter() - begin < 0.4
+
+
+def test_peers_keep_hearing_each_other_while_the_router_is_down(sessions: ExitStack) -> None:
+    """Why agents are peers (docs/protocol.md, "Sessions"): a manager outage does not cut
+    neighbours off, and peers find the restarted router by themselves."""
+    endpoint = f"tcp/127.0.0.1:{free_port()}"
+    router = zenoh.open(session_config("router", listen=[endpoint]))
+    peer = session_config("peer", listen=["tcp/127.0.0.1:0"], connect=[endpoint])
+    a = sessions.enter_context(zenoh.open(peer))
+    b = sessions.enter_context(zenoh.open(peer))
+    token = a.liveliness().declare_token("test/alive/a")
+    got: list[str] = []
+    lock = threading.Lock()
+
+    def on_sample(sample: zenoh.Sample) -> None:
+        with lock:
+            got.append(sample.payload.to_string())
+
+    b.declare_subscriber("test/data", on_sample)
+    pub = a.declare_publisher("test/data", congestion_control=zenoh.CongestionControl.BLOCK)
+    try:
+        assert wait_until(lambda: len(list(a.info.peers_zid())) == 1, 3.0), "no direct link"
+
+        def burst(tag: str) -> int:
+            for i in range(20):
+                pub.put(f"{tag}{i}")
+            wait_until(lambda: sum(g.startswith(tag) for g in got) == 20, 1.0)
+            with lock:
+                return sum(g.startswith(tag) for g in got)
+
+        assert burst("up") == 20
+        router.close()
+        assert burst("down") == 20  # the direct peer link carries on without the router
+        router = zenoh.open(session_config("router", listen=[endpoint]))
+        seen: list[str] = []
+        watcher = router.liveliness().declare_subscriber(
+            "test/alive/*", lambda s: seen.append(str(s.key_expr)), history=True
+        )
+        assert wait_until(lambda: "test/alive/a" in seen, 5.0), "peer did not reconnect"
+        watcher.undeclare()
+    finally:
+        token.undeclare()
+        router.close()
+
+
+def test_router_forwards_peer_publications_to_a_client(sessions: ExitStack) -> None:
+    """An outside observer (a client of the manager's router) hears what agents publish."""
+    endpoint = f"tcp/127.0.0.1:{free_port()}"
+    sessions.enter_context(zenoh.open(session_config("router", listen=[endpoint])))
+    peer = sessions.enter_context(
+        zenoh.open(session_config("peer", listen=["tcp/127.0.0.1:0"], connect=[endpoint]))
+    )
+    observer = sessions.enter_context(zenoh.open(session_config("client", connect=[endpoint])))
+    got: list[str] = []
+    observer.declare_subscriber("utm/x/state/**", lambda s: got.append(str(s.key_expr)))
+    pub = peer.declare_publisher(
+        "utm/x/state/1/2", congestion_control=zenoh.CongestionControl.BLOCK
+    )
+    assert wait_until(lambda: bool(getattr(pub.matching_status, "matching", False)), 3.0)
+    pub.put(b"{}")
+    assert wait_until(lambda: got == ["utm/x/state/1/2"], 2.0)
