@@ -47,7 +47,7 @@ def test_three_tubes_under_run_ends_like_under_sim(root: Path, tmp_path: Path) -
     assert fleet["n_lost"] == 0 and fleet["states_missing_outside_outages"] == 0
     # Same law, same scenario: the last completion within a few percent of the simulator's,
     # provided the agents kept real time. On a machine loaded by other work they miss
-    # deadlines, and a UAV whose command times out holds still (agents/vehicle.py): later,
+    # deadlines, and a UAV whose command times out brakes (v_c = 0, agents/vehicle.py): later,
     # still safe; the loop statistics in the log say which case this run was.
     db = recorder.connect(tmp_path / "run" / "fleet.sqlite", readonly=True)
     missed = max(
