@@ -15,6 +15,8 @@ from typer.testing import CliRunner
 
 from tests.fleet_support import free_port, wait_no_descendants, write_scenario
 from utm.cli import app
+from utm.errors import FleetError
+from utm.fleet import recorder
 from utm.fleet.processes import descendants
 from utm.scenario import load_scenario
 from utm.sim import simulate
@@ -152,9 +154,50 @@ def test_interrupting_a_run_stops_every_process(tmp_path: Path, sig: signal.Sign
     assert (out / "metrics.json").is_file()
 
 
+def _departed(log: Path) -> int:
+    if not log.is_file():
+        return 0
+    try:
+        db = recorder.connect(log, readonly=True)
+    except FleetError:
+        return 0  # not yet initialised
+    try:
+        return len(recorder.read_events(db, "departed"))
+    finally:
+        db.close()
+
+
 def _not_zombie(pid: int) -> bool:
     try:
         stat = Path(f"/proc/{pid}/stat").read_text()
     except OSError:
         return False
     return stat[stat.rindex(")") + 2] != "Z"
+
+
+def test_a_killed_runner_leaves_no_process_behind_for_long(tmp_path: Path) -> None:
+    # SIGKILL gives the runner no chance to clean up: the managers notice they lost their
+    # parent, the agents stop at the scenario's time limit (15 s of scenario time, 3 s here).
+    scenario = write_scenario(tmp_path, uavs=(0, 1), time_limit=15)
+    proc = subprocess.Popen(
+        [UTM, "run", str(scenario), "--out", str(tmp_path / "out"), "--speedup", "5",
+         "--listen", f"tcp/127.0.0.1:{free_port()}"],
+        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+    )  # fmt: skip
+    log = tmp_path / "out" / "fleet.sqlite"
+    try:
+        deadline = time.monotonic() + 40
+        while _departed(log) < 2:  # both agents in the air
+            assert proc.poll() is None and time.monotonic() < deadline
+            time.sleep(0.1)
+        started = descendants(proc.pid)
+        assert len(started) == 4  # manager, standby, two agents
+    finally:
+        proc.kill()
+        proc.wait()
+    deadline = time.monotonic() + 20
+    alive = started
+    while alive and time.monotonic() < deadline:
+        time.sleep(0.2)
+        alive = [pid for pid in started if _not_zombie(pid)]
+    assert alive == []

@@ -377,6 +377,20 @@ def serve(
     return manager
 
 
+def _watch_parent(stop: threading.Event, parent: int) -> None:
+    """Set ``stop`` once ``parent`` is no longer this process's parent (a runner killed with
+    SIGKILL cannot stop its manager; the manager notices it was re-parented, even if that
+    happened while it was still starting, and stops itself)."""
+
+    def watch() -> None:
+        while os.getppid() == parent:
+            if stop.wait(0.5):
+                return
+        stop.set()
+
+    threading.Thread(target=watch, name="utm-parent-watch", daemon=True).start()
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """``python -m utm.fleet.manager``: run a manager until SIGTERM or SIGINT; exit code."""
     parser = argparse.ArgumentParser(prog="python -m utm.fleet.manager", description=__doc__)
@@ -390,6 +404,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument(
         "--standby-file", type=Path, default=None, help="wait for this file before starting"
     )
+    parser.add_argument(
+        "--exit-with-parent",
+        type=int,
+        metavar="PID",
+        default=None,
+        help="stop when process PID (the runner that started this one) is no longer the parent",
+    )
     args = parser.parse_args(argv)
     stop = threading.Event()
 
@@ -398,6 +419,8 @@ def main(argv: Sequence[str] | None = None) -> int:
 
     signal.signal(signal.SIGTERM, on_signal)
     signal.signal(signal.SIGINT, on_signal)
+    if args.exit_with_parent is not None:
+        _watch_parent(stop, args.exit_with_parent)
     config = ManagerConfig(
         scenario=args.scenario,
         log=args.log,

@@ -309,6 +309,7 @@ class FleetRun:
             "--fleet", o.fleet,
             "--speedup", repr(o.speedup),
             "--ready-file", str(self._ready_file(generation)),
+            "--exit-with-parent", str(os.getpid()),
         ]  # fmt: skip
         if math.isfinite(self.epoch):  # else the go file will say it
             args += ["--epoch", repr(self.epoch)]
