@@ -18,6 +18,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import signal
 import sys
 import threading
@@ -37,7 +38,7 @@ from utm.control import Area, ControlParams, arrived, fleet_commands
 from utm.errors import FleetError, UTMError
 from utm.fleet import protocol as proto
 from utm.fleet.neighbours import DEFAULT_TIMEOUT_PERIODS, Inbox, NeighbourTable
-from utm.fleet.zenoh_config import DEFAULT_ENDPOINT, session_config
+from utm.fleet.zenoh_config import DEFAULT_ENDPOINT, DEFAULT_LEASE, session_config
 
 Vec = np.ndarray
 VehicleFactory = Callable[[Vec, Vec, float, float, float], Vehicle]
@@ -52,6 +53,11 @@ HANDSHAKE_TIMEOUT = 3.0
 
 FLUSH_TIMEOUT = 0.5
 """Wall seconds to wait at exit for queued events to reach a subscriber."""
+
+EXIT_DEADLINE = 0.9
+"""Wall seconds after SIGTERM/SIGINT within which the process is gone, whatever happens: if
+the orderly stop (land, ``stopped`` event, session close) has not finished by then, a watchdog
+ends the process (exit 1); its links close and its liveliness token vanishes with it."""
 
 
 @dataclass(frozen=True)
@@ -97,6 +103,8 @@ class AgentConfig:
         Seed of the injected loss (mixed with the UAV id).
     time_limit : float
         Scenario time after which the agent stops and exits 1 (inf: none).
+    lease : float
+        Zenoh link lease, wall s: the manager declares a hung agent gone after it.
     """
 
     uav: str
@@ -121,6 +129,7 @@ class AgentConfig:
     delay: float = 0.0
     seed: int = 0
     time_limit: float = math.inf
+    lease: float = DEFAULT_LEASE
 
     @property
     def period(self) -> float:
@@ -233,6 +242,7 @@ class Agent:
             "peer" if cfg.mode == "peer" else "client",
             listen=["tcp/127.0.0.1:0"] if cfg.mode == "peer" else [],
             connect=cfg.connect,
+            lease=cfg.lease,
         )
         try:
             session = zenoh.open(conf)
@@ -677,6 +687,12 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--seed", type=int, default=0, help="seed of the injected loss (0)")
     run.add_argument("--time-limit", type=_positive, help="stop and exit 1 after this time, s")
     run.add_argument(
+        "--lease",
+        type=_positive,
+        default=DEFAULT_LEASE,
+        help=f"Zenoh link lease, s: a hung agent is declared gone after it ({DEFAULT_LEASE:g})",
+    )
+    run.add_argument(
         "--print-stats", action="store_true", help="print the loop statistics as JSON at exit"
     )
     return ap
@@ -709,6 +725,7 @@ def config_from_args(args: argparse.Namespace) -> AgentConfig:
         delay=args.delay_ms / 1e3,
         seed=args.seed,
         time_limit=args.time_limit or cfg.time_limit,
+        lease=args.lease,
     )
     proto.check_name(cfg.uav, "UAV id")
     proto.check_name(cfg.fleet, "fleet name")
@@ -807,13 +824,27 @@ def _from_explicit(args: argparse.Namespace, epoch: float, connect: tuple[str, .
     )
 
 
+def _hard_exit(uav: str) -> None:
+    print(
+        f"agent {uav}: did not stop within {EXIT_DEADLINE} s of the signal; exiting",
+        file=sys.stderr,
+    )
+    sys.stderr.flush()
+    os._exit(1)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run one agent; the process exit code (see the module docstring)."""
     args = build_parser().parse_args(argv)
     stop = threading.Event()
 
     def on_signal(signum: int, frame: FrameType | None) -> None:
+        if stop.is_set():
+            return
         stop.set()
+        watchdog = threading.Timer(EXIT_DEADLINE, _hard_exit, args=(args.uav,))
+        watchdog.daemon = True
+        watchdog.start()
 
     previous = {sig: signal.signal(sig, on_signal) for sig in (signal.SIGTERM, signal.SIGINT)}
     try:

@@ -95,6 +95,7 @@ def test_peers_keep_hearing_each_other_while_the_router_is_down(sessions: ExitSt
     pub = a.declare_publisher("test/data", congestion_control=zenoh.CongestionControl.BLOCK)
     try:
         assert wait_until(lambda: len(list(a.info.peers_zid())) == 1, 3.0), "no direct link"
+        assert wait_until(lambda: bool(getattr(pub.matching_status, "matching", False)), 3.0)
 
         def burst(tag: str) -> int:
             for i in range(20):
