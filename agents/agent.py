@@ -16,6 +16,7 @@ unreachable, time limit passed); 2 wrong usage.
 from __future__ import annotations
 
 import argparse
+import faulthandler
 import json
 import math
 import os
@@ -57,7 +58,8 @@ FLUSH_TIMEOUT = 0.5
 EXIT_DEADLINE = 0.9
 """Wall seconds after SIGTERM/SIGINT within which the process is gone, whatever happens: if
 the orderly stop (land, ``stopped`` event, session close) has not finished by then, a watchdog
-ends the process (exit 1); its links close and its liveliness token vanishes with it."""
+thread ends the process (exit 1), and 0.08 s later SIGALRM does if even that thread did not
+run; its links close and its liveliness token vanishes with it."""
 
 
 @dataclass(frozen=True)
@@ -845,8 +847,14 @@ def main(argv: Sequence[str] | None = None) -> int:
         watchdog = threading.Timer(EXIT_DEADLINE, _hard_exit, args=(args.uav,))
         watchdog.daemon = True
         watchdog.start()
+        # Backstop that needs no Python thread to be scheduled (a starved, overloaded host):
+        # the kernel ends the process with SIGALRM's default action.
+        signal.signal(signal.SIGALRM, signal.SIG_DFL)
+        signal.setitimer(signal.ITIMER_REAL, EXIT_DEADLINE + 0.08)
 
     previous = {sig: signal.signal(sig, on_signal) for sig in (signal.SIGTERM, signal.SIGINT)}
+    # `kill -USR1 PID` prints every thread's stack to stderr, even if the process is stuck.
+    faulthandler.register(signal.SIGUSR1, all_threads=True)
     try:
         config = config_from_args(args)
         agent = Agent(config, stop)
@@ -855,6 +863,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"agent {args.uav}: {error}", file=sys.stderr)
         return 1
     finally:
+        signal.setitimer(signal.ITIMER_REAL, 0.0)
         for sig, handler in previous.items():
             signal.signal(sig, handler)
     if args.print_stats:

@@ -124,6 +124,8 @@ def run_fleet(
                     out, _ = p.communicate(timeout=10)
                 except subprocess.TimeoutExpired:
                     hung += 1
+                    p.send_signal(signal.SIGUSR1)  # its stacks, on stderr (docs/agents.md)
+                    time.sleep(1.0)
                     continue
                 stop_s.append(time.time() - stopped)
                 lines = [line for line in out.splitlines() if line.startswith("{")]
@@ -197,7 +199,7 @@ def main() -> None:
         )
         if r["missed_pct"] < 1.0 and r["reported"] == n:
             sustained = max(sustained, n)
-    print(f"largest fleet sustained (< 1 % missed deadlines): {sustained or 'none tried'}")
+    print(f"largest fleet sustained (< 1 % missed deadlines): {sustained or 'none of those tried'}")
 
 
 if __name__ == "__main__":
