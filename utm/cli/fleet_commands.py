@@ -13,14 +13,14 @@ from rich.progress import BarColumn, TextColumn, TimeElapsedColumn
 from rich.progress import Progress as Bar
 
 from utm.cli.app import app, err, out, report_errors
-from utm.errors import FleetError
 from utm.fleet.logreport import write_log_report
 from utm.fleet.manager import ManagerConfig
 from utm.fleet.manager import serve as serve_manager
 from utm.fleet.runner import Progress, RunOptions, parse_faults, run_fleet
 from utm.fleet.zenoh_config import DEFAULT_ENDPOINT
+from utm.shipped import shipped_file
 
-DEMO_SCENARIO = Path(__file__).resolve().parents[2] / "scenarios" / "three_tubes.yaml"
+DEMO_SCENARIO = ("scenarios", "three_tubes.yaml")
 DEMO_SPEEDUP = 3.0
 """The demo's speed-up: its 287 s of scenario time take about 100 s of wall time."""
 
@@ -104,15 +104,12 @@ def demo(
     listen: ListenOption = DEFAULT_ENDPOINT,
 ) -> None:
     """Six UAVs fly two clockwise laps of three tubes as 7 processes (about two minutes)."""
+    scenario = shipped_file(*DEMO_SCENARIO)
     out.print(
-        f"utm demo: {DEMO_SCENARIO.name}, the manager and 6 agent processes at "
+        f"utm demo: {scenario.name}, the manager and 6 agent processes at "
         f"{DEMO_SPEEDUP:g}x speed-up"
     )
-    if not DEMO_SCENARIO.is_file():
-        raise FleetError(
-            f"the demo scenario {DEMO_SCENARIO} is missing: run utm demo from a source checkout"
-        )
-    _run(RunOptions(scenario=DEMO_SCENARIO, out=out_dir, speedup=DEMO_SPEEDUP, listen=listen))
+    _run(RunOptions(scenario=scenario, out=out_dir, speedup=DEMO_SPEEDUP, listen=listen))
     out.print(f"[bold]demo report: {out_dir.resolve()}[/bold]")
 
 

@@ -13,6 +13,7 @@ from utm.cli.app import app, err, out, report_errors
 from utm.planning.calc_speed import Setting, run_comparison, total_trials
 from utm.planning.calc_speed_output import table_rows, write_outputs
 from utm.planning.sweep_file import load_calc_speed
+from utm.shipped import shipped_file
 
 
 @app.command("calc-speed")
@@ -22,8 +23,13 @@ def calc_speed(
         Path, typer.Option("--out", "-o", help="Directory for calc_speed.json and .png.")
     ],
     scenario: Annotated[
-        Path, typer.Argument(help="Sweep definition (YAML, docs/calc-speed.md).")
-    ] = Path("scenarios/calc_speed.yaml"),
+        Path | None,
+        typer.Argument(
+            help="Sweep definition (YAML, docs/calc-speed.md); default: the shipped "
+            "scenarios/calc_speed.yaml.",
+            show_default=False,
+        ),
+    ] = None,
     trials: Annotated[
         int | None,
         typer.Option(min=1, help="Trials per setting (default: the file's).", show_default=False),
@@ -33,7 +39,7 @@ def calc_speed(
     ] = False,
 ) -> None:
     """Time the paper's law against the receding-horizon planner as N and r_s grow."""
-    config = load_calc_speed(scenario)
+    config = load_calc_speed(scenario or shipped_file("scenarios", "calc_speed.yaml"))
     total = total_trials(config, quick=quick, trials=trials)
     columns = (TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn())
     with Progress(*columns, TimeElapsedColumn(), console=err, transient=True) as progress:
