@@ -826,7 +826,11 @@ def _from_explicit(args: argparse.Namespace, epoch: float, connect: tuple[str, .
     )
 
 
-def _hard_exit(uav: str) -> None:
+def _hard_exit(uav: str, running: dict[str, Agent], print_stats: bool) -> None:
+    agent = running.get("agent")
+    if print_stats and agent is not None:
+        summary = agent.stats.summary(agent.inbox, agent.table)
+        print(json.dumps({"uav": uav, **summary, "hard_exit": True}), flush=True)
     print(
         f"agent {uav}: did not stop within {EXIT_DEADLINE} s of the signal; exiting",
         file=sys.stderr,
@@ -839,12 +843,15 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Run one agent; the process exit code (see the module docstring)."""
     args = build_parser().parse_args(argv)
     stop = threading.Event()
+    running: dict[str, Agent] = {}  # for the watchdog's last statistics
 
     def on_signal(signum: int, frame: FrameType | None) -> None:
         if stop.is_set():
             return
         stop.set()
-        watchdog = threading.Timer(EXIT_DEADLINE, _hard_exit, args=(args.uav,))
+        watchdog = threading.Timer(
+            EXIT_DEADLINE, _hard_exit, args=(args.uav, running, args.print_stats)
+        )
         watchdog.daemon = True
         watchdog.start()
         # Backstop that needs no Python thread to be scheduled (a starved, overloaded host):
@@ -858,6 +865,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         config = config_from_args(args)
         agent = Agent(config, stop)
+        running["agent"] = agent
         code = agent.run()
     except UTMError as error:
         print(f"agent {args.uav}: {error}", file=sys.stderr)

@@ -136,6 +136,9 @@ def run_fleet(
                 if p.poll() is None:
                     p.kill()
                     p.wait()
+    if not stats:
+        raise SystemExit(f"no agent of the fleet of {n} reported its statistics")
+    hard = sum(bool(s.get("hard_exit")) for s in stats)
     steps = sum(s["steps"] + s["skipped_steps"] for s in stats)
     missed = sum(s["missed_deadlines"] for s in stats)
 
@@ -147,6 +150,7 @@ def run_fleet(
         "not_ready_at_epoch": late,
         "reported": len(stats),
         "hung": hung,
+        "hard_exits": hard,
         "all_exited_s": max(stop_s, default=float("nan")),
         "missed_pct": 100.0 * missed / steps if steps else float("nan"),
         "worst_agent_missed_pct": 100.0 * max(s["missed_fraction"] for s in stats),
@@ -196,6 +200,7 @@ def main() -> None:
             f"{r['all_exited_s']:>6.2f}"
             + (f"  ({r['not_ready_at_epoch']} late at t = 0)" if r["not_ready_at_epoch"] else "")
             + (f"  ({r['hung']} did not exit)" if r["hung"] else "")
+            + (f"  ({r['hard_exits']} ended by the watchdog)" if r["hard_exits"] else "")
         )
         if r["missed_pct"] < 1.0 and r["reported"] == n:
             sustained = max(sustained, n)
