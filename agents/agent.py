@@ -16,6 +16,7 @@ unreachable, time limit passed); 2 wrong usage.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import faulthandler
 import json
 import math
@@ -861,7 +862,8 @@ def main(argv: Sequence[str] | None = None) -> int:
 
     previous = {sig: signal.signal(sig, on_signal) for sig in (signal.SIGTERM, signal.SIGINT)}
     # `kill -USR1 PID` prints every thread's stack to stderr, even if the process is stuck.
-    faulthandler.register(signal.SIGUSR1, all_threads=True)
+    with contextlib.suppress(ValueError, OSError):  # stderr without a file descriptor
+        faulthandler.register(signal.SIGUSR1, all_threads=True)
     try:
         config = config_from_args(args)
         agent = Agent(config, stop)
