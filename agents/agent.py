@@ -846,19 +846,25 @@ def main(argv: Sequence[str] | None = None) -> int:
     stop = threading.Event()
     running: dict[str, Agent] = {}  # for the watchdog's last statistics
 
+    signalled: list[int] = []
+
     def on_signal(signum: int, frame: FrameType | None) -> None:
-        if stop.is_set():
+        if signalled:
             return
-        stop.set()
+        signalled.append(signum)
+        # Backstop that needs no Python thread to be scheduled (a starved, overloaded host):
+        # the kernel ends the process with SIGALRM's default action.
+        signal.signal(signal.SIGALRM, signal.SIG_DFL)
+        signal.setitimer(signal.ITIMER_REAL, EXIT_DEADLINE + 0.08)
         watchdog = threading.Timer(
             EXIT_DEADLINE, _hard_exit, args=(args.uav, running, args.print_stats)
         )
         watchdog.daemon = True
         watchdog.start()
-        # Backstop that needs no Python thread to be scheduled (a starved, overloaded host):
-        # the kernel ends the process with SIGALRM's default action.
-        signal.signal(signal.SIGALRM, signal.SIG_DFL)
-        signal.setitimer(signal.ITIMER_REAL, EXIT_DEADLINE + 0.08)
+        # Never stop.set() here: the handler may run inside stop.wait() while that holds the
+        # event's lock, and set() would wait for it for ever (seen: 1 agent in 50). A thread
+        # sets it as soon as the lock is free.
+        threading.Thread(target=stop.set, daemon=True).start()
 
     previous = {sig: signal.signal(sig, on_signal) for sig in (signal.SIGTERM, signal.SIGINT)}
     # `kill -USR1 PID` prints every thread's stack to stderr, even if the process is stuck.
