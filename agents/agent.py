@@ -364,7 +364,7 @@ class Agent:
         xi = p + v / cfg.l
         self._subscribe_around(p)
         tube = self.route[self.leg]
-        xi_j, xi_j_error = self._neighbours(t, p, xi)
+        xi_j = self._neighbours(t, p, xi)
         v_max = min(cfg.v_max, tube.max_speed) if tube.max_speed is not None else cfg.v_max
         v_c, area = fleet_commands(
             xi[None],
@@ -376,7 +376,6 @@ class Agent:
             xi_j,
             cfg.params,
             period=cfg.period,
-            xi_j_error=xi_j_error,
         )
         self.vehicle.command(t, v_c[0])
         self._publish_state(t, p, v, xi, v_c[0], tube.id, Area(int(area[0])).label)
@@ -412,19 +411,17 @@ class Agent:
         # utm.sim.departures.clear_to_enter: every flying UAV's xi at least 2 r_s away.
         return bool(np.all(gap >= 2.0 * cfg.params.r_s))
 
-    def _neighbours(self, t: float, p: Vec, xi: Vec) -> tuple[np.ndarray, np.ndarray]:
-        """Filtered positions ``(P, 2)`` of the neighbours the law must see (as ``utm sim``),
-        and the bound ``(P,)`` on their error that stale states leave."""
+    def _neighbours(self, t: float, p: Vec, xi: Vec) -> np.ndarray:
+        """``(P, 2)`` filtered positions of the neighbours the law must see (as ``utm sim``)."""
         xi_n, p_n = self.table.arrays(t)
-        error = self.table.position_errors(t, self.cfg.period)
         self.stats.max_neighbours = max(self.stats.max_neighbours, len(xi_n))
         if not len(xi_n):
-            return xi_n, error
+            return xi_n
         r = self.cfg.params.r_a + self.cfg.params.r_s
         keep = np.sum((xi_n - xi) ** 2, axis=1) <= r * r
         if math.isfinite(self.cfg.r_d):
             keep &= np.sum((p_n - p) ** 2, axis=1) <= self.cfg.r_d**2
-        return xi_n[keep], error[keep]
+        return xi_n[keep]
 
     # -- Zenoh -----------------------------------------------------------------------------
 

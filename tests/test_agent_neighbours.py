@@ -127,11 +127,3 @@ def test_simulated_vehicle_matches_the_exact_step_whatever_the_timing() -> None:
     veh.land(t)
     _, v_end = veh.state(t + 5.0)
     assert np.hypot(*v_end) < 1e-6  # brakes to a hover
-
-
-def test_position_error_grows_only_after_the_held_period() -> None:
-    table = NeighbourTable(timeout=1.0)
-    table.offer(_state("a", 2.0), 2.0)  # v_max 1 m/s
-    np.testing.assert_array_equal(table.position_errors(2.04, period=0.05), [0.0])
-    # 0.1 s after the state: one period exact, then up to 2 v_max per second unseen
-    np.testing.assert_allclose(table.position_errors(2.10, period=0.05), [0.1])

@@ -141,22 +141,3 @@ def test_period_checks():
     assert max_period(PAPER, 15.0) == pytest.approx(10.0 / 30.0)
     with pytest.raises(ParameterError, match=r"period=0.4 s is too long"):
         commands(xi, np.array([15.0]), R_T, 0.4)
-
-
-def test_an_uncertain_neighbour_is_not_closed_on_within_its_error():
-    # 0.5 m beyond 2 r_s, but the neighbour is only known to within 0.6 m (a late state)
-    xi = np.array([[200.0, 0.0], [240.5, 0.0]])
-    v_max = np.array([15.0, 1e-3])
-    pi, pj = neighbour_pairs(xi, PAPER.r_a + PAPER.r_s)
-    r_t = np.full(2, R_T)
-    exact, _ = fleet_commands(xi, v_max, P1, P2, r_t, pi, xi[pj], PAPER, 0.05)
-    zero, _ = fleet_commands(
-        xi, v_max, P1, P2, r_t, pi, xi[pj], PAPER, 0.05, xi_j_error=np.zeros(len(pi))
-    )
-    np.testing.assert_array_equal(zero, exact)  # no error: the rule as in the simulator
-    late, _ = fleet_commands(
-        xi, v_max, P1, P2, r_t, pi, xi[pj], PAPER, 0.05, xi_j_error=np.full(len(pi), 0.6)
-    )
-    assert exact[0, 0] > 0
-    assert late[0, 0] <= 1e-12  # it does not close at all on UAV 1
-    np.testing.assert_allclose(late[1], exact[1])  # UAV 1 moves away from UAV 0: unconstrained

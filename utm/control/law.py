@@ -63,7 +63,6 @@ def fleet_commands(
     xi_j: ArrayLike,
     params: ControlParams,
     period: float | None = None,
-    xi_j_error: ArrayLike | None = None,
 ) -> tuple[Array, NDArray[np.int_]]:
     """Commands of the general controller, eq. ``control_general``, each UAV in its own tube.
 
@@ -85,10 +84,6 @@ def fleet_commands(
     period : float or None
         None: the paper's continuous-time law as printed. h (s): the same law with the
         discrete-time safety remedy for a control period h (``utm.control.remedy``).
-    xi_j_error : (P,) float, optional
-        With ``period``: a bound on the error of each neighbour's filtered position (m), for
-        callers that hear neighbours late (agent processes); the remedy keeps it out of the
-        pair's margin. None: positions are exact (the simulator).
 
     Returns
     -------
@@ -114,10 +109,7 @@ def fleet_commands(
     v_c = tube_law(xi_a, vm, q1, q2, q3, width, avoid, params)
     if period is not None:
         check_period(period, vm, width, params)
-        factor = remedy_factor(
-            v_c, xi_a, q1, q2, width, pairs, others, params, period, xi_j_error=xi_j_error
-        )
-        v_c = v_c * factor[:, None]
+        v_c = v_c * remedy_factor(v_c, xi_a, q1, q2, width, pairs, others, params, period)[:, None]
     return v_c, area
 
 

@@ -11,17 +11,9 @@ scales its own command down, keeping its direction, until
 with gamma = ``params.margin_share`` < 1. If both UAVs of a pair obey their share, the pair's
 filtered distance after the step is at least ``2 r_s + (1 - gamma)(d - 2 r_s) > 2 r_s``. A pair
 or an edge already in conflict is not constrained, so the paper's escape (Remarks 3 and 4) is
-untouched.
-
-Where a neighbour's filtered position is only known to within a radius ``rho_j`` (a stale or
-delayed state, in an agent process), that radius is taken out of the pair's margin:
-``h (v_c,i . u_ij)_+ <= gamma (d_ij - 2 r_s - rho_j)_+ / 2``, so a UAV does not close on a
-neighbour it cannot place to better than its margin. With ``rho = 0`` (the simulator, where
-every position is exact) this is the rule above.
-
-Scaling by a positive factor keeps the law's direction, its equilibria and the sign of dV/dt;
-for a safe configuration the factor is 1 once h is small enough, so the remedy vanishes as
-h -> 0.
+untouched. Scaling by a positive factor keeps the law's direction, its equilibria and the sign
+of dV/dt; for a safe configuration the factor is 1 once h is small enough, so the remedy
+vanishes as h -> 0.
 """
 
 from __future__ import annotations
@@ -75,7 +67,6 @@ def remedy_factor(
     xi_j: ArrayLike,
     params: ControlParams,
     period: float,
-    xi_j_error: ArrayLike | None = None,
 ) -> Array:
     """Largest factor in (0, 1] per UAV with which ``factor * v_c`` meets every constraint.
 
@@ -91,8 +82,6 @@ def remedy_factor(
     xi_j : (P, 2) float
     period : float
         Control period h (s).
-    xi_j_error : (P,) float, optional
-        Bound on the error of each neighbour's filtered position (m); none by default.
 
     Returns
     -------
@@ -105,8 +94,6 @@ def remedy_factor(
     w, d = pair_offsets(xi, pair_i, xi_j)
     gap = d - 2.0 * params.r_s
     safe = (gap > 0) & (d > 0)
-    if xi_j_error is not None:
-        gap = np.maximum(gap - np.asarray(xi_j_error, dtype=float).reshape(-1), 0.0)
     step = period * np.sum(v_c[pair_i] * unit(w), axis=-1)
     limit = 0.5 * gamma * gap
     bind = safe & (step > limit)

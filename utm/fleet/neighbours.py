@@ -171,16 +171,3 @@ class NeighbourTable:
         age = np.array([t_now - s.t for s in states], dtype=float)
         p = np.array([s.p for s in states], dtype=float).reshape(-1, 2)
         return xi + v_c * np.maximum(age, 0.0)[:, None], p
-
-    def position_errors(self, t_now: float, period: float) -> NDArray[np.float64]:
-        """Bound on the error of each :meth:`arrays` filtered position at ``t_now`` (m), (P,).
-
-        A published command is held for one period, so the extrapolation is exact for that
-        long; after it the neighbour may have changed its command by up to 2 v_max, which a
-        late or lost state leaves unseen. The control law's remedy keeps this out of the pair's
-        margin (``utm.control.remedy``).
-        """
-        states = self.states(t_now)
-        age = np.array([t_now - s.t for s in states], dtype=float)
-        v_max = np.array([s.v_max for s in states], dtype=float)
-        return 2.0 * v_max * np.maximum(age - period, 0.0)
