@@ -589,34 +589,24 @@ def _pair(text: str) -> tuple[float, float]:
     return (x, y)
 
 
-def _positive(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError as error:
-        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from error
-    if not (value > 0 and math.isfinite(value)):
-        raise argparse.ArgumentTypeError(f"expected a finite number > 0, got {text!r}")
-    return value
+def _number(accept: Callable[[float], bool], expected: str) -> Callable[[str], float]:
+    """An argparse ``type`` reading a float that ``accept`` admits, else "expected ..."."""
+
+    def parse(text: str) -> float:
+        try:
+            value = float(text)
+        except ValueError as error:
+            raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from error
+        if not accept(value):
+            raise argparse.ArgumentTypeError(f"expected {expected}, got {text!r}")
+        return value
+
+    return parse
 
 
-def _fraction(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError as error:
-        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from error
-    if not 0.0 <= value <= 1.0:
-        raise argparse.ArgumentTypeError(f"expected a probability in [0, 1], got {text!r}")
-    return value
-
-
-def _nonnegative(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError as error:
-        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from error
-    if not (value >= 0 and math.isfinite(value)):
-        raise argparse.ArgumentTypeError(f"expected a finite number >= 0, got {text!r}")
-    return value
+_positive = _number(lambda x: x > 0 and math.isfinite(x), "a finite number > 0")
+_fraction = _number(lambda x: 0.0 <= x <= 1.0, "a probability in [0, 1]")
+_nonnegative = _number(lambda x: x >= 0 and math.isfinite(x), "a finite number >= 0")
 
 
 def build_parser() -> argparse.ArgumentParser:
