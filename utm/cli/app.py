@@ -24,8 +24,8 @@ app = typer.Typer(
     pretty_exceptions_enable=False,
 )
 
-out = Console()
-err = Console(stderr=True)
+out = Console(soft_wrap=True)  # a long line stays one line when piped to a script
+err = Console(stderr=True, soft_wrap=True)
 
 EXIT_INVALID = 1
 
