@@ -7,7 +7,6 @@ and asserts that no child process is left behind.
 from __future__ import annotations
 
 import json
-import os
 import signal
 import socket
 import subprocess
@@ -24,6 +23,7 @@ import zenoh
 
 from agents.agent import main as agent_main
 from utm.fleet import protocol as proto
+from utm.fleet.processes import descendants
 from utm.fleet.zenoh_config import session_config
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -35,15 +35,6 @@ def free_port() -> int:
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
         return int(s.getsockname()[1])
-
-
-def children(pid: int) -> set[int]:
-    """Live child processes of ``pid`` (from /proc)."""
-    out: set[int] = set()
-    for task in Path(f"/proc/{pid}/task").iterdir():
-        text = (task / "children").read_text().split()
-        out.update(int(c) for c in text)
-    return out
 
 
 @dataclass
@@ -118,7 +109,7 @@ def fleet() -> Iterator[Fleet]:
             uav = proto.uav_of_alive_key(FLEET, str(sample.key_expr))
             watch.alive.append((uav, str(sample.kind)))
 
-    before = children(os.getpid())
+    before = set(descendants())
     session = zenoh.open(session_config("router", listen=[endpoint]))
     f = Fleet(endpoint, session, watch)
     try:
@@ -133,7 +124,7 @@ def fleet() -> Iterator[Fleet]:
             proc.wait(timeout=5)
             proc.communicate()
         session.close()
-    assert children(os.getpid()) <= before, "a child process was left behind"
+    assert set(descendants()) <= before, "a child process was left behind"
 
 
 def route_json(start: tuple[float, float], end: tuple[float, float], width: float = 2.0) -> str:
