@@ -113,8 +113,25 @@ def fleet_commands(
     return v_c, area
 
 
-def neighbour_pairs(xi: ArrayLike, radius: float) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
+def neighbour_pairs(
+    xi: ArrayLike,
+    radius: float,
+    p: ArrayLike | None = None,
+    r_d: float = np.inf,
+) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
     """Every ordered pair (i, j), i != j, with ``|xi_i - xi_j| <= radius`` (k-d tree).
+
+    With positions ``p`` and a finite detection radius ``r_d``, only pairs whose positions are
+    within r_d are kept (what UAV i can sense). Both directions of each pair are returned, as
+    the law takes (owner row, neighbour) pairs; nothing N x N is formed.
+
+    Parameters
+    ----------
+    xi : (M, 2) float
+    radius : float
+        Usually r_a + r_s (SPEC section 3, N_m,i), m.
+    p : (M, 2) float, optional
+    r_d : float
 
     Returns
     -------
@@ -124,8 +141,15 @@ def neighbour_pairs(xi: ArrayLike, radius: float) -> tuple[NDArray[np.intp], NDA
     if xi_a.shape[0] < 2:
         empty = np.zeros(0, dtype=np.intp)
         return empty, empty
-    half = cKDTree(xi_a).query_pairs(radius, output_type="ndarray").astype(np.intp)
-    return np.concatenate([half[:, 0], half[:, 1]]), np.concatenate([half[:, 1], half[:, 0]])
+    # An unbalanced, uncompacted tree builds faster; callers rebuild it every step anyway.
+    tree = cKDTree(xi_a, balanced_tree=False, compact_nodes=False)
+    half = tree.query_pairs(radius, output_type="ndarray").astype(np.intp)
+    a, b = half[:, 0], half[:, 1]
+    if p is not None and np.isfinite(r_d):
+        gap = np.asarray(p, dtype=float)[a] - np.asarray(p, dtype=float)[b]
+        seen = gap[:, 0] ** 2 + gap[:, 1] ** 2 <= r_d * r_d
+        a, b = a[seen], b[seen]
+    return np.concatenate([a, b]), np.concatenate([b, a])
 
 
 def tube_commands(
