@@ -41,6 +41,7 @@ from utm.errors import FleetError, UTMError
 from utm.fleet import protocol as proto
 from utm.fleet.neighbours import DEFAULT_TIMEOUT_PERIODS, Inbox, NeighbourTable
 from utm.fleet.zenoh_config import DEFAULT_ENDPOINT, DEFAULT_LEASE, session_config
+from utm.sim.departures import clear_to_enter
 
 Vec = np.ndarray
 VehicleFactory = Callable[[Vec, Vec, float, float, float], Vehicle]
@@ -407,9 +408,8 @@ class Agent:
         if cfg.departure <= 0.0:
             return True
         xi_n, _ = self.table.arrays(t)
-        gap = np.hypot(*(xi_n - np.asarray(cfg.start)).T) if len(xi_n) else np.zeros(0)
-        # utm.sim.departures.clear_to_enter: every flying UAV's xi at least 2 r_s away.
-        return bool(np.all(gap >= 2.0 * cfg.params.r_s))
+        start = np.asarray(cfg.start, dtype=float).reshape(1, 2)
+        return bool(clear_to_enter(start, xi_n, cfg.params.r_s)[0])
 
     def _neighbours(self, t: float, p: Vec, xi: Vec) -> np.ndarray:
         """``(P, 2)`` filtered positions of the neighbours the law must see (as ``utm sim``)."""
