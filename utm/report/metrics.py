@@ -49,37 +49,13 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.spatial import cKDTree
 
+from utm.control.geometry import to_tube_frame
 from utm.errors import UTMError
 
 FloatArray = NDArray[np.float64]
 
 SMALL_FLEET = 32
 """Up to this many flying UAVs, nearest distances come from the full table (faster)."""
-
-
-def lateral_offsets(
-    xi: FloatArray, p_t1: FloatArray, p_t2: FloatArray
-) -> tuple[FloatArray, FloatArray, FloatArray]:
-    """Coordinates of ``xi`` in each row's tube frame (SPEC section 4).
-
-    Parameters
-    ----------
-    xi, p_t1, p_t2 : (N, 2) float
-        Points, and centreline start and end of each row's tube.
-
-    Returns
-    -------
-    x, y, length : (N,) float
-        Along-axis coordinate from ``p_t1``, lateral coordinate (left positive), tube length.
-    """
-    axis = p_t2 - p_t1
-    length = np.hypot(axis[:, 0], axis[:, 1])
-    safe = np.where(length > 0, length, 1.0)
-    d = axis / safe[:, None]
-    rel = xi - p_t1
-    x = rel[:, 0] * d[:, 0] + rel[:, 1] * d[:, 1]
-    y = rel[:, 1] * d[:, 0] - rel[:, 0] * d[:, 1]
-    return x, y, length
 
 
 def nearest_distances(points: FloatArray) -> FloatArray:
@@ -263,8 +239,7 @@ class MetricsAccumulator:
         new_leg = leg != self._last_leg[idx]
         self._last_leg[idx] = leg
         recovered_before = self._tube_recovered[idx] & ~new_leg
-        _, y, _ = lateral_offsets(xi_f, p_t1, p_t2)
-        e = np.abs(y)
+        e = np.abs(to_tube_frame(xi_f, p_t1, p_t2)[:, 1])  # lateral offset, SPEC section 4
         in_band = e <= r_t
         edge = r_t - e
         in_edge_zone = in_band & (edge < self.r_s)
