@@ -23,7 +23,10 @@ from utm.scenario.placement import StartRegion, draw_starts, loop_route
 from utm.yamlsource import Document, Fields, Item
 
 TOP_REQUIRED = {"airspace", "control", "vehicle", "uavs", "time_limit"}
-TOP_OPTIONAL = {"name", "description", "seed", "period", "r_d", "record_rate_hz", "record_every"}
+TOP_OPTIONAL = {
+    "name", "description", "seed", "period", "r_d", "record_rate_hz", "record_every",
+    "recovery_deadline", "stall_window",
+}  # fmt: skip
 CONTROL_KEYS = {f.name for f in dataclasses.fields(ControlParams)}
 UAV_KEYS = {"name", "count", "start", "velocity", "v_max", "l", "route", "departure"}
 REGION_KEYS = {"x", "y", "around_tubes", "min_spacing", "edge_clearance"}
@@ -80,6 +83,10 @@ class _Reader:
         if not set(top) >= TOP_REQUIRED:
             return None  # each missing key is already a problem; the rest depends on them
         time_limit = top["time_limit"].as_float(positive=True)
+        recovery_deadline = (
+            top["recovery_deadline"].as_float(positive=True) if "recovery_deadline" in top else None
+        )
+        stall_window = top["stall_window"].as_float(positive=True) if "stall_window" in top else None
         airspace, airspace_file = self._airspace(top["airspace"])
         vehicle = self._vehicle(top["vehicle"])
         rng = np.random.default_rng(seed if seed is not None else 0)
@@ -113,6 +120,8 @@ class _Reader:
             time_limit=float(time_limit),  # type: ignore[arg-type]
             r_d=float(r_d),  # type: ignore[arg-type]
             record_period=float(record_period),  # type: ignore[arg-type]
+            recovery_deadline=recovery_deadline,
+            stall_window=stall_window,
         )
 
     # ------------------------------------------------------------------ sections

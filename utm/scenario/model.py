@@ -75,6 +75,13 @@ class Scenario:
         Detection radius, m: a UAV sees neighbours whose positions are within r_d.
     record_period : float
         Simulated time between recorded trajectory frames, s (a multiple of ``period``).
+    recovery_deadline : float or None
+        The file's ``recovery_deadline``, s: how long after its entry (and, for tube keeping,
+        after the start of each leg) a UAV may take to become conflict-free before the
+        metrics count it as a violation. None: the documented default (docs/simulator.md).
+    stall_window : float or None
+        The file's ``stall_window``, s: a flying UAV that makes no progress along its route for
+        this long is stalled (gridlock detection). None: the documented default.
     """
 
     name: str
@@ -88,6 +95,8 @@ class Scenario:
     time_limit: float = 600.0
     r_d: float = float("inf")
     record_period: float = 0.1
+    recovery_deadline: float | None = None
+    stall_window: float | None = None
 
     @property
     def n_uav(self) -> int:
