@@ -83,10 +83,10 @@ class _Reader:
         if not set(top) >= TOP_REQUIRED:
             return None  # each missing key is already a problem; the rest depends on them
         time_limit = top["time_limit"].as_float(positive=True)
-        recovery_deadline = (
-            top["recovery_deadline"].as_float(positive=True) if "recovery_deadline" in top else None
+        recovery_deadline, stall_window = (
+            top[key].as_float(positive=True) if key in top else None
+            for key in ("recovery_deadline", "stall_window")
         )
-        stall_window = top["stall_window"].as_float(positive=True) if "stall_window" in top else None
         airspace, airspace_file = self._airspace(top["airspace"])
         vehicle = self._vehicle(top["vehicle"])
         rng = np.random.default_rng(seed if seed is not None else 0)
