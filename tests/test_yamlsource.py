@@ -134,3 +134,20 @@ def test_yaml11_booleans_are_text_where_text_is_expected() -> None:
     assert top["flag"].as_bool() is None
     assert [p.message for p in doc.problems] == ["must be true or false, got 'yes'"]
     assert top["ok"].as_str() is None  # true is a boolean in YAML 1.2 too
+
+
+@pytest.mark.parametrize("depth", [yamlsource.MAX_DEPTH + 1, 10_000, 200_000])
+def test_nesting_past_the_limit_is_a_problem_with_its_line(depth: int) -> None:
+    # Without a limit PyYAML's recursive composer hits RecursionError, which has no line.
+    text = "name: deep\ntubes: " + "[" * depth + "]" * depth + "\n"
+    doc = yamlsource.parse(text, "f.yaml")
+    assert doc.root is None
+    [problem] = doc.problems
+    assert problem.line == 2
+    assert f"nested more than {yamlsource.MAX_DEPTH} levels deep" in problem.message
+
+
+def test_nesting_up_to_the_limit_is_read() -> None:
+    inner = yamlsource.MAX_DEPTH - 2  # the top mapping and the value of 'tubes' are levels too
+    doc = yamlsource.parse("tubes: " + "[" * inner + "]" * inner + "\n", "f.yaml")
+    assert not doc.problems and doc.root is not None

@@ -44,6 +44,35 @@ _TAG = "tag:yaml.org,2002:"
 _PLAIN_TAGS = {_TAG + t for t in ("str", "int", "float", "bool", "null")}
 _KNOWN_TAGS = _PLAIN_TAGS | {_TAG + "seq", _TAG + "map"}
 
+MAX_DEPTH = 100
+"""Deepest nesting of lists and mappings a file may have (utm's formats need fewer than 10).
+
+PyYAML composes nested values recursively: without a limit, a few hundred ``[`` exhaust
+Python's stack and the problem could not say where it is.
+"""
+
+
+class _TooDeep(yaml.MarkedYAMLError):
+    """Raised by :class:`_Loader` where the nesting passes :data:`MAX_DEPTH`."""
+
+
+class _Loader(yaml.SafeLoader):
+    """The safe loader, composing nodes only up to :data:`MAX_DEPTH` levels deep."""
+
+    _depth = 0
+
+    def compose_node(self, parent: yaml.Node | None, index: int) -> yaml.Node | None:
+        self._depth += 1
+        try:
+            if self._depth > MAX_DEPTH:
+                mark = self.peek_event().start_mark
+                raise _TooDeep(
+                    problem=f"nested more than {MAX_DEPTH} levels deep", problem_mark=mark
+                )
+            return super().compose_node(parent, index)
+        finally:
+            self._depth -= 1
+
 
 @dataclass
 class Document:
@@ -356,7 +385,7 @@ def parse(text: str | bytes, file: str) -> Document:
             doc.add("", f"not a UTF-8 text file (byte {e.start} cannot be decoded)")
             return doc
     try:
-        node = yaml.compose(text, Loader=yaml.SafeLoader)
+        node = yaml.compose(text, Loader=_Loader)
     except yaml.MarkedYAMLError as e:
         mark = e.problem_mark or e.context_mark
         message = str(e.problem or e.context or "invalid YAML")
@@ -379,8 +408,8 @@ def parse(text: str | bytes, file: str) -> Document:
     except yaml.YAMLError as e:
         doc.add("", f"YAML syntax error: {_one_line(str(e))}")
         return doc
-    except RecursionError:
-        doc.add("", "YAML syntax error: nested too deeply")
+    except RecursionError:  # kept as a last resort; _Loader stops well before the stack ends
+        doc.add("", f"YAML syntax error: nested more than {MAX_DEPTH} levels deep")
         return doc
     if node is not None:
         doc.root = Item(doc, node, "")
