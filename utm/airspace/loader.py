@@ -8,6 +8,7 @@ with its file, place (``tubes[3].half_width``) and line.
 
 from __future__ import annotations
 
+import math
 import re
 from dataclasses import dataclass
 from pathlib import Path
@@ -33,6 +34,13 @@ _ID = re.compile(r"[\w-]+")
 
 # Shorter than this, a tube has no usable direction.
 MIN_LENGTH = 1e-6
+
+MAX_COORDINATE = 1.0e7
+"""Largest magnitude (m) of a metric coordinate and of a half-width (docs/airspace-format.md).
+
+10,000 km is beyond any airspace; a bound keeps every length, area and squared distance the
+law and the checks compute finite (1e308 would overflow them into inf and NaN).
+"""
 
 
 def load_airspace(path: str | Path) -> Airspace:
@@ -128,7 +136,10 @@ def _build(doc: Document, stem: str) -> Airspace:
             continue
         parts_of[airway.id] = tuple(t.id for t, _, _ in parts)
         for tube, where, zero_length in parts:
-            if tube.length < MIN_LENGTH:
+            if not math.isfinite(tube.length):  # unreachable within MAX_COORDINATE; kept
+                where.problem(f"tube {tube.id!r} has no finite length")
+                degenerate.add(airway.id)
+            elif tube.length < MIN_LENGTH:
                 where.problem(zero_length)
                 degenerate.add(airway.id)
             tubes[tube.id] = tube
@@ -186,7 +197,7 @@ def _defaults(top: Fields) -> tuple[float | None, float | None]:
     fields = top["defaults"].as_mapping(optional=DEFAULT_KEYS)
     if fields is None:
         return None, None
-    half_width = fields["half_width"].as_float(positive=True) if "half_width" in fields else None
+    half_width = _metres(fields["half_width"], positive=True) if "half_width" in fields else None
     max_speed = fields["max_speed"].as_float(positive=True) if "max_speed" in fields else None
     return half_width, max_speed
 
@@ -203,6 +214,18 @@ def _name(item: Item, what: str) -> str | None:
         item.problem(f"{what} may hold only letters, digits, '_' and '-', got {text!r}")
         return None
     return text
+
+
+def _metres(item: Item, *, positive: bool = False) -> float | None:
+    """A finite length or coordinate within +-MAX_COORDINATE, or None (and a problem)."""
+    value = item.as_float(positive=positive)
+    if value is not None and abs(value) > MAX_COORDINATE:
+        item.problem(
+            f"must be between -{MAX_COORDINATE:g} and {MAX_COORDINATE:g} m "
+            f"(a larger value would overflow lengths and areas), got {value:g}"
+        )
+        return None
+    return value
 
 
 def _degrees(item: Item, limit: float) -> float | None:
@@ -232,7 +255,7 @@ def _point(
     if any(key not in fields for key in pair):
         return None
     if limits is None:
-        x, y = fields["x"].as_float(), fields["y"].as_float()
+        x, y = _metres(fields["x"]), _metres(fields["y"])
         return None if x is None or y is None else (x, y)
     lat, lon = _degrees(fields["lat"], limits[0]), _degrees(fields["lon"], limits[1])
     if origin is None:
@@ -261,7 +284,7 @@ def _airway(
             node_id = None
         ends.append(node_id)
     if "half_width" in fields:
-        half_width = fields["half_width"].as_float(positive=True)
+        half_width = _metres(fields["half_width"], positive=True)
     elif half_width is None:
         item.problem("missing required key 'half_width' (and no defaults.half_width)")
     if "max_speed" in fields:
