@@ -47,7 +47,7 @@ def test_an_agent_killed_mid_flight_is_lost_and_the_others_complete(tmp_path: Pa
     m = result.metrics
     assert m["lost_uavs"] == ["uav3"] and m["n_lost"] == 1
     assert m["completion_times_s"][0] is not None and m["completion_times_s"][1] is not None
-    assert m["completed"] == 2 and m["deadlocked"] == [2]
+    assert m["completed"] == 2 and m["not_completed"] == ["uav3"]
     assert m["separation_violations"] == 0 and m["tube_violations"] == 0
     kill = next(f for f in run["faults"] if f["kind"] == "kill-agent")
     assert kill["uav"] == "uav3"

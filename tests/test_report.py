@@ -22,7 +22,7 @@ KEYS = {
     "n_uav", "completed", "all_completed", "t_all_completed_s", "completion_times_s",
     "min_filtered_separation_m", "min_filtered_separation_after_recovery_m", "min_separation_m",
     "min_tube_edge_distance_m", "min_tube_edge_distance_after_recovery_m",
-    "separation_violations", "tube_violations", "deadlocked", "control_period_s", "steps",
+    "separation_violations", "tube_violations", "not_completed", "control_period_s", "steps",
     "wall_s",
 }  # fmt: skip
 TUBE = (np.array([0.0, 0.0]), np.array([500.0, 0.0]), 150.0)
@@ -84,7 +84,7 @@ def test_completions_and_deadlocks() -> None:
     m = acc.result(steps=60, wall_s=1.5)
     assert m["completion_times_s"] == [None, 4.0, 6.0]
     assert (m["completed"], m["all_completed"], m["t_all_completed_s"]) == (2, False, None)
-    assert m["deadlocked"] == [0]
+    assert m["not_completed"] == ["uav1"]
     acc.complete([0], 7.5)
     assert acc.result(steps=75, wall_s=1.5)["t_all_completed_s"] == 7.5
 
@@ -134,7 +134,7 @@ def test_utm_sim_writes_the_report(tmp_path: Path) -> None:
     m = json.loads((out / "metrics.json").read_text())
     assert set(m) >= KEYS
     assert m["steps"] == 60 and m["n_uav"] == 6
-    assert len(m["deadlocked"]) == 6 - m["completed"] > 0
+    assert len(m["not_completed"]) == 6 - m["completed"] > 0
     for name in ("trajectories.npz", "routes.json", "motion.png", "distance.png", "speed.png"):
         assert (out / name).is_file(), name
 

@@ -28,7 +28,7 @@ SIM_KEYS = {
     "n_uav", "completed", "all_completed", "t_all_completed_s", "completion_times_s",
     "min_filtered_separation_m", "min_filtered_separation_after_recovery_m", "min_separation_m",
     "min_tube_edge_distance_m", "min_tube_edge_distance_after_recovery_m",
-    "separation_violations", "tube_violations", "deadlocked", "control_period_s", "steps",
+    "separation_violations", "tube_violations", "not_completed", "control_period_s", "steps",
     "wall_s",
 }  # fmt: skip
 FLEET_KEYS = {"lost_uavs", "n_lost", "outages", "n_outages", "drop_rate", "delay_ms", "speedup"}
@@ -55,7 +55,7 @@ def test_run_completes_and_writes_the_simulators_keys(tmp_path: Path) -> None:
     sim = simulate(load_scenario(scenario)).metrics
     assert set(metrics) >= set(sim)
     assert sim["all_completed"] and metrics["n_uav"] == sim["n_uav"]
-    assert metrics["all_completed"] and metrics["deadlocked"] == []
+    assert metrics["all_completed"] and metrics["not_completed"] == []
     assert metrics["separation_violations"] == 0 and metrics["tube_violations"] == 0
     assert metrics["n_lost"] == 0 and metrics["n_outages"] == 0
     assert metrics["states_missing_outside_outages"] == 0

@@ -35,7 +35,7 @@ def test_three_tubes_under_run_ends_like_under_sim(root: Path, tmp_path: Path) -
     sim = simulate(scenario).metrics
     v_max = [u.v_max for u in scenario.uavs]
     for m in (sim, fleet):
-        assert m["all_completed"] and m["deadlocked"] == []
+        assert m["all_completed"] and m["not_completed"] == []
         times = m["completion_times_s"]
         slow = [t for t, v in zip(times, v_max, strict=True) if v < 0.15]
         fast = [t for t, v in zip(times, v_max, strict=True) if v >= 0.15]

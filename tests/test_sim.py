@@ -97,7 +97,7 @@ def test_legs_switch_in_order_and_completed_uavs_leave(tmp_path: Path) -> None:
     )
     r = simulate(load_scenario(f))
     m, tr = r.metrics, r.trajectories
-    assert m["all_completed"] and m["deadlocked"] == []
+    assert m["all_completed"] and m["not_completed"] == []
     assert np.all(np.diff(tr.leg, axis=0) >= 0)
     assert list(tr.leg[-1]) == [3, 1]
     # UAV 2 completes first; after that it is nowhere (NaN), flagged completed.

@@ -51,7 +51,7 @@ def random_scenario(tmp_path: Path, seed: int, *, lab: bool) -> Scenario:
 def assert_safe_and_complete(metrics: dict[str, object]) -> None:
     assert metrics["separation_violations"] == 0
     assert metrics["tube_violations"] == 0
-    assert metrics["deadlocked"] == []
+    assert metrics["not_completed"] == []
     assert metrics["all_completed"] is True
     r_s = metrics["safety_radius_m"]
     assert metrics["min_filtered_separation_after_recovery_m"] >= 2 * r_s  # type: ignore[operator]

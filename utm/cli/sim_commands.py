@@ -70,7 +70,7 @@ def _summary(m: dict[str, Any], out_dir: Path) -> None:
         f"min tube-edge distance {f(m['min_tube_edge_distance_m'])} (after recovery "
         f"{f(m['min_tube_edge_distance_after_recovery_m'])}, bound r_s = {r_s:g} m)"
     )
-    sv, tv, stuck = m["separation_violations"], m["tube_violations"], len(m["deadlocked"])
+    sv, tv, stuck = m["separation_violations"], m["tube_violations"], len(m["not_completed"])
     style = "green" if sv == tv == stuck == 0 else "yellow"
     out.print(
         f"[{style}]violations after recovery: separation {sv}, tube {tv}; "

@@ -1,7 +1,7 @@
 """Safety and completion metrics of a run, accumulated snapshot by snapshot.
 
-One accumulator serves both ways of running a fleet, so that ``utm sim`` and ``utm run``
-write the same ``metrics.json`` keys with the same meaning:
+One accumulator serves every way of running a fleet, so that ``utm sim``, ``utm run`` and
+``utm report`` write the same ``metrics.json`` keys with the same meaning:
 
 - the fast-time simulator feeds it every control step;
 - a fleet run (agents over Zenoh, states logged to SQLite) feeds it time-aligned snapshots
@@ -9,7 +9,9 @@ write the same ``metrics.json`` keys with the same meaning:
 
 API::
 
-    acc = MetricsAccumulator(n_uav=N, r_s=r_s, control_period_s=h)
+    acc = MetricsAccumulator.for_scenario(scenario)   # names, deadlines, r_v, stall window
+    # or MetricsAccumulator(n_uav, r_s, control_period_s=h, names=None,
+    #                       recovery_deadline_s=None, r_v=None, stall_window_s=None)
     for each snapshot, in time order:
         acc.update(t, p, xi, flying, p_t1, p_t2, r_t, leg)
         #   t: float, s;  p, xi: (N, 2) positions and filtered positions (rows of UAVs that
@@ -17,45 +19,97 @@ API::
         #   centreline start and end of each UAV's current leg;  r_t: (N,) its half-width;
         #   leg: (N,) int, index of the current leg in the UAV's route
         acc.complete(uavs, t)     # uavs: int indices that completed their mission at time t
-    metrics = acc.result(steps=..., wall_s=...)   # dict, JSON-ready (see result)
+        acc.stalled               # (N,) bool: flying UAVs with no progress for the window
+    metrics = acc.result(steps=..., wall_s=..., end_reason=...)   # dict, JSON-ready
     acc.series                                    # per-snapshot minima, for figures
 
-Definitions (also in docs/simulator.md):
+Definitions (the full text, with the measured figures behind the defaults, is in
+docs/simulator.md, "Metrics"):
 
 - *Filtered separation* of a pair: |xi_i - xi_j| over flying UAVs; *physical separation*:
-  |p_i - p_j|. The law guarantees the first (> 2 r_s); Proposition 1 bounds the second.
-- *Tube-edge distance* of a UAV: r_t - |y| where y is the lateral offset of xi from the
-  centreline of its current leg, counted while xi is in that leg's band (its tube or
-  extension, |y| <= r_t).
-- *After recovery*, separation: UAV i is recovered from the first snapshot at which it flies
-  with no other flying UAV within 2 r_s (filtered). A pair counts only once both are
-  recovered. Tube keeping: per UAV and leg, recovered from the first snapshot on that leg at
-  which xi is in the band with |y| <= r_t - r_s; a new leg starts unrecovered, because
-  entering a band from a standby or ready area, or from the previous leg at a corner, passes
-  through its edge zone by design.
-- A *separation violation* is one episode of a recovered pair closer than 2 r_s (counted once
-  when it starts); a *tube violation* is one episode of a recovered UAV with |y| > r_t - r_s
-  while in the band of its current leg.
+  |p_i - p_j|. The law guarantees the first (>= 2 r_s); Proposition 1 bounds the second.
+- *Separation window* of UAV i: opens at its entry (first snapshot it flies) and closes at
+  the first snapshot at which no other flying UAV is within 2 r_s of its xi (recovered), or
+  at entry + deadline_i (unrecovered: one separation violation). A pair counts once the
+  window of either UAV has closed.
+- *Tube window*, per UAV and leg: opens at the first snapshot on that leg at which xi is in
+  the leg's band (|y| <= r_t); closes when |y| <= r_t - r_s (recovered) or at opening +
+  deadline_i (unrecovered: one tube violation). After it closes every snapshot on that leg
+  counts, in the band or not: the edge distance r_t - |y| may be negative.
+- *Violations* are episodes, each counted once when it starts: a counted pair closer than
+  2 r_s (filtered); a counted pair closer than its physical bound 2 r_s - r_v,i - r_v,j;
+  a UAV with |y| > r_t - r_s after its tube window closed.
+- *Stalled*: flying, and no progress along its route for the stall window (progress: a leg
+  switch, or distance-to-go on the leg at least :data:`PROGRESS_STEP_RS` r_s below its best
+  on that leg).
 """
 
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 from scipy.spatial import cKDTree
 
 from utm.control.geometry import to_tube_frame
 from utm.errors import UTMError
 
+if TYPE_CHECKING:
+    from utm.scenario import Scenario
+
 FloatArray = NDArray[np.float64]
+BoolArray = NDArray[np.bool_]
 
 SMALL_FLEET = 32
 """Up to this many flying UAVs, nearest distances come from the full table (faster)."""
+
+RECOVERY_FACTOR = 10.0
+"""Default recovery deadline of UAV i: ``RECOVERY_FACTOR * r_a / v_m,i`` s (the time to
+cross the avoidance radius at full speed, ten times; measured headroom in docs/simulator.md)."""
+
+STALL_FACTOR = 60.0
+"""Default stall window: ``STALL_FACTOR * r_a / min_i v_m,i`` s (see docs/simulator.md)."""
+
+PROGRESS_STEP_RS = 0.5
+"""A UAV progresses when its distance-to-go drops by this many r_s below its best on the leg."""
+
+SERIES_CAP = 20_000
+"""Beyond this many entries, :attr:`MetricsAccumulator.series` pools pairs of entries."""
+
+END_REASONS = ("all_completed", "time_limit", "gridlock", "interrupted")
+"""Values of ``end_reason`` in ``metrics.json``."""
+
+_MIN_KEYS = (
+    "min_filtered_separation",
+    "min_filtered_separation_after_recovery",
+    "min_separation",
+    "min_tube_edge_distance",
+    "min_tube_edge_distance_after_recovery",
+)
+
+
+def default_recovery_deadlines(scenario: Scenario) -> FloatArray:
+    """Per-UAV recovery deadlines, s: ``RECOVERY_FACTOR * r_a / v_m,i``.
+
+    Parameters
+    ----------
+    scenario : Scenario
+
+    Returns
+    -------
+    (N,) float
+    """
+    v_max = np.array([u.v_max for u in scenario.uavs], dtype=float)
+    return RECOVERY_FACTOR * scenario.params.r_a / v_max
+
+
+def default_stall_window(scenario: Scenario) -> float:
+    """Default stall window, s: ``STALL_FACTOR * r_a / min_i v_m,i``."""
+    slowest = min((u.v_max for u in scenario.uavs), default=1.0)
+    return STALL_FACTOR * scenario.params.r_a / slowest
 
 
 def nearest_distances(points: FloatArray) -> FloatArray:
@@ -82,23 +136,82 @@ def nearest_distances(points: FloatArray) -> FloatArray:
     return np.asarray(d[:, 1], dtype=float)
 
 
+def close_pairs(points: FloatArray, radius: float) -> NDArray[np.intp]:
+    """Pairs (K, 2) of rows of ``points`` strictly closer than ``radius``, a < b."""
+    if len(points) < 2 or radius <= 0:
+        return np.empty((0, 2), dtype=np.intp)
+    pairs = cKDTree(points).query_pairs(radius, output_type="ndarray")
+    d = np.linalg.norm(points[pairs[:, 0]] - points[pairs[:, 1]], axis=1)
+    return np.asarray(pairs[d < radius], dtype=np.intp)
+
+
 def _min(values: FloatArray) -> float:
     return float(values.min()) if values.size else float("inf")
 
 
-@dataclass
+def _per_uav(value: ArrayLike | None, n: int, missing: float) -> FloatArray:
+    """A scalar or (N,) setting as an (N,) float array (``missing`` for None)."""
+    if value is None:
+        return np.full(n, missing)
+    return np.broadcast_to(np.asarray(value, dtype=float), (n,)).copy()
+
+
 class _Series:
-    t: list[float] = field(default_factory=list)
-    min_filtered_separation: list[float] = field(default_factory=list)
-    min_filtered_separation_after_recovery: list[float] = field(default_factory=list)
-    min_separation: list[float] = field(default_factory=list)
-    min_tube_edge_distance: list[float] = field(default_factory=list)
-    min_tube_edge_distance_after_recovery: list[float] = field(default_factory=list)
-    n_flying: list[int] = field(default_factory=list)
+    """Per-snapshot minima with bounded memory: past ``cap`` entries, pairs are pooled.
+
+    After each pooling an entry stands for twice as many snapshots (``stride``): minima
+    over the pooled snapshots, the earliest t, the largest n_flying.
+    """
+
+    def __init__(self, cap: int) -> None:
+        self.cap = max(2, int(cap))
+        self.stride = 1
+        self.rows: dict[str, list[float]] = {k: [] for k in ("t", *_MIN_KEYS, "n_flying")}
+        self._bucket: dict[str, float] | None = None
+        self._count = 0
+
+    def add(self, t: float, mins: dict[str, float], n_flying: int) -> None:
+        b = self._bucket
+        if b is None:
+            self._bucket = {"t": t, **mins, "n_flying": float(n_flying)}
+        else:
+            for k in _MIN_KEYS:
+                b[k] = min(b[k], mins[k])
+            b["n_flying"] = max(b["n_flying"], float(n_flying))
+        self._count += 1
+        if self._count >= self.stride:
+            self._flush()
+        if len(self.rows["t"]) >= self.cap:
+            self._pool()
+
+    def _flush(self) -> None:
+        if self._bucket is not None:
+            for k, v in self._bucket.items():
+                self.rows[k].append(v)
+        self._bucket, self._count = None, 0
+
+    def _pool(self) -> None:
+        for k, values in self.rows.items():
+            a = np.asarray(values, dtype=float)
+            m = len(a) // 2 * 2
+            if k == "t":
+                pooled = a[:m:2]
+            elif k == "n_flying":
+                pooled = np.maximum(a[:m:2], a[1:m:2])
+            else:
+                pooled = np.minimum(a[:m:2], a[1:m:2])
+            self.rows[k] = [*pooled.tolist(), *a[m:].tolist()]
+        self.stride *= 2
+
+    def arrays(self) -> dict[str, FloatArray]:
+        out = {k: np.asarray(v, dtype=float) for k, v in self.rows.items()}
+        if self._bucket is not None:
+            out = {k: np.append(v, self._bucket[k]) for k, v in out.items()}
+        return out
 
 
 class MetricsAccumulator:
-    """Minima, violations and completions over a run (see the module docstring).
+    """Minima, violations, recovery, stalls and completions over a run (module docstring).
 
     Parameters
     ----------
@@ -108,25 +221,67 @@ class MetricsAccumulator:
         Safety radius, m.
     control_period_s : float
         Control period of the run, reported as is.
+    names : sequence of str, optional
+        UAV names for the lists of the result (default ``uav1``, ``uav2``...).
+    recovery_deadline_s : float or (N,) float, optional
+        How long a UAV's separation window (from its entry) and tube window (from the
+        opening on each leg) may stay open, s. None: inf (windows close only on recovery).
+    r_v : float or (N,) float, optional
+        r_v,i = v_m,i / l_i, m, for the physical bound 2 r_s - r_v,i - r_v,j. None: 0.
+    stall_window_s : float, optional
+        No progress for this long makes a flying UAV stalled. None: no stall detection.
     keep_series : bool
         Keep the per-snapshot minima in :attr:`series` (for figures).
+    series_cap : int
+        Entries of :attr:`series` beyond which pairs are pooled (bounded memory).
     """
 
     def __init__(
-        self, n_uav: int, r_s: float, *, control_period_s: float, keep_series: bool = True
+        self,
+        n_uav: int,
+        r_s: float,
+        *,
+        control_period_s: float,
+        names: list[str] | tuple[str, ...] | None = None,
+        recovery_deadline_s: ArrayLike | None = None,
+        r_v: ArrayLike | None = None,
+        stall_window_s: float | None = None,
+        keep_series: bool = True,
+        series_cap: int = SERIES_CAP,
     ) -> None:
-        self.n_uav = int(n_uav)
+        n = self.n_uav = int(n_uav)
         self.r_s = float(r_s)
         self.control_period_s = float(control_period_s)
+        self.names = list(names) if names is not None else [f"uav{i + 1}" for i in range(n)]
+        if len(self.names) != n:
+            raise ValueError(f"{len(self.names)} names for {n} UAVs")
+        self.recovery_deadline_s = _per_uav(recovery_deadline_s, n, np.inf)
+        self.r_v = _per_uav(r_v, n, 0.0)
+        self.stall_window_s = None if stall_window_s is None else float(stall_window_s)
         self.keep_series = keep_series
-        self.completion_times = np.full(self.n_uav, np.nan)
-        self._sep_recovered = np.zeros(self.n_uav, dtype=bool)
-        self._tube_recovered = np.zeros(self.n_uav, dtype=bool)
-        self._tube_in_violation = np.zeros(self.n_uav, dtype=bool)
-        self._last_leg = np.full(self.n_uav, -1, dtype=np.int64)
+        self.completion_times = np.full(n, np.nan)
+        self._last_leg = np.full(n, -1, dtype=np.int64)
+        # Separation windows.
+        self._entry_t = np.full(n, np.nan)
+        self._sep_closed = np.zeros(n, dtype=bool)
+        self._sep_unrecovered = np.zeros(n, dtype=bool)
+        self._sep_recovery_s = np.full(n, np.nan)
         self._pairs_in_violation = np.empty(0, dtype=np.int64)
+        self._phys_in_violation = np.empty(0, dtype=np.int64)
+        # Tube windows, for the current leg of each UAV.
+        self._tube_open_t = np.full(n, np.nan)
+        self._tube_closed = np.zeros(n, dtype=bool)
+        self._tube_unrecovered = np.zeros(n, dtype=bool)
+        self._tube_recovery_s = np.full(n, np.nan)  # longest over legs
+        self._tube_in_violation = np.zeros(n, dtype=bool)
+        # Progress along the route.
+        self._best_to_go = np.full(n, np.inf)
+        self._progress_t = np.full(n, np.nan)
+        self._stalled = np.zeros(n, dtype=bool)
+        self._max_no_progress_s = 0.0
         self.separation_violations = 0
         self.tube_violations = 0
+        self.physical_separation_violations = 0
         self.min_filtered_separation = np.inf
         self.min_filtered_separation_after_recovery = np.inf
         self.min_separation = np.inf
@@ -135,7 +290,32 @@ class MetricsAccumulator:
         self.min_tube_edge_distance_after_recovery = np.inf
         self.first_violation_t: float | None = None
         self.snapshots = 0
-        self._series = _Series()
+        self._series = _Series(series_cap)
+
+    @classmethod
+    def for_scenario(cls, scenario: Scenario, *, keep_series: bool = True) -> MetricsAccumulator:
+        """The accumulator of a run of ``scenario``: its names, r_s, period, r_v,i, and its
+        ``recovery_deadline`` / ``stall_window`` or the documented defaults."""
+        deadline: ArrayLike = (
+            default_recovery_deadlines(scenario)
+            if scenario.recovery_deadline is None
+            else scenario.recovery_deadline
+        )
+        window = (
+            default_stall_window(scenario)
+            if scenario.stall_window is None
+            else scenario.stall_window
+        )
+        return cls(
+            scenario.n_uav,
+            scenario.params.r_s,
+            control_period_s=scenario.period,
+            names=[u.name for u in scenario.uavs],
+            recovery_deadline_s=deadline,
+            r_v=[u.v_max / u.l for u in scenario.uavs],
+            stall_window_s=window,
+            keep_series=keep_series,
+        )
 
     # ------------------------------------------------------------------ feeding
     def update(
@@ -143,7 +323,7 @@ class MetricsAccumulator:
         t: float,
         p: FloatArray,
         xi: FloatArray,
-        flying: NDArray[np.bool_],
+        flying: BoolArray,
         p_t1: FloatArray,
         p_t2: FloatArray,
         r_t: FloatArray,
@@ -170,88 +350,154 @@ class MetricsAccumulator:
     ) -> None:
         """:meth:`update` given only the M flying UAVs: ``rows`` (M,) their indices, the
         other arrays (M, 2) or (M,) their rows (what the simulator has at hand)."""
+        t = float(t)
+        rows = np.asarray(rows, dtype=np.intp)
+        leg = np.asarray(leg, dtype=np.int64)
         self.snapshots += 1
-        sep, sep_after, recovered = self._separation(t, rows, xi)
-        phys = _min(nearest_distances(p))
-        phys_after = phys if recovered.all() else _min(nearest_distances(p[recovered]))
+        entering = np.isnan(self._entry_t[rows])
+        self._entry_t[rows[entering]] = t
+        new_leg = leg != self._last_leg[rows]
+        self._last_leg[rows] = leg
+        frame = to_tube_frame(xi, p_t1, p_t2)  # (x, y) of xi in the leg frame, SPEC section 4
+        sep, sep_after, counted = self._separation(t, rows, xi)
+        phys, phys_after = self._physical(t, rows, p, counted)
+        edge, edge_after = self._tube(t, rows, np.abs(frame[:, 1]), r_t, new_leg)
+        self._progress(t, rows, frame, p_t1, p_t2, r_t, new_leg)
+        mins = dict(zip(_MIN_KEYS, (sep, sep_after, phys, edge, edge_after), strict=True))
+        for k, v in mins.items():
+            setattr(self, k, min(getattr(self, k), v))
         self.min_separation_after_recovery = min(self.min_separation_after_recovery, phys_after)
-        edge, edge_after = self._tube(t, rows, xi, p_t1, p_t2, r_t, leg)
-        self.min_filtered_separation = min(self.min_filtered_separation, sep)
-        self.min_filtered_separation_after_recovery = min(
-            self.min_filtered_separation_after_recovery, sep_after
-        )
-        self.min_separation = min(self.min_separation, phys)
-        self.min_tube_edge_distance = min(self.min_tube_edge_distance, edge)
-        self.min_tube_edge_distance_after_recovery = min(
-            self.min_tube_edge_distance_after_recovery, edge_after
-        )
         if self.keep_series:
-            s = self._series
-            s.t.append(float(t))
-            s.min_filtered_separation.append(sep)
-            s.min_filtered_separation_after_recovery.append(sep_after)
-            s.min_separation.append(phys)
-            s.min_tube_edge_distance.append(edge)
-            s.min_tube_edge_distance_after_recovery.append(edge_after)
-            s.n_flying.append(len(rows))
+            self._series.add(t, mins, len(rows))
 
     def complete(self, uavs: NDArray[np.integer[Any]] | list[int], t: float) -> None:
         """Record that ``uavs`` (int indices) completed their missions at time ``t``."""
         uavs = np.asarray(uavs, dtype=np.int64)
         first = uavs[np.isnan(self.completion_times[uavs])]
         self.completion_times[first] = t
+        self._stalled[uavs] = False
+
+    # ------------------------------------------------------------------ measures
+    def _pair_keys(self, rows: NDArray[np.intp], pairs: NDArray[np.intp]) -> NDArray[np.int64]:
+        a, b = rows[pairs[:, 0]], rows[pairs[:, 1]]
+        return np.minimum(a, b).astype(np.int64) * self.n_uav + np.maximum(a, b)
 
     def _separation(
-        self, t: float, idx: NDArray[np.intp], xi_f: FloatArray
-    ) -> tuple[float, float, NDArray[np.bool_]]:
+        self, t: float, rows: NDArray[np.intp], xi: FloatArray
+    ) -> tuple[float, float, BoolArray]:
+        """Filtered separation: minima, windows, episodes; returns the counted UAVs (M,)."""
         two_rs = 2.0 * self.r_s
-        nn = nearest_distances(xi_f)
-        sep = _min(nn)
-        recovered_before = self._sep_recovered[idx]
-        conflicted = nn < two_rs
-        violating = np.empty(0, dtype=np.int64)
-        if conflicted.any():
-            pairs = cKDTree(xi_f).query_pairs(two_rs, output_type="ndarray")
-            both = recovered_before[pairs[:, 0]] & recovered_before[pairs[:, 1]]
-            a, b = idx[pairs[both, 0]], idx[pairs[both, 1]]
-            violating = np.minimum(a, b) * self.n_uav + np.maximum(a, b)
-        onsets = np.setdiff1d(violating, self._pairs_in_violation)
-        if onsets.size:
-            self.separation_violations += int(onsets.size)
+        nn = nearest_distances(xi)
+        free = nn >= two_rs
+        closed_before = self._sep_closed[rows]
+        late = t - self._entry_t[rows] >= self.recovery_deadline_s[rows] - 1e-9
+        by_deadline = ~closed_before & ~free & late
+        recovered = ~closed_before & free
+        self._sep_recovery_s[rows[recovered]] = t - self._entry_t[rows[recovered]]
+        counted = closed_before | by_deadline
+        if by_deadline.any():
+            self._sep_unrecovered[rows[by_deadline]] = True
+            self.separation_violations += int(by_deadline.sum())
             self._note_violation(t)
+        violating = np.empty(0, dtype=np.int64)
+        if not free.all():
+            pairs = close_pairs(xi, two_rs)
+            now = counted[pairs[:, 0]] | counted[pairs[:, 1]]
+            before = closed_before[pairs[:, 0]] | closed_before[pairs[:, 1]]
+            # A pair that becomes counted by a deadline is inside that UAV's own violation.
+            onsets = np.setdiff1d(
+                self._pair_keys(rows, pairs[now & before]), self._pairs_in_violation
+            )
+            if onsets.size:
+                self.separation_violations += int(onsets.size)
+                self._note_violation(t)
+            violating = self._pair_keys(rows, pairs[now])
         self._pairs_in_violation = np.unique(violating)
-        recovered = recovered_before | ~conflicted
-        self._sep_recovered[idx] = recovered
-        if recovered.all():
-            return sep, sep, recovered
-        return sep, _min(nearest_distances(xi_f[recovered])), recovered
+        self._sep_closed[rows] = counted | recovered
+        return _min(nn), _min(nn[counted | recovered]), counted | recovered
+
+    def _physical(
+        self, t: float, rows: NDArray[np.intp], p: FloatArray, counted: BoolArray
+    ) -> tuple[float, float]:
+        """Physical separation: minima and episodes below each counted pair's bound."""
+        nn = nearest_distances(p)
+        rv = self.r_v[rows]
+        widest = 2.0 * self.r_s - 2.0 * _min(rv) if rv.size else 0.0
+        violating = np.empty(0, dtype=np.int64)
+        if nn.size and _min(nn) < widest:
+            pairs = close_pairs(p, widest)
+            a, b = pairs[:, 0], pairs[:, 1]
+            d = np.linalg.norm(p[a] - p[b], axis=1)
+            below = (d < 2.0 * self.r_s - rv[a] - rv[b]) & (counted[a] | counted[b])
+            violating = np.unique(self._pair_keys(rows, pairs[below]))
+            onsets = np.setdiff1d(violating, self._phys_in_violation)
+            if onsets.size:
+                self.physical_separation_violations += int(onsets.size)
+                self._note_violation(t)
+        self._phys_in_violation = violating
+        return _min(nn), _min(nn[counted])
 
     def _tube(
         self,
         t: float,
-        idx: NDArray[np.intp],
-        xi_f: FloatArray,
+        rows: NDArray[np.intp],
+        e: FloatArray,
+        r_t: FloatArray,
+        new_leg: BoolArray,
+    ) -> tuple[float, float]:
+        """Tube keeping from |y| = ``e``: minima, per-leg windows, episodes."""
+        for arr, fresh in (
+            (self._tube_open_t, np.nan),
+            (self._tube_closed, False),
+            (self._tube_in_violation, False),
+        ):
+            arr[rows[new_leg]] = fresh
+        in_band = e <= r_t
+        edge = r_t - e
+        safe = edge >= self.r_s
+        opening = in_band & np.isnan(self._tube_open_t[rows])
+        self._tube_open_t[rows[opening]] = t
+        open_t = self._tube_open_t[rows]
+        closed_before = self._tube_closed[rows]
+        late = t - open_t >= self.recovery_deadline_s[rows] - 1e-9  # False while not open
+        by_deadline = ~closed_before & ~safe & late
+        recovered = ~closed_before & safe
+        took = np.fmax(self._tube_recovery_s[rows[recovered]], t - open_t[recovered])
+        self._tube_recovery_s[rows[recovered]] = took
+        onsets = closed_before & ~safe & ~self._tube_in_violation[rows]
+        n_new = int(onsets.sum() + by_deadline.sum())
+        if n_new:
+            self.tube_violations += n_new
+            self._note_violation(t)
+        self._tube_unrecovered[rows[by_deadline]] = True
+        closed = closed_before | by_deadline | recovered
+        self._tube_closed[rows] = closed
+        self._tube_in_violation[rows] = closed & ~safe
+        return _min(edge[in_band]), _min(edge[closed])
+
+    def _progress(
+        self,
+        t: float,
+        rows: NDArray[np.intp],
+        frame: FloatArray,
         p_t1: FloatArray,
         p_t2: FloatArray,
         r_t: FloatArray,
-        leg: NDArray[np.integer[Any]],
-    ) -> tuple[float, float]:
-        new_leg = leg != self._last_leg[idx]
-        self._last_leg[idx] = leg
-        recovered_before = self._tube_recovered[idx] & ~new_leg
-        e = np.abs(to_tube_frame(xi_f, p_t1, p_t2)[:, 1])  # lateral offset, SPEC section 4
-        in_band = e <= r_t
-        edge = r_t - e
-        in_edge_zone = in_band & (edge < self.r_s)
-        violating = recovered_before & in_edge_zone
-        onsets = violating & ~self._tube_in_violation[idx]
-        if onsets.any():
-            self.tube_violations += int(onsets.sum())
-            self._note_violation(t)
-        self._tube_in_violation[idx] = violating
-        recovered = recovered_before | (in_band & ~in_edge_zone)
-        self._tube_recovered[idx] = recovered
-        return _min(edge[in_band]), _min(edge[in_band & recovered])
+        new_leg: BoolArray,
+    ) -> None:
+        """Distance-to-go on the leg, (length - x) + max(0, |y| - r_t); stalls."""
+        length = np.linalg.norm(np.asarray(p_t2) - np.asarray(p_t1), axis=1)
+        to_go = (length - frame[:, 0]) + np.maximum(0.0, np.abs(frame[:, 1]) - r_t)
+        best = np.where(new_leg, np.inf, self._best_to_go[rows])
+        moved = new_leg | (to_go <= best - PROGRESS_STEP_RS * self.r_s)
+        self._best_to_go[rows[moved]] = to_go[moved]
+        self._progress_t[rows[moved]] = t
+        idle = t - self._progress_t[rows]
+        if idle.size:
+            self._max_no_progress_s = max(self._max_no_progress_s, float(idle.max()))
+        self._stalled[:] = False
+        if self.stall_window_s is not None:
+            self._stalled[rows] = idle >= self.stall_window_s - 1e-9
 
     def _note_violation(self, t: float) -> None:
         if self.first_violation_t is None:
@@ -259,12 +505,28 @@ class MetricsAccumulator:
 
     # ------------------------------------------------------------------ results
     @property
-    def series(self) -> dict[str, FloatArray]:
-        """Per-snapshot minima as arrays (inf where nothing was measured), keyed by name."""
-        s = self._series
-        return {name: np.asarray(getattr(s, name), dtype=float) for name in s.__dataclass_fields__}
+    def stalled(self) -> BoolArray:
+        """(N,) bool: flying at the last snapshot, with no progress for the stall window."""
+        return self._stalled.copy()
 
-    def result(self, *, steps: int, wall_s: float) -> dict[str, Any]:
+    @property
+    def unrecovered(self) -> BoolArray:
+        """(N,) bool: UAVs whose separation or (some leg's) tube window closed by deadline."""
+        return self._sep_unrecovered | self._tube_unrecovered
+
+    @property
+    def series(self) -> dict[str, FloatArray]:
+        """Per-snapshot minima as arrays (inf where nothing was measured), keyed by name.
+
+        Keys ``t``, ``n_flying`` and the ``min_*`` of the result (without ``_m``); past
+        ``series_cap`` entries, each entry pools consecutive snapshots (module docstring).
+        """
+        return self._series.arrays()
+
+    def _names(self, mask: BoolArray) -> list[str]:
+        return [self.names[i] for i in np.flatnonzero(mask)]
+
+    def result(self, *, steps: int, wall_s: float, end_reason: str | None = None) -> dict[str, Any]:
         """The metrics as a JSON-ready dict (``metrics.json``); unmeasured minima are null.
 
         Parameters
@@ -273,13 +535,27 @@ class MetricsAccumulator:
             Control steps run (simulator) or snapshots logged (fleet run).
         wall_s : float
             Wall-clock duration of the run, s.
+        end_reason : str, optional
+            One of :data:`END_REASONS`. None: ``all_completed`` if every UAV completed,
+            else ``time_limit``.
+
+        Raises
+        ------
+        ValueError
+            An ``end_reason`` not in :data:`END_REASONS`.
         """
         done = ~np.isnan(self.completion_times)
         all_done = bool(done.all())
+        if end_reason is None:
+            end_reason = "all_completed" if all_done else "time_limit"
+        if end_reason not in END_REASONS:
+            raise ValueError(f"end_reason must be one of {END_REASONS}, got {end_reason!r}")
         return {
             "n_uav": self.n_uav,
+            "end_reason": end_reason,
             "completed": int(done.sum()),
             "all_completed": all_done,
+            "not_completed": self._names(~done),
             "t_all_completed_s": _time(self.completion_times.max()) if all_done else None,
             "completion_times_s": [
                 None if np.isnan(c) else _time(c) for c in self.completion_times
@@ -290,14 +566,25 @@ class MetricsAccumulator:
             ),
             "min_separation_m": _finite(self.min_separation),
             "min_separation_after_recovery_m": _finite(self.min_separation_after_recovery),
+            "physical_separation_bound_m": self.physical_bound(),
             "min_tube_edge_distance_m": _finite(self.min_tube_edge_distance),
             "min_tube_edge_distance_after_recovery_m": _finite(
                 self.min_tube_edge_distance_after_recovery
             ),
             "separation_violations": self.separation_violations,
+            "physical_separation_violations": self.physical_separation_violations,
             "tube_violations": self.tube_violations,
             "first_violation_s": self.first_violation_t,
-            "deadlocked": [int(i) for i in np.flatnonzero(~done)],
+            "unrecovered_uavs": self._names(self.unrecovered),
+            "stalled_uavs": self._names(self._stalled),
+            "recovery_deadline_s": {
+                "min": _finite(_min(self.recovery_deadline_s)),
+                "max": _finite(float(self.recovery_deadline_s.max(initial=-np.inf))),
+            },
+            "max_separation_recovery_s": _nanmax(self._sep_recovery_s),
+            "max_tube_recovery_s": _nanmax(self._tube_recovery_s),
+            "stall_window_s": self.stall_window_s,
+            "max_no_progress_s": _time(self._max_no_progress_s),
             "safety_radius_m": self.r_s,
             "control_period_s": self.control_period_s,
             "steps": int(steps),
@@ -305,10 +592,22 @@ class MetricsAccumulator:
             "wall_s": float(wall_s),
         }
 
+    def physical_bound(self) -> float:
+        """The smallest pair bound 2 r_s - r_v,i - r_v,j, m (the two largest r_v)."""
+        rv = np.sort(self.r_v)[::-1]
+        pair = rv[:2].sum() if rv.size >= 2 else 2.0 * rv.sum()
+        return float(2.0 * self.r_s - pair)
+
 
 def _time(t: float) -> float:
     """A time for the report, rounded to the microsecond (k h carries float noise)."""
     return round(float(t), 6)
+
+
+def _nanmax(values: FloatArray) -> float | None:
+    """Largest non-NaN value as a report time, or None if there is none."""
+    seen = values[~np.isnan(values)]
+    return _time(seen.max()) if seen.size else None
 
 
 def _finite(value: float) -> float | None:
