@@ -1,0 +1,423 @@
+"""Quick mutation check of utm/control: hand-written mutants, each run against the fast tests.
+
+Usage (from the repository root, in the project's virtual environment)::
+
+    python tools/mutation_check.py              # every mutant, the fast test subset
+    python tools/mutation_check.py --list       # the mutants and why each one matters
+    python tools/mutation_check.py --only remedy-minimum-at-assign arrival-on-xi
+    python tools/mutation_check.py --tests tests/test_control_remedy.py
+
+Each mutant is a (file, exact old text, new text, why) entry. The working tree's ``utm/``,
+``agents/``, ``tests/``, ``airspaces/``, ``scenarios/`` and ``pyproject.toml`` (with ``--head``
+the committed ones) are copied to a temporary directory; the repository itself is never
+touched. For each mutant the old text is replaced (it must occur exactly once: a missing text
+is reported ``stale``, a repeated one ``ambiguous``; neither is silently skipped), the tests
+run with ``pytest -x`` against the copy (``PYTHONPATH`` points there), and the file is
+restored. A mutant is ``killed`` when a test fails or errors (or the run times out),
+``survived`` when every test passes. Mutants marked equivalent (no observable change, with the
+reason) are listed but not run.
+
+Exit status: 0 every mutant killed; 1 a mutant survived; 2 a stale or ambiguous entry, or the
+unmutated tests fail (nothing to measure against). See docs/mutation-check.md.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+COPIED = ("utm", "agents", "tests", "airspaces", "scenarios", "pyproject.toml")
+
+# The fast control and simulator tests, most targeted first (pytest -x stops at the first
+# failure, so a killed mutant usually costs a second or two). About 30 s unmutated.
+FAST_TESTS = (
+    "tests/test_control_mutants.py",
+    "tests/test_control_functions.py",
+    "tests/test_control_params.py",
+    "tests/test_vehicle.py",
+    "tests/test_control_law.py",
+    "tests/test_control_remedy.py",
+    "tests/test_sim.py",
+    "tests/test_sim_safety.py",
+)
+
+
+@dataclass(frozen=True)
+class Mutant:
+    """One hand-written mutation: replace ``old`` (exactly once) by ``new`` in ``file``."""
+
+    name: str
+    file: str
+    old: str
+    new: str
+    why: str
+    equivalent: str | None = None
+    """Why the mutant cannot change behaviour; such mutants are listed but not run."""
+
+
+MUTANTS: tuple[Mutant, ...] = (
+    # --- the discrete-time remedy (utm/control/remedy.py) ---
+    Mutant(
+        "remedy-minimum-at-assign",
+        "utm/control/remedy.py",
+        "np.minimum.at(factor, pair_i[bind], limit[bind] / step[bind])",
+        "factor[pair_i[bind]] = limit[bind] / step[bind]",
+        "last binding neighbour wins instead of the tightest (issue 7: 15 conflicts on paper_40)",
+    ),
+    Mutant(
+        "remedy-minimum-at-maximum",
+        "utm/control/remedy.py",
+        "np.minimum.at(factor, pair_i[bind]",
+        "np.maximum.at(factor, pair_i[bind]",
+        "min/max swap: a binding pair never lowers the factor below 1",
+    ),
+    Mutant(
+        "remedy-edge-deleted",
+        "utm/control/remedy.py",
+        "    factor[bind_t] = np.minimum(factor[bind_t], limit_t[bind_t] / out[bind_t])\n",
+        "",
+        "tube-edge constraint deleted (issue 7: a two-UAV squeeze exceeds the edge bound)",
+    ),
+    Mutant(
+        "remedy-full-pair-share",
+        "utm/control/remedy.py",
+        "limit = 0.5 * gamma * gap",
+        "limit = gamma * gap",
+        "dropped the 1/2: each UAV of a pair may use the whole share, the pair can meet",
+    ),
+    Mutant(
+        "remedy-pair-sign",
+        "utm/control/remedy.py",
+        "step = period * np.sum(v_c[pair_i] * unit(w), axis=-1)",
+        "step = -period * np.sum(v_c[pair_i] * unit(w), axis=-1)",
+        "sign flip: motion away from a neighbour is limited, motion towards it is not",
+    ),
+    Mutant(
+        "remedy-conflicted-pairs-bound",
+        "utm/control/remedy.py",
+        "safe = (gap > 0) & (d > 0)",
+        "safe = d > 0",
+        "a pair already in conflict is constrained too (negative limit: the escape is blocked)",
+    ),
+    Mutant(
+        "remedy-edge-margin-guard",
+        "utm/control/remedy.py",
+        "bind_t = (margin > 0) & (e > 0) & (out > limit_t)",
+        "bind_t = (e > 0) & (out > limit_t)",
+        "a UAV already beyond the edge bound is constrained (negative factor)",
+    ),
+    Mutant(
+        "remedy-edge-full-margin",
+        "utm/control/remedy.py",
+        "limit_t = gamma * margin",
+        "limit_t = margin",
+        "dropped gamma: one step may reach the edge bound itself",
+    ),
+    Mutant(
+        "remedy-edge-margin-rs-sign",
+        "utm/control/remedy.py",
+        "margin = np.asarray(half_width, dtype=float) - params.r_s - e",
+        "margin = np.asarray(half_width, dtype=float) + params.r_s - e",
+        "sign flip: the edge bound becomes r + r_s, beyond the tube",
+    ),
+    Mutant(
+        "max-period-factor-2",
+        "utm/control/remedy.py",
+        "return (params.r_a - params.r_s) / (2.0 * v_max)",
+        "return (params.r_a - params.r_s) / v_max",
+        "dropped term: two UAVs closing at 2 v_max could conflict before becoming neighbours",
+    ),
+    Mutant(
+        "check-period-edge-rs",
+        "utm/control/remedy.py",
+        "period * v_max >= half_width - params.r_s",
+        "period * v_max >= half_width",
+        "dropped term: a period that crosses the safe half-width r_t - r_s in one step passes",
+    ),
+    # --- arrival (Assumption 4) and its caller ---
+    Mutant(
+        "arrival-on-xi",
+        "utm/sim/engine.py",
+        "done = arrived(p, p1, p2, r_t, params.eps_0)",
+        "done = arrived(p + v / state.l[rows, None], p1, p2, r_t, params.eps_0)",
+        "arrival tested on xi instead of p (issue 7): legs switch before p reaches the line",
+    ),
+    Mutant(
+        "arrival-eps0-sign",
+        "utm/control/law.py",
+        "(q[:, 0] - length >= -eps_0)",
+        "(q[:, 0] - length >= eps_0)",
+        "sign flip: a UAV must overshoot the finishing line by eps_0",
+    ),
+    Mutant(
+        "arrival-band-dropped",
+        "utm/control/law.py",
+        "(np.abs(q[:, 1]) <= r) & (q[:, 0] - length >= -eps_0)",
+        "(q[:, 0] - length >= -eps_0)",
+        "dropped term: a UAV beside the band past the line counts as arrived",
+    ),
+    # --- the tube law (utm/control/tube.py) ---
+    Mutant(
+        "avoid-add-at-assign",
+        "utm/control/tube.py",
+        "np.add.at(out, pair_i, push)",
+        "out[pair_i] = push",
+        "last neighbour's push wins instead of the sum over neighbours",
+    ),
+    Mutant(
+        "avoid-sign",
+        "utm/control/tube.py",
+        "return -sat(line - np.asarray(avoid, dtype=float) + keep, v_max)",
+        "return -sat(line + np.asarray(avoid, dtype=float) + keep, v_max)",
+        "sign flip: UAVs are attracted to each other",
+    ),
+    Mutant(
+        "keep-sign",
+        "utm/control/tube.py",
+        "return -sat(line - np.asarray(avoid, dtype=float) + keep, v_max)",
+        "return -sat(line - np.asarray(avoid, dtype=float) - keep, v_max)",
+        "sign flip: the tube barrier pushes UAVs out of the tube",
+    ),
+    Mutant(
+        "keep-min-max",
+        "utm/control/tube.py",
+        "mag = np.minimum(dV_t(e, half_width, params), _HUGE)",
+        "mag = np.maximum(dV_t(e, half_width, params), _HUGE)",
+        "min/max swap: the tube barrier is always huge",
+    ),
+    Mutant(
+        "line-projection-dropped",
+        "utm/control/tube.py",
+        "line = remove_along(sat(params.k1 * xi_l, v_max), q2, q3)",
+        "line = sat(params.k1 * xi_l, v_max)",
+        "dropped A_23 around sat(k1 xi_l)",
+        equivalent="xi_l = A_23 (xi - q2) is already in the range of the projector A_23 and "
+        "sat only scales it, so A_23 sat(k1 xi_l) = sat(k1 xi_l) (up to rounding)",
+    ),
+    # --- barriers, saturations, areas, vehicle ---
+    Mutant(
+        "vm-band-r_a",
+        "utm/control/barriers.py",
+        "sig = sigma(d, two_rs, p.r_a + p.r_s)",
+        "sig = sigma(d, two_rs, p.r_a)",
+        "avoidance band ends at r_a instead of r_a + r_s (paper's sigma_m)",
+    ),
+    Mutant(
+        "vm-eps-m-dropped",
+        "utm/control/barriers.py",
+        "den = p.eps_m * d + gap",
+        "den = gap",
+        "dropped term: the V_m denominator loses (eps_m d)",
+    ),
+    Mutant(
+        "vt-band-swapped",
+        "utm/control/barriers.py",
+        "sig = sigma(r_t - e, p.r_s, p.r_a)",
+        "sig = sigma(r_t - e, p.r_a, p.r_s)",
+        "swapped bounds of the tube barrier's bump",
+    ),
+    Mutant(
+        "sat-strict",
+        "utm/control/smooth.py",
+        "kappa = np.where(norm > a, a / norm, 1.0)",
+        "kappa = np.where(norm >= a, a / norm, 1.0)",
+        "off-by-one comparison in sat",
+        equivalent="at norm == a the factor a / norm is exactly 1.0",
+    ),
+    Mutant(
+        "sigma-cubic-sign",
+        "utm/control/smooth.py",
+        "return np.asarray(1.0 - t * t * (3.0 - 2.0 * t), dtype=float)",
+        "return np.asarray(1.0 - t * t * (3.0 + 2.0 * t), dtype=float)",
+        "sign flip in the bump's cubic",
+    ),
+    Mutant(
+        "classify-standby-swapped",
+        "utm/control/areas.py",
+        "[Area.LEFT_STANDBY, Area.RIGHT_STANDBY, Area.LEFT_READY",
+        "[Area.RIGHT_STANDBY, Area.LEFT_STANDBY, Area.LEFT_READY",
+        "left and right standby areas swapped",
+    ),
+    Mutant(
+        "classify-tube-start-inclusive",
+        "utm/control/areas.py",
+        "(x > 0) & (x <= length),",
+        "(x >= 0) & (x <= length),",
+        "off-by-one: x = 0 in the band is tube, not extension",
+        equivalent="the tube and the extension run the same tube law (active_tube's table has "
+        "one row for both): only the label of a UAV exactly on the start line differs",
+    ),
+    Mutant(
+        "helper-ready-sign",
+        "utm/control/areas.py",
+        "(0, 0, -rt), (0, side, -side * rb),",
+        "(0, 0, -rt), (0, side, side * rb),",
+        "sign flip: the LR2T helper tube ends r_b outside the band instead of inside",
+    ),
+    Mutant(
+        "left-normal-flipped",
+        "utm/control/geometry.py",
+        "n = np.stack([-u[..., 1], u[..., 0]], axis=-1)",
+        "n = np.stack([u[..., 1], -u[..., 0]], axis=-1)",
+        "right normal instead of left: left and right areas and helper tubes mirrored",
+    ),
+    Mutant(
+        "vehicle-lag-sign",
+        "utm/control/vehicle.py",
+        "v_c + lag * decay",
+        "v_c - lag * decay",
+        "sign flip in the exact velocity update",
+    ),
+    Mutant(
+        "neighbours-one-direction",
+        "utm/control/law.py",
+        "return np.concatenate([a, b]), np.concatenate([b, a])",
+        "return a, b",
+        "each pair listed once: one UAV of a pair does not see the other",
+    ),
+)
+
+
+@dataclass
+class Outcome:
+    mutant: Mutant
+    status: str  # killed, survived, timeout, stale, ambiguous, equivalent
+    by: str = ""
+    seconds: float = 0.0
+
+
+_FAILED = re.compile(r"^(?:FAILED|ERROR) (\S+)", re.MULTILINE)
+
+
+def _copy_tree(dest: Path, head: bool) -> None:
+    if head:  # the committed tree, whatever is being edited in the working tree
+        archive = subprocess.run(
+            ["git", "archive", "HEAD", *COPIED], cwd=ROOT, capture_output=True, check=True
+        )
+        subprocess.run(["tar", "-x", "-C", str(dest)], input=archive.stdout, check=True)
+        return
+    ignore = shutil.ignore_patterns("__pycache__", "*.pyc", ".hypothesis", ".pytest_cache")
+    for name in COPIED:
+        src = ROOT / name
+        if src.is_dir():
+            shutil.copytree(src, dest / name, ignore=ignore)
+        elif src.exists():
+            shutil.copy2(src, dest / name)
+
+
+def _pytest(copy: Path, tests: list[str], timeout: float) -> tuple[int | None, str, float]:
+    """Run the tests in ``copy``; return (exit code or None on timeout, output, seconds)."""
+    shutil.rmtree(copy / ".hypothesis", ignore_errors=True)
+    env = dict(os.environ, PYTHONPATH=str(copy), PYTHONDONTWRITEBYTECODE="1")
+    cmd = [
+        sys.executable, "-m", "pytest", "-x", "-q", "-rfE", "--no-header",
+        "-p", "no:cacheprovider", "--hypothesis-seed=0", "-W", "ignore", *tests,
+    ]  # fmt: skip
+    t0 = time.perf_counter()
+    try:
+        run = subprocess.run(
+            cmd, cwd=copy, env=env, capture_output=True, text=True, timeout=timeout, check=False
+        )
+    except subprocess.TimeoutExpired:
+        return None, "", time.perf_counter() - t0
+    return run.returncode, run.stdout + run.stderr, time.perf_counter() - t0
+
+
+def run_mutant(copy: Path, m: Mutant, tests: list[str], timeout: float) -> Outcome:
+    if m.equivalent is not None:
+        return Outcome(m, "equivalent", m.equivalent)
+    target = copy / m.file
+    original = target.read_text()
+    count = original.count(m.old)
+    if count != 1:
+        return Outcome(m, "stale" if count == 0 else "ambiguous", f"old text found {count}x")
+    target.write_text(original.replace(m.old, m.new))
+    try:
+        code, out, secs = _pytest(copy, tests, timeout)
+    finally:
+        target.write_text(original)
+    if code is None:
+        return Outcome(m, "killed", f"timeout after {timeout:g} s", secs)
+    if code == 0:
+        return Outcome(m, "survived", "", secs)
+    found = _FAILED.findall(out)
+    by = found[0] if found else f"pytest exit {code}"
+    return Outcome(m, "killed", by.removeprefix("tests/"), secs)
+
+
+def _table(outcomes: list[Outcome]) -> str:
+    rows = [("mutant", "file", "result", "killed by / note", "time")]
+    for o in outcomes:
+        secs = f"{o.seconds:.1f} s" if o.seconds else ""
+        rows.append((o.mutant.name, o.mutant.file.removeprefix("utm/"), o.status, o.by, secs))
+    widths = [max(len(r[k]) for r in rows) for k in range(4)]
+    lines = []
+    for i, r in enumerate(rows):
+        lines.append("  ".join(r[k].ljust(widths[k]) for k in range(4)) + "  " + r[4])
+        if i == 0:
+            lines.append("  ".join("-" * w for w in widths) + "  " + "-" * 6)
+    return "\n".join(lines)
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--list", action="store_true", help="list the mutants and exit")
+    ap.add_argument("--only", nargs="+", metavar="NAME", help="run only these mutants")
+    ap.add_argument("--tests", nargs="+", metavar="PATH", help="test files (default: fast set)")
+    ap.add_argument(
+        "--head", action="store_true", help="mutate the committed HEAD, not the working tree"
+    )
+    ap.add_argument("--timeout", type=float, default=180.0, help="per-mutant limit, s")
+    args = ap.parse_args(argv)
+
+    mutants = list(MUTANTS)
+    if args.only:
+        unknown = sorted(set(args.only) - {m.name for m in mutants})
+        if unknown:
+            ap.error(f"unknown mutant(s): {', '.join(unknown)}")
+        mutants = [m for m in mutants if m.name in args.only]
+    if args.list:
+        for m in mutants:
+            tag = " [equivalent]" if m.equivalent else ""
+            print(f"{m.name}{tag}  ({m.file})\n    {m.why}")
+        return 0
+    tests = list(args.tests or FAST_TESTS)
+
+    with tempfile.TemporaryDirectory(prefix="utm-mutants-") as tmp:
+        copy = Path(tmp)
+        _copy_tree(copy, args.head)
+        code, out, secs = _pytest(copy, tests, args.timeout)
+        if code != 0:
+            print(out[-4000:])
+            print(f"the unmutated tests fail (exit {code}): fix them first", file=sys.stderr)
+            return 2
+        print(f"unmutated: {len(tests)} test files pass in {secs:.1f} s; {len(mutants)} mutants")
+        outcomes = []
+        for m in mutants:
+            o = run_mutant(copy, m, tests, args.timeout)
+            print(f"  {m.name}: {o.status} {o.by}".rstrip(), flush=True)
+            outcomes.append(o)
+
+    print()
+    print(_table(outcomes))
+    tally: dict[str, int] = {}
+    for o in outcomes:
+        tally[o.status] = tally.get(o.status, 0) + 1
+    print("\n" + ", ".join(f"{n} {s}" for s, n in sorted(tally.items())))
+    if tally.get("stale") or tally.get("ambiguous"):
+        print("stale/ambiguous entries: update MUTANTS in tools/mutation_check.py", file=sys.stderr)
+        return 2
+    return 1 if tally.get("survived") else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
