@@ -2,16 +2,27 @@
 
 from __future__ import annotations
 
+from enum import StrEnum
 from pathlib import Path
 from typing import Annotated, Any
 
 import typer
 from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
-from utm.cli.app import app, out, report_errors
+from utm.cli.app import app, err, out, report_errors
+from utm.cli.options import SEED_MIN, output_directory
 from utm.scenario import load_scenario
 from utm.sim import simulate
 from utm.sim.output import write_report
+
+EXIT_INTERRUPTED = 130
+
+
+class LawChoice(StrEnum):
+    """The law ``utm sim`` flies (``utm.sim.step.Law``)."""
+
+    remedied = "remedied"
+    printed = "printed"
 
 
 @app.command()
@@ -19,20 +30,37 @@ from utm.sim.output import write_report
 def sim(
     scenario: Annotated[Path, typer.Argument(help="Scenario YAML file (docs/scenario-format.md).")],
     out_dir: Annotated[
-        Path, typer.Option("--out", help="Directory for metrics.json, trajectories and figures.")
+        Path,
+        typer.Option(
+            "--out",
+            parser=output_directory,
+            help="Directory for metrics.json, trajectories and figures.",
+        ),
     ],
     period: Annotated[
         float | None, typer.Option(help="Control period h in s (default: the scenario's).")
     ] = None,
     seed: Annotated[
-        int | None, typer.Option(help="Seed for the scenario's random draws (another trial).")
+        int | None,
+        typer.Option(min=SEED_MIN, help="Seed for the scenario's random draws (another trial)."),
     ] = None,
     time_limit: Annotated[
         float | None, typer.Option(help="Simulated time limit in s (default: the scenario's).")
     ] = None,
+    law: Annotated[
+        LawChoice,
+        typer.Option(
+            help="remedied: the law with the discrete-time remedy for the period; printed: "
+            "the paper's law as printed (safe only in continuous time)."
+        ),
+    ] = LawChoice.remedied,
     figures: Annotated[bool, typer.Option(help="Draw the figures.")] = True,
 ) -> None:
-    """Simulate a scenario in fast time: metrics, trajectories and the paper's figures."""
+    """Simulate a scenario in fast time: metrics, trajectories and the paper's figures.
+
+    Ends when every UAV has completed, on gridlock (every flying UAV stalled), at the time
+    limit, or on Ctrl-C: then the report of what was flown is written and the exit code is 130.
+    """
     sc = load_scenario(scenario, seed=seed).with_overrides(period=period, time_limit=time_limit)
     columns = (TextColumn("[bold]{task.description}"), BarColumn(),
                TextColumn("t = {task.completed:.1f} / {task.total:.0f} s  {task.fields[done]}"),
@@ -43,13 +71,16 @@ def sim(
         def progress(t: float, completed: int, n_uav: int) -> None:
             bar.update(task, completed=t, done=f"{completed}/{n_uav} completed")
 
-        result = simulate(sc, progress=progress)
+        result = simulate(sc, law=law.value, progress=progress)
     write_report(result, out_dir, figures=figures)
     _summary(result.metrics, out_dir)
+    if result.end_reason == "interrupted":
+        err.print(f"interrupted at t = {result.t_end:.2f} s; the report covers the run so far")
+        raise typer.Exit(EXIT_INTERRUPTED)
 
 
 def _summary(m: dict[str, Any], out_dir: Path) -> None:
-    """A few lines: completion, the two safety minima against their bounds, violations."""
+    """A few lines: how the run ended, the safety minima against their bounds, violations."""
 
     def f(x: float | None) -> str:
         return "n/a" if x is None else f"{x:.4g} m"
@@ -59,7 +90,9 @@ def _summary(m: dict[str, Any], out_dir: Path) -> None:
     out.print(
         f"{m['completed']}/{m['n_uav']} completed"
         + (f", all at {when:.2f} s" if when is not None else "")
-        + f" ({m['steps']} steps of {m['control_period_s']} s, {m['wall_s']:.1f} s wall)"
+        + f"; ended: {m['end_reason']}"
+        + f" ({m['steps']} steps of {m['control_period_s']} s, {m['wall_s']:.1f} s wall, "
+        f"law {m['law']})"
     )
     out.print(
         f"min filtered separation {f(m['min_filtered_separation_m'])} (after recovery "
@@ -70,10 +103,19 @@ def _summary(m: dict[str, Any], out_dir: Path) -> None:
         f"min tube-edge distance {f(m['min_tube_edge_distance_m'])} (after recovery "
         f"{f(m['min_tube_edge_distance_after_recovery_m'])}, bound r_s = {r_s:g} m)"
     )
-    sv, tv, stuck = m["separation_violations"], m["tube_violations"], len(m["not_completed"])
-    style = "green" if sv == tv == stuck == 0 else "yellow"
+    sv, tv = m["separation_violations"], m["tube_violations"]
+    pv = m["physical_separation_violations"]
+    stalled, unrecovered = _count(m["stalled_uavs"]), _count(m["unrecovered_uavs"])
+    missing = _count(m["not_completed"])
+    clean = sv == tv == pv == stalled == unrecovered == missing == 0
+    style = "green" if clean else "yellow"
     out.print(
-        f"[{style}]violations after recovery: separation {sv}, tube {tv}; "
-        f"not completed at the time limit: {stuck}[/{style}]"
+        f"[{style}]violations: separation {sv}, tube {tv}, physical separation {pv}; "
+        f"unrecovered {unrecovered}, stalled {stalled}, not completed {missing}[/{style}]"
     )
     out.print(f"report written to {out_dir}/ (metrics.json, trajectories.npz, routes.json, *.png)")
+
+
+def _count(value: int | list[Any]) -> int:
+    """A count given as a number or as the list of what it counts."""
+    return value if isinstance(value, int) else len(value)

@@ -17,7 +17,10 @@ A run directory holds two files (format documented in docs/simulator.md):
 "uavs": [{"name", "route": [tube ids], "l", "v_max"}]}``.
 
 Positions are stored in single precision (about 1 mm at 10 km) to halve the file; the record
-rate is set by the scenario (``record_rate_hz``) so a long run of many UAVs stays small.
+rate is set by the scenario (``record_rate_hz``) so a long run of many UAVs stays small. On a
+run longer than the recorder's frame cap the rate halves each time the cap is reached
+(:class:`TrajectoryRecorder`); ``record_period_s`` is then the final, coarser interval and ``t``
+holds every frame's time.
 """
 
 from __future__ import annotations
@@ -25,14 +28,17 @@ from __future__ import annotations
 import json
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from utm.airspace import Airspace
 from utm.errors import InputError, Problem
-from utm.report.metrics import MetricsAccumulator
+from utm.report.metrics import MetricsAccumulator, recovery_deadlines, stall_window
+
+if TYPE_CHECKING:
+    from utm.scenario import Scenario
 
 TRAJECTORIES_FILE = "trajectories.npz"
 ROUTES_FILE = "routes.json"
@@ -120,21 +126,48 @@ def load_trajectories(directory: str | Path) -> Trajectories:
         raise InputError([Problem(str(d), "", f"not a readable trajectory record: {e}")]) from e
 
 
+MAX_FRAMES = 20_000
+"""Default cap on the frames a :class:`TrajectoryRecorder` holds."""
+MAX_BYTES = 256 * 2**20
+"""Default cap on the bytes of frame data it holds (a large fleet gets fewer frames)."""
+FRAME_BYTES_PER_UAV = 3 * 2 * 4 + 2 + 1 + 1
+"""p, v, xi (float32 pairs), leg (int16), area and status (int8) of one UAV in one frame."""
+
+
 class TrajectoryRecorder:
     """Collects frames at its own rate: one kept for every ``every`` calls of :meth:`tick`.
+
+    Memory stays bounded on a run of any length: once more than ``cap`` frames are held, every
+    other one is dropped and ``every`` doubles, so the frames kept stay evenly spaced (one
+    per ``every`` ticks, from the first) and number between ``cap / 2`` and ``cap``, plus the
+    final frame. ``cap`` is ``max_frames``, or fewer when N UAVs' frames would exceed
+    ``max_bytes``.
 
     Parameters
     ----------
     every : int
         Keep one offered frame in ``every`` (>= 1); the first frame is always kept.
+    max_frames : int
+        Most frames held (rounded down to an even number, at least 2).
+    max_bytes : int
+        Most bytes of frame arrays held, given N at the first frame.
     """
 
-    def __init__(self, every: int) -> None:
+    def __init__(self, every: int, *, max_frames: int = MAX_FRAMES, max_bytes: int = MAX_BYTES):
         self.every = max(1, int(every))
+        self.max_frames = int(max_frames)
+        self.max_bytes = int(max_bytes)
+        self.cap: int | None = None
+        """Frame cap, set at the first frame (it depends on N)."""
         self._offers = 0
         self._frames: dict[str, list[NDArray[Any]]] = {
             k: [] for k in ("t", "p", "v", "xi", "leg", "area", "status")
         }
+
+    @property
+    def n_frames(self) -> int:
+        """Frames held now."""
+        return len(self._frames["t"])
 
     def tick(self) -> bool:
         """Count one step; True if its frame is to be kept (every ``every``-th, from the first)."""
@@ -160,6 +193,10 @@ class TrajectoryRecorder:
         if f["t"] and float(f["t"][-1]) == float(t):
             for v_list in f.values():
                 v_list.pop()
+        if self.cap is None:
+            per_frame = len(status) * FRAME_BYTES_PER_UAV + 8
+            cap = min(self.max_frames, self.max_bytes // per_frame)
+            self.cap = max(2, cap - cap % 2)
         flying = (status == 1)[:, None]
         f["t"].append(np.asarray(t, dtype=np.float64))
         for name, arr in (("p", p), ("v", v), ("xi", xi)):
@@ -167,6 +204,18 @@ class TrajectoryRecorder:
         f["leg"].append(np.asarray(leg, dtype=np.int16).copy())
         f["area"].append(np.where(status == 1, area, -1).astype(np.int8))
         f["status"].append(np.asarray(status, dtype=np.int8).copy())
+        if self.n_frames > self.cap:
+            self._decimate()
+
+    def _decimate(self) -> None:
+        """Drop every other frame and double the interval.
+
+        Called at cap + 1 frames: with cap even, the newest frame has an even index and is
+        kept, and the frames left are those at multiples of the new ``every``.
+        """
+        for name, frames in self._frames.items():
+            self._frames[name] = frames[::2]
+        self.every *= 2
 
     def arrays(self) -> dict[str, NDArray[Any]]:
         """The kept frames stacked: ``t`` (T,), ``p`` (T, N, 2), ..."""
@@ -195,15 +244,22 @@ def leg_frames(
     return p_t1, p_t2, r_t
 
 
-def replay_metrics(traj: Trajectories, airspace: Airspace) -> MetricsAccumulator:
+def replay_metrics(
+    traj: Trajectories, airspace: Airspace, scenario: Scenario | None = None
+) -> MetricsAccumulator:
     """Feed a metrics accumulator with the recorded frames (completions from ``status``).
 
-    The minima are those of the recorded frames, i.e. at the record rate; ``utm sim``'s own
-    ``metrics.json`` is accumulated every control step.
+    The accumulator is ``MetricsAccumulator.for_scenario(scenario)`` when the scenario is
+    given (its ``recovery_deadline`` and ``stall_window`` keys apply), else the record's own
+    names, r_s, r_v,i and the documented defaults. The minima are those of the recorded
+    frames, i.e. at the record rate; ``utm sim``'s own ``metrics.json`` is accumulated every
+    control step.
     """
     p_t1, p_t2, r_t = leg_frames(traj, airspace)
     n_legs = np.array([len(u.route) for u in traj.uavs])
-    acc = MetricsAccumulator(traj.n_uav, traj.r_s, control_period_s=traj.control_period_s)
+    acc = (
+        _record_accumulator(traj) if scenario is None else MetricsAccumulator.for_scenario(scenario)
+    )
     rows_all = np.arange(traj.n_uav)
     for k, t in enumerate(traj.t):
         status = traj.status[k]
@@ -216,3 +272,17 @@ def replay_metrics(traj: Trajectories, airspace: Airspace) -> MetricsAccumulator
             p_t1[rows, leg], p_t2[rows, leg], r_t[rows, leg], leg,
         )  # fmt: skip
     return acc
+
+
+def _record_accumulator(traj: Trajectories) -> MetricsAccumulator:
+    """An accumulator from what a record says (no scenario at hand): the default windows."""
+    v_max = np.array([u.v_max for u in traj.uavs])
+    return MetricsAccumulator(
+        traj.n_uav,
+        traj.r_s,
+        control_period_s=traj.control_period_s,
+        names=[u.name for u in traj.uavs],
+        recovery_deadline_s=recovery_deadlines(traj.r_a, v_max),
+        r_v=v_max / np.array([u.l for u in traj.uavs]),
+        stall_window_s=stall_window(traj.r_a, v_max),
+    )

@@ -5,20 +5,27 @@ Each step, for the M flying UAVs at once:
 1. departures: due UAVs whose starts are clear of every safety area enter;
 2. neighbours: pairs within r_a + r_s (filtered positions) and r_d (positions), k-d tree;
 3. commands: ``utm.control.fleet_commands`` in the frame of each UAV's current leg, with the
-   discrete-time remedy for the control period h (SPEC section 6);
+   discrete-time remedy for the control period h (SPEC section 6) unless the law is run as
+   printed;
 4. vehicles: ``utm.control.vehicle.step``, the exact zero-order-hold update (SPEC section 5);
 5. legs: on ``utm.control.arrived`` a UAV goes to its next leg; after its last it has
    completed its mission and leaves the airspace (no one's neighbour any more);
 6. metrics on the new state, every step; trajectory frames at the scenario's record rate.
+
+The run ends (``end_reason`` in the metrics) when every UAV has completed
+(``all_completed``), when every flying UAV is stalled (``gridlock``), at the time limit
+(``time_limit``) or on Ctrl-C (``interrupted``); see docs/simulator.md.
 """
 
 from __future__ import annotations
 
-import math
+import signal
+import threading
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import NDArray
@@ -30,10 +37,17 @@ from utm.scenario import Scenario
 from utm.sim.departures import clear_to_enter
 from utm.sim.fleet import FleetState, Status
 from utm.sim.legs import Legs
-from utm.sim.step import control_step
+from utm.sim.step import LAWS, Law, control_step
 
 Progress = Callable[[float, int, int], None]
 """``progress(t, completed, n_uav)``: called now and then with the simulated time (s)."""
+
+EndReason = Literal["all_completed", "time_limit", "gridlock", "interrupted"]
+
+PROGRESS_CALLS = 200
+"""About this many progress calls over a run..."""
+PROGRESS_MAX_STEPS = 1000
+"""...and at least one every this many steps (a huge time limit still shows progress)."""
 
 
 @dataclass(frozen=True)
@@ -45,11 +59,11 @@ class SimResult:
     scenario : Scenario
         The scenario as run (with any overrides).
     metrics : dict
-        The ``metrics.json`` content (utm.report.metrics).
+        The ``metrics.json`` content (utm.report.metrics), with ``law`` and ``end_reason``.
     trajectories : Trajectories
         The recorded frames.
     series : dict of str to (S,) float
-        Per-step minima (every control step), from the metrics accumulator.
+        Per-step minima from the metrics accumulator (pooled pairwise on a long run).
     state : FleetState
         The fleet at the end.
     t_end : float
@@ -63,41 +77,57 @@ class SimResult:
     state: FleetState
     t_end: float
 
+    @property
+    def end_reason(self) -> EndReason:
+        """Why the run ended: ``all_completed``, ``time_limit``, ``gridlock``, ``interrupted``."""
+        reason: EndReason = self.metrics["end_reason"]
+        return reason
+
 
 def simulate(
     scenario: Scenario,
     *,
+    law: Law = "remedied",
     progress: Progress | None = None,
     max_steps: int | None = None,
 ) -> SimResult:
-    """Fly every UAV of ``scenario`` until all complete or the time limit passes.
+    """Fly every UAV of ``scenario`` until all complete, gridlock, the time limit or Ctrl-C.
 
     Parameters
     ----------
     scenario : Scenario
+    law : {"remedied", "printed"}
+        ``remedied`` (default): the law with the discrete-time remedy for the control period;
+        ``printed``: the paper's law as printed, no remedy (``utm.sim.step.control_step``).
     progress : callable, optional
-        ``progress(t, completed, n_uav)``, called about 200 times over the run.
+        ``progress(t, completed, n_uav)``, called about 200 times over the run and at least
+        every 1000 steps.
     max_steps : int, optional
-        Stop after this many control steps (tests; the time limit still applies).
+        Stop after this many control steps (tests; reported as ``time_limit``).
 
     Returns
     -------
     SimResult
+        Also after Ctrl-C (SIGINT) or a ``KeyboardInterrupt`` raised by ``progress``: the run
+        then ends after the step in flight, with ``end_reason`` ``interrupted``.
     """
+    if law not in LAWS:
+        raise ValueError(f"law must be one of {', '.join(LAWS)}, got {law!r}")
     h = scenario.period
     params = scenario.params
     n = scenario.n_uav
-    n_steps = math.ceil(scenario.time_limit / h - 1e-9)
+    # k < ceil(x) iff k < x for integer k; a float bound also survives T / h = inf.
+    step_bound = scenario.time_limit / h - 1e-9
     if max_steps is not None:
-        n_steps = min(n_steps, max_steps)
+        step_bound = min(step_bound, max_steps)
     state = FleetState.initial(scenario)
     legs = Legs.of(scenario)
     starts = scenario.starts()
     v0 = state.v.copy()
     departure = np.array([u.departure for u in scenario.uavs], dtype=float)
-    acc = MetricsAccumulator(n, params.r_s, control_period_s=h)
+    acc = MetricsAccumulator.for_scenario(scenario)
     recorder = TrajectoryRecorder(max(1, round(scenario.record_period / h)))
-    report_every = max(1, n_steps // 200)
+    report_every = max(1, min(PROGRESS_MAX_STEPS, int(min(step_bound, 1e15)) // PROGRESS_CALLS))
 
     def measure(t: float) -> None:
         rows = np.flatnonzero(state.flying)
@@ -105,59 +135,105 @@ def simulate(
         xi = state.p[rows] + state.v[rows] / state.l[rows, None]
         acc.update_rows(t, rows, state.p[rows], xi, p1, p2, r_t, state.leg[rows])
 
-    wall0 = time.perf_counter()
-    t = 0.0
-    steps = 0
-    for k in range(n_steps):
+    def step(k: int) -> EndReason | None:
+        """Control step k (from t = k h to (k + 1) h); a reason if the run ends after it."""
         t = k * h
         _depart(state, t, departure, starts, v0, params.r_s)
         if k == 0:
             measure(t)
         rows = np.flatnonzero(state.flying)
-        if rows.size == 0 and not (state.status == Status.WAITING).any():
-            break
         p1, p2, r_t, limit = legs.current(rows, state.leg[rows])
         if rows.size:
             v_max = np.minimum(state.v_max[rows], limit)
             p, v, area = control_step(
                 state.p[rows], state.v[rows], state.l[rows], v_max, p1, p2, r_t,
-                params, scenario.r_d, h,
+                params, scenario.r_d, h, law=law,
             )  # fmt: skip
             state.area[rows] = area
         if recorder.tick():
             recorder.keep(t, state.p, state.v, state.xi, state.leg, state.area, state.status)
-        steps = k + 1
-        t = steps * h
-        if rows.size == 0:
-            measure(t)
-            continue
-        state.p[rows] = p
-        state.v[rows] = v
-        done = arrived(p, p1, p2, r_t, params.eps_0)
-        if done.any():
-            switched = rows[done]
-            state.leg[switched] += 1
-            finished = switched[state.leg[switched] >= legs.n_legs[switched]]
-            state.status[finished] = Status.COMPLETED
-            state.area[finished] = -1
-            acc.complete(finished, t)
+        t = (k + 1) * h
+        if rows.size:
+            state.p[rows] = p
+            state.v[rows] = v
+            done = arrived(p, p1, p2, r_t, params.eps_0)
+            if done.any():
+                switched = rows[done]
+                state.leg[switched] += 1
+                finished = switched[state.leg[switched] >= legs.n_legs[switched]]
+                state.status[finished] = Status.COMPLETED
+                state.area[finished] = -1
+                acc.complete(finished, t)
         measure(t)
-        if progress is not None and steps % report_every == 0:
-            progress(t, int((state.status == Status.COMPLETED).sum()), n)
         if (state.status == Status.COMPLETED).all():
-            break
+            return "all_completed"
+        flying = state.flying
+        # Waiting UAVs do not hold off a gridlock (docs/simulator.md, "How a run ends").
+        if flying.any() and acc.stalled[flying].all():
+            return "gridlock"
+        return None
+
+    wall0 = time.perf_counter()
+    steps = 0
+    reason: EndReason = "time_limit"
+    with _sigint_deferred() as interrupted:
+        try:
+            while steps < step_bound:
+                ended = step(steps)
+                steps += 1
+                if ended is not None:
+                    reason = ended
+                    break
+                if interrupted.is_set():
+                    reason = "interrupted"
+                    break
+                if progress is not None and steps % report_every == 0:
+                    progress(steps * h, _n_completed(state), n)
+        except KeyboardInterrupt:
+            # Raised by the progress callback (the step itself defers SIGINT): the step
+            # is complete, so the state and metrics are consistent.
+            reason = "interrupted"
     wall = time.perf_counter() - wall0
+    t = steps * h
     recorder.keep(t, state.p, state.v, state.xi, state.leg, state.area, state.status)
-    if progress is not None:
-        progress(t, int((state.status == Status.COMPLETED).sum()), n)
+    if progress is not None and reason != "interrupted":
+        progress(t, _n_completed(state), n)
+    metrics = {"law": law, **acc.result(steps=steps, wall_s=wall, end_reason=reason)}
     return SimResult(
         scenario=scenario,
-        metrics=acc.result(steps=steps, wall_s=wall),
+        metrics=metrics,
         trajectories=_trajectories(scenario, recorder),
         series=acc.series,
         state=state,
         t_end=t,
     )
+
+
+def _n_completed(state: FleetState) -> int:
+    return int((state.status == Status.COMPLETED).sum())
+
+
+@contextmanager
+def _sigint_deferred() -> Iterator[threading.Event]:
+    """SIGINT sets the yielded event instead of raising KeyboardInterrupt mid-step.
+
+    Only in the main thread (the only one Python delivers signals to); elsewhere the event
+    is never set. The previous handler is restored on exit, so a Ctrl-C while the report is
+    written interrupts as usual.
+    """
+    event = threading.Event()
+    if threading.current_thread() is not threading.main_thread():
+        yield event
+        return
+
+    def handler(_signum: int, _frame: object) -> None:
+        event.set()
+
+    previous = signal.signal(signal.SIGINT, handler)
+    try:
+        yield event
+    finally:
+        signal.signal(signal.SIGINT, previous)
 
 
 def _depart(
@@ -189,5 +265,6 @@ def _trajectories(scenario: Scenario, recorder: TrajectoryRecorder) -> Trajector
         r_s=scenario.params.r_s,
         r_a=scenario.params.r_a,
         control_period_s=scenario.period,
+        # The recorder doubles its interval to stay within its frame cap on a long run.
         record_period_s=recorder.every * scenario.period,
     )

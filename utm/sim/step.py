@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Literal
+
 import numpy as np
 from numpy.typing import NDArray
 
@@ -10,6 +12,11 @@ from utm.control.vehicle import step as vehicle_step
 from utm.sim.neighbours import neighbour_pairs
 
 FloatArray = NDArray[np.float64]
+
+Law = Literal["remedied", "printed"]
+"""``remedied``: the law with the discrete-time remedy for the control period (SPEC section 6);
+``printed``: the paper's law as printed, which is safe only in continuous time."""
+LAWS: tuple[Law, ...] = ("remedied", "printed")
 
 
 def commands(
@@ -63,8 +70,20 @@ def control_step(
     params: ControlParams,
     r_d: float,
     h: float,
+    *,
+    law: Law = "remedied",
 ) -> tuple[FloatArray, FloatArray, NDArray[np.int_]]:
-    """:func:`commands` with the remedy for period ``h``, then the exact vehicle step.
+    """:func:`commands` (with the remedy for period ``h`` unless ``law`` is ``printed``), then
+    the exact vehicle step over ``h``.
+
+    Parameters
+    ----------
+    p, v, l, v_max, p_t1, p_t2, r_t, params, r_d
+        As for :func:`commands`.
+    h : float
+        Control period, s.
+    law : {"remedied", "printed"}
+        With or without the discrete-time remedy (:data:`Law`).
 
     Returns
     -------
@@ -73,6 +92,7 @@ def control_step(
     area : (M,) int
         Area of each UAV when its command was computed.
     """
-    v_c, area = commands(p, v, l, v_max, p_t1, p_t2, r_t, params, r_d, h)
+    period = h if law == "remedied" else None
+    v_c, area = commands(p, v, l, v_max, p_t1, p_t2, r_t, params, r_d, period)
     p_new, v_new = vehicle_step(p, v, v_c, l, h)
     return p_new, v_new, area
