@@ -40,13 +40,16 @@ from utm.control import Area, ControlParams, arrived, fleet_commands
 from utm.errors import FleetError, UTMError
 from utm.fleet import protocol as proto
 from utm.fleet.neighbours import DEFAULT_TIMEOUT_PERIODS, Inbox, NeighbourTable
-from utm.fleet.zenoh_config import DEFAULT_ENDPOINT, DEFAULT_LEASE, session_config
+from utm.fleet.zenoh_config import DEFAULT_ENDPOINT, DEFAULT_LEASE, Security, session_config
 from utm.sim.departures import clear_to_enter
 
 Vec = np.ndarray
 VehicleFactory = Callable[[Vec, Vec, float, float, float], Vehicle]
 """``factory(p, v, l, t0, hold)``: the vehicle at its start at departure, with a command
 time-out ``hold`` (the control period)."""
+
+PLAIN_ENDPOINT = "tcp/127.0.0.1:7447"
+"""The manager's endpoint for an agent without credentials (a plain, loopback-only fleet)."""
 
 ROUTE_TIMEOUT = 10.0
 """Wall seconds to wait for the route service before giving up (it may be starting)."""
@@ -109,6 +112,8 @@ class AgentConfig:
         Scenario time after which the agent stops and exits 1 (inf: none).
     lease : float
         Zenoh link lease, wall s: the manager declares a hung agent gone after it.
+    security : Security or None
+        The agent's certificate and the fleet's ACL (mutual TLS); None: plain TCP on loopback.
     """
 
     uav: str
@@ -134,6 +139,7 @@ class AgentConfig:
     seed: int = 0
     time_limit: float = math.inf
     lease: float = DEFAULT_LEASE
+    security: Security | None = None
 
     @property
     def period(self) -> float:
@@ -242,11 +248,13 @@ class Agent:
     def run(self) -> int:
         """Open the session, fly, close; the process exit code."""
         cfg = self.cfg
+        own = "tls/127.0.0.1:0" if cfg.security is not None else "tcp/127.0.0.1:0"
         conf = session_config(
             "peer" if cfg.mode == "peer" else "client",
-            listen=["tcp/127.0.0.1:0"] if cfg.mode == "peer" else [],
+            listen=[own] if cfg.mode == "peer" else [],
             connect=cfg.connect,
             lease=cfg.lease,
+            security=cfg.security,
         )
         try:
             session = zenoh.open(conf)
@@ -467,6 +475,7 @@ class Agent:
         wall = time.time()
         try:
             state = proto.State.decode(sample.payload.to_bytes())
+            proto.check_sender(state.uav, str(sample.key_expr))
         except FleetError:
             self.inbox.malformed()
             return
@@ -492,7 +501,7 @@ class Agent:
             key = (
                 proto.state_wildcard(cfg.fleet)
                 if cell is None
-                else proto.state_key(cfg.fleet, cell)
+                else proto.cell_key(cfg.fleet, cell) + "/*"
             )
             # REMOTE: our own states are not neighbours (no identity needed to tell).
             self._subs[cell] = self.session.declare_subscriber(
@@ -511,7 +520,9 @@ class Agent:
                 self._state_pub[1].undeclare()
             # DROP (default): a lost state is superseded one period later (docs/protocol.md).
             pub = self.session.declare_publisher(
-                proto.state_key(self.cfg.fleet, cell), encoding=proto.ENCODING, express=True
+                proto.state_key(self.cfg.fleet, cell, self.cfg.uav),
+                encoding=proto.ENCODING,
+                express=True,
             )
             self._state_pub = (cell, pub)
         state = proto.State(
@@ -631,6 +642,13 @@ def build_parser() -> argparse.ArgumentParser:
         default="peer",
         help="peer (default: keeps hearing neighbours while the manager is down) or client",
     )
+    ap.add_argument(
+        "--credentials",
+        type=Path,
+        metavar="DIR",
+        help="the fleet's credentials directory: ca.pem, fleet.json, UAV.pem, UAV.key "
+        "(mutual TLS as this UAV; default: plain TCP on loopback)",
+    )
     src = ap.add_argument_group("mission from a scenario file")
     src.add_argument("--scenario", type=Path, help="scenario YAML (docs/scenario-format.md)")
     src.add_argument("--index", type=int, help="0-based index of this UAV in the scenario")
@@ -686,6 +704,13 @@ def build_parser() -> argparse.ArgumentParser:
         help=f"Zenoh link lease, s: a hung agent is declared gone after it ({DEFAULT_LEASE:g})",
     )
     run.add_argument(
+        "--exit-with-parent",
+        type=int,
+        metavar="PID",
+        help="land and exit when process PID (the runner that started this agent) is no "
+        "longer its parent: a runner killed with SIGKILL leaves no agent flying",
+    )
+    run.add_argument(
         "--print-stats", action="store_true", help="print the loop statistics as JSON at exit"
     )
     return ap
@@ -700,7 +725,8 @@ def config_from_args(args: argparse.Namespace) -> AgentConfig:
         Bad scenario, unknown index or tube, inconsistent options.
     """
     epoch = time.time() if args.epoch is None else args.epoch
-    connect = tuple(args.connect or [DEFAULT_ENDPOINT])
+    default = DEFAULT_ENDPOINT if args.credentials is not None else PLAIN_ENDPOINT
+    connect = tuple(args.connect or [default])
     if args.scenario is not None:
         cfg = _from_scenario(args, epoch, connect)
     else:
@@ -719,6 +745,11 @@ def config_from_args(args: argparse.Namespace) -> AgentConfig:
         seed=args.seed,
         time_limit=args.time_limit or cfg.time_limit,
         lease=args.lease,
+        security=(
+            None
+            if args.credentials is None
+            else Security.load(args.credentials, cfg.uav, cfg.fleet)
+        ),
     )
     proto.check_name(cfg.uav, "UAV id")
     proto.check_name(cfg.fleet, "fleet name")
@@ -830,6 +861,19 @@ def _hard_exit(uav: str, running: dict[str, Agent], print_stats: bool) -> None:
     os._exit(1)
 
 
+def _watch_parent(stop: threading.Event, parent: int) -> None:
+    """Set ``stop`` once ``parent`` is no longer this process's parent (as the manager does):
+    the agent then lands and exits as on SIGTERM."""
+
+    def watch() -> None:
+        while os.getppid() == parent:
+            if stop.wait(0.25):
+                return
+        stop.set()
+
+    threading.Thread(target=watch, name="agent-parent-watch", daemon=True).start()
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run one agent; the process exit code (see the module docstring)."""
     args = build_parser().parse_args(argv)
@@ -860,6 +904,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     # `kill -USR1 PID` prints every thread's stack to stderr, even if the process is stuck.
     with contextlib.suppress(ValueError, OSError):  # stderr without a file descriptor
         faulthandler.register(signal.SIGUSR1, all_threads=True)
+    if args.exit_with_parent is not None:
+        _watch_parent(stop, args.exit_with_parent)
     try:
         config = config_from_args(args)
         agent = Agent(config, stop)

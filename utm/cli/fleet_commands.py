@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
+import math
 import signal
 import threading
 import time
+from collections.abc import Callable
 from pathlib import Path
 from typing import Annotated, Any
 
@@ -13,20 +15,78 @@ from rich.progress import BarColumn, TextColumn, TimeElapsedColumn
 from rich.progress import Progress as Bar
 
 from utm.cli.app import app, err, out, report_errors
+from utm.errors import FleetError
+from utm.fleet import credentials
 from utm.fleet.logreport import write_log_report
 from utm.fleet.manager import ManagerConfig
 from utm.fleet.manager import serve as serve_manager
 from utm.fleet.runner import Progress, RunOptions, parse_faults, run_fleet
-from utm.fleet.zenoh_config import DEFAULT_ENDPOINT
+from utm.fleet.zenoh_config import DEFAULT_ENDPOINT, is_loopback, split_endpoint
+from utm.scenario import load_scenario
 from utm.shipped import shipped_file
 
 DEMO_SCENARIO = ("scenarios", "three_tubes.yaml")
 DEMO_SPEEDUP = 3.0
 """The demo's speed-up: its 287 s of scenario time take about 100 s of wall time."""
 
+MAX_SPEEDUP = 20.0
+"""Largest speed-up: at 20 Hz and 20x an agent has 2.5 ms of wall time per control step."""
+
+INSECURE_ENDPOINT = "tcp/127.0.0.1:7447"
+
+
+def _check(accept: Callable[[float], bool], expected: str) -> Callable[[float | None], Any]:
+    """A typer callback that makes a value outside sense a usage error (exit 2)."""
+
+    def check(value: float | None) -> float | None:
+        if value is not None and not accept(value):
+            raise typer.BadParameter(f"expected {expected}, got {value}")
+        return value
+
+    return check
+
+
+def _check_listen(value: str | None) -> str | None:
+    if value is None:
+        return None
+    try:
+        _kind, _host, port = split_endpoint(value)
+    except FleetError as error:
+        raise typer.BadParameter(str(error)) from None
+    if port == 0:
+        raise typer.BadParameter(f"{value}: the manager needs a fixed port (1..65535)")
+    return value
+
+
+_speedup = _check(
+    lambda k: math.isfinite(k) and 0 < k <= MAX_SPEEDUP, f"a speed-up in (0, {MAX_SPEEDUP:g}]"
+)
+_time_limit = _check(lambda t: math.isfinite(t) and t > 0, "a finite time limit > 0 s")
+_fraction = _check(lambda x: 0.0 <= x <= 1.0, "a fraction in [0, 1]")
+_delay = _check(lambda x: math.isfinite(x) and 0.0 <= x <= 10_000.0, "a delay in [0, 10000] ms")
+_epoch = _check(math.isfinite, "a finite Unix time")
+
 ListenOption = Annotated[
-    str, typer.Option(help="Zenoh endpoint the manager's router listens on (tcp/HOST:PORT).")
+    str | None,
+    typer.Option(
+        help=f"Zenoh endpoint the manager's router listens on: tls/HOST:PORT (default "
+        f"{DEFAULT_ENDPOINT}), or tcp/127.0.0.1:PORT with --insecure "
+        f"(default {INSECURE_ENDPOINT}).",
+        callback=_check_listen,
+    ),
 ]
+InsecureOption = Annotated[
+    bool,
+    typer.Option(
+        "--insecure",
+        help="Plain TCP on loopback without certificates or access control (anyone on this "
+        "host can join the fleet): only to compare with the default mutual TLS.",
+    ),
+]
+
+
+def _endpoint(listen: str | None, insecure: bool) -> str:
+    return listen if listen is not None else (INSECURE_ENDPOINT if insecure else DEFAULT_ENDPOINT)
 
 
 @app.command()
@@ -36,19 +96,63 @@ def serve(
     log: Annotated[Path, typer.Option(help="SQLite log file (appended to if it exists).")] = Path(
         "fleet.sqlite"
     ),
-    listen: ListenOption = DEFAULT_ENDPOINT,
+    listen: ListenOption = None,
     fleet: Annotated[str, typer.Option(help="Fleet name, the key prefix utm/<fleet>/.")] = "utm",
-    speedup: Annotated[float, typer.Option(help="Scenario seconds per wall second.")] = 1.0,
+    speedup: Annotated[
+        float, typer.Option(help="Scenario seconds per wall second.", callback=_speedup)
+    ] = 1.0,
     epoch: Annotated[
-        float | None, typer.Option(help="Unix time of scenario t = 0 (default: now).")
+        float | None,
+        typer.Option(help="Unix time of scenario t = 0 (default: now).", callback=_epoch),
     ] = None,
+    credentials_dir: Annotated[
+        Path | None,
+        typer.Option(
+            "--credentials",
+            help="The fleet's credentials directory (default: 'credentials' beside the log). "
+            "If it holds none, a CA and the certificates of the manager, the observer and "
+            "every UAV of the scenario are created there; give each outside agent ca.pem, "
+            "fleet.json and its own UAV.pem and UAV.key.",
+        ),
+    ] = None,
+    insecure: InsecureOption = False,
 ) -> None:
-    """Run the traffic manager: Zenoh router, route service, monitor, status and log."""
-    config = ManagerConfig(scenario, log, listen, fleet, epoch, speedup)
+    """Run the traffic manager: Zenoh router, route service, monitor, status and log.
+
+    Every session is mutual TLS with the fleet's certificates and its access-control rules
+    (docs/protocol.md, "Security"). An agent on another host joins with its own certificate:
+
+        python -m agents.agent UAV --credentials DIR --connect tls/HOST:PORT --scenario S --index I
+
+    where DIR holds ca.pem, fleet.json, UAV.pem and UAV.key copied from the manager's
+    credentials directory (never ca.key, and never another UAV's key). A read-only observer
+    uses observer.pem and observer.key the same way.
+    """
+    endpoint = _endpoint(listen, insecure)
+    kind, host, _port = split_endpoint(endpoint)
+    if insecure and (kind != "tcp" or not is_loopback(host)):
+        raise typer.BadParameter(
+            f"--insecure listens only on tcp/ loopback endpoints, not {endpoint}",
+            param_hint="--listen",
+        )
+    if not insecure and kind != "tls":
+        raise typer.BadParameter(
+            f"{endpoint}: the fleet's sessions are mutual TLS, use tls/HOST:PORT (or --insecure "
+            "on loopback)",
+            param_hint="--listen",
+        )
+    cred = None
+    if not insecure:
+        cred = credentials_dir if credentials_dir is not None else log.parent / "credentials"
+        if not (cred / credentials.MEMBERS_FILE).exists():
+            names = [u.name for u in load_scenario(scenario).uavs]
+            credentials.create_fleet(cred, fleet, names, hosts=[host])
+            out.print(f"created the fleet's credentials in {cred}/")
+    config = ManagerConfig(scenario, log, endpoint, fleet, epoch, speedup, credentials=cred)
     stop = threading.Event()
     # SIGTERM closes the log cleanly, as Ctrl-C does (else the next start logs an outage).
     signal.signal(signal.SIGTERM, lambda _signum, _frame: stop.set())
-    out.print(f"traffic manager on {listen}, fleet {fleet!r}, log {log} (Ctrl-C to stop)")
+    out.print(f"traffic manager on {endpoint}, fleet {fleet!r}, log {log} (Ctrl-C to stop)")
     try:
         serve_manager(config, stop)
     except KeyboardInterrupt:
@@ -61,14 +165,25 @@ def run(
     scenario: Annotated[Path, typer.Argument(help="Scenario YAML file (docs/scenario-format.md).")],
     out_dir: Annotated[Path, typer.Option("--out", help="Directory for the report and the log.")],
     speedup: Annotated[
-        float, typer.Option(help="K: scenario time runs K times faster than the wall clock.")
+        float,
+        typer.Option(
+            help=f"K: scenario time runs K times faster than the wall clock (0 < K <= "
+            f"{MAX_SPEEDUP:g}).",
+            callback=_speedup,
+        ),
     ] = 1.0,
-    listen: ListenOption = DEFAULT_ENDPOINT,
+    listen: ListenOption = None,
     drop_rate: Annotated[
-        float, typer.Option(help="Fraction of neighbour states each agent drops (0..1).")
+        float,
+        typer.Option(
+            help="Fraction of neighbour states each agent drops (0..1).", callback=_fraction
+        ),
     ] = 0.0,
     delay_ms: Annotated[
-        float, typer.Option(help="Delay added to every neighbour state, ms of scenario time.")
+        float,
+        typer.Option(
+            help="Delay added to every neighbour state, ms of scenario time.", callback=_delay
+        ),
     ] = 0.0,
     fault: Annotated[
         list[str] | None,
@@ -78,16 +193,26 @@ def run(
         ),
     ] = None,
     time_limit: Annotated[
-        float | None, typer.Option(help="Scenario time limit, s (default: the scenario's).")
+        float | None,
+        typer.Option(
+            help="Scenario time limit, s (default: the scenario's).", callback=_time_limit
+        ),
     ] = None,
     figures: Annotated[bool, typer.Option(help="Draw the figures.")] = True,
+    insecure: InsecureOption = False,
 ) -> None:
-    """Fly a scenario as one process per UAV over Zenoh, with the manager; write the report."""
+    """Fly a scenario as one process per UAV over Zenoh, with the manager; write the report.
+
+    The fleet's credentials (a CA, the manager's, the observer's and each UAV's certificate)
+    are created in OUT/credentials and every session uses them; a stock Zenoh client watches
+    with OUT/credentials/observer.pem and observer.key (docs/protocol.md).
+    """
     options = RunOptions(
         scenario=scenario,
         out=out_dir,
         speedup=speedup,
-        listen=listen,
+        listen=_endpoint(listen, insecure),
+        secure=not insecure,
         drop_rate=drop_rate,
         delay_ms=delay_ms,
         faults=parse_faults(fault or []),
@@ -101,7 +226,7 @@ def run(
 @report_errors
 def demo(
     out_dir: Annotated[Path, typer.Option("--out", help="Report directory.")] = Path("utm-demo"),
-    listen: ListenOption = DEFAULT_ENDPOINT,
+    listen: ListenOption = None,
 ) -> None:
     """Six UAVs fly two clockwise laps of three tubes as 7 processes (about two minutes)."""
     scenario = shipped_file(*DEMO_SCENARIO)
@@ -109,7 +234,8 @@ def demo(
         f"utm demo: {scenario.name}, the manager and 6 agent processes at "
         f"{DEMO_SPEEDUP:g}x speed-up"
     )
-    _run(RunOptions(scenario=scenario, out=out_dir, speedup=DEMO_SPEEDUP, listen=listen))
+    endpoint = _endpoint(listen, insecure=False)
+    _run(RunOptions(scenario=scenario, out=out_dir, speedup=DEMO_SPEEDUP, listen=endpoint))
     out.print(f"[bold]demo report: {out_dir.resolve()}[/bold]")
 
 

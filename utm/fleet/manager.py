@@ -37,10 +37,11 @@ import zenoh
 
 from utm.errors import FleetError, NoRouteError, ParameterError, UnknownNameError, UTMError
 from utm.fleet import protocol, recorder
+from utm.fleet.credentials import MANAGER
 from utm.fleet.monitor import STATUSES, Monitor
 from utm.fleet.protocol import ErrorReply, Event, RouteReply, RouteRequest, State, Status, TubeSpec
 from utm.fleet.recorder import EventRow, Recorder, StateRow
-from utm.fleet.zenoh_config import DEFAULT_ENDPOINT, session_config
+from utm.fleet.zenoh_config import DEFAULT_ENDPOINT, Security, session_config
 from utm.routing import route as find_route
 from utm.scenario import Scenario, load_scenario
 
@@ -72,6 +73,9 @@ class ManagerConfig:
         Scenario seconds per wall second.
     meta : dict
         Extra run settings to store in the log's ``meta`` table.
+    credentials : Path or None
+        The fleet's credentials directory (utm.fleet.credentials): the router speaks mutual
+        TLS as ``manager`` and enforces the fleet's ACL. None: plain TCP on loopback only.
     """
 
     scenario: Path
@@ -81,6 +85,7 @@ class ManagerConfig:
     epoch: float | None = None
     speedup: float = 1.0
     meta: dict[str, Any] | None = None
+    credentials: Path | None = None
 
 
 class Manager:
@@ -152,7 +157,10 @@ class Manager:
         FleetError
             If the endpoint cannot be listened on (port in use, malformed endpoint).
         """
-        config = session_config("router", listen=[self.config.listen])
+        security = None
+        if self.config.credentials is not None:
+            security = Security.load(self.config.credentials, MANAGER, self.config.fleet)
+        config = session_config("router", listen=[self.config.listen], security=security)
         try:
             session = zenoh.open(config)
         except zenoh.ZError as error:
@@ -236,6 +244,7 @@ class Manager:
         wall = time.time()
         try:
             state = State.decode(sample.payload.to_bytes())
+            protocol.check_sender(state.uav, str(sample.key_expr))
         except FleetError:
             self.received["malformed"] += 1
             return
@@ -249,6 +258,7 @@ class Manager:
     def _on_event(self, sample: zenoh.Sample) -> None:
         try:
             event = Event.decode(sample.payload.to_bytes())
+            protocol.check_sender(event.uav, str(sample.key_expr))
         except FleetError:
             self.received["malformed"] += 1
             return
@@ -400,6 +410,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--fleet", default="utm", help="fleet name (key prefix)")
     parser.add_argument("--epoch", type=float, default=None, help="Unix time of t = 0")
     parser.add_argument("--speedup", type=float, default=1.0, help="scenario s per wall s")
+    parser.add_argument(
+        "--credentials",
+        type=Path,
+        default=None,
+        help="the fleet's credentials directory (mutual TLS as 'manager', ACL)",
+    )
     parser.add_argument("--ready-file", type=Path, default=None, help="written once listening")
     parser.add_argument(
         "--standby-file", type=Path, default=None, help="wait for this file before starting"
@@ -428,6 +444,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         fleet=args.fleet,
         epoch=args.epoch,
         speedup=args.speedup,
+        credentials=args.credentials,
     )
     try:
         serve(config, stop, ready_file=args.ready_file, standby_file=args.standby_file)

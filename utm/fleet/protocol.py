@@ -6,7 +6,7 @@ lives under ``utm/<fleet>/``:
 ========================================  ==========================================  ==========
 key                                        payload                                     congestion
 ========================================  ==========================================  ==========
-``utm/<fleet>/state/<cx>/<cy>``            :class:`State`, each control period          DROP
+``utm/<fleet>/state/<cx>/<cy>/<uav>``      :class:`State`, each control period          DROP
 ``utm/<fleet>/alive/<uav>``                liveliness token, no payload                 --
 ``utm/<fleet>/route``                      queryable: :class:`RouteRequest` in,
                                            :class:`RouteReply` or :class:`ErrorReply` out  --
@@ -78,9 +78,34 @@ def fleet_prefix(fleet: str) -> str:
     return f"{PREFIX}/{check_name(fleet, 'fleet name')}"
 
 
-def state_key(fleet: str, cell: tuple[int, int]) -> str:
-    """``utm/<fleet>/state/<cx>/<cy>``: where a UAV in ``cell`` publishes its state."""
+def state_key(fleet: str, cell: tuple[int, int], uav: str) -> str:
+    """``utm/<fleet>/state/<cx>/<cy>/<uav>``: where UAV ``uav`` in ``cell`` publishes its state.
+
+    The UAV id is in the key so that the access-control rules can bind it to the sender's
+    certificate (docs/protocol.md, "Security").
+    """
+    return f"{cell_key(fleet, cell)}/{check_name(uav, 'UAV id')}"
+
+
+def cell_key(fleet: str, cell: tuple[int, int]) -> str:
+    """``utm/<fleet>/state/<cx>/<cy>``: the states of one cell are ``cell_key(...)/*``."""
     return f"{fleet_prefix(fleet)}/state/{int(cell[0])}/{int(cell[1])}"
+
+
+def uav_of_key(key: str) -> str:
+    """The last chunk of a state or event key: the UAV the key belongs to."""
+    return key.rsplit("/", 1)[-1]
+
+
+def check_sender(uav: str, key: str) -> None:
+    """FleetError unless the ``uav`` field of a state or event names the UAV of its key.
+
+    The access-control rules let a UAV's certificate put only on keys ending with its id, so
+    a message whose ``uav`` field names another UAV is a forgery (or a bug) and is dropped.
+    """
+    owner = uav_of_key(key)
+    if uav != owner:
+        raise FleetError(f"message on {key!r} claims to be from {uav[:64]!r}, not {owner!r}")
 
 
 def state_wildcard(fleet: str) -> str:

@@ -40,11 +40,17 @@ from typing import Any
 import zenoh
 
 from utm.errors import FleetError
-from utm.fleet import processes, protocol
+from utm.fleet import credentials, processes, protocol
 from utm.fleet.logreport import LOG_FILE, RUN_FILE, write_log_report
 from utm.fleet.processes import Child
 from utm.fleet.protocol import Status
-from utm.fleet.zenoh_config import DEFAULT_ENDPOINT, session_config
+from utm.fleet.zenoh_config import (
+    DEFAULT_ENDPOINT,
+    Security,
+    is_loopback,
+    session_config,
+    split_endpoint,
+)
 from utm.scenario import Scenario, load_scenario
 
 MANAGER_READY_TIMEOUT = 20.0
@@ -60,6 +66,9 @@ _REPORT_FILES = (
     "distance.png",
     "speed.png",
 )
+
+CREDENTIALS_DIR = "credentials"
+"""Sub-directory of a run's output with its fleet credentials (the observer's among them)."""
 
 POLL = 0.05
 """Wall seconds between checks of the processes and the faults."""
@@ -131,6 +140,10 @@ class RunOptions:
         Draw the figures.
     grace : float
         Wall seconds a process gets after SIGTERM.
+    secure : bool
+        Create the fleet's credentials in ``out/credentials`` and run every session with
+        mutual TLS and the fleet's ACL (the default; ``listen`` is then a ``tls/`` endpoint).
+        False: plain TCP, loopback only (to measure what security costs).
     """
 
     scenario: Path
@@ -144,6 +157,7 @@ class RunOptions:
     fleet: str = "utm"
     figures: bool = True
     grace: float = processes.DEFAULT_GRACE
+    secure: bool = True
 
 
 @dataclass
@@ -173,12 +187,7 @@ def check_endpoint_free(endpoint: str) -> None:
     Checked before any process starts, so a port in use costs nothing to clean up; the manager
     checks again when it listens (another program may take the port in between).
     """
-    m = re.fullmatch(r"tcp/([^:/]+|\[[0-9a-fA-F:]+\]):(\d+)", endpoint)
-    if m is None:
-        raise FleetError(
-            f"unsupported endpoint {endpoint!r}: use tcp/HOST:PORT, e.g. {DEFAULT_ENDPOINT}"
-        )
-    host, port = m.group(1).strip("[]"), int(m.group(2))
+    _kind, host, port = split_endpoint(endpoint)
     family = socket.AF_INET6 if ":" in host else socket.AF_INET
     with socket.socket(family, socket.SOCK_STREAM) as s:
         # As Zenoh does: connections of a previous run still in TIME_WAIT do not hold the port,
@@ -223,6 +232,16 @@ class FleetRun:
         if not options.delay_ms >= 0:
             raise FleetError(f"--delay-ms must be >= 0, got {options.delay_ms}")
         protocol.check_name(options.fleet, "fleet name")
+        kind, host, _port = split_endpoint(options.listen)
+        if options.secure and kind != "tls":
+            raise FleetError(
+                f"--listen {options.listen}: every session of a fleet is mutual TLS, "
+                f"use tls/{options.listen.split('/', 1)[1]} (or --insecure, loopback only)"
+            )
+        if not options.secure and (kind != "tcp" or not is_loopback(host)):
+            raise FleetError(
+                f"--insecure runs listen only on tcp/ loopback endpoints, not {options.listen}"
+            )
         self.options = options
         self.progress = progress
         self.scenario: Scenario = load_scenario(options.scenario)
@@ -243,6 +262,7 @@ class FleetRun:
                 )
         self.out = options.out
         self.logs = self.out / "logs"
+        self.credentials = self.out / CREDENTIALS_DIR if options.secure else None
         self.manager: Child | None = None
         self.standby: Child | None = None
         self._generation = 0
@@ -299,6 +319,10 @@ class FleetRun:
                 old.unlink()
         except OSError as error:
             raise FleetError(f"cannot write the report to {self.out}: {error}") from error
+        if self.credentials is not None:
+            # New keys for every run; the CA key is dropped, so nobody can mint more.
+            names = [u.name for u in self.scenario.uavs]
+            credentials.create_fleet(self.credentials, self.options.fleet, names)
 
     def _manager_args(self, generation: int, standby: bool) -> list[str]:
         o = self.options
@@ -311,6 +335,8 @@ class FleetRun:
             "--ready-file", str(self._ready_file(generation)),
             "--exit-with-parent", str(os.getpid()),
         ]  # fmt: skip
+        if self.credentials is not None:
+            args += ["--credentials", str(self.credentials)]
         if math.isfinite(self.epoch):  # else the go file will say it
             args += ["--epoch", repr(self.epoch)]
         if standby:
@@ -389,7 +415,10 @@ class FleetRun:
             "--drop-rate", repr(o.drop_rate),
             "--delay-ms", repr(o.delay_ms),
             "--time-limit", repr(self.t_limit),
+            "--exit-with-parent", str(os.getpid()),
         ]  # fmt: skip
+        if self.credentials is not None:
+            common += ["--credentials", str(self.credentials)]
         for i, uav in enumerate(self.scenario.uavs):
             args = [uav.name, "--index", str(i), "--seed", str(i), *common]
             self.agents[uav.name] = processes.spawn(
@@ -474,6 +503,7 @@ class FleetRun:
             "speedup": o.speedup,
             "listen": o.listen,
             "fleet": o.fleet,
+            "secure": o.secure,
             "drop_rate": o.drop_rate,
             "delay_ms": o.delay_ms,
             "time_limit_s": self.t_limit,
@@ -515,7 +545,10 @@ class FleetRun:
     @contextlib.contextmanager
     def _watch(self) -> Iterator[zenoh.Session]:
         """A client session subscribed to the manager's status (reconnects by itself)."""
-        conf = session_config("client", connect=[self.options.listen])
+        security = None
+        if self.credentials is not None:
+            security = Security.load(self.credentials, credentials.OBSERVER, self.options.fleet)
+        conf = session_config("client", connect=[self.options.listen], security=security)
         try:
             session = zenoh.open(conf)
         except zenoh.ZError as error:

@@ -1,24 +1,182 @@
 """The one place where Zenoh session configurations are built (see docs/protocol.md, "Sessions").
 
 Every session utm opens goes through :func:`session_config`, so that every process agrees on
-scouting (multicast off, no 0.5 s scouting delay), on where it listens, and on the lease after
-which a silent (hung) process is declared gone.
+scouting (multicast off, no 0.5 s scouting delay), on where it listens, on the lease after
+which a silent (hung) process is declared gone, and on security: with a :class:`Security`
+(the default of ``utm run``, ``utm demo`` and ``utm serve``) the session speaks mutual TLS
+with the fleet's certificates and enforces the fleet's access-control rules
+(:func:`acl_config`) on everything it receives, whether from the router or from a peer linked
+to it directly (docs/protocol.md, "Security").
 """
 
 from __future__ import annotations
 
+import ipaddress
 import json
+import re
 from collections.abc import Sequence
-from typing import Literal
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Literal
 
 import zenoh
 
 from utm.errors import FleetError
+from utm.fleet import credentials, protocol
 
 Mode = Literal["router", "peer", "client"]
 
-DEFAULT_ENDPOINT = "tcp/127.0.0.1:7447"
+DEFAULT_ENDPOINT = "tls/127.0.0.1:7447"
 """Where the traffic manager's router listens unless told otherwise."""
+
+_ENDPOINT = re.compile(r"^(tcp|tls)/(\[[0-9a-fA-F:.]+\]|[^:/\[\]]+):(\d+)$")
+
+_ALL_MESSAGES = (
+    "put",
+    "delete",
+    "declare_subscriber",
+    "query",
+    "reply",
+    "declare_queryable",
+    "liveliness_token",
+    "liveliness_query",
+    "declare_liveliness_subscriber",
+)
+_READ_MESSAGES = (
+    "declare_subscriber",
+    "query",
+    "liveliness_query",
+    "declare_liveliness_subscriber",
+)
+
+
+@dataclass(frozen=True, slots=True)
+class Security:
+    """Who a session is, and who the fleet's members are.
+
+    Attributes
+    ----------
+    identity : credentials.Identity
+        This session's certificate, key and the fleet's CA.
+    fleet : str
+        Fleet name (the ACL rules cover ``utm/<fleet>/**``).
+    uavs : tuple of str
+        Every UAV id of the fleet: each gets its own rules.
+    """
+
+    identity: credentials.Identity
+    fleet: str
+    uavs: tuple[str, ...]
+
+    @classmethod
+    def load(cls, directory: Path, name: str, fleet: str | None = None) -> Security:
+        """The security of identity ``name`` from a credentials directory.
+
+        Raises
+        ------
+        FleetError
+            A file is missing, or the directory is another fleet's.
+        """
+        members_fleet, uavs = credentials.members(directory)
+        if fleet is not None and fleet != members_fleet:
+            raise FleetError(
+                f"the credentials in {directory} are fleet {members_fleet!r}'s, not {fleet!r}'s"
+            )
+        return cls(credentials.load_identity(directory, name), members_fleet, uavs)
+
+
+def split_endpoint(endpoint: str) -> tuple[str, str, int]:
+    """``(protocol, host, port)`` of ``tcp/HOST:PORT`` or ``tls/HOST:PORT``.
+
+    Raises
+    ------
+    FleetError
+        Another form, or a port outside 0..65535.
+    """
+    m = _ENDPOINT.match(endpoint) if isinstance(endpoint, str) else None
+    if m is None:
+        raise FleetError(
+            f"malformed Zenoh endpoint {endpoint!r} (expected e.g. {DEFAULT_ENDPOINT!r})"
+        )
+    port = int(m.group(3))
+    if not 0 <= port <= 65535:
+        raise FleetError(f"endpoint {endpoint!r}: port {port} is outside 0..65535")
+    return m.group(1), m.group(2).strip("[]"), port
+
+
+def is_loopback(host: str) -> bool:
+    """Whether ``host`` is a loopback address or ``localhost``."""
+    if host == "localhost":
+        return True
+    try:
+        return ipaddress.ip_address(host).is_loopback
+    except ValueError:
+        return False
+
+
+def acl_config(fleet: str, uavs: Sequence[str]) -> dict[str, Any]:
+    """The fleet's access-control rules (Zenoh ``access_control``), by certificate name.
+
+    Everything is denied unless a rule allows it. On what a session *receives* (ingress):
+
+    - a UAV (CN = its id) may put its own state (``state/*/*/<uav>``) and events
+      (``event/<uav>``), hold its own liveliness token, subscribe to states and ask for routes;
+    - the manager may send anything of the fleet: it answers routes, puts the status, and its
+      router forwards what it received, which it has checked on its own ingress;
+    - the observer may only subscribe and query.
+
+    What a session sends (egress) within the fleet's keys is allowed to every member.
+    """
+    prefix = protocol.fleet_prefix(fleet)
+    everything = [f"{prefix}/**"]
+    rules: list[dict[str, Any]] = [
+        {"id": "egress", "permission": "allow", "flows": ["egress"],
+         "messages": list(_ALL_MESSAGES), "key_exprs": everything},
+        {"id": "manager", "permission": "allow", "flows": ["ingress"],
+         "messages": list(_ALL_MESSAGES), "key_exprs": everything},
+        {"id": "observer", "permission": "allow", "flows": ["ingress"],
+         "messages": list(_READ_MESSAGES), "key_exprs": everything},
+    ]  # fmt: skip
+    members = [credentials.MANAGER, credentials.OBSERVER, *uavs]
+    subjects: list[dict[str, Any]] = [
+        {"id": "members", "cert_common_names": members},
+        {"id": "manager", "cert_common_names": [credentials.MANAGER]},
+        {"id": "observer", "cert_common_names": [credentials.OBSERVER]},
+    ]
+    policies: list[dict[str, Any]] = [
+        {"id": "egress", "rules": ["egress"], "subjects": ["members"]},
+        {"id": "manager", "rules": ["manager"], "subjects": ["manager"]},
+        {"id": "observer", "rules": ["observer"], "subjects": ["observer"]},
+    ]
+    for uav in uavs:
+        protocol.check_name(uav, "UAV id")
+        if uav in credentials.RESERVED:
+            raise FleetError(f"a UAV may not be named {uav!r}: that identity is reserved")
+        own = f"uav:{uav}"
+        rules += [
+            {"id": f"{own}:put", "permission": "allow", "flows": ["ingress"],
+             "messages": ["put"],
+             "key_exprs": [f"{prefix}/state/*/*/{uav}", f"{prefix}/event/{uav}"]},
+            {"id": f"{own}:token", "permission": "allow", "flows": ["ingress"],
+             "messages": ["liveliness_token"], "key_exprs": [f"{prefix}/alive/{uav}"]},
+        ]  # fmt: skip
+        subjects.append({"id": own, "cert_common_names": [uav]})
+        policies.append(
+            {"id": own, "rules": [f"{own}:put", f"{own}:token", "uav-read"], "subjects": [own]}
+        )
+    rules.append(
+        {"id": "uav-read", "permission": "allow", "flows": ["ingress"],
+         "messages": ["declare_subscriber", "query"],
+         "key_exprs": [f"{prefix}/state/**", f"{prefix}/route"]}
+    )  # fmt: skip
+    return {
+        "enabled": True,
+        "default_permission": "deny",
+        "rules": rules,
+        "subjects": subjects,
+        "policies": policies,
+    }
+
 
 DEFAULT_LEASE = 1.0
 """Lease in seconds: a process that stops sending (hung, unplugged) is declared gone after it.
@@ -38,6 +196,7 @@ def session_config(
     connect: Sequence[str] = (),
     lease: float = DEFAULT_LEASE,
     gossip: bool | None = None,
+    security: Security | None = None,
 ) -> zenoh.Config:
     """Build the configuration of a utm Zenoh session.
 
@@ -61,6 +220,9 @@ def session_config(
         and link directly. ``None``: on for routers and peers (the router must gossip too: in
         Zenoh 1.10 a router does not forward between two peers, it expects them to link to each
         other), off for clients. Multicast scouting is always off.
+    security : Security or None
+        Mutual TLS with this identity and the fleet's ACL (every endpoint must then be
+        ``tls/``). None: plain TCP without authentication, only on loopback addresses.
 
     Returns
     -------
@@ -69,20 +231,30 @@ def session_config(
     Raises
     ------
     FleetError
-        If an endpoint is malformed or the lease is not positive.
+        If an endpoint is malformed, the lease is not positive, a ``tcp/`` endpoint is used
+        with security, a ``tls/`` one without, or a session without security would listen on
+        an address other than loopback.
     """
     if mode not in ("router", "peer", "client"):
         raise FleetError(f"unknown Zenoh mode {mode!r} (router, peer or client)")
     if not lease > 0:
         raise FleetError(f"the Zenoh lease must be positive, got {lease} s")
+    wanted = "tls" if security is not None else "tcp"
     for endpoint in (*listen, *connect):
-        if not isinstance(endpoint, str) or "/" not in endpoint:
+        kind, host, _port = split_endpoint(endpoint)
+        if kind != wanted:
             raise FleetError(
-                f"malformed Zenoh endpoint {endpoint!r} (expected e.g. {DEFAULT_ENDPOINT!r})"
+                f"endpoint {endpoint!r}: the fleet's sessions are "
+                + ("mutual TLS: use tls/HOST:PORT" if security else "plain: use tcp/HOST:PORT")
+            )
+        if security is None and endpoint in listen and not is_loopback(host):
+            raise FleetError(
+                f"refusing to listen on {endpoint} without TLS: anyone who reaches that "
+                "address could join the fleet (use tls/ with the fleet's credentials)"
             )
     lease_ms = max(1, round(lease * 1000))
     use_gossip = (mode != "client") if gossip is None else gossip
-    document = {
+    document: dict[str, Any] = {
         "mode": mode,
         "listen": {"endpoints": list(listen)},
         "connect": {
@@ -101,6 +273,19 @@ def session_config(
             "link": {"tx": {"lease": lease_ms, "keep_alive": KEEP_ALIVE_PER_LEASE}},
         },
     }
+    if security is not None:
+        ident = security.identity
+        document["transport"]["link"]["tls"] = {
+            "root_ca_certificate": str(ident.ca),
+            "listen_certificate": str(ident.certificate),
+            "listen_private_key": str(ident.key),
+            "connect_certificate": str(ident.certificate),
+            "connect_private_key": str(ident.key),
+            "enable_mtls": True,  # both ends present a certificate of the fleet's CA
+        }
+        # Every session enforces the rules on what it receives: peers link to each other
+        # directly, so checking at the router alone would not do.
+        document["access_control"] = acl_config(security.fleet, security.uavs)
     try:
         return zenoh.Config.from_json5(json.dumps(document))
     except zenoh.ZError as error:

@@ -1,0 +1,307 @@
+"""A fleet's credentials: a certificate authority and one certificate per identity.
+
+Every Zenoh session of a fleet speaks mutual TLS (docs/protocol.md, "Security"): it presents a
+certificate signed by the fleet's CA and accepts only peers that present one too. The
+certificate's common name (CN) is the identity the access-control rules are written for
+(:func:`utm.fleet.zenoh_config.acl_rules`):
+
+- ``manager``: the traffic manager (router, route service, status);
+- one per UAV, CN = the UAV id: may speak only as that UAV;
+- ``observer``: read-only (subscribe, get), for dashboards, tests and ``utm run`` itself.
+
+Layout of a credentials directory (``DIR/credentials`` of a run)::
+
+    ca.pem                     the CA's certificate (public: every session's trust root)
+    ca.key                     the CA's private key (only where more certificates may be
+                               issued: ``utm serve``; a ``utm run`` deletes it once done)
+    fleet.json                 the fleet name and its UAV ids (the ACL rules are built from it)
+    <name>.pem, <name>.key     each identity's certificate and private key (keys mode 0600)
+
+Keys are ECDSA P-256, certificates valid for 30 days, with subject alternative names
+``127.0.0.1``, ``::1``, ``localhost`` plus any given hosts (TLS checks the name of the host a
+session connects to against them).
+"""
+
+from __future__ import annotations
+
+import datetime
+import ipaddress
+import json
+import os
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+from cryptography import x509
+from cryptography.hazmat.primitives import hashes, serialization
+from cryptography.hazmat.primitives.asymmetric import ec
+from cryptography.x509.oid import ExtendedKeyUsageOID, NameOID
+
+from utm.errors import FleetError
+from utm.fleet import protocol
+
+MANAGER = "manager"
+"""Common name of the traffic manager's certificate."""
+
+OBSERVER = "observer"
+"""Common name of the read-only observer's certificate."""
+
+RESERVED = (MANAGER, OBSERVER)
+"""Identities that no UAV may be named (a UAV called ``manager`` would get its rights)."""
+
+CA_NAME = "ca"
+MEMBERS_FILE = "fleet.json"
+VALIDITY = datetime.timedelta(days=30)
+LOOPBACK_HOSTS = ("127.0.0.1", "::1", "localhost")
+
+
+@dataclass(frozen=True, slots=True)
+class Identity:
+    """Paths of one identity's files.
+
+    Attributes
+    ----------
+    name : str
+        Common name (``manager``, ``observer`` or a UAV id).
+    ca, certificate, key : Path
+        The fleet CA's certificate, this identity's certificate and private key (PEM).
+    """
+
+    name: str
+    ca: Path
+    certificate: Path
+    key: Path
+
+
+def identity(directory: Path, name: str) -> Identity:
+    """The files of identity ``name`` in a credentials directory (not checked)."""
+    return Identity(name, directory / f"{CA_NAME}.pem", directory / f"{name}.pem",
+                    directory / f"{name}.key")  # fmt: skip
+
+
+def load_identity(directory: Path, name: str) -> Identity:
+    """:func:`identity`, checked: FleetError if a file is missing."""
+    ident = identity(directory, name)
+    for path in (ident.ca, ident.certificate, ident.key):
+        if not path.is_file():
+            raise FleetError(
+                f"no credentials for {name!r}: {path} is missing (create them with "
+                f"`utm credentials DIR --uav {name}` or let `utm run` do it)"
+            )
+    return ident
+
+
+def _write(path: Path, data: bytes, private: bool) -> None:
+    # Private keys are created 0600 from the start, never readable by others for a moment.
+    flags = os.O_WRONLY | os.O_CREAT | os.O_TRUNC
+    fd = os.open(path, flags, 0o600 if private else 0o644)
+    with os.fdopen(fd, "wb") as f:
+        f.write(data)
+
+
+def _key() -> ec.EllipticCurvePrivateKey:
+    return ec.generate_private_key(ec.SECP256R1())
+
+
+def _key_pem(key: ec.EllipticCurvePrivateKey) -> bytes:
+    return key.private_bytes(
+        serialization.Encoding.PEM,
+        serialization.PrivateFormat.PKCS8,
+        serialization.NoEncryption(),
+    )
+
+
+def _alt_names(hosts: Iterable[str]) -> list[x509.GeneralName]:
+    names: list[x509.GeneralName] = []
+    for host in dict.fromkeys(hosts):  # keep order, no duplicates
+        try:
+            names.append(x509.IPAddress(ipaddress.ip_address(host)))
+        except ValueError:
+            names.append(x509.DNSName(host))
+    return names
+
+
+def _load_ca(directory: Path) -> tuple[x509.Certificate, ec.EllipticCurvePrivateKey]:
+    ca_cert = x509.load_pem_x509_certificate((directory / f"{CA_NAME}.pem").read_bytes())
+    ca_key = serialization.load_pem_private_key(
+        (directory / f"{CA_NAME}.key").read_bytes(), password=None
+    )
+    if not isinstance(ca_key, ec.EllipticCurvePrivateKey):
+        raise FleetError(f"{directory / (CA_NAME + '.key')}: not an ECDSA key")
+    return ca_cert, ca_key
+
+
+_CA_USAGE = x509.KeyUsage(
+    digital_signature=True, key_cert_sign=True, crl_sign=True,
+    content_commitment=False, key_encipherment=False, data_encipherment=False,
+    key_agreement=False, encipher_only=False, decipher_only=False,
+)  # fmt: skip
+_BOTH_WAYS = x509.ExtendedKeyUsage(
+    [ExtendedKeyUsageOID.SERVER_AUTH, ExtendedKeyUsageOID.CLIENT_AUTH]
+)
+
+
+def create_ca(directory: Path, fleet: str) -> None:
+    """Create a new CA (``ca.pem``, ``ca.key``) in ``directory`` (created), replacing any."""
+    directory.mkdir(parents=True, exist_ok=True)
+    key = _key()
+    name = x509.Name([x509.NameAttribute(NameOID.COMMON_NAME, f"utm fleet {fleet} CA")])
+    now = datetime.datetime.now(datetime.UTC)
+    cert = (
+        x509.CertificateBuilder()
+        .subject_name(name)
+        .issuer_name(name)
+        .public_key(key.public_key())
+        .serial_number(x509.random_serial_number())
+        .not_valid_before(now - datetime.timedelta(minutes=5))
+        .not_valid_after(now + VALIDITY)
+        .add_extension(x509.BasicConstraints(ca=True, path_length=0), critical=True)
+        .add_extension(_CA_USAGE, critical=True)
+        .add_extension(x509.SubjectKeyIdentifier.from_public_key(key.public_key()), False)
+        .sign(key, hashes.SHA256())
+    )
+    _write(directory / f"{CA_NAME}.key", _key_pem(key), private=True)
+    _write(directory / f"{CA_NAME}.pem", cert.public_bytes(serialization.Encoding.PEM), False)
+
+
+def issue(directory: Path, name: str, hosts: Sequence[str] = ()) -> Identity:
+    """Issue (or re-issue) the certificate of identity ``name`` with the CA in ``directory``.
+
+    Parameters
+    ----------
+    directory : Path
+        A credentials directory holding ``ca.pem`` and ``ca.key``.
+    name : str
+        Common name: ``manager``, ``observer`` or a UAV id (a key chunk, docs/protocol.md).
+    hosts : sequence of str
+        Host names or addresses, besides the loopback ones, the certificate is valid for (a
+        manager listening on another interface needs that interface's address).
+
+    Returns
+    -------
+    Identity
+    """
+    protocol.check_name(name, "identity")
+    try:
+        ca_cert, ca_key = _load_ca(directory)
+    except FileNotFoundError as error:
+        raise FleetError(f"no fleet CA in {directory}: {error.filename} is missing") from None
+    key = _key()
+    now = datetime.datetime.now(datetime.UTC)
+    cert = (
+        x509.CertificateBuilder()
+        .subject_name(x509.Name([x509.NameAttribute(NameOID.COMMON_NAME, name)]))
+        .issuer_name(ca_cert.subject)
+        .public_key(key.public_key())
+        .serial_number(x509.random_serial_number())
+        .not_valid_before(now - datetime.timedelta(minutes=5))
+        .not_valid_after(now + VALIDITY)
+        .add_extension(x509.BasicConstraints(ca=False, path_length=None), critical=True)
+        .add_extension(
+            x509.SubjectAlternativeName(_alt_names([*LOOPBACK_HOSTS, *hosts])), critical=False
+        )
+        # Every session both listens and connects (peers link both ways).
+        .add_extension(_BOTH_WAYS, critical=False)
+        .add_extension(
+            x509.AuthorityKeyIdentifier.from_issuer_public_key(ca_key.public_key()), False
+        )
+        .sign(ca_key, hashes.SHA256())
+    )
+    ident = identity(directory, name)
+    _write(ident.key, _key_pem(key), private=True)
+    _write(ident.certificate, cert.public_bytes(serialization.Encoding.PEM), private=False)
+    return ident
+
+
+def create_fleet(
+    directory: Path,
+    fleet: str,
+    uavs: Sequence[str],
+    hosts: Sequence[str] = (),
+    *,
+    keep_ca_key: bool = False,
+) -> dict[str, Identity]:
+    """Create a fleet's credentials: a new CA, the manager, the observer and every UAV.
+
+    Parameters
+    ----------
+    directory : Path
+        Where to write them (created; files of an earlier run are replaced).
+    fleet : str
+        Fleet name (in the CA's name only).
+    uavs : sequence of str
+        UAV ids; none may be ``manager`` or ``observer``.
+    hosts : sequence of str
+        Extra names or addresses the manager's certificate is valid for.
+    keep_ca_key : bool
+        Keep ``ca.key`` (to issue more certificates later); by default it is deleted, so
+        that nobody can mint an identity of this fleet afterwards.
+
+    Returns
+    -------
+    dict
+        Identity by name.
+
+    Raises
+    ------
+    FleetError
+        A UAV id is reserved or malformed, or the directory is not writable.
+    """
+    for uav in uavs:
+        if uav in RESERVED:
+            raise FleetError(f"a UAV may not be named {uav!r}: that identity is reserved")
+    try:
+        create_ca(directory, fleet)
+        made = {MANAGER: issue(directory, MANAGER, hosts), OBSERVER: issue(directory, OBSERVER)}
+        for uav in uavs:
+            made[uav] = issue(directory, uav)
+        members = {"fleet": fleet, "uavs": list(uavs)}
+        _write(directory / MEMBERS_FILE, (json.dumps(members) + "\n").encode(), private=False)
+        if not keep_ca_key:
+            (directory / f"{CA_NAME}.key").unlink()
+    except OSError as error:
+        raise FleetError(f"cannot write credentials to {directory}: {error}") from error
+    return made
+
+
+def members(directory: Path) -> tuple[str, tuple[str, ...]]:
+    """The fleet name and UAV ids of a credentials directory (its ``fleet.json``).
+
+    Raises
+    ------
+    FleetError
+        The file is missing or malformed.
+    """
+    path = directory / MEMBERS_FILE
+    try:
+        obj = json.loads(path.read_text())
+        fleet, uavs = obj["fleet"], obj["uavs"]
+        if not isinstance(fleet, str) or not all(isinstance(u, str) for u in uavs):
+            raise TypeError("not strings")
+    except FileNotFoundError:
+        raise FleetError(f"no fleet credentials in {directory}: {path} is missing") from None
+    except (ValueError, KeyError, TypeError) as error:
+        raise FleetError(f"{path}: malformed ({error})") from None
+    return fleet, tuple(uavs)
+
+
+def common_name(certificate: Path) -> str:
+    """The CN of a PEM certificate."""
+    cert = x509.load_pem_x509_certificate(certificate.read_bytes())
+    values = cert.subject.get_attributes_for_oid(NameOID.COMMON_NAME)
+    return str(values[0].value) if values else ""
+
+
+__all__ = [
+    "MANAGER",
+    "OBSERVER",
+    "RESERVED",
+    "Identity",
+    "common_name",
+    "create_ca",
+    "create_fleet",
+    "identity",
+    "issue",
+    "load_identity",
+    "members",
+]
