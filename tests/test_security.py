@@ -1,0 +1,293 @@
+"""Attacks on a fleet's message bus, written with plain eclipse-zenoh calls (issue 12).
+
+The fleet side (a manager's router and two agents' peers, all in this process) is built the
+way the fleet builds it: :mod:`utm.fleet.credentials` and
+:func:`utm.fleet.zenoh_config.session_config`. Every attacker below is a bare ``zenoh.Config``
+written from docs/protocol.md, with nothing of utm in it: no credentials at all, its own CA,
+a stolen agent's certificate, or the read-only observer's.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import threading
+import time
+from collections.abc import Callable, Iterator
+from pathlib import Path
+
+import pytest
+import zenoh
+
+from tests.fleet_support import free_port
+from utm.fleet import credentials
+from utm.fleet.zenoh_config import Security, session_config
+
+FLEET = "sec"
+UAVS = ("uav1", "uav2")
+
+
+class Inbox:
+    """Keys (and payloads) a session received, thread-safe."""
+
+    def __init__(self) -> None:
+        self._lock = threading.Lock()
+        self.items: list[tuple[str, bytes]] = []
+
+    def __call__(self, sample: zenoh.Sample) -> None:
+        with self._lock:
+            self.items.append((str(sample.key_expr), sample.payload.to_bytes()))
+
+    def payloads(self) -> list[bytes]:
+        with self._lock:
+            return [p for _, p in self.items]
+
+
+def wait_until(predicate: Callable[[], bool], timeout: float) -> bool:
+    deadline = time.monotonic() + timeout
+    while not predicate():
+        if time.monotonic() > deadline:
+            return False
+        time.sleep(0.02)
+    return True
+
+
+def tls_json5(
+    mode: str,
+    *,
+    connect: str | None = None,
+    listen: str | None = None,
+    ca: Path | None = None,
+    cert: Path | None = None,
+    key: Path | None = None,
+) -> zenoh.Config:
+    """A stock Zenoh configuration, as an outsider writes it (docs/protocol.md)."""
+    tls: dict[str, object] = {}
+    if ca is not None:
+        tls["root_ca_certificate"] = str(ca)
+    if cert is not None and key is not None:
+        tls.update(
+            connect_certificate=str(cert),
+            connect_private_key=str(key),
+            listen_certificate=str(cert),
+            listen_private_key=str(key),
+            enable_mtls=True,
+        )
+    doc = {
+        "mode": mode,
+        "connect": {"endpoints": [connect] if connect else []},
+        "listen": {"endpoints": [listen] if listen else []},
+        "scouting": {"multicast": {"enabled": False}, "delay": 0,
+                     "gossip": {"enabled": mode == "peer"}},
+        "transport": {"link": {"tls": tls}},
+    }  # fmt: skip
+    return zenoh.Config.from_json5(json.dumps(doc))
+
+
+class Fleet:
+    """A router as ``manager`` and two peers as ``uav1`` and ``uav2``, each subscribed to
+    ``utm/sec/**`` (the router also to liveliness), with their own credentials."""
+
+    def __init__(self, directory: Path, stack: contextlib.ExitStack) -> None:
+        self.dir = directory
+        credentials.create_fleet(directory, FLEET, UAVS)
+        self.port = free_port()
+        self.endpoint = f"tls/127.0.0.1:{self.port}"
+        self.uav2_port = free_port()
+        self.uav2_endpoint = f"tls/127.0.0.1:{self.uav2_port}"
+
+        def security(name: str) -> Security:
+            return Security.load(directory, name, FLEET)
+
+        self.router = stack.enter_context(
+            zenoh.open(
+                session_config("router", listen=[self.endpoint], security=security("manager"))
+            )
+        )
+        self.inbox = {"manager": Inbox(), "uav1": Inbox(), "uav2": Inbox()}
+        self.alive: list[tuple[str, str]] = []
+        self.router.declare_subscriber(f"utm/{FLEET}/**", self.inbox["manager"])
+        self.router.liveliness().declare_subscriber(
+            f"utm/{FLEET}/alive/*", lambda s: self.alive.append((str(s.key_expr), str(s.kind)))
+        )
+        self.router.declare_queryable(
+            f"utm/{FLEET}/route", lambda q: q.reply(q.key_expr, b'{"from":"manager"}')
+        )
+        self.peers = {}
+        for name, listen in (("uav1", "tls/127.0.0.1:0"), ("uav2", self.uav2_endpoint)):
+            conf = session_config(
+                "peer", listen=[listen], connect=[self.endpoint], security=security(name)
+            )
+            peer = stack.enter_context(zenoh.open(conf))
+            peer.declare_subscriber(f"utm/{FLEET}/**", self.inbox[name])
+            self.peers[name] = peer
+        # The peers learn of each other through the router's gossip and link directly.
+        assert wait_until(lambda: len(list(self.peers["uav2"].info.peers_zid())) >= 1, 5.0)
+
+    def identity(self, name: str) -> credentials.Identity:
+        return credentials.identity(self.dir, name)
+
+
+@pytest.fixture
+def fleet(tmp_path: Path) -> Iterator[Fleet]:
+    with contextlib.ExitStack() as stack:
+        yield Fleet(tmp_path / "credentials", stack)
+
+
+def open_rogue(config: zenoh.Config) -> zenoh.Session | None:
+    """The attacker's session, or None if Zenoh refused to open it."""
+    try:
+        return zenoh.open(config)
+    except zenoh.ZError:
+        return None
+
+
+def handshake(session: zenoh.Session, key: str, inbox: Inbox, tag: bytes) -> None:
+    """Put ``tag`` on ``key`` until ``inbox`` has it: routes exist after that."""
+    assert wait_until(
+        lambda: session.put(key, tag) is None and tag in inbox.payloads(), 5.0
+    ), f"{tag!r} never arrived"
+
+
+# -- without credentials -------------------------------------------------------------------
+
+
+def test_a_plain_tcp_client_cannot_open_a_session(fleet: Fleet) -> None:
+    conf = zenoh.Config.from_json5(
+        json.dumps({"mode": "client", "connect": {"endpoints": [f"tcp/127.0.0.1:{fleet.port}"]},
+                    "scouting": {"multicast": {"enabled": False}, "delay": 0}})
+    )  # fmt: skip
+    assert open_rogue(conf) is None
+
+
+def test_a_tls_client_without_a_certificate_is_refused(fleet: Fleet) -> None:
+    # It even trusts the fleet's CA (ca.pem is public): mutual TLS still wants its certificate.
+    conf = tls_json5("client", connect=fleet.endpoint, ca=fleet.identity("manager").ca)
+    assert open_rogue(conf) is None
+
+
+def test_a_certificate_of_another_ca_is_refused(fleet: Fleet, tmp_path: Path) -> None:
+    # A CA of the attacker's own, issuing "uav1" and "manager": names alone prove nothing.
+    own = tmp_path / "rogue"
+    credentials.create_fleet(own, FLEET, UAVS)
+    for name in ("uav1", "manager"):
+        ident = credentials.identity(own, name)
+        for mode, endpoint in (("client", fleet.endpoint), ("peer", fleet.uav2_endpoint)):
+            conf = tls_json5(
+                mode,
+                connect=endpoint,
+                ca=fleet.identity("manager").ca,
+                cert=ident.certificate,
+                key=ident.key,
+            )
+            session = open_rogue(conf)
+            if session is not None:  # a peer opens without any link; then it reaches no one
+                with session:
+                    session.put(f"utm/{FLEET}/state/0/0/{name}", b"rogue")
+                    time.sleep(0.5)
+                    assert list(session.info.routers_zid()) == []
+                    assert list(session.info.peers_zid()) == []
+    time.sleep(0.2)
+    assert all(b"rogue" not in inbox.payloads() for inbox in fleet.inbox.values())
+
+
+# -- with a stolen agent's certificate -----------------------------------------------------
+
+
+def stolen(fleet: Fleet, name: str, endpoint: str, mode: str = "client") -> zenoh.Session:
+    ident = fleet.identity(name)
+    conf = tls_json5(mode, connect=endpoint, ca=ident.ca, cert=ident.certificate, key=ident.key)
+    session = open_rogue(conf)
+    assert session is not None, "a valid certificate must open a session"
+    return session
+
+
+@pytest.mark.parametrize("where", ["router", "peer"])
+def test_a_stolen_agent_certificate_speaks_only_as_that_agent(fleet: Fleet, where: str) -> None:
+    # "peer": the thief links straight to uav2's own listener, bypassing the router, so it is
+    # uav2's session that must enforce the rules.
+    endpoint = fleet.endpoint if where == "router" else fleet.uav2_endpoint
+    mode = "client" if where == "router" else "peer"
+    with stolen(fleet, "uav1", endpoint, mode) as rogue:
+        victim = fleet.inbox["uav2"] if where == "peer" else fleet.inbox["manager"]
+        forged = {
+            f"utm/{FLEET}/state/0/0/uav2": b"forged state",
+            f"utm/{FLEET}/event/uav2": b"forged event",
+            f"utm/{FLEET}/status": b"forged status",
+            f"utm/{FLEET}/state/0/0": b"forged cell",
+            f"utm/{FLEET}/alive/uav2": b"forged alive",
+        }
+        for key, payload in forged.items():
+            rogue.put(key, payload)
+        # What it may do as uav1 arrives (so the forgeries had their routes too).
+        handshake(rogue, f"utm/{FLEET}/state/0/0/uav1", victim, b"own state")
+        for key, payload in forged.items():
+            rogue.put(key, payload)
+        rogue.put(f"utm/{FLEET}/event/uav1", b"own event")
+        assert wait_until(lambda: b"own event" in victim.payloads(), 3.0)
+        time.sleep(0.3)
+        for inbox in fleet.inbox.values():
+            assert not set(forged.values()) & set(inbox.payloads())
+
+
+def test_a_stolen_certificate_cannot_fake_another_agents_liveliness(fleet: Fleet) -> None:
+    with stolen(fleet, "uav1", fleet.endpoint) as rogue:
+        rogue.liveliness().declare_token(f"utm/{FLEET}/alive/uav1")
+        assert wait_until(lambda: any(k.endswith("/uav1") for k, _ in fleet.alive), 3.0)
+        rogue.liveliness().declare_token(f"utm/{FLEET}/alive/uav2")
+        time.sleep(0.5)
+    assert not any(k.endswith("/uav2") for k, _ in fleet.alive)
+
+
+def test_a_stolen_certificate_cannot_answer_route_queries(fleet: Fleet) -> None:
+    with stolen(fleet, "uav1", fleet.endpoint) as rogue:
+        rogue.declare_queryable(
+            f"utm/{FLEET}/route", lambda q: q.reply(q.key_expr, b'{"from":"rogue"}')
+        )
+        time.sleep(0.5)
+        for _ in range(3):
+            answers = [
+                r.ok.payload.to_bytes()
+                for r in fleet.peers["uav2"].get(f"utm/{FLEET}/route", timeout=2)
+                if r.ok is not None
+            ]
+            assert answers == [b'{"from":"manager"}']
+
+
+# -- the observer ----------------------------------------------------------------------------
+
+
+def test_the_observer_watches_but_cannot_write(fleet: Fleet) -> None:
+    with stolen(fleet, "observer", fleet.endpoint) as observer:
+        seen = Inbox()
+        observer.declare_subscriber(f"utm/{FLEET}/**", seen)
+        uav1 = fleet.peers["uav1"]
+        assert wait_until(
+            lambda: uav1.put(f"utm/{FLEET}/state/0/0/uav1", b"real") is None
+            and b"real" in seen.payloads(),
+            5.0,
+        )
+        answers = [r.ok for r in observer.get(f"utm/{FLEET}/route", timeout=2) if r.ok]
+        assert len(answers) == 1  # it may ask
+        observer.declare_queryable(f"utm/{FLEET}/route", lambda q: q.reply(q.key_expr, b"obs"))
+        for key in (f"utm/{FLEET}/state/0/0/uav1", f"utm/{FLEET}/status"):
+            observer.put(key, b"observer put")
+        observer.liveliness().declare_token(f"utm/{FLEET}/alive/uav1")
+        time.sleep(0.5)
+        for inbox in fleet.inbox.values():
+            assert b"observer put" not in inbox.payloads()
+        replies = [r.ok.payload.to_bytes() for r in uav1.get(f"utm/{FLEET}/route", timeout=2)
+                   if r.ok is not None]  # fmt: skip
+        assert replies == [b'{"from":"manager"}']
+        assert fleet.alive == []
+
+
+def test_peers_keep_enforcing_after_the_router_is_gone(fleet: Fleet) -> None:
+    with stolen(fleet, "uav1", fleet.uav2_endpoint, mode="peer") as rogue:
+        handshake(rogue, f"utm/{FLEET}/state/0/0/uav1", fleet.inbox["uav2"], b"before")
+        fleet.router.close()
+        time.sleep(0.3)
+        rogue.put(f"utm/{FLEET}/state/0/0/uav2", b"forged after")
+        handshake(rogue, f"utm/{FLEET}/state/0/0/uav1", fleet.inbox["uav2"], b"after")
+        time.sleep(0.3)
+        assert b"forged after" not in fleet.inbox["uav2"].payloads()
