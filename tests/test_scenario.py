@@ -9,6 +9,7 @@ import pytest
 
 from utm.errors import ScenarioError
 from utm.scenario import load_scenario
+from utm.scenario.placement import arrives_at_start
 from utm.sim import simulate
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -92,8 +93,16 @@ def test_loop_route_is_two_laps_from_the_nearest_tube() -> None:
         assert u.route[:3] == u.route[3:]
         assert sorted(u.route[:3]) == ["AB", "BC", "CA"]
         first = sc.airspace.tube(u.route[0])
-        dist = [sc.airspace.tube(t).polygon.distance(_point(u.start)) for t in ("AB", "BC", "CA")]
+        # The nearest band among the tubes the start has not already arrived at (uav3 starts
+        # in CA's band past A: it joins AB, not CA with a leg done at 0 s).
+        open_ = [
+            t
+            for t in ("AB", "BC", "CA")
+            if not arrives_at_start(np.array([u.start]), sc.airspace.tube(t), sc.params.eps_0)[0]
+        ]
+        dist = [sc.airspace.tube(t).polygon.distance(_point(u.start)) for t in open_]
         assert first.polygon.distance(_point(u.start)) == pytest.approx(min(dist))
+        assert not arrives_at_start(np.array([u.start]), first, sc.params.eps_0)[0]
         # clockwise order A -> B -> C -> A
         assert "".join(u.route[:3]) in ("ABBCCA", "BCCAAB", "CAABBC")
 

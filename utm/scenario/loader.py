@@ -8,18 +8,32 @@ from __future__ import annotations
 
 import dataclasses
 import itertools
+import math
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
 import yaml
+from numpy.typing import NDArray
 
 from utm import yamlsource
-from utm.airspace import Airspace, load_airspace
+from utm.airspace import Airspace, Tube, load_airspace
+from utm.airspace.loader import MAX_COORDINATE
 from utm.control import ControlParams, max_period
 from utm.errors import AirspaceError, NoRouteError, ParameterError, ScenarioError, UnknownNameError
 from utm.routing import route as find_route
 from utm.scenario.model import Scenario, UAVSpec
-from utm.scenario.placement import StartRegion, draw_starts, loop_route
+from utm.scenario.placement import (
+    MAX_ROUNDS,
+    Reject,
+    StartRegion,
+    arrival_zone,
+    arrives_at_start,
+    capacity,
+    draw_starts,
+    loop_first,
+    loop_route,
+)
 from utm.yamlsource import Document, Fields, Item
 
 TOP_REQUIRED = {"airspace", "control", "vehicle", "uavs", "time_limit"}
@@ -61,6 +75,14 @@ def load_scenario(path: str | Path, *, seed: int | None = None) -> Scenario:
     return scenario
 
 
+@dataclasses.dataclass(frozen=True)
+class _FirstTubes:
+    """The first tube of a UAV entry's route, as a function of where the UAV starts."""
+
+    tubes: Callable[[NDArray[np.float64]], list[Tube]]
+    fixed: Tube | None  # the same for every start (a route that is not a loop)
+
+
 class _Reader:
     """One pass over a scenario document, recording problems in ``doc``."""
 
@@ -70,6 +92,7 @@ class _Reader:
         self.path = path
         self.seed_override = seed
         self.bad_defaults: set[str] = set()
+        self.eps_0: float | None = None  # the arrival tolerance, known before the UAVs
 
     def scenario(self) -> Scenario | None:
         top = self.top
@@ -89,9 +112,12 @@ class _Reader:
         )
         airspace, airspace_file = self._airspace(top["airspace"])
         vehicle = self._vehicle(top["vehicle"])
+        self.eps_0 = self._arrival_tolerance(top["control"])
         rng = np.random.default_rng(seed if seed is not None else 0)
         uavs = self._uavs(top["uavs"], airspace, vehicle, rng)
         params = self._params(top["control"], uavs)
+        if params is not None and uavs and airspace is not None:
+            params = self._wide_enough(top["control"], params, uavs, airspace)
         record_period = self._record_period(period)
         r_d = self._r_d(params, uavs)
         if params is not None and uavs and period is not None:
@@ -171,6 +197,48 @@ class _Reader:
         except ParameterError as e:
             item.problem(str(e))
             return None
+
+    def _arrival_tolerance(self, item: Item) -> float | None:
+        """eps_0 as the law will have it, read before the UAVs (whose starts it checks).
+
+        Its default does not depend on the fleet's speed, so ``for_scale`` gives it with any
+        v_max; problems of these keys are recorded (once) by :meth:`_params`.
+        """
+        if not isinstance(item.node, yaml.MappingNode):
+            return None
+        m = item.as_mapping(required={"r_s", "r_a"}, optional=CONTROL_KEYS)
+        if m is None or "r_s" not in m or "r_a" not in m:
+            return None
+        r_s, r_a = m["r_s"].as_float(), m["r_a"].as_float()
+        eps_0 = m["eps_0"].as_float() if "eps_0" in m else None
+        if r_s is None or r_a is None or ("eps_0" in m and eps_0 is None):
+            return None
+        try:
+            return ControlParams.for_scale(r_s, r_a, 1.0, eps_0=eps_0).eps_0
+        except ParameterError:
+            return None
+
+    def _wide_enough(
+        self, item: Item, params: ControlParams, uavs: list[UAVSpec], airspace: Airspace
+    ) -> ControlParams | None:
+        """``params``, or None (and a problem at ``control.r_s``) if a tube flown is too narrow.
+
+        The law needs r_t > r_s in every tube (a UAV's safety disc fits across it).
+        """
+        flown = sorted({t for u in uavs for t in u.route})
+        narrow = [airspace.tube(t) for t in flown if airspace.tube(t).half_width <= params.r_s]
+        if not narrow:
+            return params
+        m = item.as_mapping(required={"r_s", "r_a"}, optional=CONTROL_KEYS)
+        where = m["r_s"] if m is not None and "r_s" in m else item
+        listed = ", ".join(f"{t.id!r} (r_t = {t.half_width:g} m)" for t in narrow[:5])
+        more = f" and {len(narrow) - 5} more" if len(narrow) > 5 else ""
+        where.problem(
+            f"r_s = {params.r_s:g} m must be below the half-width r_t of every tube a UAV "
+            f"flies (a UAV's safety disc must fit in the tube), but {len(narrow)} tube(s) of "
+            f"airspace {airspace.name!r} are not wider: {listed}{more}"
+        )
+        return None
 
     def _record_period(self, period: float | None) -> float | None:
         top = self.top
@@ -259,8 +327,11 @@ class _Reader:
         gain = self._per_uav(m, "l", count, vehicle["l"], positive=True)
         departure = self._per_uav(m, "departure", count, 0.0, positive=False)
         velocity = self._point(m["velocity"]) if "velocity" in m else (0.0, 0.0)
+        if "velocity" in m and velocity is not None and v_max is not None:
+            velocity = self._attainable(m["velocity"], velocity, v_max)
         names = self._names(m, count, n0)
-        starts = self._starts(m["start"], group, count, airspace, rng, before)
+        first_tubes = None if airspace is None else self._first_tubes(m["route"], airspace)
+        starts = self._starts(m["start"], group, count, airspace, rng, before, first_tubes)
         if None in (v_max, gain, departure, velocity, names) or starts is None or airspace is None:
             return None
         # Checked (and its problems reported) once; a loop is then rotated to each start.
@@ -274,6 +345,8 @@ class _Reader:
                 if rotated is None:
                     return None
                 routes[k] = rotated
+        if not group and self.eps_0 is not None:
+            self._not_arrived(m["start"], starts[0], airspace.tube(routes[0][0]))
         assert v_max is not None and gain is not None and departure is not None
         assert names is not None and velocity is not None
         return [
@@ -288,6 +361,57 @@ class _Reader:
             )
             for k in range(count)
         ]
+
+    def _attainable(
+        self, item: Item, velocity: tuple[float, float], v_max: list[float]
+    ) -> tuple[float, float] | None:
+        """``velocity``, or None (and a problem) if a UAV given it could not fly that fast."""
+        speed = math.hypot(*velocity)
+        over = [v for v in v_max if speed > v]
+        if not over:
+            return velocity
+        who = "its v_max" if len(v_max) == 1 else f"the v_max of {len(over)} UAV(s) of the group"
+        item.problem(
+            f"initial speed {speed:g} m/s is above {who} ({min(over):g} m/s): a UAV cannot "
+            "start faster than it can fly"
+        )
+        return None
+
+    def _not_arrived(self, item: Item, start: tuple[float, float], tube: Tube) -> None:
+        """Record a problem if ``start`` already counts as arrived on its first tube."""
+        assert self.eps_0 is not None
+        if not bool(arrives_at_start(np.asarray([start], dtype=float), tube, self.eps_0)[0]):
+            return
+        x, y = (float(v) for v in tube.frame(start))
+        item.problem(
+            f"start ({start[0]:g}, {start[1]:g}) is in the band of its first tube {tube.id!r} "
+            f"at or past its finishing line (x = {x:g} m along it, L = {tube.length:g} m, "
+            f"|y| = {abs(y):g} <= r_t = {tube.half_width:g} m, arrival tolerance eps_0 = "
+            f"{self.eps_0:g} m): it would count as arrived before it has flown, against the "
+            "paper's Assumption 2'; start it before the finishing line or outside the band"
+        )
+
+    def _first_tubes(self, item: Item, airspace: Airspace) -> _FirstTubes | None:
+        """The first tube the route ``item`` would fly from each candidate start; None if the
+        route cannot be read (its problems are recorded where the route is read)."""
+        if self._is_loop(item):
+            m = item.as_mapping(required={"loop"}, optional={"laps"})
+            entries = m["loop"].as_list() if m is not None and "loop" in m else None
+            ids = None if entries is None else self._tube_ids(entries, airspace)
+            if not ids:
+                return None
+            loop = list(ids)
+            return _FirstTubes(
+                lambda pts: [
+                    airspace.tube(loop[k]) for k in loop_first(airspace, loop, pts, self.eps_0)
+                ],
+                None,
+            )
+        route = self._route(item, airspace, (0.0, 0.0))
+        if not route:
+            return None
+        first = airspace.tube(route[0])
+        return _FirstTubes(lambda pts: [first] * len(pts), first)
 
     def _per_uav(
         self, m: Fields, key: str, count: int, default: float | None, *, positive: bool
@@ -340,6 +464,7 @@ class _Reader:
         airspace: Airspace | None,
         rng: np.random.Generator,
         before: list[UAVSpec],
+        first_tubes: _FirstTubes | None,
     ) -> list[tuple[float, float]] | None:
         if not group:
             if isinstance(item.node, yaml.MappingNode):
@@ -350,12 +475,35 @@ class _Reader:
         region = self._region(item)
         if region is None or airspace is None:
             return None
+        reject: Reject | None = None
+        forbidden = None
+        eps_0 = self.eps_0
+        if first_tubes is not None and eps_0 is not None:
+            tubes_of = first_tubes.tubes
+
+            def reject(pts: NDArray[np.float64]) -> NDArray[np.bool_]:
+                return arrives_at_start(pts, tubes_of(pts), eps_0)
+
+            if first_tubes.fixed is not None:
+                # A loop's first tube depends on the start: its zone is left to dart throwing.
+                forbidden = arrival_zone(first_tubes.fixed, eps_0, 4 * MAX_COORDINATE)
+        s = region.min_spacing
+        most = capacity(region, airspace, forbidden)
+        if count > most:
+            item.problem(
+                f"cannot place {count} starts {s:g} m apart in this region: at most {most} fit "
+                f"(each needs a disc of diameter {s:g} m; area bound of the region less its "
+                "edge strips and the first tube's arrival zone); make it larger, or lower "
+                "min_spacing or count"
+            )
+            return None
         taken = np.array([u.start for u in before], dtype=float).reshape(-1, 2)
-        drawn = draw_starts(rng, count, region, airspace, taken)
+        drawn = draw_starts(rng, count, region, airspace, taken, reject)
         if drawn is None:
             item.problem(
-                f"cannot place {count} starts {region.min_spacing:g} m apart in this region "
-                "(make it larger, or lower min_spacing or count)"
+                f"cannot place {count} starts {s:g} m apart in this region "
+                f"(dart throwing found fewer after {MAX_ROUNDS} batches; make it larger, or "
+                "lower min_spacing or count)"
             )
             return None
         return [(float(x), float(y)) for x, y in drawn]
@@ -479,4 +627,4 @@ class _Reader:
             return None
         if self._connected(m["loop"], airspace, [*ids, ids[0]]) is None:
             return None
-        return loop_route(airspace, ids, laps, np.asarray(start, dtype=float))
+        return loop_route(airspace, ids, laps, np.asarray(start, dtype=float), self.eps_0)

@@ -2,17 +2,23 @@
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+import math
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
 import shapely
 from numpy.typing import NDArray
+from scipy.spatial import cKDTree
 
-from utm.airspace import Airspace
+from utm.airspace import Airspace, Tube
+from utm.control.law import arrived
 
 MAX_ROUNDS = 200
 """Batches of candidate points drawn before a placement is declared impossible."""
+
+Reject = Callable[[NDArray[np.float64]], NDArray[np.bool_]]
+"""Marks, for (M, 2) candidate points, those a start must not be at (True: refuse)."""
 
 
 @dataclass(frozen=True)
@@ -37,14 +43,85 @@ class StartRegion:
     edge_clearance: float = 0.0
 
 
+@dataclass(frozen=True)
+class _Shapes:
+    """The geometry a region's draws are filtered by, built once per group."""
+
+    box: tuple[float, float, float, float] | None
+    near: shapely.Geometry | None
+    inside: shapely.Geometry | None
+    edges: shapely.Geometry | None
+
+
+def _shapes(region: StartRegion, airspace: Airspace) -> _Shapes:
+    bands = [t.polygon for t in airspace.tubes.values()]
+    near: shapely.Geometry | None = None
+    if region.around_tubes is not None and bands:
+        near = shapely.union_all(bands).buffer(region.around_tubes)
+    box = region.box
+    if box is None and near is not None:
+        b = shapely.bounds(near)
+        box = (float(b[0]), float(b[1]), float(b[2]), float(b[3]))
+    edges = shapely.union_all([b.exterior for b in bands]) if bands else None
+    inside = shapely.union_all(bands) if bands else None
+    return _Shapes(box, near, inside, edges)
+
+
+def capacity(
+    region: StartRegion, airspace: Airspace, forbidden: shapely.Geometry | None = None
+) -> int:
+    """An upper bound on how many starts ``min_spacing`` apart the region can hold.
+
+    Disks of radius s/2 about starts at least s apart do not overlap, and they lie within
+    the allowed area grown by s/2; so no more than ``area(allowed + s/2) / (pi s^2 / 4)``
+    starts fit. The allowed area is the box (within ``around_tubes`` of the bands), less
+    the strips closer than ``edge_clearance`` to a band's edge inside it, less
+    ``forbidden``. Starts already placed are not subtracted: the bound stays a bound.
+
+    Parameters
+    ----------
+    region : StartRegion
+    airspace : Airspace
+    forbidden : shapely geometry, optional
+        More places a start must not be (the arrival zone of the group's first tube).
+
+    Returns
+    -------
+    int
+        0 if the region is empty.
+    """
+    shapes = _shapes(region, airspace)
+    if shapes.box is None:
+        return 0
+    allowed = shapely.box(*shapes.box)
+    if shapes.near is not None:
+        allowed = allowed.intersection(shapes.near)
+    if region.edge_clearance > 0 and shapes.edges is not None and shapes.inside is not None:
+        strip = shapes.edges.buffer(region.edge_clearance).intersection(shapes.inside)
+        allowed = allowed.difference(strip)
+    if forbidden is not None:
+        allowed = allowed.difference(forbidden)
+    if allowed.is_empty:
+        return 0
+    s = region.min_spacing
+    return math.floor(allowed.buffer(s / 2).area / (math.pi * s * s / 4))
+
+
 def draw_starts(
     rng: np.random.Generator,
     count: int,
     region: StartRegion,
     airspace: Airspace,
     taken: NDArray[np.float64],
+    reject: Reject | None = None,
 ) -> NDArray[np.float64] | None:
     """Draw ``count`` starts in ``region``, spaced from each other and from ``taken``.
+
+    Candidates are drawn in batches of ``max(64, 4 count)`` uniform points and kept in
+    draw order when they pass every filter and are ``min_spacing`` from every start kept
+    before them (sequential thinning, i.e. dart throwing). The spacing test runs on k-d
+    trees, a batch at a time, so 10,000 starts take seconds; the starts are those the
+    point-by-point test gives, and depend on the seed alone.
 
     Parameters
     ----------
@@ -55,51 +132,158 @@ def draw_starts(
     airspace : Airspace
     taken : (K, 2) float
         Starts already placed, m.
+    reject : callable, optional
+        Marks candidates that must not be drawn (a start its first tube already counts as
+        arrived, the paper's Assumption 2').
 
     Returns
     -------
     (count, 2) float, or None if the region cannot hold them after MAX_ROUNDS batches.
     """
-    bands = [t.polygon for t in airspace.tubes.values()]
-    near: shapely.Geometry | None = None
-    if region.around_tubes is not None and bands:
-        near = shapely.union_all(bands).buffer(region.around_tubes)
-    box = region.box
+    shapes = _shapes(region, airspace)
+    box = shapes.box
     if box is None:
-        if near is None:
-            return None
-        b = shapely.bounds(near)
-        box = (float(b[0]), float(b[1]), float(b[2]), float(b[3]))
-    edges = shapely.union_all([b.exterior for b in bands]) if bands else None
-    inside = shapely.union_all(bands) if bands else None
-    placed = [np.asarray(q, dtype=float) for q in np.asarray(taken, dtype=float).reshape(-1, 2)]
+        return None
+    placed = np.asarray(taken, dtype=float).reshape(-1, 2)
     out: list[NDArray[np.float64]] = []
-    spacing2 = region.min_spacing**2
+    s = region.min_spacing
     batch = max(64, 4 * count)
     for _ in range(MAX_ROUNDS):
         pts = np.column_stack(
             [rng.uniform(box[0], box[2], batch), rng.uniform(box[1], box[3], batch)]
         )
         ok = np.ones(batch, dtype=bool)
-        if near is not None:
-            ok &= shapely.contains_xy(near, pts[:, 0], pts[:, 1])
-        if region.edge_clearance > 0 and edges is not None and inside is not None:
-            in_band = shapely.intersects_xy(inside, pts[:, 0], pts[:, 1])
-            gap = shapely.distance(shapely.points(pts), edges)
+        if shapes.near is not None:
+            ok &= shapely.contains_xy(shapes.near, pts[:, 0], pts[:, 1])
+        if region.edge_clearance > 0 and shapes.edges is not None and shapes.inside is not None:
+            in_band = shapely.intersects_xy(shapes.inside, pts[:, 0], pts[:, 1])
+            gap = shapely.distance(shapely.points(pts), shapes.edges)
             ok &= ~in_band | (gap >= region.edge_clearance)
-        # Sequential thinning keeps the draw reproducible and simple; it runs at load time only.
-        for q in pts[ok]:
-            if placed and np.min(np.sum((np.asarray(placed) - q) ** 2, axis=1)) < spacing2:
-                continue
-            placed.append(q)
-            out.append(q)
-            if len(out) == count:
-                return np.asarray(out)
+        if reject is not None and ok.any():
+            ok[ok] &= ~reject(pts[ok])
+        cand = pts[ok]
+        if len(placed) and len(cand):
+            # Nearest start kept so far; inf when none is within s.
+            d, _ = cKDTree(placed).query(cand, distance_upper_bound=s)
+            cand = cand[d >= s]
+        kept = _thin(cand, s, count - len(out))
+        out.extend(kept)
+        if len(out) == count:
+            return np.asarray(out)
+        if len(kept):
+            placed = np.vstack([placed, kept])
     return None
 
 
+def _thin(cand: NDArray[np.float64], s: float, limit: int) -> NDArray[np.float64]:
+    """The candidates, in order, that are s from every earlier kept one (at most ``limit``)."""
+    n = len(cand)
+    if n == 0:
+        return cand
+    pairs = cKDTree(cand).query_pairs(s, output_type="ndarray")
+    if len(pairs):
+        gap2 = np.sum((cand[pairs[:, 0]] - cand[pairs[:, 1]]) ** 2, axis=1)
+        pairs = pairs[gap2 < s * s]
+    if not len(pairs):
+        return cand[:limit]
+    lo, hi = np.minimum(pairs[:, 0], pairs[:, 1]), np.maximum(pairs[:, 0], pairs[:, 1])
+    order = np.argsort(hi, kind="stable")
+    lo, hi = lo[order], hi[order]
+    bounds = np.searchsorted(hi, np.arange(n + 1))
+    keep = np.zeros(n, dtype=bool)
+    kept = 0
+    for k in range(n):
+        earlier = lo[bounds[k] : bounds[k + 1]]
+        if not keep[earlier].any():
+            keep[k] = True
+            kept += 1
+            if kept == limit:
+                break
+    return cand[keep]
+
+
+def arrival_zone(tube: Tube, eps_0: float, reach: float) -> shapely.Polygon:
+    """Where ``law.arrived`` already holds on ``tube``: in its band, x >= L - eps_0.
+
+    Parameters
+    ----------
+    tube : Tube
+    eps_0 : float
+        The arrival tolerance, m.
+    reach : float
+        How far past the finishing line to draw the (unbounded) zone, m.
+    """
+    u, n = tube.direction, tube.normal
+    w = tube.half_width * n
+    a = np.asarray(tube.end, dtype=float) - eps_0 * u
+    b = np.asarray(tube.end, dtype=float) + reach * u
+    return shapely.Polygon([a - w, b - w, b + w, a + w])
+
+
+def arrives_at_start(
+    points: NDArray[np.float64], tube: Tube | list[Tube], eps_0: float
+) -> NDArray[np.bool_]:
+    """Whether each start would already count as arrived on its first tube.
+
+    Parameters
+    ----------
+    points : (M, 2) float
+    tube : Tube, or list of M Tubes
+        The first tube of each start's route.
+    eps_0 : float
+        The arrival tolerance (``ControlParams.eps_0``), m.
+    """
+    tubes = [tube] * len(points) if isinstance(tube, Tube) else tube
+    p1 = np.array([t.start for t in tubes], dtype=float).reshape(-1, 2)
+    p2 = np.array([t.end for t in tubes], dtype=float).reshape(-1, 2)
+    r_t = np.array([t.half_width for t in tubes], dtype=float)
+    return arrived(np.asarray(points, dtype=float).reshape(-1, 2), p1, p2, r_t, eps_0)
+
+
+def loop_first(
+    airspace: Airspace,
+    loop: Sequence[str],
+    points: NDArray[np.float64],
+    eps_0: float | None = None,
+) -> NDArray[np.intp]:
+    """Index into ``loop`` of the tube each point joins the loop at (see :func:`loop_route`).
+
+    Parameters
+    ----------
+    airspace : Airspace
+    loop : sequence of str
+    points : (M, 2) float
+    eps_0 : float, optional
+        The arrival tolerance, m. Given, a tube on which a point already counts as arrived
+        (in its band at or past its finishing line) is not joined: the point joins the
+        nearest of the others, as a UAV there would fly on to the next tube at once.
+
+    Returns
+    -------
+    (M,) int
+    """
+    tubes = [airspace.tube(t) for t in loop]
+    pts = np.asarray(points, dtype=float).reshape(-1, 2)
+    geoms = shapely.points(pts)
+    dist = np.stack([shapely.distance(t.polygon, geoms) for t in tubes])
+    if eps_0 is not None:
+        done = np.stack([arrives_at_start(pts, t, eps_0) for t in tubes])
+        # Past every finishing line at once cannot happen in a loop of bands; keep them then.
+        done &= ~done.all(axis=0)
+        dist = np.where(done, np.inf, dist)
+    along = np.stack([t.frame(pts)[:, 0] / t.length for t in tubes])
+    # Among the nearest bands, prefer the one the UAV is least far along (it has the most of
+    # that tube still ahead), so that a UAV at a corner joins the tube that begins there.
+    nearest = dist <= dist.min(axis=0) + 1e-9
+    return np.asarray(np.argmin(np.where(nearest, along, np.inf), axis=0), dtype=np.intp)
+
+
 def loop_route(
-    airspace: Airspace, loop: Sequence[str], laps: int, start: NDArray[np.float64]
+    airspace: Airspace,
+    loop: Sequence[str],
+    laps: int,
+    start: NDArray[np.float64],
+    eps_0: float | None = None,
 ) -> tuple[str, ...]:
     """``laps`` times round ``loop``, beginning with the loop tube nearest to ``start``.
 
@@ -113,18 +297,14 @@ def loop_route(
         The UAV's start, m. Distance is to each tube's band; a point in several bands (at a
         corner) takes the one whose end is furthest ahead, i.e. the earliest in loop order
         whose finishing line it has not yet reached.
+    eps_0 : float, optional
+        The arrival tolerance, m: given, a tube the start already counts as arrived on is
+        not the first (see :func:`loop_first`), so that no lap begins with a leg done at 0 s.
 
     Returns
     -------
     tuple of str, of length ``laps * len(loop)``
     """
-    tubes = [airspace.tube(t) for t in loop]
-    point = shapely.Point(float(start[0]), float(start[1]))
-    dist = np.array([t.polygon.distance(point) for t in tubes])
-    along = np.array([t.frame(start)[0] / t.length for t in tubes])
-    # Among the nearest bands, prefer the one the UAV is least far along (it has the most of
-    # that tube still ahead), so that a UAV at a corner joins the tube that begins there.
-    nearest = np.flatnonzero(dist <= dist.min() + 1e-9)
-    first = int(nearest[np.argmin(along[nearest])])
+    first = int(loop_first(airspace, loop, np.asarray(start, dtype=float), eps_0)[0])
     order = [loop[(first + k) % len(loop)] for k in range(len(loop))]
     return tuple(order * laps)
