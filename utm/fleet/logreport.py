@@ -10,9 +10,11 @@
    period, since states arrive every period), and counts
    as flying only if that state is at most :data:`MAX_STATE_AGE_PERIODS` control periods old,
    so a UAV the manager did not hear (an outage, a lost agent) is a gap, never a stale ghost;
-3. feed them to the simulator's own metrics accumulator (``utm.report.trajectories
-   .replay_metrics``), with the exact completion times of the agents' ``completed`` events, and
-   draw the simulator's figures, so ``utm run`` and ``utm sim`` write the same keys and figures;
+3. feed them to the simulator's own metrics accumulator, built from the scenario
+   (``utm.report.trajectories.replay_metrics``: the same recovery deadlines, physical bound
+   and stall window as ``utm sim``), with the exact completion times of the agents'
+   ``completed`` events, and the run's end reason (:func:`end_reason`), and draw the
+   simulator's figures, so ``utm run`` and ``utm sim`` write the same keys and figures;
 4. add the fleet's own keys (:func:`fleet_metrics`): lost UAVs, manager outages, state loss,
    fault settings.
 """
@@ -34,7 +36,7 @@ from utm.errors import FleetError
 from utm.fleet import recorder
 from utm.fleet.recorder import EventRow, StateRow
 from utm.report.figures import write_figures
-from utm.report.metrics import write_metrics
+from utm.report.metrics import MetricsAccumulator, write_metrics
 from utm.report.trajectories import Trajectories, UAVRecord, replay_metrics
 from utm.scenario import Scenario, load_scenario
 
@@ -298,7 +300,7 @@ def write_log_report(directory: Path, *, figures: bool = True) -> dict[str, Any]
     scenario = load_scenario(scenario_path, seed=meta.get("seed"))
     t_end = run.get("t_end_s")
     traj = frames(scenario, states, events, t_end=t_end)
-    acc = replay_metrics(traj, scenario.airspace)
+    acc = replay_metrics(traj, scenario.airspace, scenario)
     # Exact completion times from the agents' events, not rounded to the frame period.
     for e in events:
         if e.kind == "completed" and e.t is not None and e.uav in traj_index(traj):
@@ -308,13 +310,21 @@ def write_log_report(directory: Path, *, figures: bool = True) -> dict[str, Any]
     if wall is None:
         walls = [s.recv_wall for s in states]
         wall = (max(walls) - min(walls)) if walls else 0.0
-    metrics = acc.result(steps=len(traj.t), wall_s=float(wall))
+    metrics = acc.result(steps=len(traj.t), wall_s=float(wall), end_reason=end_reason(acc, run))
     metrics.update(fleet_metrics(scenario, meta, states, events, run))
     write_metrics(metrics, directory)
     traj.save(directory)
     if figures:
         write_figures(traj, scenario.airspace, directory)
     return metrics
+
+
+def end_reason(acc: MetricsAccumulator, run: Mapping[str, Any]) -> str:
+    """``interrupted`` if the runner says so (run.json), else ``all_completed`` if every UAV
+    completed, else ``time_limit`` (the runner has no gridlock stop)."""
+    if run.get("interrupted"):
+        return "interrupted"
+    return "all_completed" if not np.isnan(acc.completion_times).any() else "time_limit"
 
 
 def traj_index(traj: Trajectories) -> dict[str, int]:

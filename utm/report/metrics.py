@@ -66,9 +66,9 @@ BoolArray = NDArray[np.bool_]
 SMALL_FLEET = 32
 """Up to this many flying UAVs, nearest distances come from the full table (faster)."""
 
-RECOVERY_FACTOR = 10.0
+RECOVERY_FACTOR = 20.0
 """Default recovery deadline of UAV i: ``RECOVERY_FACTOR * r_a / v_m,i`` s (the time to
-cross the avoidance radius at full speed, ten times; measured headroom in docs/simulator.md)."""
+cross the avoidance radius at full speed, twenty times; measured headroom in docs/simulator.md)."""
 
 STALL_FACTOR = 60.0
 """Default stall window: ``STALL_FACTOR * r_a / min_i v_m,i`` s (see docs/simulator.md)."""
@@ -91,25 +91,52 @@ _MIN_KEYS = (
 )
 
 
-def default_recovery_deadlines(scenario: Scenario) -> FloatArray:
-    """Per-UAV recovery deadlines, s: ``RECOVERY_FACTOR * r_a / v_m,i``.
+def recovery_deadlines(r_a: float, v_max: ArrayLike) -> FloatArray:
+    """Default recovery deadlines, s: ``RECOVERY_FACTOR * r_a / v_m,i`` for each v_m,i."""
+    return RECOVERY_FACTOR * float(r_a) / np.asarray(v_max, dtype=float)
 
-    Parameters
-    ----------
-    scenario : Scenario
+
+def stall_window(r_a: float, v_max: ArrayLike) -> float:
+    """Default stall window, s: ``STALL_FACTOR * r_a / min_i v_m,i``."""
+    v = np.asarray(v_max, dtype=float)
+    return STALL_FACTOR * float(r_a) / float(v.min()) if v.size else np.inf
+
+
+def default_recovery_deadlines(scenario: Scenario) -> FloatArray:
+    """Per-UAV recovery deadlines of ``scenario``, s (:func:`recovery_deadlines`).
 
     Returns
     -------
     (N,) float
     """
-    v_max = np.array([u.v_max for u in scenario.uavs], dtype=float)
-    return RECOVERY_FACTOR * scenario.params.r_a / v_max
+    return recovery_deadlines(scenario.params.r_a, [u.v_max for u in scenario.uavs])
 
 
 def default_stall_window(scenario: Scenario) -> float:
-    """Default stall window, s: ``STALL_FACTOR * r_a / min_i v_m,i``."""
-    slowest = min((u.v_max for u in scenario.uavs), default=1.0)
-    return STALL_FACTOR * scenario.params.r_a / slowest
+    """Default stall window of ``scenario``, s (:func:`stall_window`)."""
+    return stall_window(scenario.params.r_a, [u.v_max for u in scenario.uavs])
+
+
+def distance_to_go(
+    frame: FloatArray, p_t1: FloatArray, p_t2: FloatArray, r_t: FloatArray
+) -> FloatArray:
+    """Length of the law's way from (x, y) (leg frame) to the end of the leg, m.
+
+    ``(L - x) + max(0, |y| - r_t)``, plus ``2 x`` for a UAV beside the band at x > 0 (a
+    standby area): the law sends it back to the ready area (x <= 0) before it enters the
+    band, so flying back is progress.
+
+    Parameters
+    ----------
+    frame : (M, 2) float
+        (x, y) of xi in the leg frame (``to_tube_frame``).
+    p_t1, p_t2 : (M, 2) float
+    r_t : (M,) float
+    """
+    length = np.linalg.norm(np.asarray(p_t2) - np.asarray(p_t1), axis=1)
+    x, outside = frame[:, 0], np.abs(frame[:, 1]) - r_t
+    back = np.where(outside > 0, 2.0 * np.maximum(x, 0.0), 0.0)
+    return (length - x) + np.maximum(0.0, outside) + back
 
 
 def nearest_distances(points: FloatArray) -> FloatArray:
@@ -278,7 +305,7 @@ class MetricsAccumulator:
         self._best_to_go = np.full(n, np.inf)
         self._progress_t = np.full(n, np.nan)
         self._stalled = np.zeros(n, dtype=bool)
-        self._max_no_progress_s = 0.0
+        self._idle_max_s = np.zeros(n)  # longest no-progress interval, per UAV
         self.separation_violations = 0
         self.tube_violations = 0
         self.physical_separation_violations = 0
@@ -485,16 +512,14 @@ class MetricsAccumulator:
         r_t: FloatArray,
         new_leg: BoolArray,
     ) -> None:
-        """Distance-to-go on the leg, (length - x) + max(0, |y| - r_t); stalls."""
-        length = np.linalg.norm(np.asarray(p_t2) - np.asarray(p_t1), axis=1)
-        to_go = (length - frame[:, 0]) + np.maximum(0.0, np.abs(frame[:, 1]) - r_t)
+        """Distance-to-go on the leg (:func:`distance_to_go`); stalls."""
+        to_go = distance_to_go(frame, p_t1, p_t2, r_t)
         best = np.where(new_leg, np.inf, self._best_to_go[rows])
         moved = new_leg | (to_go <= best - PROGRESS_STEP_RS * self.r_s)
         self._best_to_go[rows[moved]] = to_go[moved]
         self._progress_t[rows[moved]] = t
         idle = t - self._progress_t[rows]
-        if idle.size:
-            self._max_no_progress_s = max(self._max_no_progress_s, float(idle.max()))
+        self._idle_max_s[rows] = np.maximum(self._idle_max_s[rows], idle)
         self._stalled[:] = False
         if self.stall_window_s is not None:
             self._stalled[rows] = idle >= self.stall_window_s - 1e-9
@@ -584,7 +609,7 @@ class MetricsAccumulator:
             "max_separation_recovery_s": _nanmax(self._sep_recovery_s),
             "max_tube_recovery_s": _nanmax(self._tube_recovery_s),
             "stall_window_s": self.stall_window_s,
-            "max_no_progress_s": _time(self._max_no_progress_s),
+            "max_no_progress_s": _time(self._idle_max_s.max(initial=0.0)),
             "safety_radius_m": self.r_s,
             "control_period_s": self.control_period_s,
             "steps": int(steps),
