@@ -13,6 +13,7 @@ from rich.text import Text
 
 from utm.airspace import load_airspace
 from utm.cli.app import app, out, report_errors
+from utm.cli.options import output_file
 from utm.errors import AirspaceError, Problem
 from utm.report.airspace_figure import save_airspace_figure
 from utm.routing import route as find_route
@@ -58,7 +59,11 @@ def show(
     out_file: Annotated[
         Path,
         typer.Option(
-            "--out", "-o", help="Image to write (.png, .pdf or .svg).", show_default=False
+            "--out",
+            "-o",
+            parser=output_file,
+            help="Image to write (.png, .pdf or .svg).",
+            show_default=False,
         ),
     ],
 ) -> None:

@@ -15,6 +15,7 @@ from rich.progress import BarColumn, TextColumn, TimeElapsedColumn
 from rich.progress import Progress as Bar
 
 from utm.cli.app import app, err, out, report_errors
+from utm.cli.options import output_directory
 from utm.errors import FleetError
 from utm.fleet import credentials
 from utm.fleet.logreport import write_log_report
@@ -163,7 +164,12 @@ def serve(
 @report_errors
 def run(
     scenario: Annotated[Path, typer.Argument(help="Scenario YAML file (docs/scenario-format.md).")],
-    out_dir: Annotated[Path, typer.Option("--out", help="Directory for the report and the log.")],
+    out_dir: Annotated[
+        Path,
+        typer.Option(
+            "--out", parser=output_directory, help="Directory for the report and the log."
+        ),
+    ],
     speedup: Annotated[
         float,
         typer.Option(
@@ -225,7 +231,9 @@ def run(
 @app.command()
 @report_errors
 def demo(
-    out_dir: Annotated[Path, typer.Option("--out", help="Report directory.")] = Path("utm-demo"),
+    out_dir: Annotated[
+        Path, typer.Option("--out", parser=output_directory, help="Report directory.")
+    ] = Path("utm-demo"),
     listen: ListenOption = None,
 ) -> None:
     """Six UAVs fly two clockwise laps of three tubes as 7 processes (about two minutes)."""

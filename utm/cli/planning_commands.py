@@ -10,6 +10,7 @@ from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, T
 from rich.table import Table
 
 from utm.cli.app import app, err, out, report_errors
+from utm.cli.options import output_directory
 from utm.planning.calc_speed import Setting, run_comparison, total_trials
 from utm.planning.calc_speed_output import table_rows, write_outputs
 from utm.planning.sweep_file import load_calc_speed
@@ -20,7 +21,13 @@ from utm.shipped import shipped_file
 @report_errors
 def calc_speed(
     out_dir: Annotated[
-        Path, typer.Option("--out", "-o", help="Directory for calc_speed.json and .png.")
+        Path,
+        typer.Option(
+            "--out",
+            "-o",
+            parser=output_directory,
+            help="Directory for calc_speed.json and .png.",
+        ),
     ],
     scenario: Annotated[
         Path | None,

@@ -147,16 +147,20 @@ class TrajectoryRecorder:
     ----------
     every : int
         Keep one offered frame in ``every`` (>= 1); the first frame is always kept.
-    max_frames : int
-        Most frames held (rounded down to an even number, at least 2).
-    max_bytes : int
-        Most bytes of frame arrays held, given N at the first frame.
+    max_frames : int, optional
+        Most frames held (rounded down to an even number, at least 2); default
+        :data:`MAX_FRAMES`.
+    max_bytes : int, optional
+        Most bytes of frame arrays held, given N at the first frame; default :data:`MAX_BYTES`.
     """
 
-    def __init__(self, every: int, *, max_frames: int = MAX_FRAMES, max_bytes: int = MAX_BYTES):
+    def __init__(
+        self, every: int, *, max_frames: int | None = None, max_bytes: int | None = None
+    ) -> None:
         self.every = max(1, int(every))
-        self.max_frames = int(max_frames)
-        self.max_bytes = int(max_bytes)
+        # Module defaults read at construction, so a test can lower them.
+        self.max_frames = int(MAX_FRAMES if max_frames is None else max_frames)
+        self.max_bytes = int(MAX_BYTES if max_bytes is None else max_bytes)
         self.cap: int | None = None
         """Frame cap, set at the first frame (it depends on N)."""
         self._offers = 0
