@@ -9,6 +9,7 @@ counted with an unrecovered UAV, no measure outside the band, no physical count,
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
@@ -30,9 +31,9 @@ P_T1, P_T2 = np.array([0.0, 0.0]), np.array([500.0, 0.0])
 def feed(
     acc: MetricsAccumulator,
     t: float,
-    xi: list[list[float]],
+    xi: Sequence[Sequence[float]],
     *,
-    p: list[list[float]] | None = None,
+    p: Sequence[Sequence[float]] | None = None,
     leg: list[int] | None = None,
     r_t: float = 150.0,
 ) -> None:
