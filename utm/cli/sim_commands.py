@@ -75,7 +75,10 @@ def sim(
     write_report(result, out_dir, figures=figures)
     _summary(result.metrics, out_dir)
     if result.end_reason == "interrupted":
-        err.print(f"interrupted at t = {result.t_end:.2f} s; the report covers the run so far")
+        err.print(
+            f"interrupted at t = {result.t_end:.2f} s; the report covers the run so far",
+            highlight=False,
+        )
         raise typer.Exit(EXIT_INTERRUPTED)
 
 
