@@ -13,18 +13,36 @@ entering the band: the paper's LR2T helper tube brings every UAV from a Ready ar
 extension at e = r_t, a tube-edge conflict by design that the law then resolves (Remark 4).
 
 Usage: ``python benchmarks/discrete_safety.py [--seed 7] [--t-max 600]``
+
+``--paper-table`` instead flies ``scenarios/paper_40_uavs.yaml`` (or ``--scenario``) with the
+simulator itself (``utm.sim.simulate``, the accounting of ``metrics.json``), with the remedied
+law and the law as printed at h = 0.05 s and h = 0.01 s, and prints README's table of the
+paper's 40-UAV results beside ours: ``python benchmarks/discrete_safety.py --paper-table``.
 """
 
 from __future__ import annotations
 
 import argparse
 import time
+from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 from utm.control import ControlParams, arrived, fleet_commands
 from utm.control.geometry import to_tube_frame
 from utm.control.vehicle import step
+from utm.scenario import load_scenario
+from utm.sim import simulate
+from utm.sim.step import Law
+
+PAPER_40 = Path(__file__).resolve().parent.parent / "scenarios" / "paper_40_uavs.yaml"
+TABLE_CASES: tuple[tuple[float, Law], ...] = (
+    (0.05, "remedied"),
+    (0.05, "printed"),
+    (0.01, "remedied"),
+    (0.01, "printed"),
+)
 
 P_T1 = np.array([0.0, 0.0])
 P_T2 = np.array([500.0, 0.0])
@@ -119,11 +137,92 @@ def run(seed: int, h: float, remedy: bool, t_max: float) -> dict[str, float]:
     }
 
 
+def _metres(x: float | None) -> str:
+    return "n/a" if x is None else f"{x:.2f} m"
+
+
+def paper_table(scenario: Path, seed: int | None) -> str:
+    """README's table: the paper's 40-UAV claims beside ``utm sim`` with both laws, both h.
+
+    Parameters
+    ----------
+    scenario : Path
+        The 40-UAV scenario file.
+    seed : int or None
+        Seed of its drawn starts (None: the file's).
+
+    Returns
+    -------
+    str
+        A Markdown table.
+    """
+    runs: list[dict[str, Any]] = []
+    for h, law in TABLE_CASES:
+        sc = load_scenario(scenario, seed=seed).with_overrides(period=h)
+        runs.append(simulate(sc, law=law).metrics)
+    r_s = runs[0]["safety_radius_m"]
+    phys = runs[0]["physical_separation_bound_m"]
+
+    def done(m: dict[str, Any]) -> str:
+        when = m["t_all_completed_s"]
+        text = f"{m['completed']}/{m['n_uav']}"
+        return text + (f" at {when:.2f} s" if when is not None else f" ({m['end_reason']})")
+
+    rows: list[tuple[str, str, Any]] = [
+        ("completed", "all pass at about 239 s", done),
+        (
+            f"min filtered separation after recovery (bound 2 r_s = {2 * r_s:g} m)",
+            f"always > {2 * r_s:g} m",
+            lambda m: _metres(m["min_filtered_separation_after_recovery_m"]),
+        ),
+        ("separation violations", "none", lambda m: str(m["separation_violations"])),
+        (
+            f"min physical separation after recovery (bound {phys:.2f} m, Proposition 1)",
+            f"> {phys:.2f} m (Prop. 1)",
+            lambda m: _metres(m["min_separation_after_recovery_m"]),
+        ),
+        (
+            "physical separation violations",
+            "none",
+            lambda m: str(m["physical_separation_violations"]),
+        ),
+        (
+            f"min tube-edge distance after recovery (bound r_s = {r_s:g} m)",
+            f"always > {r_s:g} m",
+            lambda m: _metres(m["min_tube_edge_distance_after_recovery_m"]),
+        ),
+        ("tube violations", "none", lambda m: str(m["tube_violations"])),
+        ("unrecovered UAVs", "none", lambda m: str(len(m["unrecovered_uavs"]))),
+    ]
+    heads = [f"{law}, h = {h:g} s" for h, law in TABLE_CASES]
+    lines = [
+        "| | paper (continuous time) | " + " | ".join(heads) + " |",
+        "|---|---|" + "---|" * len(heads),
+    ]
+    for label, paper, cell in rows:
+        lines.append(f"| {label} | {paper} | " + " | ".join(cell(m) for m in runs) + " |")
+    return "\n".join(lines)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--seed", type=int, default=7, help="seed of the 37 drawn starts")
+    parser.add_argument(
+        "--seed",
+        type=int,
+        default=None,
+        help="seed of the drawn starts (default 7; --paper-table: the file's)",
+    )
     parser.add_argument("--t-max", type=float, default=600.0, help="time limit (s)")
+    parser.add_argument(
+        "--paper-table", action="store_true", help="README's table, from utm.sim (see above)"
+    )
+    parser.add_argument("--scenario", type=Path, default=PAPER_40, help="for --paper-table")
     args = parser.parse_args()
+    if args.paper_table:
+        print(paper_table(args.scenario, args.seed))
+        return
+    if args.seed is None:
+        args.seed = 7
     print(f"paper 40-UAV scenario, seed {args.seed}; bound 2 r_s = 40 m, r_s = 20 m")
     header = (
         f"{'case':<22}{'t_rec':>7}{'sep_after':>11}{'edge_tube':>11}{'edge_band':>11}"
