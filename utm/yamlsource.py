@@ -38,6 +38,7 @@ from typing import Any
 import yaml
 from yaml.constructor import SafeConstructor
 
+from utm import yamlcompose
 from utm.errors import InputError, Problem
 
 _TAG = "tag:yaml.org,2002:"
@@ -353,6 +354,10 @@ class Fields(Mapping[str, Item]):
     def __len__(self) -> int:
         return len(self._items)
 
+    def __contains__(self, key: object) -> bool:
+        # Mapping's own tries a lookup and catches KeyError: 1 us a key, 10^6 keys in a city.
+        return key in self._items
+
 
 def did_you_mean(word: str, choices: Collection[str]) -> str:
     """``"; did you mean 'half_width'?"`` for the closest choice, else a short list or ``""``."""
@@ -385,7 +390,7 @@ def parse(text: str | bytes, file: str) -> Document:
             doc.add("", f"not a UTF-8 text file (byte {e.start} cannot be decoded)")
             return doc
     try:
-        node = yaml.compose(text, Loader=_Loader)
+        node = yamlcompose.compose(text, _Loader, MAX_DEPTH)  # libyaml when it can
     except yaml.MarkedYAMLError as e:
         mark = e.problem_mark or e.context_mark
         message = str(e.problem or e.context or "invalid YAML")

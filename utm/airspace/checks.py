@@ -6,12 +6,16 @@ from collections.abc import Sequence
 
 import numpy as np
 import shapely
+from numpy.typing import NDArray
 
 from utm.airspace.model import Tube
 
 # Bands that only touch along an edge (parallel tubes exactly 2 r_t apart) overlap by a
 # rounding error's area; only an overlap larger than this fraction of a band counts.
 _OVERLAP_TOLERANCE = 1e-9
+
+# Bands looked up in the spatial index at a time (bounds the candidate arrays' memory).
+_CHUNK = 32_768
 
 
 def crossing_pairs(tubes: Sequence[Tube]) -> list[tuple[Tube, Tube]]:
@@ -34,17 +38,42 @@ def crossing_pairs(tubes: Sequence[Tube]) -> list[tuple[Tube, Tube]]:
     usable = [t for t in tubes if t.length > 0.0]
     if len(usable) < 2:
         return []
-    polygons = np.array([t.polygon for t in usable], dtype=object)
+    polygons = bands(usable)
+    # Node ids as integers, so that "shares a node" is four array comparisons, not 10^6 sets.
+    index: dict[str, int] = {}
+    starts = np.array([index.setdefault(t.from_node, len(index)) for t in usable])
+    ends = np.array([index.setdefault(t.to_node, len(index)) for t in usable])
     tree = shapely.STRtree(polygons)
-    left, right = tree.query(polygons, predicate="intersects")
-    pairs = []
-    for i, j in sorted(zip(left.tolist(), right.tolist(), strict=True)):
-        if i >= j:
-            continue
-        a, b = usable[i], usable[j]
-        if {a.from_node, a.to_node} & {b.from_node, b.to_node}:
-            continue
-        overlap = polygons[i].intersection(polygons[j]).area
-        if overlap > _OVERLAP_TOLERANCE * min(polygons[i].area, polygons[j].area):
-            pairs.append((a, b))
-    return pairs
+    lefts, rights = [], []
+    # Candidates by bounding box, in chunks, and no predicate: a predicate would keep every
+    # band prepared (memory), and most candidates share a node and are dropped unexamined.
+    for first in range(0, len(usable), _CHUNK):
+        right, left = tree.query(polygons[first : first + _CHUNK])
+        right = right + first
+        fl, tl, fr, tr = starts[left], ends[left], starts[right], ends[right]
+        keep = (left < right) & (fl != fr) & (fl != tr) & (tl != fr) & (tl != tr)
+        lefts.append(left[keep])
+        rights.append(right[keep])
+    left, right = np.concatenate(lefts), np.concatenate(rights)
+    overlap = shapely.area(shapely.intersection(polygons[left], polygons[right]))
+    area = shapely.area(polygons)
+    crossing = overlap > _OVERLAP_TOLERANCE * np.minimum(area[left], area[right])
+    left, right = left[crossing], right[crossing]
+    order = np.lexsort((right, left))
+    return [(usable[i], usable[j]) for i, j in zip(left[order], right[order], strict=True)]
+
+
+def bands(tubes: Sequence[Tube]) -> NDArray[np.object_]:
+    """The bands of ``tubes`` (each of non-zero length) as an array of Shapely polygons.
+
+    The same rectangles as ``Tube.polygon`` (the same arithmetic), built in one call: at city
+    scale a Python object per corner costs more than the whole crossing check.
+    """
+    s = np.array([t.start for t in tubes], dtype=float)
+    e = np.array([t.end for t in tubes], dtype=float)
+    half_width = np.array([t.half_width for t in tubes], dtype=float)
+    d = e - s
+    d = d / np.hypot(d[:, 0], d[:, 1])[:, None]
+    w = half_width[:, None] * np.stack([-d[:, 1], d[:, 0]], axis=1)
+    corners = np.stack([s - w, e - w, e + w, s + w], axis=1)
+    return np.asarray(shapely.polygons(corners))

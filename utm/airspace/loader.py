@@ -20,6 +20,7 @@ from utm.airspace.checks import crossing_pairs
 from utm.airspace.geo import GeoOrigin
 from utm.airspace.model import Airspace, Node, Tube
 from utm.errors import AirspaceError
+from utm.gcpause import gc_paused
 from utm.yamlsource import Document, Fields, Item, did_you_mean
 
 TOP_KEYS = ("name", "description", "origin", "defaults", "nodes", "tubes")
@@ -51,12 +52,14 @@ def load_airspace(path: str | Path) -> Airspace:
     AirspaceError
         With every problem of the file, each naming file, place and line.
     """
-    return _build(yamlsource.read(path), Path(path).stem)
+    with gc_paused():  # a city: 10^7 objects, no garbage cycles to look for
+        return _build(yamlsource.read(path), Path(path).stem)
 
 
 def parse_airspace(text: str | bytes, file: str = "<airspace>") -> Airspace:
     """Check and build an airspace from YAML ``text``; problems are reported under ``file``."""
-    return _build(yamlsource.parse(text, file), Path(file).stem)
+    with gc_paused():
+        return _build(yamlsource.parse(text, file), Path(file).stem)
 
 
 @dataclass
@@ -74,6 +77,19 @@ class _Airway:
 
 
 def _build(doc: Document, stem: str) -> Airspace:
+    name, nodes, tubes, airways, origin, description = _check(doc, stem)
+    # The YAML graph goes before the network graph is built: at city scale both would not fit
+    # in memory together (the document and its root item refer to each other).
+    doc.root = None
+    return Airspace(name, nodes, tubes, airways=airways, origin=origin, description=description)
+
+
+def _check(
+    doc: Document, stem: str
+) -> tuple[
+    str, dict[str, Node], dict[str, Tube], dict[str, tuple[str, ...]], GeoOrigin | None, str
+]:
+    """Everything the file says, checked; raises AirspaceError with every problem."""
     top = doc.mapping(required=("nodes", "tubes"), optional=TOP_KEYS)
     if top is None:
         doc.raise_if_problems(AirspaceError)
@@ -159,14 +175,7 @@ def _build(doc: Document, stem: str) -> Airspace:
             item.problem(f"node {node_id!r} is not used by any tube")
 
     doc.raise_if_problems(AirspaceError)
-    return Airspace(
-        name or stem,
-        nodes,
-        tubes,
-        airways=parts_of,
-        origin=origin,
-        description=description or "",
-    )
+    return name or stem, nodes, tubes, parts_of, origin, description or ""
 
 
 def _entries(top: Fields, key: str, what: str) -> list[Item]:

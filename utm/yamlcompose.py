@@ -1,0 +1,144 @@
+"""Composing YAML on libyaml's parser where PyYAML has it: the same node graph, much faster.
+
+PyYAML's pure-Python scanner and parser take most of the time of reading a city-sized file
+(a 250,000-tube airspace: minutes), and its node graph most of the memory. Here libyaml
+(``yaml.CSafeLoader``) parses, and a small iterative composer builds the same graph with the
+same resolver (same tags, values, styles and start lines/columns), keeping of each mark only
+the line and column utm reads. Whenever the text is not one plain document that composes
+cleanly within the caller's nesting limit, the pure-Python loader composes it instead, so that
+every problem is worded exactly as before.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import yaml
+from yaml.events import (
+    AliasEvent,
+    MappingStartEvent,
+    ScalarEvent,
+    SequenceStartEvent,
+    StreamEndEvent,
+)
+
+_CLoader: Any = getattr(yaml, "CSafeLoader", None)
+
+
+class Mark:
+    """Where a value starts (0-based, as PyYAML's marks); the rest of PyYAML's mark unused."""
+
+    __slots__ = ("column", "line")
+
+    def __init__(self, line: int, column: int) -> None:
+        self.line = line
+        self.column = column
+
+
+class _RefusedError(Exception):
+    """The fast path does not take this text; the pure-Python loader will say why."""
+
+
+def compose(text: str, loader: type[yaml.SafeLoader], max_depth: int) -> yaml.Node | None:
+    """The node graph of ``text``, as ``yaml.compose(text, Loader=loader)`` gives it.
+
+    Parameters
+    ----------
+    text : str
+    loader : type
+        The pure-Python loader that words every problem (it raises as ``yaml.compose`` does).
+    max_depth : int
+        Levels of nesting (the root is level 1) beyond which ``loader`` must say so.
+    """
+    if _CLoader is not None:
+        try:
+            return _compose_fast(text, max_depth)
+        except (_RefusedError, yaml.YAMLError):
+            pass
+    return yaml.compose(text, Loader=loader)
+
+
+def _compose_fast(text: str, max_depth: int) -> yaml.Node | None:
+    parser = _CLoader(text)
+    try:
+        parser.get_event()  # stream start
+        if parser.check_event(StreamEndEvent):
+            return None
+        parser.get_event()  # document start
+        root = _compose_document(parser, max_depth)
+        parser.get_event()  # document end
+        if not parser.check_event(StreamEndEvent):
+            raise _RefusedError("more than one document")
+        return root
+    finally:
+        parser.dispose()
+
+
+def _compose_document(parser: Any, max_depth: int) -> yaml.Node:
+    """Iteratively, as PyYAML's Composer does recursively (anchors registered on entry)."""
+    anchors: dict[str, yaml.Node] = {}
+    # (value, implicit) -> (value, tag): keys and repeated values are resolved once and kept
+    # as one string object (a city repeats "x", "y", "id"... millions of times).
+    scalars: dict[tuple[str, Any], tuple[str, str]] = {}
+    # Open collections, each with the mapping key waiting for its value (None: none waits).
+    open_nodes: list[list[Any]] = []
+    root: yaml.Node | None = None
+    while True:
+        event = parser.get_event()
+        if not isinstance(event, AliasEvent | ScalarEvent | SequenceStartEvent | MappingStartEvent):
+            open_nodes.pop()  # a collection ends
+            if not open_nodes:
+                break
+            continue
+        if len(open_nodes) + 1 > max_depth:
+            raise _RefusedError("too deep")
+        node: yaml.Node
+        if isinstance(event, AliasEvent):
+            if event.anchor not in anchors:
+                raise _RefusedError("undefined alias")
+            node = anchors[event.anchor]
+        else:
+            if event.anchor is not None and event.anchor in anchors:
+                raise _RefusedError("duplicate anchor")
+            start: Any = event.start_mark
+            mark: Any = Mark(start.line, start.column)
+            node = _new_node(parser, event, mark, scalars)
+            if event.anchor is not None:
+                anchors[event.anchor] = node
+        if open_nodes:
+            top = open_nodes[-1]
+            if isinstance(top[0], yaml.SequenceNode):
+                top[0].value.append(node)
+            elif top[1] is None:
+                top[1] = node
+            else:
+                top[0].value.append((top[1], node))
+                top[1] = None
+        else:
+            root = node
+        if isinstance(event, SequenceStartEvent | MappingStartEvent):
+            open_nodes.append([node, None])
+        elif not open_nodes:
+            break  # the document is one scalar (or alias)
+    assert root is not None
+    return root
+
+
+def _new_node(
+    parser: Any, event: Any, mark: Any, scalars: dict[tuple[str, Any], tuple[str, str]]
+) -> yaml.Node:
+    tag = event.tag
+    if isinstance(event, ScalarEvent):
+        value = event.value
+        if tag is None or tag == "!":
+            key = (value, event.implicit)
+            known = scalars.get(key)
+            if known is None:
+                known = scalars[key] = (value, parser.resolve(yaml.ScalarNode, *key))
+            value, tag = known
+        # libyaml says '' where PyYAML says None for a plain scalar.
+        return yaml.ScalarNode(tag, value, mark, None, style=event.style or None)
+    kind = yaml.SequenceNode if isinstance(event, SequenceStartEvent) else yaml.MappingNode
+    if tag is None or tag == "!":
+        tag = parser.resolve(kind, None, event.implicit)
+    return kind(tag, [], mark, None, flow_style=event.flow_style)
