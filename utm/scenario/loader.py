@@ -79,7 +79,7 @@ def load_scenario(path: str | Path, *, seed: int | None = None) -> Scenario:
 class _FirstTubes:
     """The first tube of a UAV entry's route, as a function of where the UAV starts."""
 
-    tubes: Callable[[NDArray[np.float64]], list[Tube]]
+    tubes: Callable[[NDArray[np.float64]], Tube | list[Tube]]
     fixed: Tube | None  # the same for every start (a route that is not a loop)
 
 
@@ -411,7 +411,7 @@ class _Reader:
         if not route:
             return None
         first = airspace.tube(route[0])
-        return _FirstTubes(lambda pts: [first] * len(pts), first)
+        return _FirstTubes(lambda pts: first, first)
 
     def _per_uav(
         self, m: Fields, key: str, count: int, default: float | None, *, positive: bool

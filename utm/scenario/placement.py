@@ -148,6 +148,7 @@ def draw_starts(
     out: list[NDArray[np.float64]] = []
     s = region.min_spacing
     batch = max(64, 4 * count)
+    occupied = _Occupancy(box, s, placed)
     for _ in range(MAX_ROUNDS):
         pts = np.column_stack(
             [rng.uniform(box[0], box[2], batch), rng.uniform(box[1], box[3], batch)]
@@ -159,20 +160,109 @@ def draw_starts(
             in_band = shapely.intersects_xy(shapes.inside, pts[:, 0], pts[:, 1])
             gap = shapely.distance(shapely.points(pts), shapes.edges)
             ok &= ~in_band | (gap >= region.edge_clearance)
-        if reject is not None and ok.any():
-            ok[ok] &= ~reject(pts[ok])
         cand = pts[ok]
-        if len(placed) and len(cand):
-            # Nearest start kept so far; inf when none is within s.
-            d, _ = cKDTree(placed).query(cand, distance_upper_bound=s)
-            cand = cand[d >= s]
+        if len(cand):
+            cand = cand[occupied.free(cand)]
+        if reject is not None and len(cand):
+            cand = cand[~reject(cand)]
         kept = _thin(cand, s, count - len(out))
         out.extend(kept)
         if len(out) == count:
             return np.asarray(out)
         if len(kept):
-            placed = np.vstack([placed, kept])
+            occupied.add(kept)
     return None
+
+
+_OFFSETS = sorted(
+    ((dx, dy) for dx in range(-2, 3) for dy in range(-2, 3)), key=lambda d: d[0] ** 2 + d[1] ** 2
+)
+
+
+class _Occupancy:
+    """The starts kept so far, answering "is a candidate s from all of them?" in bulk.
+
+    A grid of cells of side s / sqrt(2) over the box (grown by s) holds one start per cell
+    (two starts s apart never share one), so a candidate need only look at the 5 x 5 cells
+    around its own: one vector gather per offset. Starts that share a cell (given by hand,
+    closer than s) go to a small k-d tree instead, and so does everything if the box is too
+    large for a grid.
+    """
+
+    MAX_CELLS = 20_000_000
+
+    def __init__(
+        self, box: tuple[float, float, float, float], s: float, placed: NDArray[np.float64]
+    ) -> None:
+        self.s = s
+        self.cell = s / math.sqrt(2.0)
+        self.x0, self.y0 = box[0] - s, box[1] - s
+        nx = math.ceil((box[2] - box[0] + 2 * s) / self.cell) + 1
+        ny = math.ceil((box[3] - box[1] + 2 * s) / self.cell) + 1
+        self.points = np.zeros((0, 2))
+        self.extra = np.zeros((0, 2))
+        self.tree: cKDTree | None = None
+        self.grid: NDArray[np.intp] | None = None
+        if nx * ny <= self.MAX_CELLS:
+            self.grid = np.full((nx + 4, ny + 4), -1, dtype=np.intp)  # 2-cell margin
+        self.add(np.asarray(placed, dtype=float).reshape(-1, 2))
+
+    def _cells(self, pts: NDArray[np.float64]) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
+        ix = np.floor((pts[:, 0] - self.x0) / self.cell).astype(np.intp) + 2
+        iy = np.floor((pts[:, 1] - self.y0) / self.cell).astype(np.intp) + 2
+        return ix, iy
+
+    def add(self, pts: NDArray[np.float64]) -> None:
+        """Keep these starts too."""
+        if not len(pts):
+            return
+        if self.grid is None:
+            self.extra = np.vstack([self.extra, pts])
+            self.tree = cKDTree(self.extra)
+            return
+        n = len(self.points)
+        self.points = np.vstack([self.points, pts])
+        ix, iy = self._cells(pts)
+        w, h = self.grid.shape
+        # Starts outside the grown box are farther than s from any candidate: not needed.
+        inside = np.flatnonzero((ix >= 2) & (ix < w - 2) & (iy >= 2) & (iy < h - 2))
+        flat = ix[inside] * h + iy[inside]
+        _, first = np.unique(flat, return_index=True)
+        lone = np.zeros(len(inside), dtype=bool)
+        lone[first] = True
+        lone &= self.grid[ix[inside], iy[inside]] < 0
+        rows = inside[lone]
+        self.grid[ix[rows], iy[rows]] = n + rows
+        shared = inside[~lone]
+        if len(shared):
+            self.extra = np.vstack([self.extra, pts[shared]])
+            self.tree = cKDTree(self.extra)
+
+    def free(self, pts: NDArray[np.float64]) -> NDArray[np.bool_]:
+        """Whether each point is at least s from every start kept so far."""
+        ok = np.ones(len(pts), dtype=bool)
+        if self.tree is not None:
+            d, _ = self.tree.query(pts, distance_upper_bound=self.s)
+            ok &= d >= self.s
+        if self.grid is None or not len(self.points):
+            return ok
+        ix, iy = self._cells(pts)
+        s2 = self.s * self.s
+        alive = np.flatnonzero(ok)
+        # Nearest cells first (a start in the candidate's own cell is always too close), and
+        # only the candidates still free are looked at further: in a crowded region most are
+        # settled in the first few cells.
+        for dx, dy in _OFFSETS:
+            if not len(alive):
+                break
+            j = self.grid[ix[alive] + dx, iy[alive] + dy]
+            near = np.flatnonzero(j >= 0)
+            gap2 = np.sum((self.points[j[near]] - pts[alive[near]]) ** 2, axis=1)
+            hit = near[gap2 < s2]
+            if len(hit):
+                ok[alive[hit]] = False
+                alive = np.delete(alive, hit)
+        return ok
 
 
 def _thin(cand: NDArray[np.float64], s: float, limit: int) -> NDArray[np.float64]:
@@ -233,11 +323,13 @@ def arrives_at_start(
     eps_0 : float
         The arrival tolerance (``ControlParams.eps_0``), m.
     """
-    tubes = [tube] * len(points) if isinstance(tube, Tube) else tube
-    p1 = np.array([t.start for t in tubes], dtype=float).reshape(-1, 2)
-    p2 = np.array([t.end for t in tubes], dtype=float).reshape(-1, 2)
-    r_t = np.array([t.half_width for t in tubes], dtype=float)
-    return arrived(np.asarray(points, dtype=float).reshape(-1, 2), p1, p2, r_t, eps_0)
+    pts = np.asarray(points, dtype=float).reshape(-1, 2)
+    if isinstance(tube, Tube):  # one tube for all: broadcast, no per-point lists
+        return arrived(pts, tube.start, tube.end, tube.half_width, eps_0)
+    p1 = np.array([t.start for t in tube], dtype=float).reshape(-1, 2)
+    p2 = np.array([t.end for t in tube], dtype=float).reshape(-1, 2)
+    r_t = np.array([t.half_width for t in tube], dtype=float)
+    return arrived(pts, p1, p2, r_t, eps_0)
 
 
 def loop_first(
