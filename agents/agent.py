@@ -40,6 +40,7 @@ from utm.control import Area, ControlParams, arrived, fleet_commands
 from utm.errors import FleetError, UTMError
 from utm.fleet import protocol as proto
 from utm.fleet.neighbours import DEFAULT_TIMEOUT_PERIODS, Inbox, NeighbourTable
+from utm.fleet.plausibility import Bounds, Rejections, check_state
 from utm.fleet.zenoh_config import DEFAULT_ENDPOINT, DEFAULT_LEASE, Security, session_config
 from utm.sim.departures import clear_to_enter
 
@@ -114,6 +115,15 @@ class AgentConfig:
         Zenoh link lease, wall s: the manager declares a hung agent gone after it.
     security : Security or None
         The agent's certificate and the fleet's ACL (mutual TLS); None: plain TCP on loopback.
+    airspace : tuple of TubeSpec or None
+        Every tube of the airspace, if known (from the scenario): received states must lie
+        in its bounds (utm.fleet.plausibility). None: the bounds of the route.
+    starts : tuple of (float, float)
+        The fleet's start positions (they may lie outside every tube), for those bounds.
+    fleet_v_max : float or None
+        The fleet's largest v_m: faster states are refused. None: this UAV's own v_max.
+    fleet_size : int or None
+        Most neighbours the table holds (the fleet's size); None: 1024.
     """
 
     uav: str
@@ -140,6 +150,10 @@ class AgentConfig:
     time_limit: float = math.inf
     lease: float = DEFAULT_LEASE
     security: Security | None = None
+    airspace: tuple[proto.TubeSpec, ...] | None = None
+    starts: tuple[tuple[float, float], ...] = ()
+    fleet_v_max: float | None = None
+    fleet_size: int | None = None
 
     @property
     def period(self) -> float:
@@ -166,7 +180,9 @@ class LoopStats:
     latency: list[float] = field(default_factory=list)
     max_neighbours: int = 0
 
-    def summary(self, inbox: Inbox, table: NeighbourTable) -> dict[str, Any]:
+    def summary(
+        self, inbox: Inbox, table: NeighbourTable, rejections: Rejections | None = None
+    ) -> dict[str, Any]:
         """The statistics as a JSON-ready dict (the ``info`` of a completed/stopped event)."""
 
         def ms(values: list[float], q: float) -> float | None:
@@ -192,6 +208,8 @@ class LoopStats:
             "states_duplicate": table.duplicates,
             "neighbours_expired": table.expired,
             "max_neighbours": self.max_neighbours,
+            "neighbours_refused": table.refused,
+            "states_rejected": rejections.summary() if rejections is not None else {},
         }
 
 
@@ -221,7 +239,11 @@ class Agent:
         self.vehicle_factory = vehicle_factory
         seed = (config.seed * 1_000_003 + zlib.crc32(config.uav.encode())) % 2**32
         self.inbox = Inbox(config.drop_rate, config.delay, seed)
-        self.table = NeighbourTable(config.neighbour_timeout)
+        self.table = NeighbourTable(config.neighbour_timeout, config.fleet_size or 1024)
+        self.rejections = Rejections()
+        self.bounds: Bounds | None = None
+        self._rejected: list[dict[str, Any]] = []  # from Zenoh threads, published by the loop
+        self._rejected_lock = threading.Lock()
         self.stats = LoopStats()
         self.route: tuple[proto.TubeSpec, ...] = ()
         self.leg = -1
@@ -297,6 +319,7 @@ class Agent:
             self.now(),
             info={"route": [t.id for t in self.route], "departure": cfg.departure},
         )
+        self.bounds = self._bounds()
         self._subscribe_around(np.asarray(cfg.start, dtype=float))
         try:
             outcome = self._loop()
@@ -307,7 +330,7 @@ class Agent:
         t = self.now()
         if self.vehicle is not None and outcome != "completed":
             self.vehicle.land(t)
-        info = self.stats.summary(self.inbox, self.table)
+        info = self.stats.summary(self.inbox, self.table, self.rejections)
         if outcome == "completed":
             self._flush(FLUSH_TIMEOUT)
             return 0
@@ -402,7 +425,7 @@ class Agent:
             self.leg = len(self.route) - 1
             if self.vehicle is not None:
                 self.vehicle.land(t)
-            info = self.stats.summary(self.inbox, self.table)
+            info = self.stats.summary(self.inbox, self.table, self.rejections)
             self._event("completed", t, p=p, info=info)
             return True
         self._event("leg", t, p=p)
@@ -473,18 +496,55 @@ class Agent:
     def _on_state(self, sample: zenoh.Sample) -> None:
         """Zenoh callback thread: decode, then hand over through the inbox."""
         wall = time.time()
+        t_now = (wall - self.cfg.epoch) * self.cfg.speedup
+        key = str(sample.key_expr)
         try:
             state = proto.State.decode(sample.payload.to_bytes())
-            proto.check_sender(state.uav, str(sample.key_expr))
+            proto.check_sender(state.uav, key)
         except FleetError:
             self.inbox.malformed()
+            self._reject(proto.uav_of_key(key), "malformed", None)
             return
-        self.stats.latency.append(wall - state.wall)
-        self.inbox.put(state, (wall - self.cfg.epoch) * self.cfg.speedup, wall)
+        reason = None if self.bounds is None else check_state(state, t_now, self.bounds)
+        if reason is not None:
+            self._reject(state.uav, reason, state.t)
+            return
+        if len(self.stats.latency) < 1_000_000:  # bounded: a flood must not eat the memory
+            self.stats.latency.append(wall - state.wall)
+        self.inbox.put(state, t_now, wall)
 
     def _ingest(self, t: float) -> None:
         for state, _ in self.inbox.take(t):
             self.table.offer(state, t)
+        with self._rejected_lock:
+            rejected, self._rejected = self._rejected, []
+        for info in rejected:  # logged as events (thinned out: plausibility.Rejections)
+            self._event("rejected", t, info=info)
+
+    def _bounds(self) -> Bounds:
+        """Where received states may lie: the known airspace (or route) and the fleet's
+        starts, plus a margin of the detection radius (at least 2 (r_a + r_s)): a neighbour
+        that matters to this UAV, which flies inside these bounds, is never refused."""
+        cfg = self.cfg
+        margin = 2.0 * (cfg.params.r_a + cfg.params.r_s)
+        if math.isfinite(cfg.r_d):
+            margin = max(margin, cfg.r_d)
+        return Bounds.of_tubes(
+            cfg.airspace or self.route,
+            [cfg.start, *cfg.starts],
+            margin=margin,
+            v_max=max(cfg.fleet_v_max or cfg.v_max, cfg.v_max),
+            timeout=cfg.neighbour_timeout,
+            period=cfg.period,
+        )
+
+    def _reject(self, sender: str, reason: str, t: float | None) -> None:
+        n = self.rejections.add(sender, reason)
+        if n is not None:
+            info = {"reason": reason, "sender": sender[: proto.MAX_NAME], "count": n, "t_msg": t}
+            with self._rejected_lock:
+                if len(self._rejected) < 100:  # bounded even if the loop is stalled
+                    self._rejected.append(info)
 
     def _subscribe_around(self, p: Vec) -> None:
         """Subscribe to the cells within r_d of ``p`` (new ones first), drop the others."""
@@ -794,6 +854,10 @@ def _from_scenario(args: argparse.Namespace, epoch: float, connect: tuple[str, .
         epoch=epoch,
         rate_hz=1.0 / scenario.period,
         time_limit=scenario.time_limit,
+        airspace=tuple(proto.TubeSpec.from_tube(t) for t in scenario.airspace.tubes.values()),
+        starts=tuple(u.start for u in scenario.uavs),
+        fleet_v_max=max(u.v_max for u in scenario.uavs),
+        fleet_size=scenario.n_uav,
     )
 
 
@@ -845,13 +909,14 @@ def _from_explicit(args: argparse.Namespace, epoch: float, connect: tuple[str, .
         route=route,
         departure=args.departure,
         epoch=epoch,
+        fleet_v_max=args.scale_v_max,
     )
 
 
 def _hard_exit(uav: str, running: dict[str, Agent], print_stats: bool) -> None:
     agent = running.get("agent")
     if print_stats and agent is not None:
-        summary = agent.stats.summary(agent.inbox, agent.table)
+        summary = agent.stats.summary(agent.inbox, agent.table, agent.rejections)
         print(json.dumps({"uav": uav, **summary, "hard_exit": True}), flush=True)
     print(
         f"agent {uav}: did not stop within {EXIT_DEADLINE} s of the signal; exiting",
@@ -919,7 +984,14 @@ def main(argv: Sequence[str] | None = None) -> int:
         for sig, handler in previous.items():
             signal.signal(sig, handler)
     if args.print_stats:
-        print(json.dumps({"uav": config.uav, **agent.stats.summary(agent.inbox, agent.table)}))
+        print(
+            json.dumps(
+                {
+                    "uav": config.uav,
+                    **agent.stats.summary(agent.inbox, agent.table, agent.rejections),
+                }
+            )
+        )
     return code
 
 

@@ -23,7 +23,7 @@ def _run(
             scenario=scenario,
             out=tmp_path / "out",
             speedup=speedup,
-            listen=f"tcp/127.0.0.1:{free_port()}",
+            listen=f"tls/127.0.0.1:{free_port()}",
             figures=False,
             **options,  # type: ignore[arg-type]
         )

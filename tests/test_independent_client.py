@@ -13,6 +13,7 @@ import threading
 import time
 from pathlib import Path
 
+import pytest
 import zenoh
 
 from tests.fleet_support import free_port, wait_no_descendants, write_scenario
@@ -25,7 +26,7 @@ def test_a_plain_zenoh_client_decodes_live_states(tmp_path: Path) -> None:
     port = free_port()
     run = subprocess.Popen(
         [UTM, "run", str(scenario), "--out", str(tmp_path / "out"), "--speedup", "4",
-         "--listen", f"tcp/127.0.0.1:{port}", "--no-figures"],
+         "--listen", f"tls/127.0.0.1:{port}", "--no-figures"],
         stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
     )  # fmt: skip
     states: list[tuple[str, dict]] = []
@@ -40,12 +41,24 @@ def test_a_plain_zenoh_client_decodes_live_states(tmp_path: Path) -> None:
         with lock:
             statuses.append(json.loads(sample.payload.to_bytes()))
 
-    endpoint = f"tcp/127.0.0.1:{port}"
-    conf = zenoh.Config.from_json5(
-        '{mode: "client", connect: {endpoints: ["' + endpoint + '"]},'
-        " scouting: {multicast: {enabled: false}, delay: 0}}"
-    )
     try:
+        # The observer's certificate that utm run writes beside its report (docs/protocol.md).
+        run_dir = tmp_path / "out"
+        deadline = time.monotonic() + 30
+        while not (run_dir / "credentials" / "observer.key").exists():
+            assert run.poll() is None and time.monotonic() < deadline, "no credentials written"
+            time.sleep(0.1)
+        conf = zenoh.Config.from_json5(
+            json.dumps(
+                {"mode": "client", "connect": {"endpoints": [f"tls/127.0.0.1:{port}"]},
+                 "scouting": {"multicast": {"enabled": False}, "delay": 0},
+                 "transport": {"link": {"tls": {
+                     "root_ca_certificate": f"{run_dir}/credentials/ca.pem",
+                     "connect_certificate": f"{run_dir}/credentials/observer.pem",
+                     "connect_private_key": f"{run_dir}/credentials/observer.key",
+                     "enable_mtls": True}}}}
+            )
+        )  # fmt: skip
         session = None
         deadline = time.monotonic() + 30
         while session is None:  # the manager's router may not be listening yet
@@ -56,6 +69,21 @@ def test_a_plain_zenoh_client_decodes_live_states(tmp_path: Path) -> None:
                 assert time.monotonic() < deadline, "could not reach the manager's router"
                 time.sleep(0.2)
         with session:
+            # Without the observer's certificate nothing of the fleet is reachable.
+            for endpoint, tls in (
+                (f"tcp/127.0.0.1:{port}", {}),
+                (f"tls/127.0.0.1:{port}", {"root_ca_certificate": f"{run_dir}/credentials/ca.pem"}),
+            ):
+                rogue = json.dumps(
+                    {
+                        "mode": "client",
+                        "connect": {"endpoints": [endpoint]},
+                        "scouting": {"multicast": {"enabled": False}, "delay": 0},
+                        "transport": {"link": {"tls": tls}},
+                    }
+                )
+                with pytest.raises(zenoh.ZError):
+                    zenoh.open(zenoh.Config.from_json5(rogue))
             session.declare_subscriber("utm/utm/state/**", on_state)
             session.declare_subscriber("utm/utm/status", on_status)
             deadline = time.monotonic() + 60
@@ -75,7 +103,8 @@ def test_a_plain_zenoh_client_decodes_live_states(tmp_path: Path) -> None:
     assert seen == {"uav1", "uav2"}
     # The key names the cell of the position (docs/protocol.md, "Cells").
     parts = key.split("/")
-    assert parts[:3] == ["utm", "utm", "state"] and len(parts) == 5
+    assert parts[:3] == ["utm", "utm", "state"] and len(parts) == 6
+    assert parts[5] == body["uav"]  # the key names its sender (docs/protocol.md, "Security")
     cx, cy = int(parts[3]), int(parts[4])
     side = 3.0  # the scenario's r_d, the default cell side
     assert (cx, cy) == (int(body["p"][0] // side), int(body["p"][1] // side))

@@ -14,11 +14,19 @@ import pytest
 import zenoh
 
 from tests.fleet_support import free_port, wait_no_descendants, write_scenario
+from utm.errors import FleetError
 from utm.fleet import protocol, recorder
 from utm.fleet.protocol import Event, RouteReply, RouteRequest, State, Status
-from utm.fleet.zenoh_config import session_config
+from utm.fleet.zenoh_config import Security, session_config
 
 FLEET = "t"
+EPOCH = time.time()
+"""Scenario t = 0 of the managers started here: the messages below carry real time stamps,
+since the manager refuses states and events from the future (utm.fleet.plausibility)."""
+
+
+def _now() -> float:
+    return time.time() - EPOCH
 
 
 def _start_manager(scenario: Path, log: Path, port: int, ready: Path) -> subprocess.Popen[str]:
@@ -37,6 +45,8 @@ def _start_manager(scenario: Path, log: Path, port: int, ready: Path) -> subproc
             FLEET,
             "--speedup",
             "1",
+            "--epoch",
+            repr(EPOCH),
             "--ready-file",
             str(ready),
         ],
@@ -76,12 +86,12 @@ def manager(tmp_path: Path) -> Iterator[tuple[subprocess.Popen[str], int, Path]]
     assert wait_no_descendants() == []
 
 
-def _state(uav: str, seq: int, t: float, x: float, y: float, leg: int = 0) -> bytes:
+def _state(uav: str, seq: int, x: float, y: float, leg: int = 0) -> bytes:
     tube = ("ab", "bc")[leg]
     state = State(
         uav=uav,
         seq=seq,
-        t=t,
+        t=_now(),
         wall=time.time(),
         p=(x, y),
         v=(1.0, 0.0),
@@ -96,9 +106,9 @@ def _state(uav: str, seq: int, t: float, x: float, y: float, leg: int = 0) -> by
     return protocol.encode(state)
 
 
-def _event(uav: str, kind: str, t: float, leg: int, info: dict | None = None) -> bytes:
+def _event(uav: str, kind: str, leg: int, info: dict | None = None) -> bytes:
     tube = None if leg < 0 else ("ab", "bc")[leg]
-    event = Event(uav, kind, t, time.time(), leg, tube, (0.0, 0.0), info or {})
+    event = Event(uav, kind, _now(), time.time(), leg, tube, (0.0, 0.0), info or {})
     return protocol.encode(event)
 
 
@@ -148,24 +158,24 @@ def test_manager_serves_routes_monitors_and_logs(
         time.sleep(0.3)
         s.put(
             protocol.event_key(FLEET, "uav1"),
-            _event("uav1", "ready", 0.0, -1, {"route": ["ab", "bc"]}),
+            _event("uav1", "ready", -1, {"route": ["ab", "bc"]}),
             congestion_control=block,
         )
         s.put(
             protocol.event_key(FLEET, "uav1"),
-            _event("uav1", "departed", 0.0, 0),
+            _event("uav1", "departed", 0),
             congestion_control=block,
         )
         # uav1 enters the band (conforming), leaves it (nonconforming), and meets uav2.
         for i, (x, y) in enumerate([(1.0, 0.0), (2.0, 0.0), (3.0, 1.45), (4.0, 0.0)]):
             s.put(
-                protocol.state_key(FLEET, (0, 0)),
-                _state("uav1", i, 0.1 * i, x, y),
+                protocol.state_key(FLEET, (0, 0), "uav1"),
+                _state("uav1", i, x, y),
                 congestion_control=block,
             )
             other.put(
-                protocol.state_key(FLEET, (0, 0)),
-                _state("uav2", i, 0.1 * i, x + 0.3, 0.0),
+                protocol.state_key(FLEET, (0, 0), "uav2"),
+                _state("uav2", i, x + 0.3, 0.0),
                 congestion_control=block,
             )
             time.sleep(0.15)
@@ -176,7 +186,7 @@ def test_manager_serves_routes_monitors_and_logs(
         time.sleep(0.5)
         s.put(
             protocol.event_key(FLEET, "uav1"),
-            _event("uav1", "completed", 5.0, 1),
+            _event("uav1", "completed", 1),
             congestion_control=block,
         )
         time.sleep(0.2)
@@ -244,16 +254,21 @@ def test_utm_serve_stops_cleanly_on_sigterm(tmp_path: Path) -> None:
     port = free_port()
     log = tmp_path / "serve.sqlite"
     utm = str(Path(sys.executable).with_name("utm"))
-    args = [utm, "serve", str(scenario), "--log", str(log), "--listen", f"tcp/127.0.0.1:{port}"]
+    args = [utm, "serve", str(scenario), "--log", str(log), "--listen", f"tls/127.0.0.1:{port}"]
     for _ in range(2):  # twice on the same log: a clean stop leaves no outage behind
         proc = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         try:
             deadline = time.monotonic() + 20
             while True:
                 try:
-                    with zenoh.open(session_config("client", connect=[f"tcp/127.0.0.1:{port}"])):
+                    # serve created the fleet's credentials beside the log; watch as observer
+                    observer = Security.load(tmp_path / "credentials", "observer")
+                    conf = session_config(
+                        "client", connect=[f"tls/127.0.0.1:{port}"], security=observer
+                    )
+                    with zenoh.open(conf):
                         break
-                except zenoh.ZError:
+                except (zenoh.ZError, FleetError):  # not listening, or no credentials yet
                     assert proc.poll() is None, proc.stderr.read() if proc.stderr else ""
                     assert time.monotonic() < deadline
                     time.sleep(0.1)
@@ -265,3 +280,54 @@ def test_utm_serve_stops_cleanly_on_sigterm(tmp_path: Path) -> None:
     db.close()
     assert kinds == ["manager_start", "manager_stop"] * 2
     assert wait_no_descendants() == []
+
+
+def test_hostile_messages_are_rejected_logged_and_survived(
+    manager: tuple[subprocess.Popen[str], int, Path],
+) -> None:
+    """Issue 12's crashes: none of these may end the manager or its log writer."""
+    proc, port, log = manager
+    endpoint = f"tcp/127.0.0.1:{port}"
+    good = json.loads(_state("uav1", 0, 1.0, 0.0))
+    key = protocol.state_key(FLEET, (0, 0), "uav1")
+    hostile = {
+        "future": json.dumps(good | {"t": _now() + 1e6}),
+        "huge xi": json.dumps(good | {"xi": [1e308, 0.0], "p": [1e308, 0.0]}),
+        "seq 2**63": json.dumps(good | {"seq": 2**63}),
+        "10**400": json.dumps(good | {"t": 10**400}),
+        "nested": "[" * 20_000 + "]" * 20_000,
+        "1 MB name": json.dumps(good | {"uav": "u" * 1_000_000}),
+        "forged sender": json.dumps(good | {"uav": "uav2"}),
+        "too fast": json.dumps(good | {"v": [50.0, 0.0], "xi": [11.0, 0.0]}),
+    }
+    block = zenoh.CongestionControl.BLOCK
+    with zenoh.open(session_config("peer", connect=[endpoint], listen=["tcp/127.0.0.1:0"])) as s:
+        time.sleep(0.5)  # routes to the manager's subscribers
+        for payload in hostile.values():
+            s.put(key, payload, congestion_control=block)
+        s.put(protocol.event_key(FLEET, "uav1"), "[" * 20_000, congestion_control=block)
+        s.put(
+            protocol.event_key(FLEET, "uav1"),
+            json.dumps(json.loads(_event("uav1", "completed", 1)) | {"t": _now() + 1e6}),
+            congestion_control=block,
+        )
+        time.sleep(0.5)
+        assert proc.poll() is None, "the manager died"
+        s.put(key, _state("uav1", 1, 1.5, 0.0), congestion_control=block)
+        time.sleep(0.8)
+    assert _stop(proc) == 0
+    db = recorder.connect(log, readonly=True)
+    states = list(recorder.iter_states(db))
+    events = recorder.read_events(db)
+    meta = recorder.read_meta(db)
+    db.close()
+    assert [(s.uav, s.seq) for s in states] == [("uav1", 1)]  # the writer lived on
+    rejected = [e.detail["reason"] for e in events if e.kind == "message_rejected" and e.detail]
+    assert len(rejected) == len(hostile) + 2
+    assert "time stamp in the future" in rejected
+    assert "position outside the airspace" in rejected
+    assert "speed above the fleet's v_max" in rejected
+    assert any("nested too deeply" in r for r in rejected)
+    assert not any(e.kind == "completed" for e in events)
+    assert meta["manager_received"]["callback_errors"] == 0
+    assert sum(meta["manager_rejected"].values()) == len(hostile) + 2

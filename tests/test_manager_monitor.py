@@ -127,7 +127,7 @@ def test_fault_syntax() -> None:
 
 
 def test_endpoint_check() -> None:
-    with pytest.raises(FleetError, match="unsupported endpoint"):
+    with pytest.raises(FleetError, match="malformed Zenoh endpoint"):
         check_endpoint_free("udp/127.0.0.1:7447")
     import socket
 

@@ -111,15 +111,34 @@ def test_unknown_fields_are_ignored() -> None:
     ("change", "message"),
     [
         ({"xi": [1.0]}, "'xi' must be a pair of finite numbers"),
-        ({"t": "now"}, "'t' must be a number"),
+        ({"t": "now"}, "'t' must be a finite number"),
         ({"seq": 1.5}, "'seq' must be an integer"),
         ({"uav": None}, "'uav' must be a string"),
-        ({"l": True}, "'l' must be a number"),
+        ({"l": True}, "'l' must be a finite number"),
+        # Values no float or SQLite integer holds are malformed, not exceptions.
+        ({"t": 10**400}, "'t' must be a finite number"),
+        ({"xi": [10**400, 0]}, "'xi' must be a pair of finite numbers"),
+        ({"seq": 2**63}, "'seq' must be an integer within"),
+        ({"area": "x" * 5000}, "'area' must be a string of at most"),
     ],
 )
 def test_malformed_state_names_the_field(change: dict[str, object], message: str) -> None:
     with pytest.raises(FleetError, match=message):
         proto.State.decode(json.dumps(_state_dict() | change))
+
+
+def test_hostile_payloads_are_malformed_not_exceptions() -> None:
+    nested = "[" * 100_000 + "]" * 100_000
+    with pytest.raises(FleetError, match="bytes >"):
+        proto.State.decode(nested)
+    with pytest.raises(FleetError, match="nested too deeply"):
+        proto.Event.decode("[" * 30_000 + "]" * 30_000)
+    huge_name = json.dumps(_state_dict() | {"uav": "u" * 1_000_000})
+    with pytest.raises(FleetError, match="bytes >"):
+        proto.State.decode(huge_name)
+    with pytest.raises(FleetError) as caught:
+        proto.State.decode(json.dumps(_state_dict() | {"t": "x" * 3000}))
+    assert len(str(caught.value)) < 200  # a bad field is never echoed back whole
 
 
 @given(st.binary(max_size=64))
@@ -158,7 +177,12 @@ def test_unknown_event_kind() -> None:
 
 
 def test_keys() -> None:
-    assert proto.state_key("demo", (-3, 12)) == "utm/demo/state/-3/12"
+    assert proto.state_key("demo", (-3, 12), "uav1") == "utm/demo/state/-3/12/uav1"
+    assert proto.cell_key("demo", (-3, 12)) == "utm/demo/state/-3/12"
+    assert proto.uav_of_key("utm/demo/state/-3/12/uav1") == "uav1"
+    proto.check_sender("uav1", "utm/demo/event/uav1")
+    with pytest.raises(FleetError, match="claims to be from 'uav2'"):
+        proto.check_sender("uav2", "utm/demo/state/0/0/uav1")
     assert proto.alive_key("demo", "uav1") == "utm/demo/alive/uav1"
     assert proto.event_key("demo", "uav1") == "utm/demo/event/uav1"
     assert proto.route_key("demo") == "utm/demo/route"

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import signal
 import sqlite3
 import subprocess
@@ -132,3 +133,28 @@ def test_a_crash_loses_at_most_the_last_second_and_a_restart_marks_the_outage(
     # Appended, not replaced: the first session's states are still there.
     assert len(list(recorder.iter_states(reader))) > 50
     reader.close()
+
+
+def test_a_row_sqlite_cannot_store_is_dropped_and_the_writer_goes_on(tmp_path: Path) -> None:
+    path = tmp_path / "log.sqlite"
+    with Recorder(path, commit_interval=0.05) as rec:
+        good = _state("a", 1.0, time.time())
+        rec.state(good)
+        rec.state(dataclasses.replace(good, seq=2**63))  # no SQLite INTEGER holds it
+        nested: dict = {}
+        for _ in range(5000):  # too deep for json.dumps
+            nested = {"x": nested}
+        rec.event(EventRow(wall=time.time(), kind="agent_appeared", uav="a", detail=nested))
+        time.sleep(0.3)
+        later = _state("a", 2.0, time.time())
+        rec.state(later)  # committed by the same, still living, writer thread
+        deadline = time.monotonic() + 3
+        while True:
+            reader = recorder.connect(path, readonly=True)
+            rows = list(recorder.iter_states(reader))
+            reader.close()
+            if rows == [good, later] or time.monotonic() > deadline:
+                break
+            time.sleep(0.05)
+        assert rows == [good, later]
+        assert rec.dropped == 2

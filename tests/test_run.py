@@ -44,7 +44,7 @@ def test_run_completes_and_writes_the_simulators_keys(tmp_path: Path) -> None:
     out = tmp_path / "out"
     code, text = _run(
         ["run", str(scenario), "--out", str(out), "--speedup", "5",
-         "--listen", f"tcp/127.0.0.1:{free_port()}"]
+         "--listen", f"tls/127.0.0.1:{free_port()}"]
     )  # fmt: skip
     assert code == 0, text
     assert "3/3 completed" in text
@@ -98,10 +98,10 @@ def test_port_in_use_is_a_clear_error(tmp_path: Path) -> None:
         port = taken.getsockname()[1]
         code, text = _run(
             ["run", str(scenario), "--out", str(tmp_path / "o"),
-             "--listen", f"tcp/127.0.0.1:{port}"]
+             "--listen", f"tls/127.0.0.1:{port}"]
         )  # fmt: skip
     assert code == 1
-    assert f"cannot listen on tcp/127.0.0.1:{port}: port in use" in text
+    assert f"cannot listen on tls/127.0.0.1:{port}: port in use" in text
     assert descendants() == []
 
 
@@ -128,7 +128,7 @@ def test_interrupting_a_run_stops_every_process(tmp_path: Path, sig: signal.Sign
     out = tmp_path / "out"
     proc = subprocess.Popen(
         [UTM, "run", str(scenario), "--out", str(out),
-         "--speedup", "2", "--listen", f"tcp/127.0.0.1:{free_port()}"],
+         "--speedup", "2", "--listen", f"tls/127.0.0.1:{free_port()}"],
         stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
     )  # fmt: skip
     try:
@@ -181,7 +181,7 @@ def test_a_killed_runner_leaves_no_process_behind_for_long(tmp_path: Path) -> No
     scenario = write_scenario(tmp_path, uavs=(0, 1), time_limit=15)
     proc = subprocess.Popen(
         [UTM, "run", str(scenario), "--out", str(tmp_path / "out"), "--speedup", "5",
-         "--listen", f"tcp/127.0.0.1:{free_port()}"],
+         "--listen", f"tls/127.0.0.1:{free_port()}"],
         stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
     )  # fmt: skip
     log = tmp_path / "out" / "fleet.sqlite"

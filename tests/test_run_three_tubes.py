@@ -27,7 +27,7 @@ def test_three_tubes_under_run_ends_like_under_sim(root: Path, tmp_path: Path) -
         text.replace("laps: 2", "laps: 1").replace("../airspaces/", f"{root / 'airspaces'}/")
     )
     fleet = run_fleet(
-        RunOptions(path, tmp_path / "run", speedup=3.0, listen=f"tcp/127.0.0.1:{free_port()}",
+        RunOptions(path, tmp_path / "run", speedup=3.0, listen=f"tls/127.0.0.1:{free_port()}",
                    figures=False)
     ).metrics  # fmt: skip
     assert wait_no_descendants() == []

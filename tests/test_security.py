@@ -144,9 +144,9 @@ def open_rogue(config: zenoh.Config) -> zenoh.Session | None:
 
 def handshake(session: zenoh.Session, key: str, inbox: Inbox, tag: bytes) -> None:
     """Put ``tag`` on ``key`` until ``inbox`` has it: routes exist after that."""
-    assert wait_until(
-        lambda: session.put(key, tag) is None and tag in inbox.payloads(), 5.0
-    ), f"{tag!r} never arrived"
+    assert wait_until(lambda: session.put(key, tag) is None and tag in inbox.payloads(), 5.0), (
+        f"{tag!r} never arrived"
+    )
 
 
 # -- without credentials -------------------------------------------------------------------
@@ -263,8 +263,10 @@ def test_the_observer_watches_but_cannot_write(fleet: Fleet) -> None:
         observer.declare_subscriber(f"utm/{FLEET}/**", seen)
         uav1 = fleet.peers["uav1"]
         assert wait_until(
-            lambda: uav1.put(f"utm/{FLEET}/state/0/0/uav1", b"real") is None
-            and b"real" in seen.payloads(),
+            lambda: (
+                uav1.put(f"utm/{FLEET}/state/0/0/uav1", b"real") is None
+                and b"real" in seen.payloads()
+            ),
             5.0,
         )
         answers = [r.ok for r in observer.get(f"utm/{FLEET}/route", timeout=2) if r.ok]

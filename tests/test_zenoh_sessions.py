@@ -11,12 +11,14 @@ import threading
 import time
 from collections.abc import Callable, Iterator
 from contextlib import ExitStack
+from pathlib import Path
 
 import pytest
 import zenoh
 
 from utm.errors import FleetError
-from utm.fleet.zenoh_config import session_config
+from utm.fleet import credentials
+from utm.fleet.zenoh_config import Security, session_config
 
 
 def free_port() -> int:
@@ -61,11 +63,39 @@ def test_config_fields() -> None:
         ({"mode": "broker"}, "unknown Zenoh mode"),
         ({"mode": "peer", "lease": 0.0}, "lease must be positive"),
         ({"mode": "peer", "connect": ["127.0.0.1:7447"]}, "malformed Zenoh endpoint"),
+        ({"mode": "router", "listen": ["tcp/127.0.0.1:99999"]}, "outside 0..65535"),
+        ({"mode": "router", "listen": ["tcp/0.0.0.0:7447"]}, "refusing to listen .* without TLS"),
+        ({"mode": "router", "listen": ["tcp/10.1.2.3:7447"]}, "refusing to listen .* without TLS"),
+        ({"mode": "client", "connect": ["tls/127.0.0.1:7447"]}, "plain: use tcp/"),
     ],
 )
 def test_bad_config_is_a_fleet_error(kwargs: dict, message: str) -> None:
     with pytest.raises(FleetError, match=message):
         session_config(**kwargs)
+
+
+def test_secure_config_has_mutual_tls_and_deny_by_default_acl(tmp_path: Path) -> None:
+    credentials.create_fleet(tmp_path, "f", ["uav1", "uav2"])
+    assert not (tmp_path / "ca.key").exists()  # nobody can mint more identities
+    assert (tmp_path / "uav1.key").stat().st_mode & 0o077 == 0
+    assert credentials.common_name(tmp_path / "uav2.pem") == "uav2"
+    security = Security.load(tmp_path, "uav1", "f")
+    assert security.uavs == ("uav1", "uav2")
+    conf = session_config(
+        "peer", listen=["tls/127.0.0.1:0"], connect=["tls/127.0.0.1:7447"], security=security
+    )
+    tls = json.loads(conf.get_json("transport/link/tls"))
+    assert tls["enable_mtls"] is True and tls["connect_certificate"].endswith("uav1.pem")
+    acl = json.loads(conf.get_json("access_control"))
+    assert acl["enabled"] is True and acl["default_permission"] == "deny"
+    puts = {r["id"]: r["key_exprs"] for r in acl["rules"] if r["messages"] == ["put"]}
+    assert puts["uav:uav2:put"] == ["utm/f/state/*/*/uav2", "utm/f/event/uav2"]
+    with pytest.raises(FleetError, match="mutual TLS: use tls/"):
+        session_config("client", connect=["tcp/127.0.0.1:7447"], security=security)
+    with pytest.raises(FleetError, match="fleet 'f'"):
+        Security.load(tmp_path, "uav1", "other")
+    with pytest.raises(FleetError, match="reserved"):
+        credentials.create_fleet(tmp_path / "x", "f", ["manager"])
 
 
 def test_opening_is_fast(sessions: ExitStack) -> None:

@@ -21,7 +21,9 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import functools
 import itertools
+import math
 import os
 import signal
 import sys
@@ -39,6 +41,7 @@ from utm.errors import FleetError, NoRouteError, ParameterError, UnknownNameErro
 from utm.fleet import protocol, recorder
 from utm.fleet.credentials import MANAGER
 from utm.fleet.monitor import STATUSES, Monitor
+from utm.fleet.plausibility import Bounds, Rejections, check_event, check_state
 from utm.fleet.protocol import ErrorReply, Event, RouteReply, RouteRequest, State, Status, TubeSpec
 from utm.fleet.recorder import EventRow, Recorder, StateRow
 from utm.fleet.zenoh_config import DEFAULT_ENDPOINT, Security, session_config
@@ -50,6 +53,10 @@ CONFLICT_CHECK_PERIOD = 0.1
 
 STATUS_PERIOD = 1.0
 """Wall seconds between status messages."""
+
+LATE_STATE_WALL = 2.0
+"""Oldest state the manager logs, wall seconds behind now (agents allow only their neighbour
+time-out; the log takes late states too, but none from the far past)."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -88,6 +95,25 @@ class ManagerConfig:
     credentials: Path | None = None
 
 
+def _reason(error: FleetError) -> str:
+    """A short, bounded reason for a malformed message (the first clause of the error)."""
+    return "malformed: " + str(error).split(":", 2)[-1].strip()[:120]
+
+
+def _guarded(callback: Any) -> Any:
+    """Wrap a Zenoh callback so that no input can raise out of it: an unexpected error is
+    counted in ``received["callback_errors"]`` and the message dropped."""
+
+    @functools.wraps(callback)
+    def guarded(self: Manager, arg: Any) -> None:
+        try:
+            callback(self, arg)
+        except Exception:  # the manager must outlive any message
+            self.received["callback_errors"] += 1
+
+    return guarded
+
+
 class Manager:
     """A running traffic manager (see the module docstring). Use :func:`serve` to run one."""
 
@@ -101,7 +127,19 @@ class Manager:
         self.monitor = Monitor(scenario.params.r_s, scenario.airspace.tubes)
         self._lock = threading.Lock()
         self.recorder = Recorder(config.log, listen=config.listen)
-        self.received = {"states": 0, "events": 0, "malformed": 0, "routes": 0}
+        self.received = {"states": 0, "events": 0, "malformed": 0, "routes": 0, "rejected": 0,
+                         "callback_errors": 0}  # fmt: skip
+        self.rejections = Rejections()
+        uavs = scenario.uavs
+        self.bounds = Bounds.of_tubes(
+            [TubeSpec.from_tube(t) for t in scenario.airspace.tubes.values()],
+            [u.start for u in uavs],
+            margin=max(2.0 * (scenario.params.r_a + scenario.params.r_s),
+                       scenario.r_d if math.isfinite(scenario.r_d) else 0.0),
+            v_max=max((u.v_max for u in uavs), default=0.0),
+            timeout=max(5 * scenario.period, LATE_STATE_WALL * config.speedup),
+            period=scenario.period,
+        )  # fmt: skip
         self._replay()
         self.recorder.set_meta(
             {
@@ -188,12 +226,16 @@ class Manager:
         next_status = time.monotonic()
         while not stop.wait(CONFLICT_CHECK_PERIOD):
             wall = time.time()
-            with self._lock:
-                events = self.monitor.check_conflicts(wall)
-            self._log_events(events)
-            if time.monotonic() >= next_status:
-                self.publish_status()
-                next_status += STATUS_PERIOD
+            try:
+                with self._lock:
+                    events = self.monitor.check_conflicts(wall)
+                self._log_events(events)
+                if time.monotonic() >= next_status:
+                    self.publish_status()
+                    next_status += STATUS_PERIOD
+            except (ArithmeticError, ValueError, TypeError, KeyError, FleetError):
+                # Input that got past the checks must not end the manager: count it, go on.
+                self.received["callback_errors"] += 1
 
     def close(self) -> None:
         """Publish a last status, close the session and the log (idempotent)."""
@@ -207,7 +249,13 @@ class Manager:
             finally:
                 self._session.close()
                 self._session = None
-        self.recorder.set_meta({"manager_received": dict(self.received)})
+        self.recorder.set_meta(
+            {
+                "manager_received": dict(self.received),
+                "manager_rejected": self.rejections.summary(),
+                "log_rows_dropped": self.recorder.dropped,
+            }
+        )
         self.recorder.close()
 
     # ------------------------------------------------------------------ status
@@ -240,13 +288,29 @@ class Manager:
         for event in events:
             self.recorder.event(event)
 
+    def _reject(self, wall: float, key: str, sender: str, reason: str) -> None:
+        """Count a refused message; log it as ``message_rejected`` (thinned out)."""
+        self.received["rejected"] += 1
+        n = self.rejections.add(sender, reason)
+        if n is not None:
+            detail = {"reason": reason, "key": key[:200], "count": n}
+            t = self.scenario_time(wall)
+            self.recorder.event(EventRow(wall, "message_rejected", t, sender[:64], detail))
+
+    @_guarded
     def _on_state(self, sample: zenoh.Sample) -> None:
         wall = time.time()
+        key = str(sample.key_expr)
         try:
             state = State.decode(sample.payload.to_bytes())
-            protocol.check_sender(state.uav, str(sample.key_expr))
-        except FleetError:
+            protocol.check_sender(state.uav, key)
+        except FleetError as error:
             self.received["malformed"] += 1
+            self._reject(wall, key, protocol.uav_of_key(key), _reason(error))
+            return
+        reason = check_state(state, self.scenario_time(wall), self.bounds)
+        if reason is not None:
+            self._reject(wall, key, state.uav, reason)
             return
         row = StateRow.from_state(state, wall)
         self.received["states"] += 1
@@ -255,12 +319,20 @@ class Manager:
         self.recorder.state(row)
         self._log_events(events)
 
+    @_guarded
     def _on_event(self, sample: zenoh.Sample) -> None:
+        wall = time.time()
+        key = str(sample.key_expr)
         try:
             event = Event.decode(sample.payload.to_bytes())
-            protocol.check_sender(event.uav, str(sample.key_expr))
-        except FleetError:
+            protocol.check_sender(event.uav, key)
+        except FleetError as error:
             self.received["malformed"] += 1
+            self._reject(wall, key, protocol.uav_of_key(key), _reason(error))
+            return
+        reason = check_event(event, self.scenario_time(wall), self.bounds)
+        if reason is not None:
+            self._reject(wall, key, event.uav, reason)
             return
         self.received["events"] += 1
         with self._lock:
@@ -271,6 +343,7 @@ class Manager:
         )
         self._log_events(derived)
 
+    @_guarded
     def _on_alive(self, sample: zenoh.Sample) -> None:
         wall = time.time()
         try:
@@ -288,6 +361,7 @@ class Manager:
         if events:
             self.publish_status()  # losses and arrivals of agents are news: say it now
 
+    @_guarded
     def _on_route(self, query: zenoh.Query) -> None:
         wall = time.time()
         self.received["routes"] += 1

@@ -104,15 +104,23 @@ class NeighbourTable:
     timeout : float
         A neighbour whose latest state was measured more than ``timeout`` s before now is
         dropped (s, scenario time, > 0).
+    max_size : int
+        Most senders held at once: a state of a new sender beyond that is refused (counted in
+        ``refused``), so that a flood of made-up senders cannot grow the table or the law's
+        work without bound.
     """
 
-    def __init__(self, timeout: float) -> None:
+    def __init__(self, timeout: float, max_size: int = 1024) -> None:
         if not timeout > 0:
             raise FleetError(f"the neighbour time-out must be > 0 s, got {timeout}")
+        if not max_size >= 1:
+            raise FleetError(f"the neighbour table needs room for one, got {max_size}")
         self.timeout = float(timeout)
+        self.max_size = int(max_size)
         self._latest: dict[str, State] = {}
         self.duplicates = 0
         self.expired = 0
+        self.refused = 0
 
     def __len__(self) -> int:
         return len(self._latest)
@@ -123,7 +131,8 @@ class NeighbourTable:
         Returns
         -------
         bool
-            True if kept; False for a stale, duplicate or out-of-order state.
+            True if kept; False for a stale, duplicate or out-of-order state, or a new
+            sender while the table is full.
         """
         if t_now - state.t > self.timeout:
             return False
@@ -131,6 +140,11 @@ class NeighbourTable:
         if held is not None and (state.t, state.seq) <= (held.t, held.seq):
             self.duplicates += 1
             return False
+        if held is None and len(self._latest) >= self.max_size:
+            self.expire(t_now)
+            if len(self._latest) >= self.max_size:
+                self.refused += 1
+                return False
         self._latest[state.uav] = state
         return True
 

@@ -41,9 +41,23 @@ ENCODING = "application/json"
 
 _NAME = re.compile(r"^[A-Za-z0-9_.\-]+$")
 
+MAX_PAYLOAD = 65_536
+"""Largest message, bytes, a receiver decodes (a route of a few hundred tubes fits)."""
+
+MAX_NAME = 64
+"""Longest fleet name, UAV id or tube id accepted, characters."""
+
+MAX_TEXT = 4096
+"""Longest string field of any message, characters."""
+
+MAX_INT = 2**53
+"""Integers beyond JSON's exact range (|n| >= 2**53) are malformed."""
+
 Vec2 = tuple[float, float]
 
-EventKind = Literal["ready", "departed", "arrived", "leg", "completed", "stopped", "failed"]
+EventKind = Literal[
+    "ready", "departed", "arrived", "leg", "completed", "stopped", "failed", "rejected"
+]
 EVENT_KINDS: tuple[str, ...] = (
     "ready",
     "departed",
@@ -52,8 +66,10 @@ EVENT_KINDS: tuple[str, ...] = (
     "completed",
     "stopped",
     "failed",
+    "rejected",
 )
-"""Event kinds, in the order they can happen to one UAV (docs/protocol.md, "Events")."""
+"""Event kinds, in the order they can happen to one UAV (docs/protocol.md, "Events");
+``rejected`` (a received message the agent refused, utm.fleet.plausibility) at any time."""
 
 
 def check_name(name: str, what: str) -> str:
@@ -62,12 +78,17 @@ def check_name(name: str, what: str) -> str:
     Fleet names and UAV ids become key chunks: letters, digits, ``_ . -`` only (no ``/``, no
     Zenoh wildcard or special characters ``* $ ? #``).
     """
-    if not isinstance(name, str) or not _NAME.match(name):
+    if not is_name(name):
         raise FleetError(
             f"invalid {what} {name!r}: use letters, digits, '_', '.' or '-' (it becomes part of a "
             "Zenoh key)"
         )
     return name
+
+
+def is_name(name: object) -> bool:
+    """Whether ``name`` is a string that can be one key chunk, at most MAX_NAME long."""
+    return isinstance(name, str) and len(name) <= MAX_NAME and bool(_NAME.match(name))
 
 
 # -- key expressions ------------------------------------------------------------------------
@@ -236,13 +257,29 @@ def encode(payload: _Payload) -> bytes:
 
 
 def _load(data: bytes | str, what: str) -> Mapping[str, Any]:
+    if len(data) > MAX_PAYLOAD:
+        raise FleetError(f"malformed {what} message: {len(data)} bytes > {MAX_PAYLOAD}")
     try:
         obj = json.loads(data)
     except (ValueError, UnicodeDecodeError) as error:
         raise FleetError(f"malformed {what} message: not JSON ({error})") from error
+    except RecursionError:
+        raise FleetError(f"malformed {what} message: nested too deeply") from None
     if not isinstance(obj, dict):
         raise FleetError(f"malformed {what} message: a JSON object is expected")
     return obj
+
+
+def _finite(value: object) -> float | None:
+    """``value`` as a finite float, or None (not a number, non-finite, or an integer such as
+    10**400 that no float holds)."""
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        return None
+    try:
+        number = float(value)
+    except OverflowError:
+        return None
+    return number if math.isfinite(number) else None
 
 
 class _Fields:
@@ -253,20 +290,19 @@ class _Fields:
         self.what = what
 
     def _bad(self, name: str, expected: str) -> FleetError:
-        got = self.obj.get(name, "<missing>")
-        return FleetError(
-            f"malformed {self.what} message: {name!r} must be {expected}, got {got!r}"
-        )
+        got = repr(self.obj.get(name, "<missing>"))
+        if len(got) > 80:  # never echo a huge field back into a log
+            got = got[:77] + "..."
+        return FleetError(f"malformed {self.what} message: {name!r} must be {expected}, got {got}")
 
     def number(self, name: str, *, optional: bool = False) -> float | None:
         value = self.obj.get(name)
         if value is None and optional:
             return None
-        if isinstance(value, bool) or not isinstance(value, int | float):
-            raise self._bad(name, "a number")
-        if not math.isfinite(value):
+        number = _finite(value)
+        if number is None:
             raise self._bad(name, "a finite number")
-        return float(value)
+        return number
 
     def real(self, name: str) -> float:
         value = self.number(name)
@@ -275,16 +311,16 @@ class _Fields:
 
     def integer(self, name: str) -> int:
         value = self.obj.get(name)
-        if isinstance(value, bool) or not isinstance(value, int):
-            raise self._bad(name, "an integer")
+        if isinstance(value, bool) or not isinstance(value, int) or not -MAX_INT < value < MAX_INT:
+            raise self._bad(name, "an integer within +-2**53")
         return value
 
     def text(self, name: str, *, optional: bool = False) -> str | None:
         value = self.obj.get(name)
         if value is None and optional:
             return None
-        if not isinstance(value, str):
-            raise self._bad(name, "a string")
+        if not isinstance(value, str) or len(value) > MAX_TEXT:
+            raise self._bad(name, f"a string of at most {MAX_TEXT} characters")
         return value
 
     def string(self, name: str) -> str:
@@ -294,16 +330,10 @@ class _Fields:
 
     def vec2(self, name: str) -> Vec2:
         value = self.obj.get(name)
-        if (
-            not isinstance(value, list | tuple)
-            or len(value) != 2
-            or not all(
-                isinstance(c, int | float) and not isinstance(c, bool) and math.isfinite(c)
-                for c in value
-            )
-        ):
+        pair = [_finite(c) for c in value] if isinstance(value, list | tuple) else []
+        if len(pair) != 2 or pair[0] is None or pair[1] is None:
             raise self._bad(name, "a pair of finite numbers [x, y]")
-        return (float(value[0]), float(value[1]))
+        return (pair[0], pair[1])
 
     def mapping(self, name: str) -> dict[str, Any]:
         value = self.obj.get(name, {})

@@ -101,6 +101,7 @@ MANAGER_EVENT_KINDS = (
     "conflict_end",
     "conformance_lost",
     "conformance_regained",
+    "message_rejected",
 )
 """Event kinds the manager derives itself; docs/fleet.md describes each one's ``detail``."""
 
@@ -246,6 +247,9 @@ class Recorder:
         self._meta: dict[str, Any] = {}
         self._closed = False
         self._error: BaseException | None = None
+        self.dropped = 0
+        """Rows refused because SQLite cannot store them (an integer beyond 64 bits, a detail
+        that is not JSON): each is dropped and counted, the others are committed."""
         self.session = self._open_session(listen)
         self._stop = threading.Event()
         self._writer = threading.Thread(target=self._run, name="utm-recorder", daemon=True)
@@ -301,11 +305,24 @@ class Recorder:
             self._events.append(row)
 
     def flush(self) -> None:
-        """Commit everything queued so far (normally done by the writer thread)."""
+        """Commit everything queued so far (normally done by the writer thread).
+
+        A row SQLite cannot store (see :attr:`dropped`) is left out; the rest is committed.
+        """
         with self._lock:
-            states, self._states = self._states, []
-            events, self._events = self._events, []
+            queued_states, self._states = self._states, []
+            queued_events, self._events = self._events, []
             meta, self._meta = self._meta, {}
+        states = [s for s in queued_states if _storable(getattr(s, c) for c in StateRow.__slots__)]
+        events = []
+        for e in queued_events:
+            try:
+                detail = json.dumps(dict(e.detail or {}), allow_nan=False)
+            except (TypeError, ValueError, RecursionError):
+                continue
+            if _storable((e.wall, e.t, e.kind, e.uav)):
+                events.append((e, detail))
+        self.dropped += len(queued_states) - len(states) + len(queued_events) - len(events)
         db = self._db
         with db:
             db.executemany(
@@ -320,10 +337,7 @@ class Recorder:
             db.executemany(
                 "INSERT INTO events (session, wall, t, kind, uav, detail)"
                 " VALUES (?, ?, ?, ?, ?, ?)",
-                [
-                    (self.session, e.wall, e.t, e.kind, e.uav, json.dumps(dict(e.detail or {})))
-                    for e in events
-                ],
+                [(self.session, e.wall, e.t, e.kind, e.uav, detail) for e, detail in events],
             )
             db.execute(
                 "UPDATE sessions SET heartbeat_wall = ? WHERE id = ?",
@@ -337,6 +351,8 @@ class Recorder:
             except sqlite3.Error as error:  # disk full, file removed: stop, report at close
                 self._error = error
                 return
+            except Exception:  # a bad batch must not end the log: count it, go on
+                self.dropped += 1
 
     def close(self) -> None:
         """Commit what is pending, mark the session as ended cleanly, close the file.
@@ -364,6 +380,26 @@ class Recorder:
             self._db.close()
         if self._error is not None:
             raise FleetError(f"{self.path}: writing the fleet log failed: {self._error}")
+
+
+_SQLITE_INT = (-(2**63), 2**63)
+
+
+def _storable(values: Any) -> bool:
+    """Whether SQLite stores every value as given: None, a string of sane length, a float,
+    or an integer of 64 bits (a larger one raises OverflowError inside the insert)."""
+    for v in values:
+        if v is None or isinstance(v, float):
+            continue
+        if isinstance(v, int):
+            if not _SQLITE_INT[0] <= v < _SQLITE_INT[1]:
+                return False
+        elif isinstance(v, str):
+            if len(v) > protocol.MAX_PAYLOAD:
+                return False
+        else:
+            return False
+    return True
 
 
 def read_meta(db: sqlite3.Connection) -> dict[str, Any]:

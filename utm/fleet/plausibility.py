@@ -1,0 +1,211 @@
+"""What a receiver believes: every state and event is checked before anyone acts on it.
+
+Authentication (docs/protocol.md, "Security") says *who* sent a message; this module says
+whether its content can be true. A state is refused, with a reason, when
+
+- its time stamp ``t`` lies outside ``[now - timeout, now + period]`` (scenario time): a
+  future-dated state would otherwise never expire and hide every later real one;
+- its position ``p`` or filtered position ``xi`` is outside the airspace's bounding box plus a
+  margin (at least the detection radius, so that no neighbour that matters is refused);
+- its speed ``|v|``, its command ``|v_c|`` or its claimed ``v_max`` exceed the fleet's fastest
+  vehicle (with 10 % slack), its gain ``l`` is outside (0, 1000] 1/s, or ``xi`` disagrees with
+  ``p + v / l`` (eq. FilteredPosition) by more than 1 mm;
+- a field is out of range: ``seq`` outside [0, 2**53), ``leg`` outside [0, 10**4), names
+  longer than :data:`~utm.fleet.protocol.MAX_NAME` or not key chunks, an unknown ``area``.
+
+Events are refused when future-dated, or when their position is outside the bounds. Malformed
+messages (not JSON, too deep, too large, numbers beyond float range) never get this far: the
+decoders in :mod:`utm.fleet.protocol` raise ``FleetError`` for them.
+
+:class:`Rejections` counts refusals by reason and says which ones to log: the first few of
+each (sender, reason), then one in :data:`LOG_EVERY`, so a flood cannot flood the log too.
+"""
+
+from __future__ import annotations
+
+import math
+import threading
+from collections import Counter
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
+
+from utm.fleet import protocol
+from utm.fleet.protocol import Event, State, TubeSpec
+
+SPEED_SLACK = 1.1
+"""A state may report up to 10 % more than the fleet's largest v_max (autopilot overshoot)."""
+
+MAX_GAIN = 1000.0
+"""Largest plausible autopilot gain l, 1/s."""
+
+XI_TOLERANCE = 1e-3
+"""Largest disagreement, m, between a state's xi and its p + v / l."""
+
+MAX_SEQ = 2**53
+"""Sequence numbers beyond JSON's exact integers are refused."""
+
+MAX_LEG = 10_000
+
+AREAS = frozenset(
+    ("tube", "extension", "left_standby", "right_standby", "left_ready", "right_ready")
+)
+
+LOG_FIRST = 5
+"""Rejections of one (sender, reason) logged in full before thinning out."""
+
+LOG_EVERY = 1000
+"""After the first :data:`LOG_FIRST`, one rejection in this many is logged (with the count)."""
+
+
+@dataclass(frozen=True, slots=True)
+class Bounds:
+    """What a receiver knows of the fleet's world.
+
+    Attributes
+    ----------
+    x_min, x_max, y_min, y_max : float
+        Box, m, in which every position and filtered position must lie (margin included).
+    v_max : float
+        The fleet's largest maximum speed, m/s.
+    timeout : float
+        Oldest acceptable state age, s of scenario time (the neighbour time-out).
+    period : float
+        Control period, s: the newest acceptable state is one period ahead of now.
+    """
+
+    x_min: float
+    x_max: float
+    y_min: float
+    y_max: float
+    v_max: float
+    timeout: float
+    period: float
+
+    @classmethod
+    def around(
+        cls,
+        points: Iterable[Sequence[float]],
+        margin: float,
+        v_max: float,
+        timeout: float,
+        period: float,
+    ) -> Bounds:
+        """The bounding box of ``points`` grown by ``margin`` on every side."""
+        xs, ys = zip(*((float(p[0]), float(p[1])) for p in points), strict=True)
+        return cls(min(xs) - margin, max(xs) + margin, min(ys) - margin, max(ys) + margin,
+                   v_max, timeout, period)  # fmt: skip
+
+    @classmethod
+    def of_tubes(
+        cls,
+        tubes: Iterable[TubeSpec],
+        starts: Iterable[Sequence[float]],
+        *,
+        margin: float,
+        v_max: float,
+        timeout: float,
+        period: float,
+    ) -> Bounds:
+        """Bounds of tubes (centrelines widened by their half-widths) and start positions."""
+        points: list[Sequence[float]] = list(starts)
+        for tube in tubes:
+            w = tube.half_width
+            for x, y in (tube.start, tube.end):
+                points += [(x - w, y - w), (x + w, y + w)]
+        return cls.around(points, margin, v_max, timeout, period)
+
+    def inside(self, p: Sequence[float]) -> bool:
+        """Whether ``p`` lies in the box."""
+        return self.x_min <= p[0] <= self.x_max and self.y_min <= p[1] <= self.y_max
+
+
+def _name_problem(value: str, what: str) -> str | None:
+    if len(value) > protocol.MAX_NAME:
+        return f"{what} longer than {protocol.MAX_NAME} characters"
+    if not protocol.is_name(value):
+        return f"{what} is not a key chunk"
+    return None
+
+
+def check_state(state: State, t_now: float, bounds: Bounds) -> str | None:
+    """Why ``state``, received at scenario time ``t_now``, cannot be true; None if it can."""
+    for value, what in ((state.uav, "uav"), (state.tube, "tube")):
+        problem = _name_problem(value, what)
+        if problem:
+            return problem
+    if state.area not in AREAS:
+        return "unknown area"
+    if not 0 <= state.seq < MAX_SEQ:
+        return "seq out of range"
+    if not 0 <= state.leg < MAX_LEG:
+        return "leg out of range"
+    if state.t > t_now + bounds.period:
+        return "time stamp in the future"
+    if state.t < t_now - bounds.timeout:
+        return "time stamp too old"
+    if not (bounds.inside(state.p) and bounds.inside(state.xi)):
+        return "position outside the airspace"
+    limit = bounds.v_max * SPEED_SLACK + 1e-9
+    if state.v_max > limit:
+        return "v_max above the fleet's"
+    if math.hypot(*state.v) > limit or math.hypot(*state.v_c) > limit:
+        return "speed above the fleet's v_max"
+    if not 0 < state.l <= MAX_GAIN:
+        return "gain l out of range"
+    expected = (state.p[0] + state.v[0] / state.l, state.p[1] + state.v[1] / state.l)
+    if math.hypot(state.xi[0] - expected[0], state.xi[1] - expected[1]) > XI_TOLERANCE:
+        return "xi disagrees with p + v / l"
+    return None
+
+
+def check_event(event: Event, t_now: float, bounds: Bounds) -> str | None:
+    """Why ``event``, received at scenario time ``t_now``, cannot be true; None if it can.
+
+    Events may arrive late (an agent queues them while no manager listens), so only the
+    future is refused in time.
+    """
+    problem = _name_problem(event.uav, "uav")
+    if problem:
+        return problem
+    if event.tube is not None and len(event.tube) > protocol.MAX_NAME:
+        return f"tube longer than {protocol.MAX_NAME} characters"
+    if event.t > t_now + bounds.period:
+        return "time stamp in the future"
+    if not -1 <= event.leg < MAX_LEG:
+        return "leg out of range"
+    if not bounds.inside(event.p):
+        return "position outside the airspace"
+    return None
+
+
+class Rejections:
+    """Thread-safe counts of refused messages by reason, and which refusals to log."""
+
+    def __init__(self) -> None:
+        self._lock = threading.Lock()
+        self.by_reason: Counter[str] = Counter()
+        self._by_sender: Counter[tuple[str, str]] = Counter()
+
+    def add(self, sender: str, reason: str) -> int | None:
+        """Count one refusal; the running count for (sender, reason) if it should be logged."""
+        key = (sender[: protocol.MAX_NAME], reason)
+        with self._lock:
+            self.by_reason[reason] += 1
+            if len(self._by_sender) < 10_000 or key in self._by_sender:  # bounded memory
+                self._by_sender[key] += 1
+            n = self._by_sender.get(key, 0)
+        return n if n <= LOG_FIRST or n % LOG_EVERY == 0 else None
+
+    @property
+    def total(self) -> int:
+        """Every refusal so far."""
+        with self._lock:
+            return sum(self.by_reason.values())
+
+    def summary(self) -> dict[str, int]:
+        """Counts by reason (JSON-ready)."""
+        with self._lock:
+            return dict(self.by_reason)
+
+
+__all__ = ["Bounds", "Rejections", "check_event", "check_state"]
