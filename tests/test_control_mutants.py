@@ -13,7 +13,8 @@ import pytest
 
 from utm.control import ControlParams, arrived, fleet_commands, neighbour_pairs
 from utm.control.geometry import to_tube_frame
-from utm.control.remedy import remedy_factor
+from utm.control.remedy import check_period, remedy_factor
+from utm.errors import ParameterError
 from utm.scenario import load_scenario
 from utm.sim import Status, simulate
 
@@ -79,6 +80,34 @@ def test_several_owners_each_get_their_own_tightest_factor() -> None:
     xi_j = np.array([[41.0, 0.0], [43.0, 300.0], [42.0, 0.0], [41.0, -300.0], [60.0, 0.0]])
     factor = _factor(v_c, xi, pair_i, xi_j, h)
     np.testing.assert_allclose(factor, [0.25, 0.75, 1.0], rtol=1e-12)
+
+
+def test_a_pair_already_in_conflict_is_not_constrained() -> None:
+    """Kills: remedy.py ``safe = (gap > 0) & (d > 0)`` replaced by ``safe = d > 0`` (a pair
+    already closer than 2 r_s constrained too: its negative share gives a factor <= 0, which
+    stops or reverses the UAV and blocks the paper's escape, Remarks 3 and 4).
+
+    UAV 0 is 1 m inside 2 r_s of a neighbour beside it and its command has a small component
+    towards it; a second, safe neighbour far behind does not bind. The factor stays 1.
+    """
+    xi = np.array([[200.0, 0.0]])
+    v_c = np.array([[10.0, 1.0]])
+    xi_j = np.array([[200.0, 39.0], [100.0, 0.0]])
+    np.testing.assert_array_equal(_factor(v_c, xi, [0, 0], xi_j, 0.1), [1.0])
+
+
+def test_a_period_that_crosses_the_safe_half_width_in_one_step_is_refused() -> None:
+    """Kills: remedy.py ``period * v_max >= half_width - params.r_s`` with the ``- r_s``
+    dropped (a step at v_max could carry a UAV from the centreline past r_t - r_s).
+
+    r_a = 60 m so that max_period (1.33 s at 15 m/s) is not what refuses the period.
+    """
+    params = ControlParams.for_scale(20.0, 60.0, 15.0)
+    v_max, width = np.array([15.0]), np.array([25.0])  # safe half-width 5 m
+    check_period(0.3, v_max, width, params)  # 4.5 m per step: fine
+    for h in (1.0 / 3.0, 0.5, 1.2):  # 5, 7.5 and 18 m per step: r_t - r_s <= h v < r_t too
+        with pytest.raises(ParameterError, match="safe half-width"):
+            check_period(h, v_max, width, params)
 
 
 def test_a_two_uav_squeeze_does_not_push_a_uav_over_the_edge_bound() -> None:

@@ -358,7 +358,8 @@ def _table(outcomes: list[Outcome]) -> str:
     rows = [("mutant", "file", "result", "killed by / note", "time")]
     for o in outcomes:
         secs = f"{o.seconds:.1f} s" if o.seconds else ""
-        rows.append((o.mutant.name, o.mutant.file.removeprefix("utm/"), o.status, o.by, secs))
+        note = o.by if len(o.by) <= 72 else o.by[:69] + "..."  # full reasons: --list
+        rows.append((o.mutant.name, o.mutant.file.removeprefix("utm/"), o.status, note, secs))
     widths = [max(len(r[k]) for r in rows) for k in range(4)]
     lines = []
     for i, r in enumerate(rows):
@@ -387,8 +388,9 @@ def main(argv: list[str] | None = None) -> int:
         mutants = [m for m in mutants if m.name in args.only]
     if args.list:
         for m in mutants:
-            tag = " [equivalent]" if m.equivalent else ""
-            print(f"{m.name}{tag}  ({m.file})\n    {m.why}")
+            print(f"{m.name}  ({m.file})\n    {m.why}")
+            if m.equivalent:
+                print(f"    equivalent: {m.equivalent}")
         return 0
     tests = list(args.tests or FAST_TESTS)
 
