@@ -18,6 +18,7 @@ from __future__ import annotations
 import argparse
 import contextlib
 import faulthandler
+import itertools
 import json
 import math
 import os
@@ -463,7 +464,24 @@ class Agent:
         key = proto.route_key(self.cfg.fleet)
         deadline = time.time() + ROUTE_TIMEOUT
         while time.time() < deadline and not self.stop.is_set():
-            for reply in self.session.get(key, payload=request, encoding=proto.ENCODING, timeout=2):
+            # Every answer is read (the query ends once each route queryable has replied):
+            # the ACL lets only the manager answer, and more than one answer means someone
+            # else did, so none is believed.
+            replies = list(
+                self.session.get(
+                    key,
+                    payload=request,
+                    encoding=proto.ENCODING,
+                    timeout=2,
+                    # No consolidation: Zenoh would otherwise keep one answer per key.
+                    consolidation=zenoh.ConsolidationMode.NONE,
+                )
+            )
+            if len(replies) > 1:
+                raise FleetError(
+                    f"{len(replies)} answers to one route request on {key}: refusing them all"
+                )
+            for reply in replies:
                 if reply.ok is not None:
                     return proto.RouteReply.decode(reply.ok.payload.to_bytes()).tubes
                 err = reply.err
@@ -486,6 +504,14 @@ class Agent:
             return
         if not self.route:
             raise FleetError("the route is empty")
+        mission = self.cfg.mission
+        if mission is not None and mission.tubes is not None and self.cfg.route is None:
+            served = tuple(t.id for t in self.route)
+            if served != mission.tubes:
+                raise FleetError(
+                    f"the route service served {served}, not the asked {mission.tubes}"
+                )
+        check_route_against(self.route, self.cfg.airspace)
         for tube in self.route:
             if tube.half_width <= self.cfg.params.r_s:
                 raise FleetError(
@@ -645,6 +671,34 @@ class Agent:
         for event in self._pending:
             self._event_pub.put(proto.encode(event))
         self._pending.clear()
+
+
+def check_route_against(
+    route: Sequence[proto.TubeSpec], airspace: Sequence[proto.TubeSpec] | None
+) -> None:
+    """FleetError unless consecutive legs join (each starts at the node, and the point, where
+    the previous ends) and, if the airspace is known, every leg is one of its tubes with the
+    same geometry (to 1 mm): a served route cannot send a UAV where no tube is."""
+    for a, b in itertools.pairwise(route):
+        if a.to_node != b.from_node or math.dist(a.end, b.start) > 1e-3:
+            raise FleetError(f"route: tube {b.id!r} does not start where tube {a.id!r} ends")
+    if airspace is None:
+        return
+    known = {t.id: t for t in airspace}
+    for tube in route:
+        mine = known.get(tube.id)
+        if mine is None:
+            raise FleetError(f"route: tube {tube.id!r} is not in the airspace")
+        same = (
+            mine.from_node == tube.from_node
+            and mine.to_node == tube.to_node
+            and math.dist(mine.start, tube.start) <= 1e-3
+            and math.dist(mine.end, tube.end) <= 1e-3
+            and abs(mine.half_width - tube.half_width) <= 1e-3
+            and mine.max_speed == tube.max_speed
+        )
+        if not same:
+            raise FleetError(f"route: tube {tube.id!r} differs from the airspace's")
 
 
 # -- command line -------------------------------------------------------------------------

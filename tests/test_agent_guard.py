@@ -1,0 +1,141 @@
+"""An agent refuses what cannot be true: implausible states, and routes that disagree with
+its airspace or come twice (issue 12). In-process: no agent subprocess is started."""
+
+from __future__ import annotations
+
+import contextlib
+import dataclasses
+import json
+import threading
+import time
+from pathlib import Path
+
+import pytest
+import zenoh
+
+from agents.agent import Agent, build_parser, check_route_against, config_from_args
+from tests.fleet_support import free_port, write_scenario
+from utm.errors import FleetError
+from utm.fleet import protocol as proto
+from utm.fleet.zenoh_config import session_config
+
+
+@dataclasses.dataclass
+class Sample:
+    """What a Zenoh callback needs of a sample."""
+
+    key_expr: str
+    data: bytes
+
+    @property
+    def payload(self) -> Sample:
+        return self
+
+    def to_bytes(self) -> bytes:
+        return self.data
+
+
+def agent_from_scenario(tmp_path: Path, *extra: str) -> Agent:
+    scenario = write_scenario(tmp_path)
+    args = build_parser().parse_args(
+        ["uav1", "--scenario", str(scenario), "--index", "0", "--epoch", str(time.time()),
+         *extra]
+    )  # fmt: skip
+    agent = Agent(config_from_args(args), threading.Event())
+    agent.route = agent.cfg.airspace[:1] if agent.cfg.airspace else ()
+    agent.bounds = agent._bounds()
+    return agent
+
+
+def state(agent: Agent, **change: object) -> bytes:
+    t = agent.now()
+    good = proto.State("uav2", 1, t, time.time(), (1.0, 0.0), (0.5, 0.0), (1.1, 0.0),
+                       (0.5, 0.0), 5.0, 0.5, 0, "ab", "tube")  # fmt: skip
+    return proto.encode(dataclasses.replace(good, **change))  # type: ignore[arg-type]
+
+
+KEY = "utm/utm/state/0/0/uav2"
+
+
+def test_a_plausible_state_reaches_the_inbox(tmp_path: Path) -> None:
+    agent = agent_from_scenario(tmp_path)
+    agent._on_state(Sample(KEY, state(agent)))  # type: ignore[arg-type]
+    assert agent.inbox.counts.received == 1 and agent.rejections.total == 0
+
+
+def test_the_phantom_wall_and_other_lies_are_rejected_and_published(tmp_path: Path) -> None:
+    agent = agent_from_scenario(tmp_path)
+    t = agent.now()
+    lies = [
+        state(agent, t=t + 1e5),  # far-future: would never expire
+        state(agent, p=(1.0, 40.0), xi=(1.1, 40.0)),  # out of the airspace
+        state(agent, xi=(1e308, 0.0), p=(1e308, 0.0)),
+        state(agent, v=(9.0, 0.0), xi=(2.8, 0.0)),  # faster than the fleet
+        state(agent, uav="uav3"),  # key says uav2
+        b"[" * 30_000 + b"]" * 30_000,
+        json.dumps(json.loads(state(agent)) | {"seq": 2**63}).encode(),
+        json.dumps(json.loads(state(agent)) | {"t": 10**400}).encode(),
+    ]
+    for payload in lies:
+        agent._on_state(Sample(KEY, payload))  # type: ignore[arg-type]
+    assert agent.inbox.counts.received == 0
+    assert agent.rejections.total == len(lies)
+    reasons = agent.rejections.summary()
+    assert reasons["time stamp in the future"] == 1
+    assert reasons["position outside the airspace"] == 2
+    assert reasons["speed above the fleet's v_max"] == 1
+    assert reasons["malformed"] == 4
+    agent._ingest(agent.now())  # the loop turns them into `rejected` events
+    rejected = [e for e in agent._pending if e.kind == "rejected"]
+    assert len(rejected) == len(lies)
+    assert {e.info["sender"] for e in rejected} == {"uav2"}
+    stats = agent.stats.summary(agent.inbox, agent.table, agent.rejections)
+    assert sum(stats["states_rejected"].values()) == len(lies)
+
+
+def test_a_flood_of_rejections_publishes_few_events(tmp_path: Path) -> None:
+    agent = agent_from_scenario(tmp_path)
+    payload = state(agent, t=agent.now() + 1e5)
+    for _ in range(10_000):
+        agent._on_state(Sample(KEY, payload))  # type: ignore[arg-type]
+    agent._ingest(agent.now())
+    assert agent.rejections.total == 10_000
+    assert len([e for e in agent._pending if e.kind == "rejected"]) <= 20
+
+
+def test_served_routes_are_checked_against_the_airspace(tmp_path: Path) -> None:
+    agent = agent_from_scenario(tmp_path)
+    airspace = agent.cfg.airspace
+    assert airspace is not None
+    ab, bc = sorted(airspace, key=lambda t: t.id)
+    check_route_against((ab, bc), airspace)
+    ghost = dataclasses.replace(ab, id="zz")
+    reversed_ab = dataclasses.replace(ab, start=ab.end, end=ab.start)
+    moved = dataclasses.replace(bc, end=(bc.end[0], bc.end[1] + 10.0))
+    for route, message in [
+        ((ghost,), "not in the airspace"),
+        ((reversed_ab,), "differs from the airspace"),
+        ((ab, moved), "differs from the airspace"),
+        ((bc, ab), "does not start where"),
+    ]:
+        with pytest.raises(FleetError, match=message):
+            check_route_against(route, airspace)
+
+
+def test_two_answers_to_a_route_request_are_both_refused(tmp_path: Path) -> None:
+    endpoint = f"tcp/127.0.0.1:{free_port()}"
+    agent = agent_from_scenario(tmp_path, "--connect", endpoint)
+    reply = proto.encode(proto.RouteReply(tuple(agent.cfg.airspace or ())[:1]))
+    with contextlib.ExitStack() as stack:
+        router = stack.enter_context(zenoh.open(session_config("router", listen=[endpoint])))
+        other = stack.enter_context(
+            zenoh.open(session_config("peer", connect=[endpoint], listen=["tcp/127.0.0.1:0"]))
+        )
+        for session in (router, other):
+            session.declare_queryable("utm/utm/route", lambda q: q.reply(q.key_expr, reply))
+        agent.session = stack.enter_context(
+            zenoh.open(session_config("peer", connect=[endpoint], listen=["tcp/127.0.0.1:0"]))
+        )
+        time.sleep(0.5)
+        with pytest.raises(FleetError, match="2 answers to one route request"):
+            agent._ask_route()
