@@ -176,9 +176,10 @@ def _not_zombie(pid: int) -> bool:
 
 
 def test_a_killed_runner_leaves_no_process_behind_for_long(tmp_path: Path) -> None:
-    # SIGKILL gives the runner no chance to clean up: the managers notice they lost their
-    # parent, the agents stop at the scenario's time limit (15 s of scenario time, 3 s here).
-    scenario = write_scenario(tmp_path, uavs=(0, 1), time_limit=15)
+    # SIGKILL gives the runner no chance to clean up: the managers and the agents notice they
+    # lost their parent (--exit-with-parent) and stop within a second or so, long before the
+    # scenario's time limit (120 s of scenario time, 24 s here).
+    scenario = write_scenario(tmp_path, uavs=(0, 1), time_limit=120)
     proc = subprocess.Popen(
         [UTM, "run", str(scenario), "--out", str(tmp_path / "out"), "--speedup", "5",
          "--listen", f"tls/127.0.0.1:{free_port()}"],
@@ -195,9 +196,38 @@ def test_a_killed_runner_leaves_no_process_behind_for_long(tmp_path: Path) -> No
     finally:
         proc.kill()
         proc.wait()
-    deadline = time.monotonic() + 20
+    deadline = time.monotonic() + 5  # parent checks every 0.25-0.5 s, plus landing and jitter
     alive = started
     while alive and time.monotonic() < deadline:
-        time.sleep(0.2)
+        time.sleep(0.1)
         alive = [pid for pid in started if _not_zombie(pid)]
     assert alive == []
+
+
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["--listen", "tls/127.0.0.1:99999"],
+        ["--listen", "tls/127.0.0.1:0"],
+        ["--listen", "udp/127.0.0.1:7447"],
+        ["--speedup", "inf"],
+        ["--speedup", "nan"],
+        ["--speedup", "1e9"],
+        ["--speedup", "0"],
+        ["--time-limit", "-5"],
+        ["--time-limit", "nan"],
+        ["--time-limit", "inf"],
+        ["--drop-rate", "1.5"],
+        ["--delay-ms", "inf"],
+        ["--insecure", "--listen", "tcp/0.0.0.0:7447"],
+        ["--listen", "tcp/127.0.0.1:7447"],  # plain TCP needs --insecure
+    ],
+)
+def test_values_outside_sense_are_usage_errors(tmp_path: Path, args: list[str]) -> None:
+    scenario = write_scenario(tmp_path)
+    out = tmp_path / "o"
+    code, text = _run(["run", str(scenario), "--out", str(out), *args])
+    assert code == 2, text
+    assert "Traceback" not in text
+    assert not out.exists()  # refused before anything started
+    assert descendants() == []

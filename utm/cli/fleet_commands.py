@@ -87,7 +87,24 @@ InsecureOption = Annotated[
 
 
 def _endpoint(listen: str | None, insecure: bool) -> str:
-    return listen if listen is not None else (INSECURE_ENDPOINT if insecure else DEFAULT_ENDPOINT)
+    """The endpoint to listen on; a usage error if it does not go with ``--insecure``."""
+    endpoint = (
+        listen if listen is not None else (INSECURE_ENDPOINT if insecure else DEFAULT_ENDPOINT)
+    )
+    kind, host, _port = split_endpoint(endpoint)  # checked by _check_listen already
+    if insecure and (kind != "tcp" or not is_loopback(host)):
+        raise typer.BadParameter(
+            f"--insecure listens only on tcp/ loopback endpoints, not {endpoint} (anyone who "
+            "reaches another address could join the fleet)",
+            param_hint="--listen",
+        )
+    if not insecure and kind != "tls":
+        raise typer.BadParameter(
+            f"{endpoint}: the fleet's sessions are mutual TLS, use tls/HOST:PORT (or "
+            "--insecure on loopback)",
+            param_hint="--listen",
+        )
+    return endpoint
 
 
 @app.command()
@@ -130,18 +147,7 @@ def serve(
     uses observer.pem and observer.key the same way.
     """
     endpoint = _endpoint(listen, insecure)
-    kind, host, _port = split_endpoint(endpoint)
-    if insecure and (kind != "tcp" or not is_loopback(host)):
-        raise typer.BadParameter(
-            f"--insecure listens only on tcp/ loopback endpoints, not {endpoint}",
-            param_hint="--listen",
-        )
-    if not insecure and kind != "tls":
-        raise typer.BadParameter(
-            f"{endpoint}: the fleet's sessions are mutual TLS, use tls/HOST:PORT (or --insecure "
-            "on loopback)",
-            param_hint="--listen",
-        )
+    _kind, host, _port = split_endpoint(endpoint)
     cred = None
     if not insecure:
         cred = credentials_dir if credentials_dir is not None else log.parent / "credentials"
