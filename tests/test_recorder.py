@@ -158,3 +158,14 @@ def test_a_row_sqlite_cannot_store_is_dropped_and_the_writer_goes_on(tmp_path: P
             time.sleep(0.05)
         assert rows == [good, later]
         assert rec.dropped == 2
+
+
+def test_an_unclean_close_is_an_outage_for_the_next_session(tmp_path: Path) -> None:
+    path = tmp_path / "log.sqlite"
+    Recorder(path, commit_interval=0.05).close(clean=False)  # the manager died of an error
+    with Recorder(path, commit_interval=0.05):
+        pass
+    reader = recorder.connect(path, readonly=True)
+    kinds = [e.kind for e in recorder.read_events(reader)]
+    reader.close()
+    assert kinds == ["manager_start", "outage", "manager_start", "manager_stop"]

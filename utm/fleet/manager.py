@@ -237,8 +237,12 @@ class Manager:
                 # Input that got past the checks must not end the manager: count it, go on.
                 self.received["callback_errors"] += 1
 
-    def close(self) -> None:
-        """Publish a last status, close the session and the log (idempotent)."""
+    def close(self, clean: bool = True) -> None:
+        """Publish a last status, close the session and the log (idempotent).
+
+        ``clean=False`` (the manager is dying of an error) leaves the log's session open-ended,
+        so that the manager restarted on it records an outage, as after a crash.
+        """
         if self._session is not None:
             try:
                 self.publish_status()
@@ -256,7 +260,7 @@ class Manager:
                 "log_rows_dropped": self.recorder.dropped,
             }
         )
-        self.recorder.close()
+        self.recorder.close(clean=clean)
 
     # ------------------------------------------------------------------ status
     def status(self) -> Status:
@@ -456,8 +460,10 @@ def serve(
         if ready_file is not None:
             ready_file.write_text(f"{os.getpid()}\n")
         manager.run(stop)
-    finally:
-        manager.close()
+    except Exception:
+        manager.close(clean=False)  # a crash, even a caught one, is an outage in the log
+        raise
+    manager.close()
     return manager
 
 

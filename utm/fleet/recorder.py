@@ -354,8 +354,11 @@ class Recorder:
             except Exception:  # a bad batch must not end the log: count it, go on
                 self.dropped += 1
 
-    def close(self) -> None:
+    def close(self, clean: bool = True) -> None:
         """Commit what is pending, mark the session as ended cleanly, close the file.
+
+        With ``clean=False`` the session is not marked as ended (nor ``manager_stop``
+        logged): the next session on this log writes an ``outage`` for it, as after a crash.
 
         Raises
         ------
@@ -368,7 +371,9 @@ class Recorder:
         self._stop.set()
         self._writer.join()
         try:
-            if self._error is None:
+            if self._error is None and not clean:
+                self.flush()
+            elif self._error is None:
                 self.event(EventRow(wall=self._clock(), kind="manager_stop"))
                 self.flush()
                 with self._db:
