@@ -177,8 +177,9 @@ def paper_table(scenario: Path, seed: int | None) -> str:
         ),
         ("separation violations", "none", lambda m: str(m["separation_violations"])),
         (
-            f"min physical separation after recovery (bound {phys:.2f} m, Proposition 1)",
-            f"> {phys:.2f} m (Prop. 1)",
+            "min physical separation after recovery (bound per pair 2 r_s - r_v,i - r_v,j, "
+            f"at least {phys:.2f} m)",
+            "> 2 r_s - r_v,i - r_v,j (Proposition 1)",
             lambda m: _metres(m["min_separation_after_recovery_m"]),
         ),
         (

@@ -58,8 +58,8 @@ def sim(
 ) -> None:
     """Simulate a scenario in fast time: metrics, trajectories and the paper's figures.
 
-    Ends when every UAV has completed, on gridlock (every flying UAV stalled), at the time
-    limit, or on Ctrl-C: then the report of what was flown is written and the exit code is 130.
+    Ends when every UAV has completed, on gridlock (every flying UAV stalled) or at the time
+    limit. Ctrl-C ends it too: the report of what was flown is still written, exit code 130.
     """
     sc = load_scenario(scenario, seed=seed).with_overrides(period=period, time_limit=time_limit)
     columns = (TextColumn("[bold]{task.description}"), BarColumn(),
