@@ -17,8 +17,12 @@ restored. A mutant is ``killed`` when a test fails or errors (or the run times o
 ``survived`` when every test passes. Mutants marked equivalent (no observable change, with the
 reason) are listed but not run.
 
-Exit status: 0 every mutant killed; 1 a mutant survived; 2 a stale or ambiguous entry, or the
-unmutated tests fail (nothing to measure against). See docs/mutation-check.md.
+With ``--run-equivalent`` the equivalent mutants run too; one that is killed is reported
+``not-equivalent`` (its entry is wrong).
+
+Exit status: 0 every mutant killed; 1 a mutant survived; 2 a stale, ambiguous or
+not-equivalent entry, or the unmutated tests fail (nothing to measure
+against). See docs/mutation-check.md.
 """
 
 from __future__ import annotations
@@ -231,7 +235,8 @@ MUTANTS: tuple[Mutant, ...] = (
         "kappa = np.where(norm > a, a / norm, 1.0)",
         "kappa = np.where(norm >= a, a / norm, 1.0)",
         "off-by-one comparison in sat",
-        equivalent="at norm == a the factor a / norm is exactly 1.0",
+        equivalent="at norm == a the factor a / norm is exactly 1.0 (a > 0 wherever sat is "
+        "called: v_max is validated > 0)",
     ),
     Mutant(
         "sigma-cubic-sign",
@@ -252,9 +257,7 @@ MUTANTS: tuple[Mutant, ...] = (
         "utm/control/areas.py",
         "(x > 0) & (x <= length),",
         "(x >= 0) & (x <= length),",
-        "off-by-one: x = 0 in the band is tube, not extension",
-        equivalent="the tube and the extension run the same tube law (active_tube's table has "
-        "one row for both): only the label of a UAV exactly on the start line differs",
+        "off-by-one: x = 0 in the band is tube, not extension (the area label is reported)",
     ),
     Mutant(
         "helper-ready-sign",
@@ -290,7 +293,7 @@ MUTANTS: tuple[Mutant, ...] = (
 @dataclass
 class Outcome:
     mutant: Mutant
-    status: str  # killed, survived, timeout, stale, ambiguous, equivalent
+    status: str  # killed, survived, stale, ambiguous, equivalent, not-equivalent
     by: str = ""
     seconds: float = 0.0
 
@@ -332,8 +335,10 @@ def _pytest(copy: Path, tests: list[str], timeout: float) -> tuple[int | None, s
     return run.returncode, run.stdout + run.stderr, time.perf_counter() - t0
 
 
-def run_mutant(copy: Path, m: Mutant, tests: list[str], timeout: float) -> Outcome:
-    if m.equivalent is not None:
+def run_mutant(
+    copy: Path, m: Mutant, tests: list[str], timeout: float, run_equivalent: bool = False
+) -> Outcome:
+    if m.equivalent is not None and not run_equivalent:
         return Outcome(m, "equivalent", m.equivalent)
     target = copy / m.file
     original = target.read_text()
@@ -348,17 +353,22 @@ def run_mutant(copy: Path, m: Mutant, tests: list[str], timeout: float) -> Outco
     if code is None:
         return Outcome(m, "killed", f"timeout after {timeout:g} s", secs)
     if code == 0:
+        if m.equivalent is not None:
+            return Outcome(m, "equivalent", "survived, as its reason says", secs)
         return Outcome(m, "survived", "", secs)
     found = _FAILED.findall(out)
     by = found[0] if found else f"pytest exit {code}"
-    return Outcome(m, "killed", by.removeprefix("tests/"), secs)
+    by = by.removeprefix("tests/test_").replace(".py::", "::")
+    if m.equivalent is not None:  # the claim of equivalence is wrong: fix the entry
+        return Outcome(m, "not-equivalent", by, secs)
+    return Outcome(m, "killed", by, secs)
 
 
 def _table(outcomes: list[Outcome]) -> str:
     rows = [("mutant", "file", "result", "killed by / note", "time")]
     for o in outcomes:
         secs = f"{o.seconds:.1f} s" if o.seconds else ""
-        note = o.by if len(o.by) <= 72 else o.by[:69] + "..."  # full reasons: --list
+        note = o.by if len(o.by) <= 80 else o.by[:77] + "..."  # full reasons: --list
         rows.append((o.mutant.name, o.mutant.file.removeprefix("utm/"), o.status, note, secs))
     widths = [max(len(r[k]) for r in rows) for k in range(4)]
     lines = []
@@ -376,6 +386,11 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--tests", nargs="+", metavar="PATH", help="test files (default: fast set)")
     ap.add_argument(
         "--head", action="store_true", help="mutate the committed HEAD, not the working tree"
+    )
+    ap.add_argument(
+        "--run-equivalent",
+        action="store_true",
+        help="run the mutants marked equivalent too (each should survive)",
     )
     ap.add_argument("--timeout", type=float, default=180.0, help="per-mutant limit, s")
     args = ap.parse_args(argv)
@@ -405,7 +420,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"unmutated: {len(tests)} test files pass in {secs:.1f} s; {len(mutants)} mutants")
         outcomes = []
         for m in mutants:
-            o = run_mutant(copy, m, tests, args.timeout)
+            o = run_mutant(copy, m, tests, args.timeout, args.run_equivalent)
             print(f"  {m.name}: {o.status} {o.by}".rstrip(), flush=True)
             outcomes.append(o)
 
@@ -415,8 +430,8 @@ def main(argv: list[str] | None = None) -> int:
     for o in outcomes:
         tally[o.status] = tally.get(o.status, 0) + 1
     print("\n" + ", ".join(f"{n} {s}" for s, n in sorted(tally.items())))
-    if tally.get("stale") or tally.get("ambiguous"):
-        print("stale/ambiguous entries: update MUTANTS in tools/mutation_check.py", file=sys.stderr)
+    if tally.get("stale") or tally.get("ambiguous") or tally.get("not-equivalent"):
+        print("stale, ambiguous or wrongly equivalent entries: update MUTANTS", file=sys.stderr)
         return 2
     return 1 if tally.get("survived") else 0
 
