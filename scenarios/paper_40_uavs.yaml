@@ -5,7 +5,10 @@
 # in conflict with each other, as the paper sets them. The paper does not give the other 37
 # starts ("everywhere"): they are drawn from `seed` in a box around the tube, at least
 # 2 r_s + 10 m apart and clear of the band's edges by r_s, so that the only initial
-# conflicts are the paper's three.
+# conflicts are the paper's three, and none in the band past the finishing line (x >= 500 m
+# - eps_0, |y| <= 150 m), where a UAV would count as arrived before flying: the paper's
+# Assumption 2' (before that rule, UAVs 13, 19, 20 and 25 were drawn there and "completed"
+# at 0.05 s).
 name: paper_40_uavs
 description: Quan et al. (2022) Section VI-A, 40 UAVs pass one tube (other 37 starts seeded).
 airspace: ../airspaces/single_tube.yaml

@@ -45,6 +45,10 @@ CONTROL_KEYS = {f.name for f in dataclasses.fields(ControlParams)}
 UAV_KEYS = {"name", "count", "start", "velocity", "v_max", "l", "route", "departure"}
 REGION_KEYS = {"x", "y", "around_tubes", "min_spacing", "edge_clearance"}
 DEFAULT_RECORD_RATE_HZ = 10.0
+MAX_COUNT = 10_000_000
+"""Largest ``count`` of a group (more would not fit in memory long before any region)."""
+MIN_SPACING = 1.0e-3
+"""Smallest ``min_spacing`` of a region, m (below it the packing bound underflows)."""
 
 
 def load_scenario(path: str | Path, *, seed: int | None = None) -> Scenario:
@@ -321,6 +325,9 @@ class _Reader:
             c = m["count"].as_int(minimum=1)
             if c is None:
                 return None
+            if c > MAX_COUNT:
+                m["count"].problem(f"must be at most {MAX_COUNT:,} UAVs, got {c:,}")
+                return None
             count = c
         n0 = len(before)
         v_max = self._per_uav(m, "v_max", count, vehicle["v_max"], positive=True)
@@ -453,8 +460,22 @@ class _Reader:
         if len(values) != 2:
             item.problem(f"must be [x, y] (2 numbers), got {len(values)} values")
             return None
-        x, y = values[0].as_float(), values[1].as_float()
+        x, y = self._bounded(values[0]), self._bounded(values[1])
         return None if x is None or y is None else (x, y)
+
+    @staticmethod
+    def _bounded(
+        item: Item, *, positive: bool = False, minimum: float | None = None
+    ) -> float | None:
+        """A number within +-MAX_COORDINATE (the airspace's bound), or None (and a problem)."""
+        value = item.as_float(positive=positive, minimum=minimum)
+        if value is not None and abs(value) > MAX_COORDINATE:
+            item.problem(
+                f"must be between -{MAX_COORDINATE:g} and {MAX_COORDINATE:g} "
+                f"(a larger value would overflow lengths and areas), got {value:g}"
+            )
+            return None
+        return value
 
     def _starts(
         self,
@@ -512,9 +533,13 @@ class _Reader:
         m = item.as_mapping(required={"min_spacing"}, optional=REGION_KEYS)
         if m is None:
             return None
-        spacing = m["min_spacing"].as_float(positive=True) if "min_spacing" in m else None
-        clearance = m["edge_clearance"].as_float(minimum=0.0) if "edge_clearance" in m else 0.0
-        around = m["around_tubes"].as_float(minimum=0.0) if "around_tubes" in m else None
+        spacing = None
+        if "min_spacing" in m:
+            spacing = self._bounded(m["min_spacing"], minimum=MIN_SPACING)
+        clearance, around = (
+            self._bounded(m[key], minimum=0.0) if key in m else default
+            for key, default in (("edge_clearance", 0.0), ("around_tubes", None))
+        )
         box = None
         if ("x" in m) != ("y" in m):
             m.item.problem("give both 'x' and 'y' ranges for a box, or neither")
