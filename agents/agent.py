@@ -41,7 +41,7 @@ from utm.control import Area, ControlParams, arrived, fleet_commands
 from utm.errors import FleetError, UTMError
 from utm.fleet import protocol as proto
 from utm.fleet.neighbours import DEFAULT_TIMEOUT_PERIODS, Inbox, NeighbourTable
-from utm.fleet.plausibility import Bounds, Rejections, check_state
+from utm.fleet.plausibility import TOO_OLD, Bounds, Rejections, check_state
 from utm.fleet.zenoh_config import DEFAULT_ENDPOINT, DEFAULT_LEASE, Security, session_config
 from utm.sim.departures import clear_to_enter
 
@@ -566,7 +566,9 @@ class Agent:
 
     def _reject(self, sender: str, reason: str, t: float | None) -> None:
         n = self.rejections.add(sender, reason)
-        if n is not None:
+        # A state that is merely late is ordinary under load (it would have expired anyway):
+        # counted, not published.
+        if n is not None and reason != TOO_OLD:
             info = {"reason": reason, "sender": sender[: proto.MAX_NAME], "count": n, "t_msg": t}
             with self._rejected_lock:
                 if len(self._rejected) < 100:  # bounded even if the loop is stalled

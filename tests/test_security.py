@@ -293,3 +293,91 @@ def test_peers_keep_enforcing_after_the_router_is_gone(fleet: Fleet) -> None:
         handshake(rogue, f"utm/{FLEET}/state/0/0/uav1", fleet.inbox["uav2"], b"after")
         time.sleep(0.3)
         assert b"forged after" not in fleet.inbox["uav2"].payloads()
+
+
+# -- against a real run ----------------------------------------------------------------------
+
+
+def test_attacks_with_a_stolen_certificate_leave_a_real_run_intact(tmp_path: Path) -> None:
+    """Issue 12's attacks, as a thief of uav1's key would make them against `utm run`: the
+    phantom wall (future-dated states across the tube), a flood, values that crashed the
+    manager and the log, forged states, events, status and tokens of other UAVs, a rogue
+    route service. The run still ends as it would have, and the log shows the refusals."""
+    import subprocess
+    import sys
+
+    from tests.fleet_support import wait_no_descendants, write_scenario
+    from utm.fleet import recorder
+
+    scenario = write_scenario(tmp_path)
+    port = free_port()
+    out = tmp_path / "out"
+    utm = str(Path(sys.executable).with_name("utm"))
+    run = subprocess.Popen(
+        [utm, "run", str(scenario), "--out", str(out), "--speedup", "4",
+         "--listen", f"tls/127.0.0.1:{port}", "--no-figures"],
+        stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+    )  # fmt: skip
+    seen = Inbox()
+    try:
+        creds = out / "credentials"
+        assert wait_until(lambda: (creds / "fleet.json").exists() or run.poll() is not None, 30)
+        ident = credentials.identity(creds, "uav1")
+        conf = tls_json5("peer", connect=f"tls/127.0.0.1:{port}", listen="tls/127.0.0.1:0",
+                         ca=ident.ca, cert=ident.certificate, key=ident.key)  # fmt: skip
+        with zenoh.open(conf) as thief:
+            thief.declare_subscriber("utm/utm/state/**", seen)
+            assert wait_until(lambda: len(seen.payloads()) > 20 or run.poll() is not None, 60)
+            assert run.poll() is None, run.stderr.read() if run.stderr else ""
+            thief.declare_queryable("utm/utm/route", lambda q: q.reply(q.key_expr, b"{}"))
+            thief.liveliness().declare_token("utm/utm/alive/uav3")
+            now = max(json.loads(p)["t"] for p in seen.payloads())
+            real = json.loads(seen.payloads()[-1])
+            own = "utm/utm/state/0/0/uav1"
+            wall = [  # five plausible-looking states across the tube, far in the future
+                json.dumps(real | {"uav": "uav1", "t": now + 1e4, "p": [4.0, y],
+                                   "xi": [4.0, y], "v": [0, 0], "v_c": [0, 0]})
+                for y in (-1.0, -0.5, 0.0, 0.5, 1.0)
+            ]  # fmt: skip
+            crashers = [
+                json.dumps(real | {"uav": "uav1", "xi": [1e308, 0.0]}),
+                json.dumps(real | {"uav": "uav1", "seq": 2**63}),
+                json.dumps(real | {"uav": "uav1", "t": 10**400}),
+                "[" * 20_000 + "]" * 20_000,
+            ]
+            block = zenoh.CongestionControl.BLOCK
+            for _ in range(300):  # a flood of 1,500 phantom states
+                for payload in wall:
+                    thief.put(own, payload)
+            for payload in crashers:
+                thief.put(own, payload, congestion_control=block)
+            thief.put("utm/utm/state/0/0/uav2", wall[0], congestion_control=block)
+            fake_done = {"uav": "uav2", "kind": "completed", "t": now, "wall": time.time(),
+                         "leg": 1, "tube": "bc", "p": [16.0, 0.0], "info": {}}  # fmt: skip
+            thief.put("utm/utm/event/uav2", json.dumps(fake_done), congestion_control=block)
+            thief.put("utm/utm/status", b'{"completed": 3}', congestion_control=block)
+            code = run.wait(timeout=120)
+    finally:
+        if run.poll() is None:
+            run.kill()
+            run.wait()
+    assert code == 0, run.stderr.read() if run.stderr else ""
+    assert wait_no_descendants() == []
+    metrics = json.loads((out / "metrics.json").read_text())
+    assert metrics["completed"] == 3 and metrics["separation_violations"] == 0
+    assert metrics["n_lost"] == 0 and metrics["tube_violations"] == 0
+    db = recorder.connect(out / "fleet.sqlite", readonly=True)
+    events = recorder.read_events(db)
+    meta = recorder.read_meta(db)
+    db.close()
+    reasons = {e.detail["reason"] for e in events if e.kind == "message_rejected" and e.detail}
+    assert "time stamp in the future" in reasons
+    assert any(r.startswith("malformed") for r in reasons)
+    assert meta["manager_received"]["callback_errors"] == 0
+    # uav2's completion is its own, not the thief's (sent before uav2 could have finished).
+    done = [e for e in events if e.kind == "completed" and e.uav == "uav2"]
+    assert len(done) == 1 and done[0].t is not None and done[0].t > now + 1.0
+    # The agents near the wall refused it and said so.
+    rejected = [e.detail["info"] for e in events if e.kind == "rejected" and e.detail]
+    assert {i["sender"] for i in rejected} == {"uav1"}
+    assert "time stamp in the future" in {i["reason"] for i in rejected}

@@ -50,6 +50,9 @@ AREAS = frozenset(
     ("tube", "extension", "left_standby", "right_standby", "left_ready", "right_ready")
 )
 
+TOO_OLD = "time stamp too old"
+"""The one reason that is no sign of an attack: a state delayed past the time-out."""
+
 LOG_FIRST = 5
 """Rejections of one (sender, reason) logged in full before thinning out."""
 
@@ -142,7 +145,7 @@ def check_state(state: State, t_now: float, bounds: Bounds) -> str | None:
     if state.t > t_now + bounds.period:
         return "time stamp in the future"
     if state.t < t_now - bounds.timeout:
-        return "time stamp too old"
+        return TOO_OLD
     if not (bounds.inside(state.p) and bounds.inside(state.xi)):
         return "position outside the airspace"
     limit = bounds.v_max * SPEED_SLACK + 1e-9
