@@ -80,6 +80,7 @@ def _compose_document(parser: Any, max_depth: int) -> yaml.Node:
     # (value, implicit) -> (value, tag): keys and repeated values are resolved once and kept
     # as one string object (a city repeats "x", "y", "id"... millions of times).
     scalars: dict[tuple[str, Any], tuple[str, str]] = {}
+    lines: dict[int, int] = {}
     # Open collections, each with the mapping key waiting for its value (None: none waits).
     open_nodes: list[list[Any]] = []
     root: yaml.Node | None = None
@@ -101,7 +102,8 @@ def _compose_document(parser: Any, max_depth: int) -> yaml.Node:
             if event.anchor is not None and event.anchor in anchors:
                 raise _RefusedError("duplicate anchor")
             start: Any = event.start_mark
-            mark: Any = Mark(start.line, start.column)
+            # One int object per line, shared by its values (ints past 256 are not cached).
+            mark: Any = Mark(lines.setdefault(start.line, start.line), start.column)
             node = _new_node(parser, event, mark, scalars)
             if event.anchor is not None:
                 anchors[event.anchor] = node

@@ -1,0 +1,167 @@
+"""Time ``utm validate`` on a city-sized airspace: seconds and peak memory, new against old.
+
+A Manhattan grid of one-way streets (``utm.generate.grid_airspace``) with 4 waypoints on every
+block, so that each block is an airway of 5 straight tubes, as an imported street network's
+polylines are, is written to a temporary directory at two sizes:
+
+- ``--tubes`` (default 250,000): validated by this tree's ``utm validate``;
+- ``--compare-tubes`` (default 20,000): validated by this tree and by the baseline (the tree
+  before the city-scale work, taken from git with ``git archive``), for the ratio.
+
+Each validation is a fresh ``python -c 'utm validate FILE'`` process; its wall time is
+measured around it and its peak resident memory (ru_maxrss) is read from ``os.wait4``.
+
+Run::
+
+    .venv/bin/python benchmarks/bench_validate.py                 # 250k, and 20k old vs new
+    .venv/bin/python benchmarks/bench_validate.py --tubes 50000 --compare-tubes 5000
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import subprocess
+import sys
+import tarfile
+import tempfile
+import time
+from pathlib import Path
+
+from utm.generate.grid import grid_airspace
+from utm.generate.output import write_generated_airspace
+
+ROOT = Path(__file__).resolve().parent.parent
+WAYPOINTS = 4  # per block: 5 tubes an airway
+TARGET_SECONDS, TARGET_MB = 30.0, 1024.0
+
+_CHILD = """
+import sys
+sys.argv = ["utm", "validate", sys.argv[1]]
+from utm.cli import main
+try:
+    main()
+except SystemExit as e:
+    sys.exit(e.code)
+"""
+
+
+def grid_for(tubes: int) -> tuple[int, int]:
+    """Rows and columns of a square grid with about ``tubes`` tubes (5 per block)."""
+    # A rows x rows grid has 2 rows (rows - 1) blocks.
+    blocks = tubes / (WAYPOINTS + 1)
+    rows = max(2, round((1 + math.sqrt(1 + 2 * blocks)) / 2))
+    return rows, rows
+
+
+def write_grid(tubes: int, directory: Path) -> tuple[Path, int]:
+    """A grid airspace of about ``tubes`` tubes in ``directory``; its path and tube count."""
+    rows, cols = grid_for(tubes)
+    airspace = grid_airspace(rows, cols, 100.0, 8.0, max_speed=12.0, waypoints=WAYPOINTS)
+    path = directory / f"grid_{len(airspace.tubes)}.yaml"
+    write_generated_airspace(airspace, path)
+    return path, len(airspace.tubes)
+
+
+def baseline_tree(rev: str, directory: Path) -> Path:
+    """The ``utm`` package as it was at ``rev``, unpacked under ``directory``."""
+    archive = directory / "baseline.tar"
+    with archive.open("wb") as f:
+        subprocess.run(["git", "-C", str(ROOT), "archive", rev, "utm"], stdout=f, check=True)
+    with tarfile.open(archive) as tar:
+        tar.extractall(directory / "baseline", filter="data")
+    return directory / "baseline"
+
+
+def validate(path: Path, source: Path) -> dict[str, float | int]:
+    """Run ``utm validate path`` with the package at ``source``; seconds, peak MB, exit code."""
+    env = dict(os.environ, PYTHONPATH=str(source))
+    start = time.perf_counter()
+    child = subprocess.Popen(
+        [sys.executable, "-c", _CHILD, str(path)],
+        env=env,
+        cwd=source,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+    )
+    _, status, usage = os.wait4(child.pid, 0)
+    seconds = time.perf_counter() - start
+    assert child.stderr is not None
+    errors = child.stderr.read().decode()
+    child.stderr.close()
+    code = os.waitstatus_to_exitcode(status)
+    if code != 0:
+        raise SystemExit(f"utm validate {path} failed ({code}):\n{errors[-2000:]}")
+    return {"seconds": round(seconds, 2), "peak_mb": round(usage.ru_maxrss / 1024, 1)}
+
+
+def first_city_scale_commit() -> str:
+    """The parent of the commit that added the libyaml composer: the tree before this work."""
+    added = subprocess.run(
+        [
+            "git",
+            "-C",
+            str(ROOT),
+            "log",
+            "--format=%H",
+            "--diff-filter=A",
+            "--",
+            "utm/yamlcompose.py",
+        ],
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout.split()
+    if not added:
+        raise SystemExit("cannot find the commit that added utm/yamlcompose.py; give --baseline")
+    return added[-1] + "~1"
+
+
+def main() -> None:
+    """Parse the options, run the validations, print a table and one JSON line."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--tubes", type=int, default=250_000)
+    parser.add_argument("--compare-tubes", type=int, default=20_000)
+    parser.add_argument("--baseline", help="git revision of the old tree (default: see doc)")
+    args = parser.parse_args()
+    results: dict[str, object] = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        directory = Path(tmp)
+        small, n_small = write_grid(args.compare_tubes, directory)
+        old_source = baseline_tree(args.baseline or first_city_scale_commit(), directory)
+        new_small = validate(small, ROOT)
+        old_small = validate(small, old_source)
+        ratio = old_small["seconds"] / new_small["seconds"]
+        memory_ratio = old_small["peak_mb"] / new_small["peak_mb"]
+        print(
+            f"{n_small:>8} tubes  old {old_small['seconds']:7.2f} s {old_small['peak_mb']:7.0f} MB"
+        )
+        print(
+            f"{n_small:>8} tubes  new {new_small['seconds']:7.2f} s {new_small['peak_mb']:7.0f} MB"
+        )
+        print(f"{'':>8}        ratio {ratio:6.1f} x time, {memory_ratio:.1f} x memory")
+        results["compare"] = {
+            "tubes": n_small,
+            "old": old_small,
+            "new": new_small,
+            "time_ratio": round(ratio, 1),
+            "memory_ratio": round(memory_ratio, 2),
+        }
+        if args.tubes > 0:
+            big, n_big = write_grid(args.tubes, directory)
+            size_mb = big.stat().st_size / 2**20
+            new_big = validate(big, ROOT)
+            ok = new_big["seconds"] <= TARGET_SECONDS and new_big["peak_mb"] <= TARGET_MB
+            print(
+                f"{n_big:>8} tubes  new {new_big['seconds']:7.2f} s {new_big['peak_mb']:7.0f} MB"
+                f"  ({size_mb:.0f} MB file; target <= {TARGET_SECONDS:g} s, <= 1 GB: "
+                f"{'met' if ok else 'NOT met'})"
+            )
+            results["city"] = {"tubes": n_big, "file_mb": round(size_mb, 1), **new_big, "met": ok}
+    print(json.dumps(results))
+
+
+if __name__ == "__main__":
+    main()
