@@ -1,6 +1,9 @@
 """Agent processes at 20 Hz in real time: CPU, memory, loop jitter, missed deadlines, latency.
 
-Run: ``.venv/bin/python benchmarks/bench_agents.py [--fleets 6 20 50] [--seconds 15]``
+Run: ``.venv/bin/python benchmarks/bench_agents.py [--fleets 6 20 50] [--seconds 15] [--secure]``
+
+``--secure``: every session with the fleet's mutual TLS and access-control rules, as ``utm run``
+flies them (docs/protocol.md, "Security"); by default plain TCP, to compare.
 
 For each fleet size N, a router session opened here stands in for the manager and N agent
 processes (``python -m agents.agent``) fly one wide tube side by side, 2 m apart with
@@ -22,6 +25,7 @@ import signal
 import socket
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -29,8 +33,9 @@ import numpy as np
 import zenoh
 
 from utm.control import ControlParams, fleet_commands
+from utm.fleet import credentials
 from utm.fleet import protocol as proto
-from utm.fleet.zenoh_config import session_config
+from utm.fleet.zenoh_config import Security, session_config
 
 ROOT = Path(__file__).resolve().parent.parent
 TICKS = os.sysconf("SC_CLK_TCK")
@@ -70,10 +75,35 @@ def free_port() -> int:
 
 
 def run_fleet(
-    n: int, seconds: float, rate_hz: float, mode: str = "peer", lease: float = 1.0
+    n: int,
+    seconds: float,
+    rate_hz: float,
+    mode: str = "peer",
+    lease: float = 1.0,
+    secure: bool = False,
 ) -> dict[str, float | int]:
     """Fly n agents for ``seconds`` of wall time; the fleet's figures."""
-    endpoint = f"tcp/127.0.0.1:{free_port()}"
+    with tempfile.TemporaryDirectory(prefix="bench-credentials-") as tmp:
+        security = None
+        extra: list[str] = []
+        if secure:
+            credentials.create_fleet(Path(tmp), "bench", [f"u{i}" for i in range(n)])
+            security = Security.load(Path(tmp), credentials.MANAGER, "bench")
+            extra = ["--credentials", tmp]
+        return _run_fleet(n, seconds, rate_hz, mode, lease, security, extra)
+
+
+def _run_fleet(
+    n: int,
+    seconds: float,
+    rate_hz: float,
+    mode: str,
+    lease: float,
+    security: Security | None,
+    extra: list[str],
+) -> dict[str, float | int]:
+    scheme = "tls" if security is not None else "tcp"
+    endpoint = f"{scheme}/127.0.0.1:{free_port()}"
     rows = max(1, int(np.ceil(np.sqrt(n))))
     tube = proto.TubeSpec("wide", "A", "B", (0.0, 0.0), (1000.0, 0.0), rows * SPACING + 5.0)
     route = proto.encode(proto.RouteReply((tube,))).decode()
@@ -82,7 +112,7 @@ def run_fleet(
     startup = 5.0 + 1.5 * n
     epoch = time.time() + startup
     procs: list[subprocess.Popen[str]] = []
-    with zenoh.open(session_config("router", listen=[endpoint])) as router:
+    with zenoh.open(session_config("router", listen=[endpoint], security=security)) as router:
         ready: set[str] = set()
         router.declare_subscriber(
             proto.event_wildcard("bench"),
@@ -96,7 +126,8 @@ def run_fleet(
                        "--connect", endpoint, "--start", f"{x},{y}", "--route-json", route,
                        "--v-max", str(V_MAX), "--r-s", str(R_S), "--r-a", str(R_A),
                        "--r-d", str(R_D), "--rate-hz", str(rate_hz), "--epoch", str(epoch),
-                       "--mode", mode, "--lease", str(lease), "--print-stats"]  # fmt: skip
+                       "--mode", mode, "--lease", str(lease), "--print-stats",
+                       *extra]  # fmt: skip
                 procs.append(subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.PIPE, text=True))
                 deadline = min(epoch, time.time() + 20.0)
                 while f"u{i}" not in ready and time.time() < deadline:
@@ -173,12 +204,16 @@ def main() -> None:
     ap.add_argument("--rate-hz", type=float, default=20.0)
     ap.add_argument("--mode", choices=("peer", "client"), default="peer", help="agents' Zenoh mode")
     ap.add_argument("--lease", type=float, default=1.0, help="agents' Zenoh lease, s")
+    ap.add_argument(
+        "--secure", action="store_true", help="mutual TLS and the fleet's ACL (as utm run)"
+    )
     args = ap.parse_args()
     base = law_baseline()
     print(f"baseline: fleet_commands, 1 UAV + 8 neighbours: {base * 1e3:.3f} ms per call")
     print(
         f"cores: {os.cpu_count()}, rate {args.rate_hz:g} Hz, real time, {args.seconds:g} s each, "
-        f"agents as {args.mode}s, lease {args.lease:g} s"
+        f"agents as {args.mode}s, lease {args.lease:g} s, "
+        + ("mutual TLS + ACL" if args.secure else "plain TCP")
     )
     header = (
         f"{'N':>4} {'missed%':>8} {'worst%':>7} {'jit50':>6} {'jit99':>6} {'work50':>7} "
@@ -189,7 +224,7 @@ def main() -> None:
     print(f"load average before: {os.getloadavg()[0]:.2f}")
     sustained = 0
     for n in args.fleets:
-        r = run_fleet(n, args.seconds, args.rate_hz, args.mode, args.lease)
+        r = run_fleet(n, args.seconds, args.rate_hz, args.mode, args.lease, args.secure)
         print(
             f"{n:>4} {r['missed_pct']:>8.2f} {r['worst_agent_missed_pct']:>7.2f} "
             f"{r['jitter_p50_ms']:>6.2f} {r['jitter_p99_ms']:>6.2f} {r['work_p50_ms']:>7.2f} "
