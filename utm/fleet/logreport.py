@@ -310,7 +310,12 @@ def write_log_report(directory: Path, *, figures: bool = True) -> dict[str, Any]
     if wall is None:
         walls = [s.recv_wall for s in states]
         wall = (max(walls) - min(walls)) if walls else 0.0
-    metrics = acc.result(steps=len(traj.t), wall_s=float(wall), end_reason=end_reason(acc, run))
+    # Agents always fly the remedied law (agents/agent.py passes the control period).
+    reason = end_reason(acc, run)
+    metrics = {
+        "law": "remedied",
+        **acc.result(steps=len(traj.t), wall_s=float(wall), end_reason=reason),
+    }
     metrics.update(fleet_metrics(scenario, meta, states, events, run))
     write_metrics(metrics, directory)
     traj.save(directory)
