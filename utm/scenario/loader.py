@@ -45,6 +45,9 @@ CONTROL_KEYS = {f.name for f in dataclasses.fields(ControlParams)}
 UAV_KEYS = {"name", "count", "start", "velocity", "v_max", "l", "route", "departure"}
 REGION_KEYS = {"x", "y", "around_tubes", "min_spacing", "edge_clearance"}
 DEFAULT_RECORD_RATE_HZ = 10.0
+CONTROL_LENGTHS = {"r_s", "r_a", "r_b", "r_sr", "r_rt", "eps_t", "eps_0"}
+MAX_GAIN = 1.0e100
+"""Largest magnitude of a control parameter that is not a length (k1, k2, k3, eps_m...)."""
 MAX_COUNT = 10_000_000
 """Largest ``count`` of a group (more would not fit in memory long before any region)."""
 MIN_SPACING = 1.0e-3
@@ -190,6 +193,15 @@ class _Reader:
         given: dict[str, float] = {}
         for key, value in m.items():
             number = value.as_float()
+            # Lengths within the airspace's bound; a gain so large that the law's products
+            # overflow (k1 = 1e300) is no gain anyone means.
+            limit = MAX_COORDINATE if key in CONTROL_LENGTHS else MAX_GAIN
+            if number is not None and abs(number) > limit:
+                value.problem(
+                    f"must be between -{limit:g} and {limit:g} (a larger value would overflow "
+                    f"the law's arithmetic), got {number:g}"
+                )
+                number = None
             if number is not None:
                 given[key] = number
         if len(given) != len(m) or "r_s" not in given or "r_a" not in given or not uavs:
@@ -217,6 +229,8 @@ class _Reader:
         eps_0 = m["eps_0"].as_float() if "eps_0" in m else None
         if r_s is None or r_a is None or ("eps_0" in m and eps_0 is None):
             return None
+        if max(abs(r_s), abs(r_a), abs(eps_0 or 0.0)) > MAX_COORDINATE:
+            return None  # refused by _params
         try:
             return ControlParams.for_scale(r_s, r_a, 1.0, eps_0=eps_0).eps_0
         except ParameterError:
