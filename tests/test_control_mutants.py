@@ -68,9 +68,9 @@ def test_the_tightest_of_several_binding_neighbours_sets_the_factor(tight_first:
 
 
 def test_several_owners_each_get_their_own_tightest_factor() -> None:
-    """Kills the same ``np.minimum.at`` -> assignment mutant with interleaved owners, and an
-    owner-index mix-up (``factor[bind]`` for ``factor[pair_i[bind]]``): each owner's factor is
-    the minimum over its own binding pairs only; a non-binding owner keeps 1."""
+    """Kills the same ``np.minimum.at`` -> assignment mutant with interleaved owners: each
+    owner's factor is the minimum over its own binding pairs only; a non-binding owner (or one
+    without pairs beside the tube edge) keeps 1."""
     h = 0.1
     xi = np.array([[0.0, 0.0], [0.0, 300.0], [0.0, -300.0]])
     v_c = np.array([[10.0, 0.0], [10.0, 0.0], [-10.0, 0.0]])
