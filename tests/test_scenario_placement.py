@@ -109,3 +109,13 @@ def test_dart_throwing_keeps_the_point_by_point_order() -> None:
         if len(kept) == 41:
             break
     np.testing.assert_array_equal(pts, np.asarray(kept[1:]))
+
+
+def test_a_period_below_the_minimum_is_refused_from_the_cli_too() -> None:
+    from utm.errors import ParameterError
+    from utm.scenario.model import MIN_PERIOD
+
+    sc = load_scenario(ROOT / "scenarios" / "paper_40_uavs.yaml")
+    with pytest.raises(ParameterError, match="at least 0.0001 s"):
+        sc.with_overrides(period=MIN_PERIOD / 10)
+    assert sc.with_overrides(period=MIN_PERIOD).period == MIN_PERIOD

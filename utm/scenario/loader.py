@@ -22,7 +22,7 @@ from utm.airspace.loader import MAX_COORDINATE
 from utm.control import ControlParams, max_period
 from utm.errors import AirspaceError, NoRouteError, ParameterError, ScenarioError, UnknownNameError
 from utm.routing import route as find_route
-from utm.scenario.model import Scenario, UAVSpec
+from utm.scenario.model import MIN_PERIOD, Scenario, UAVSpec
 from utm.scenario.placement import (
     MAX_ROUNDS,
     Reject,
@@ -109,7 +109,7 @@ class _Reader:
         seed = self.seed_override
         if seed is None:
             seed = top["seed"].as_int(minimum=0) if "seed" in top else 0
-        period = top["period"].as_float(positive=True) if "period" in top else 0.05
+        period = top["period"].as_float(minimum=MIN_PERIOD) if "period" in top else 0.05
         if not set(top) >= TOP_REQUIRED:
             return None  # each missing key is already a problem; the rest depends on them
         time_limit = top["time_limit"].as_float(positive=True)

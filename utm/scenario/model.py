@@ -16,6 +16,9 @@ from utm.airspace import Airspace
 from utm.control import ControlParams, max_period
 from utm.errors import ParameterError
 
+MIN_PERIOD = 1.0e-4
+"""Shortest control period, s: a shorter one (1e-9) makes a run of any length last for ever."""
+
 
 @dataclass(frozen=True, slots=True)
 class UAVSpec:
@@ -125,12 +128,15 @@ class Scenario:
         Raises
         ------
         ParameterError
-            A period or time limit that is not a finite number > 0, or a period too long for
-            the discrete-time remedy (``utm.control.max_period``).
+            A period or time limit that is not a finite number > 0, a period below
+            ``MIN_PERIOD``, or a period too long for the discrete-time remedy
+            (``utm.control.max_period``).
         """
         for name, value in (("period", period), ("time limit", time_limit)):
             if value is not None and not (math.isfinite(value) and value > 0):
                 raise ParameterError(f"the {name} must be a finite number > 0 s, got {value!r}")
+        if period is not None and period < MIN_PERIOD:
+            raise ParameterError(f"the period must be at least {MIN_PERIOD:g} s, got {period!r}")
         if period is not None:
             fastest = max(u.v_max for u in self.uavs)
             limit = max_period(self.params, fastest)
