@@ -69,8 +69,8 @@ def test_tube_violations_are_per_uav_and_leg() -> None:
     feed(acc, 1.0, [[10, 100]])  # recovered
     feed(acc, 2.0, [[20, 140]])  # violation
     feed(acc, 3.0, [[30, 100]])
-    feed(acc, 4.0, [[40, 145]], leg=[1])  # a new leg starts unrecovered: no violation
-    feed(acc, 5.0, [[50, 200]], leg=[1])  # outside the band: not measured
+    feed(acc, 4.0, [[40, 145]], leg=[1])  # a new leg opens a new tube window: no violation
+    feed(acc, 5.0, [[50, 200]], leg=[1])  # window still open (no deadline): not counted
     m = acc.result(steps=6, wall_s=0.0)
     assert m["tube_violations"] == 1
     assert m["min_tube_edge_distance_m"] == pytest.approx(0.1)
