@@ -1,0 +1,380 @@
+"""A directed street graph to a valid airspace: merge, drop, fit half-widths, report.
+
+The input is a ``networkx.MultiDiGraph`` in local metres: node attributes ``x``, ``y``; edge
+attribute ``points`` (an (k, 2) array, the street's polyline from its start node to its end
+node; a straight edge if absent). Every edge is one one-way airway (a two-way street is
+two edges, one each way). :func:`streets_to_airspace` then
+
+1. merges nodes closer than ``merge_distance`` (near-duplicate nodes, tiny edges),
+2. simplifies each polyline (points within ``simplify`` m of the line are dropped) and keeps
+   the shortest of parallel edges between the same two nodes,
+3. keeps the largest strongly connected component,
+4. gives each airway the widest half-width up to ``half_width`` that keeps its bands clear
+   of every tube it shares no node with (:func:`fit_half_widths`),
+5. drops the airways narrower than ``min_half_width`` (too narrow for r_s plus a margin) and
+   repeats 3-5 until nothing changes,
+
+and says what it did in a :class:`StreetReport`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Hashable
+from dataclasses import dataclass, field
+from typing import Any
+
+import networkx as nx
+import numpy as np
+import shapely
+from numpy.typing import NDArray
+from scipy.spatial import cKDTree
+
+from utm.airspace.model import Airspace, Node, Tube
+from utm.errors import ParameterError
+
+# Bisection steps of the half-width fit: the width is then known to W / 2^12 (2 mm at 8 m).
+_BISECTIONS = 12
+
+
+@dataclass
+class StreetReport:
+    """What :func:`streets_to_airspace` did, counted, for the user."""
+
+    nodes_in: int = 0
+    edges_in: int = 0
+    merged_nodes: int = 0
+    tiny_edges: int = 0
+    parallel_edges: int = 0
+    outside_component: int = 0
+    too_narrow: int = 0
+    narrowed: int = 0
+    waypoints_dropped: int = 0
+    notes: list[str] = field(default_factory=list)
+
+    def lines(self, airspace: Airspace) -> list[str]:
+        """The report as lines of text, ending with the airspace's size."""
+        out = [
+            f"read {self.nodes_in} nodes, {self.edges_in} one-way street edges",
+            f"merged {self.merged_nodes} near-duplicate nodes; dropped {self.tiny_edges} tiny "
+            f"edges and {self.parallel_edges} parallel duplicates",
+            f"simplified polylines: {self.waypoints_dropped} points dropped",
+            f"dropped {self.outside_component} edges outside the largest strongly connected "
+            "component",
+            f"dropped {self.too_narrow} edges too narrow for r_s plus the margin",
+            f"narrowed {self.narrowed} airways below the requested half-width to keep them "
+            "clear of their neighbours",
+        ]
+        out += self.notes
+        widths = [t.half_width for t in airspace.tubes.values()]
+        out.append(
+            f"airspace: {len(airspace.nodes)} nodes, {len(airspace.airways)} airways, "
+            f"{len(airspace.tubes)} tubes; half-widths {min(widths):.2f} to {max(widths):.2f} m"
+        )
+        return out
+
+
+def streets_to_airspace(
+    graph: nx.MultiDiGraph,
+    *,
+    name: str,
+    half_width: float,
+    min_half_width: float,
+    merge_distance: float,
+    simplify: float = 1.0,
+    max_speed: float | None = None,
+    description: str = "",
+    vertiport: set[Hashable] | None = None,
+) -> tuple[Airspace, StreetReport]:
+    """The airspace of a directed street graph, and what was merged, dropped or narrowed.
+
+    Parameters
+    ----------
+    graph : networkx.MultiDiGraph
+        As in the module doc. Not modified.
+    name : str
+    half_width : float
+        The widest r_t any tube gets, m.
+    min_half_width : float
+        Airways that cannot be this wide are dropped (r_s plus a margin), m.
+    merge_distance : float
+        Nodes closer than this are merged into one (at their centroid), m.
+    simplify : float
+        Polyline points within this distance of the simplified line are dropped, m.
+    max_speed : float, optional
+        Speed limit of every tube, m/s.
+    description : str
+    vertiport : set, optional
+        Input node keys that are vertiports: their ids get the prefix ``vp`` (see
+        ``utm.generate.demand``). Default: none.
+
+    Returns
+    -------
+    (Airspace, StreetReport)
+
+    Raises
+    ------
+    ParameterError
+        If nothing is left (every street dropped).
+    """
+    if not 0.0 < min_half_width <= half_width:
+        raise ParameterError(
+            f"min half-width {min_half_width:g} m must be in (0, half-width {half_width:g} m]"
+        )
+    report = StreetReport(nodes_in=graph.number_of_nodes(), edges_in=graph.number_of_edges())
+    positions, edges = _merge_nodes(graph, merge_distance, report)
+    edges = _simplify(positions, edges, simplify, merge_distance, report)
+    widths: dict[int, float] = {}
+    while True:
+        edges = _largest_component(edges, report)
+        widths = fit_half_widths(positions, edges, half_width)
+        narrow = [i for i, w in widths.items() if w < min_half_width]
+        if not narrow:
+            break
+        report.too_narrow += len(narrow)
+        for i in narrow:
+            del edges[i]
+    if not edges:
+        raise ParameterError("no street is left: every edge was merged, dropped or too narrow")
+    report.narrowed = sum(1 for w in widths.values() if w < half_width)
+    vertiport = vertiport or set()
+    airspace = _airspace(positions, edges, widths, name, max_speed, description, vertiport)
+    return airspace, report
+
+
+# An edge after merging: (from node, to node, polyline (k, 2) from start to end).
+_Edge = tuple[int, int, NDArray[np.float64]]
+
+
+def _merge_nodes(
+    graph: nx.MultiDiGraph, distance: float, report: StreetReport
+) -> tuple[dict[int, tuple[float, float, list[Hashable]]], dict[int, _Edge]]:
+    """Cluster nodes closer than ``distance`` (union-find on a k-d tree's pairs)."""
+    keys = list(graph.nodes)
+    xy = np.array([(graph.nodes[k]["x"], graph.nodes[k]["y"]) for k in keys], dtype=float)
+    parent = list(range(len(keys)))
+
+    def find(i: int) -> int:
+        while parent[i] != i:
+            parent[i] = parent[parent[i]]
+            i = parent[i]
+        return i
+
+    for i, j in cKDTree(xy).query_pairs(distance) if len(keys) > 1 else ():
+        ri, rj = find(i), find(j)
+        if ri != rj:
+            parent[max(ri, rj)] = min(ri, rj)
+    clusters: dict[int, list[int]] = {}
+    for i in range(len(keys)):
+        clusters.setdefault(find(i), []).append(i)
+    report.merged_nodes = len(keys) - len(clusters)
+    positions = {}
+    for root, members in clusters.items():
+        c = xy[members].mean(axis=0)
+        positions[root] = (float(c[0]), float(c[1]), [keys[m] for m in members])
+    index = {k: i for i, k in enumerate(keys)}
+    edges: dict[int, _Edge] = {}
+    for n, (u, v, data) in enumerate(graph.edges(data=True)):
+        a, b = find(index[u]), find(index[v])
+        if a == b:
+            report.tiny_edges += 1
+            continue
+        points = data.get("points")
+        pts = (
+            np.array([xy[index[u]], xy[index[v]]])
+            if points is None
+            else np.asarray(points, dtype=float).copy()
+        )
+        # The polyline now ends at the merged nodes' positions.
+        pts[0] = positions[a][:2]
+        pts[-1] = positions[b][:2]
+        edges[n] = (a, b, pts)
+    return positions, edges
+
+
+def _simplify(
+    positions: dict[int, Any],
+    edges: dict[int, _Edge],
+    tolerance: float,
+    min_part: float,
+    report: StreetReport,
+) -> dict[int, _Edge]:
+    """Simplify polylines, drop points closer than ``min_part`` to the last kept, and keep
+    the shortest of parallel edges (same from and to nodes)."""
+    best: dict[tuple[int, int], tuple[float, int]] = {}
+    out: dict[int, _Edge] = {}
+    for n, (a, b, pts) in edges.items():
+        line = shapely.LineString(pts)
+        simple = np.asarray(line.simplify(tolerance, preserve_topology=False).coords)
+        kept = [simple[0]]
+        for p in simple[1:-1]:
+            if np.hypot(*(p - kept[-1])) >= min_part and np.hypot(*(p - simple[-1])) >= min_part:
+                kept.append(p)
+        kept.append(simple[-1])
+        report.waypoints_dropped += len(pts) - len(kept)
+        polyline = np.array(kept)
+        length = float(np.sum(np.hypot(*np.diff(polyline, axis=0).T)))
+        if length < min_part:
+            report.tiny_edges += 1
+            continue
+        out[n] = (a, b, polyline)
+        key = (a, b)
+        if key in best:
+            report.parallel_edges += 1
+            if length >= best[key][0]:
+                del out[n]
+                continue
+            del out[best[key][1]]
+        best[key] = (length, n)
+    return out
+
+
+def _largest_component(edges: dict[int, _Edge], report: StreetReport) -> dict[int, _Edge]:
+    graph = nx.DiGraph()
+    graph.add_edges_from((a, b) for a, b, _ in edges.values())
+    if graph.number_of_nodes() == 0:
+        return edges
+    keep = max(nx.strongly_connected_components(graph), key=len)
+    out = {n: e for n, e in edges.items() if e[0] in keep and e[1] in keep}
+    report.outside_component += len(edges) - len(out)
+    return out
+
+
+def fit_half_widths(
+    positions: dict[int, Any], edges: dict[int, _Edge], half_width: float
+) -> dict[int, float]:
+    """The widest half-width (<= ``half_width``) of each airway that keeps it clear.
+
+    Every straight part of every airway is a tube; two tubes that share no node (implicit
+    waypoint nodes included) must not have overlapping bands. For each such pair closer than
+    2 ``half_width`` the largest common width h at which the two bands (each at
+    min(its width, h)) do not overlap is found by bisection, vectorised over all pairs; each
+    airway gets the least of these over its parts. Overlap only grows with either width, so
+    the result is clear.
+
+    Returns
+    -------
+    dict of edge key to half-width, m (0 if a part crosses another outright).
+    """
+    starts, ends, owner, node_a, node_b = [], [], [], [], []
+    next_id = max(positions, default=0) + 1
+    for n, (a, b, pts) in edges.items():
+        ids = [a, *range(next_id, next_id + len(pts) - 2), b]
+        next_id += len(pts) - 2
+        for k in range(len(pts) - 1):
+            starts.append(pts[k])
+            ends.append(pts[k + 1])
+            owner.append(n)
+            node_a.append(ids[k])
+            node_b.append(ids[k + 1])
+    if not starts:
+        return {}
+    s, e = np.array(starts), np.array(ends)
+    fa, fb = np.array(node_a), np.array(node_b)
+    lines = shapely.linestrings(np.stack([s, e], axis=1))
+    tree = shapely.STRtree(lines)
+    i, j = tree.query(lines, predicate="dwithin", distance=2.0 * half_width)
+    keep = (i < j) & (fa[i] != fa[j]) & (fa[i] != fb[j]) & (fb[i] != fa[j]) & (fb[i] != fb[j])
+    i, j = i[keep], j[keep]
+    limit = np.full(len(s), half_width)
+    if len(i):
+        low = np.zeros(len(i))
+        high = np.full(len(i), half_width)
+        clear = _clear(s, e, i, j, high)
+        low[clear] = half_width
+        for _ in range(_BISECTIONS):
+            todo = ~clear
+            if not todo.any():
+                break
+            mid = (low + high) / 2
+            ok = _clear(s, e, i[todo], j[todo], mid[todo])
+            idx = np.flatnonzero(todo)
+            low[idx[ok]] = mid[idx[ok]]
+            high[idx[~ok]] = mid[idx[~ok]]
+        np.minimum.at(limit, i, low)
+        np.minimum.at(limit, j, low)
+    widths: dict[int, float] = {}
+    for k, n in enumerate(owner):
+        widths[n] = min(widths.get(n, half_width), float(limit[k]))
+    return widths
+
+
+def _clear(
+    s: NDArray[np.float64],
+    e: NDArray[np.float64],
+    i: NDArray[np.intp],
+    j: NDArray[np.intp],
+    width: NDArray[np.float64],
+) -> NDArray[np.bool_]:
+    """Whether the bands of parts i and j at half-width ``width`` overlap by nothing."""
+    if not len(i):
+        return np.zeros(0, dtype=bool)
+    a = _rectangles(s[i], e[i], width)
+    b = _rectangles(s[j], e[j], width)
+    overlap = shapely.area(shapely.intersection(a, b))
+    # The loader's tolerance is a 1e-9 fraction of a band; stay well inside it.
+    return np.asarray(overlap <= 1e-12 * np.minimum(shapely.area(a), shapely.area(b)))
+
+
+def _rectangles(
+    s: NDArray[np.float64], e: NDArray[np.float64], width: NDArray[np.float64]
+) -> NDArray[np.object_]:
+    d = e - s
+    d = d / np.hypot(d[:, 0], d[:, 1])[:, None]
+    w = width[:, None] * np.stack([-d[:, 1], d[:, 0]], axis=1)
+    return np.asarray(shapely.polygons(np.stack([s - w, e - w, e + w, s + w], axis=1)))
+
+
+def _node_name(keys: list[Hashable], vertiport: set[Hashable], index: int) -> str:
+    prefix = "vp" if any(k in vertiport for k in keys) else "n"
+    first = str(keys[0])
+    safe = "".join(c if c.isalnum() or c in "_-" else "_" for c in first)
+    return f"{prefix}-{safe}" if len(keys) == 1 else f"{prefix}-{safe}-m{index}"
+
+
+def _airspace(
+    positions: dict[int, Any],
+    edges: dict[int, _Edge],
+    widths: dict[int, float],
+    name: str,
+    max_speed: float | None,
+    description: str,
+    vertiport: set[Hashable],
+) -> Airspace:
+    used = sorted({a for a, _, _ in edges.values()} | {b for _, b, _ in edges.values()})
+    names: dict[int, str] = {}
+    taken: set[str] = set()
+    for k, node in enumerate(used):
+        candidate = _node_name(positions[node][2], vertiport, k)
+        while candidate in taken:
+            candidate += "x"
+        taken.add(candidate)
+        names[node] = candidate
+    nodes = {names[n]: Node(names[n], positions[n][0], positions[n][1]) for n in used}
+    tubes: dict[str, Tube] = {}
+    airways: dict[str, tuple[str, ...]] = {}
+    for n, (a, b, pts) in sorted(edges.items()):
+        airway = f"{names[a]}_{names[b]}"
+        if airway in airways:
+            airway = f"{airway}_{n}"
+        count = len(pts) - 1
+        ids = [airway] if count == 1 else [f"{airway}.{k}" for k in range(1, count + 1)]
+        ends = [names[a]] + [f"{airway}.{k}" for k in range(1, count)] + [names[b]]
+        for k in range(1, count):
+            nodes[ends[k]] = Node(ends[k], float(pts[k][0]), float(pts[k][1]))
+        for k, tube_id in enumerate(ids):
+            tubes[tube_id] = Tube(
+                tube_id,
+                ends[k],
+                ends[k + 1],
+                (float(pts[k][0]), float(pts[k][1])),
+                (float(pts[k + 1][0]), float(pts[k + 1][1])),
+                _round_down(widths[n]),
+                max_speed,
+            )
+        airways[airway] = tuple(ids)
+    return Airspace(name, nodes, tubes, airways=airways, description=description)
+
+
+def _round_down(width: float) -> float:
+    # Written to the file in full precision anyway; millimetres read better.
+    return float(np.floor(width * 1000.0) / 1000.0)
