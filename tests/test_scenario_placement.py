@@ -116,6 +116,6 @@ def test_a_period_below_the_minimum_is_refused_from_the_cli_too() -> None:
     from utm.scenario.model import MIN_PERIOD
 
     sc = load_scenario(ROOT / "scenarios" / "paper_40_uavs.yaml")
-    with pytest.raises(ParameterError, match="at least 0.0001 s"):
+    with pytest.raises(ParameterError, match=r"at least 0\.0001 s"):
         sc.with_overrides(period=MIN_PERIOD / 10)
     assert sc.with_overrides(period=MIN_PERIOD).period == MIN_PERIOD

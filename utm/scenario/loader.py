@@ -350,9 +350,10 @@ class _Reader:
         velocity = self._point(m["velocity"]) if "velocity" in m else (0.0, 0.0)
         if "velocity" in m and velocity is not None and v_max is not None:
             velocity = self._attainable(m["velocity"], velocity, v_max)
-        names = self._names(m, count, n0)
         first_tubes = None if airspace is None else self._first_tubes(m["route"], airspace)
         starts = self._starts(m["start"], group, count, airspace, rng, before, first_tubes)
+        # Without starts there is no UAV to name: a refused count of 10^6 makes no 10^6 names.
+        names = self._names(m, count if starts is not None else 1, n0)
         if None in (v_max, gain, departure, velocity, names) or starts is None or airspace is None:
             return None
         # Checked (and its problems reported) once; a loop is then rotated to each start.
