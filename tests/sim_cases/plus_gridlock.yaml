@@ -1,3 +1,8 @@
+# Six UAVs each way through the + junction of plus_airspace.yaml, in chains 20 m apart on the
+# centrelines: the two streams meet at C and lock into a lattice (no UAV passes its finishing
+# line again), a gridlock that would otherwise sit out the (huge) time limit. Checked with
+# stall detection off (stall_window 1e12, time limit 1,500 s): nobody completes, and no UAV
+# moves more than 7 cm between t = 100 s and t = 1,500 s.
 name: plus_gridlock
 airspace: plus_airspace.yaml
 time_limit: 1.0e9
