@@ -209,8 +209,10 @@ class Monitor:
         now: dict[tuple[str, str], float] = {}
         if len(fresh) >= 2:
             for i, j in cKDTree(xi).query_pairs(2.0 * self.r_s):
-                a, b = sorted((fresh[i].uav, fresh[j].uav))
-                now[(a, b)] = float(np.hypot(*(xi[i] - xi[j])))
+                d = float(np.hypot(*(xi[i] - xi[j])))
+                if d < 2.0 * self.r_s:  # query_pairs includes d == r; a conflict is closer
+                    a, b = sorted((fresh[i].uav, fresh[j].uav))
+                    now[(a, b)] = d
         started = sorted(set(now) - self._conflicts)
         self.conflicts_total += len(started)
         events += [_conflict("conflict_start", wall, t_now, pair, now[pair]) for pair in started]
