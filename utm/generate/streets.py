@@ -9,10 +9,12 @@ two edges, one each way). :func:`streets_to_airspace` then
 2. simplifies each polyline (points within ``simplify`` m of the line are dropped) and keeps
    the shortest of parallel edges between the same two nodes,
 3. keeps the largest strongly connected component,
-4. gives each airway the widest half-width up to ``half_width`` that keeps its bands clear
-   of every tube it shares no node with (:func:`fit_half_widths`),
-5. drops the airways narrower than ``min_half_width`` (too narrow for r_s plus a margin) and
-   repeats 3-5 until nothing changes,
+4. finds, for every two tubes that share no node, the widest half-width at which their bands
+   stay apart (:func:`pair_limits`),
+5. where that is below ``min_half_width`` (too narrow for r_s plus a margin), drops one
+   airway of the pair (the one in most such pairs), and repeats 3-5 until none is left,
+6. gives each airway the widest half-width up to ``half_width`` that keeps it clear of every
+   tube it shares no node with,
 
 and says what it did in a :class:`StreetReport`.
 """
@@ -29,6 +31,7 @@ import shapely
 from numpy.typing import NDArray
 from scipy.spatial import cKDTree
 
+from utm.airspace.geo import GeoOrigin
 from utm.airspace.model import Airspace, Node, Tube
 from utm.errors import ParameterError
 
@@ -84,6 +87,7 @@ def streets_to_airspace(
     max_speed: float | None = None,
     description: str = "",
     vertiport: set[Hashable] | None = None,
+    origin: GeoOrigin | None = None,
 ) -> tuple[Airspace, StreetReport]:
     """The airspace of a directed street graph, and what was merged, dropped or narrowed.
 
@@ -106,6 +110,8 @@ def streets_to_airspace(
     vertiport : set, optional
         Input node keys that are vertiports: their ids get the prefix ``vp`` (see
         ``utm.generate.demand``). Default: none.
+    origin : GeoOrigin, optional
+        The geographic point at x = y = 0, kept in the airspace.
 
     Returns
     -------
@@ -123,21 +129,35 @@ def streets_to_airspace(
     report = StreetReport(nodes_in=graph.number_of_nodes(), edges_in=graph.number_of_edges())
     positions, edges = _merge_nodes(graph, merge_distance, report)
     edges = _simplify(positions, edges, simplify, merge_distance, report)
-    widths: dict[int, float] = {}
+    edges = _share_two_way(positions, edges, report)
     while True:
         edges = _largest_component(edges, report)
-        widths = fit_half_widths(positions, edges, half_width)
-        narrow = [i for i, w in widths.items() if w < min_half_width]
-        if not narrow:
+        first, second, limit = pair_limits(edges, half_width, next_node=max(positions) + 1)
+        tight = limit < min_half_width
+        drop = _fewest_to_drop(first[tight], second[tight], edges)
+        if not drop:
             break
-        report.too_narrow += len(narrow)
-        for i in narrow:
-            del edges[i]
+        report.too_narrow += len(drop)
+        for n in drop:
+            del edges[n]
+    widths = {n: half_width for n in edges}
+    for a, b, w in zip(first.tolist(), second.tolist(), limit.tolist(), strict=True):
+        widths[a] = min(widths[a], w)
+        widths[b] = min(widths[b], w)
     if not edges:
         raise ParameterError("no street is left: every edge was merged, dropped or too narrow")
     report.narrowed = sum(1 for w in widths.values() if w < half_width)
     vertiport = vertiport or set()
     airspace = _airspace(positions, edges, widths, name, max_speed, description, vertiport)
+    if origin is not None:
+        airspace = Airspace(
+            airspace.name,
+            airspace.nodes,
+            airspace.tubes,
+            airways=airspace.airways,
+            origin=origin,
+            description=description,
+        )
     return airspace, report
 
 
@@ -228,6 +248,43 @@ def _simplify(
     return out
 
 
+def _share_two_way(
+    positions: dict[int, Any], edges: dict[int, _Edge], report: StreetReport
+) -> dict[int, _Edge]:
+    """Split both directions of a bent two-way street at shared, explicit nodes.
+
+    As two airways with waypoints, the two directions would have different implicit nodes
+    on the same centreline, so their middle parts would share no node and overlap: the
+    validator would rightly call that a crossing. Made of straight edges between explicit
+    nodes that both directions use, every part shares its nodes with its opposite.
+    """
+    by_ends = {(a, b): n for n, (a, b, _) in edges.items()}
+    out = dict(edges)
+    next_node = max(positions) + 1
+    next_edge = max(edges, default=0) + 1
+    split = 0
+    for (a, b), n in sorted(by_ends.items()):
+        back = by_ends.get((b, a))
+        if back is None or n > back or len(edges[n][2]) <= 2:
+            continue
+        pts = edges[n][2]
+        ids = [a]
+        for k, p in enumerate(pts[1:-1], start=1):
+            positions[next_node] = (float(p[0]), float(p[1]), [f"{a}-{b}-{k}"])
+            ids.append(next_node)
+            next_node += 1
+        ids.append(b)
+        del out[n], out[back]
+        for u, v, q, r in zip(ids, ids[1:], pts, pts[1:], strict=False):
+            out[next_edge] = (u, v, np.array([q, r]))
+            out[next_edge + 1] = (v, u, np.array([r, q]))
+            next_edge += 2
+        split += 1
+    if split:
+        report.notes.append(f"split {split} bent two-way streets at nodes both directions share")
+    return out
+
+
 def _largest_component(edges: dict[int, _Edge], report: StreetReport) -> dict[int, _Edge]:
     graph = nx.DiGraph()
     graph.add_edges_from((a, b) for a, b, _ in edges.values())
@@ -239,63 +296,76 @@ def _largest_component(edges: dict[int, _Edge], report: StreetReport) -> dict[in
     return out
 
 
-def fit_half_widths(
-    positions: dict[int, Any], edges: dict[int, _Edge], half_width: float
-) -> dict[int, float]:
-    """The widest half-width (<= ``half_width``) of each airway that keeps it clear.
+def pair_limits(
+    edges: dict[int, _Edge], half_width: float, next_node: int
+) -> tuple[NDArray[np.intp], NDArray[np.intp], NDArray[np.float64]]:
+    """For each pair of tubes that share no node and come closer than 2 ``half_width``: the
+    two airways they belong to and the largest common half-width h <= ``half_width`` at which
+    their bands do not overlap.
 
-    Every straight part of every airway is a tube; two tubes that share no node (implicit
-    waypoint nodes included) must not have overlapping bands. For each such pair closer than
-    2 ``half_width`` the largest common width h at which the two bands (each at
-    min(its width, h)) do not overlap is found by bisection, vectorised over all pairs; each
-    airway gets the least of these over its parts. Overlap only grows with either width, so
-    the result is clear.
+    Every straight part of every airway is a tube (a waypoint is an implicit node, numbered
+    from ``next_node``). h is found by bisection, vectorised over all pairs. Overlap only
+    grows with either width, so airways no wider than every h of theirs are clear.
 
     Returns
     -------
-    dict of edge key to half-width, m (0 if a part crosses another outright).
+    first, second : (P,) int
+        Edge keys (may be equal: two parts of one bent airway).
+    limit : (P,) float
+        h, m (0 if the two parts cross outright).
     """
     starts, ends, owner, node_a, node_b = [], [], [], [], []
-    next_id = max(positions, default=0) + 1
     for n, (a, b, pts) in edges.items():
-        ids = [a, *range(next_id, next_id + len(pts) - 2), b]
-        next_id += len(pts) - 2
+        ids = [a, *range(next_node, next_node + len(pts) - 2), b]
+        next_node += len(pts) - 2
         for k in range(len(pts) - 1):
             starts.append(pts[k])
             ends.append(pts[k + 1])
             owner.append(n)
             node_a.append(ids[k])
             node_b.append(ids[k + 1])
+    none = np.zeros(0, dtype=np.intp)
     if not starts:
-        return {}
+        return none, none, np.zeros(0)
     s, e = np.array(starts), np.array(ends)
-    fa, fb = np.array(node_a), np.array(node_b)
+    fa, fb, own = np.array(node_a), np.array(node_b), np.array(owner)
     lines = shapely.linestrings(np.stack([s, e], axis=1))
     tree = shapely.STRtree(lines)
     i, j = tree.query(lines, predicate="dwithin", distance=2.0 * half_width)
     keep = (i < j) & (fa[i] != fa[j]) & (fa[i] != fb[j]) & (fb[i] != fa[j]) & (fb[i] != fb[j])
     i, j = i[keep], j[keep]
-    limit = np.full(len(s), half_width)
-    if len(i):
-        low = np.zeros(len(i))
-        high = np.full(len(i), half_width)
-        clear = _clear(s, e, i, j, high)
-        low[clear] = half_width
-        for _ in range(_BISECTIONS):
-            todo = ~clear
-            if not todo.any():
-                break
-            mid = (low + high) / 2
-            ok = _clear(s, e, i[todo], j[todo], mid[todo])
-            idx = np.flatnonzero(todo)
-            low[idx[ok]] = mid[idx[ok]]
-            high[idx[~ok]] = mid[idx[~ok]]
-        np.minimum.at(limit, i, low)
-        np.minimum.at(limit, j, low)
-    widths: dict[int, float] = {}
-    for k, n in enumerate(owner):
-        widths[n] = min(widths.get(n, half_width), float(limit[k]))
-    return widths
+    low = np.zeros(len(i))
+    high = np.full(len(i), half_width)
+    clear = _clear(s, e, i, j, high)
+    low[clear] = half_width
+    todo = np.flatnonzero(~clear)
+    for _ in range(_BISECTIONS):
+        if not len(todo):
+            break
+        mid = (low[todo] + high[todo]) / 2
+        ok = _clear(s, e, i[todo], j[todo], mid)
+        low[todo[ok]] = mid[ok]
+        high[todo[~ok]] = mid[~ok]
+    tight = low < half_width
+    return own[i[tight]], own[j[tight]], low[tight]
+
+
+def _fewest_to_drop(
+    first: NDArray[np.intp], second: NDArray[np.intp], edges: dict[int, _Edge]
+) -> list[int]:
+    """Airways to drop so that no too-narrow pair is left: greedily the one in most such
+    pairs (ties: the shorter), rather than both of every pair."""
+    conflicts = nx.Graph()
+    drop = sorted({int(a) for a, b in zip(first, second, strict=True) if a == b})
+    conflicts.add_edges_from((int(a), int(b)) for a, b in zip(first, second, strict=True) if a != b)
+    conflicts.remove_nodes_from(drop)
+
+    length = {n: float(np.sum(np.hypot(*np.diff(edges[n][2], axis=0).T))) for n in conflicts.nodes}
+    while conflicts.number_of_edges():
+        worst = max(conflicts.degree, key=lambda nd: (nd[1], -length[nd[0]], -nd[0]))[0]
+        conflicts.remove_node(worst)
+        drop.append(worst)
+    return drop
 
 
 def _clear(
