@@ -33,7 +33,9 @@ def _flat(text: str) -> str:
 
 def test_summary_says_how_the_run_ended(tmp_path: Path) -> None:
     out = tmp_path / "out"
-    result = runner.invoke(app, ["sim", HEAD_ON, "--out", str(out), "--no-figures"])
+    result = runner.invoke(
+        app, ["sim", HEAD_ON, "--out", str(out), "--no-figures", "--no-junction-rule"]
+    )
     assert result.exit_code == 0, result.output
     text = _flat(result.stdout)
     assert "0/2 completed; ended: gridlock" in text
@@ -46,7 +48,16 @@ def test_summary_says_how_the_run_ended(tmp_path: Path) -> None:
 
 def test_law_printed_is_recorded(tmp_path: Path) -> None:
     out = tmp_path / "out"
-    args = ["sim", HEAD_ON, "--out", str(out), "--no-figures", "--law", "printed"]
+    args = [
+        "sim",
+        HEAD_ON,
+        "--out",
+        str(out),
+        "--no-figures",
+        "--law",
+        "printed",
+        "--no-junction-rule",
+    ]
     result = runner.invoke(app, [*args, "--time-limit", "30"])
     assert result.exit_code == 0, result.output
     m = json.loads((out / "metrics.json").read_text())

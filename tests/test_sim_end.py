@@ -25,7 +25,7 @@ def test_gridlock_with_a_huge_time_limit_ends_in_seconds(name: str) -> None:
     sc = load_scenario(CASES / f"{name}.yaml")
     assert sc.time_limit == 1e9
     began = time.perf_counter()
-    r = simulate(sc)
+    r = simulate(sc, junctions=False)
     wall = time.perf_counter() - began
     m = r.metrics
     assert m["end_reason"] == "gridlock" == r.end_reason
@@ -48,7 +48,7 @@ def test_gridlock_is_real_the_uavs_stay_stuck_without_detection() -> None:
     # The head-on pair with stall detection off (a window longer than the run) sits still.
     sc = load_scenario(CASES / "head_on_gridlock.yaml")
     sc = replace(sc, stall_window=1e12).with_overrides(time_limit=150.0)
-    r = simulate(sc)
+    r = simulate(sc, junctions=False)
     assert r.metrics["end_reason"] == "time_limit"
     assert r.metrics["completed"] == 0
     tube = sc.airspace.tube("WC")
@@ -68,7 +68,7 @@ def test_waiting_uavs_do_not_hold_off_a_gridlock(tmp_path: Path) -> None:
         .replace("head_on_airspace.yaml", str(CASES / "head_on_airspace.yaml"))
         + "  - {name: late, start: [20, 0], route: [WC], departure: 1.0e6}\n"
     )
-    r = simulate(load_scenario(f))
+    r = simulate(load_scenario(f), junctions=False)
     m = r.metrics
     assert m["end_reason"] == "gridlock"
     assert m["stalled_uavs"] == ["uav1", "uav2"]
@@ -95,7 +95,7 @@ def test_one_stalled_uav_among_moving_ones_is_no_gridlock(tmp_path: Path) -> Non
         "  - {start: [150, 0], route: [WC]}\n  - {start: [250, 0], route: [EC]}\n"
         "  - {name: long, start: [10, 500], route: [FG], v_max: 5}\n"
     )
-    r = simulate(load_scenario(f))
+    r = simulate(load_scenario(f), junctions=False)
     m = r.metrics
     t_long = m["completion_times_s"][2]
     assert t_long is not None and t_long > 60.0 > 20.0 == m["stall_window_s"]
@@ -106,9 +106,9 @@ def test_one_stalled_uav_among_moving_ones_is_no_gridlock(tmp_path: Path) -> Non
 
 def test_all_completed_and_time_limit(tmp_path: Path) -> None:
     sc = load_scenario(ROOT / "scenarios" / "experiment1.yaml")
-    done = simulate(sc)
+    done = simulate(sc, junctions=False)
     assert done.metrics["end_reason"] == "all_completed" and done.metrics["all_completed"]
-    cut = simulate(sc.with_overrides(time_limit=5.0))
+    cut = simulate(sc.with_overrides(time_limit=5.0), junctions=False)
     assert cut.metrics["end_reason"] == "time_limit"
     assert cut.metrics["steps"] == 100
 
@@ -122,7 +122,7 @@ def test_keyboard_interrupt_from_progress_ends_the_run_with_what_was_flown() -> 
         if t >= 10.0:
             raise KeyboardInterrupt
 
-    r = simulate(sc, progress=progress)
+    r = simulate(sc, progress=progress, junctions=False)
     m = r.metrics
     assert m["end_reason"] == "interrupted"
     assert r.t_end == pytest.approx(calls[-1])
@@ -144,7 +144,7 @@ def test_sigint_during_a_run_finishes_the_step_then_ends() -> None:
             sent.append(t)
             signal.raise_signal(signal.SIGINT)
 
-    r = simulate(sc, progress=progress)
+    r = simulate(sc, progress=progress, junctions=False)
     assert r.metrics["end_reason"] == "interrupted"
     assert r.t_end == pytest.approx(sent[0] + sc.period)  # one more step, then out
     assert signal.getsignal(signal.SIGINT) is before
@@ -153,18 +153,18 @@ def test_sigint_during_a_run_finishes_the_step_then_ends() -> None:
 
 def test_law_is_recorded_and_checked() -> None:
     sc = load_scenario(CASES / "head_on_gridlock.yaml").with_overrides(time_limit=1.0)
-    assert simulate(sc).metrics["law"] == "remedied"
-    assert simulate(sc, law="printed").metrics["law"] == "printed"
+    assert simulate(sc, junctions=False).metrics["law"] == "remedied"
+    assert simulate(sc, law="printed", junctions=False).metrics["law"] == "printed"
     with pytest.raises(ValueError, match="law must be one of"):
-        simulate(sc, law="paper")  # type: ignore[arg-type]
+        simulate(sc, law="paper", junctions=False)  # type: ignore[arg-type]
 
 
 def test_printed_law_breaks_the_bound_the_remedy_keeps() -> None:
     # At h = 0.05 s the head-on pair under the law as printed overshoots into 2 r_s (the
     # barrier acts in continuous time); with the remedy it stops outside.
     sc = load_scenario(CASES / "head_on_gridlock.yaml").with_overrides(time_limit=40.0)
-    printed = simulate(sc, law="printed").metrics
-    remedied = simulate(sc).metrics
+    printed = simulate(sc, law="printed", junctions=False).metrics
+    remedied = simulate(sc, junctions=False).metrics
     two_rs = 2 * sc.params.r_s
     assert remedied["min_filtered_separation_m"] > two_rs
     assert remedied["separation_violations"] == 0
@@ -213,7 +213,7 @@ def test_long_run_keeps_a_bounded_record(tmp_path: Path, monkeypatch: pytest.Mon
         "control: {r_s: 5, r_a: 10}\nvehicle: {l: 5, v_max: 10}\n"
         "uavs:\n  - {start: [20, 0], route: [WC], departure: 1.0e6}\n"
     )
-    r = simulate(load_scenario(f))
+    r = simulate(load_scenario(f), junctions=False)
     traj = r.trajectories
     assert r.metrics["end_reason"] == "time_limit"
     assert len(traj.t) <= 101

@@ -54,6 +54,13 @@ def sim(
             "the paper's law as printed (safe only in continuous time)."
         ),
     ] = LawChoice.remedied,
+    junction_rule: Annotated[
+        bool,
+        typer.Option(
+            help="Hold UAVs before junctions by the junction rule (docs/junctions.md); "
+            "--no-junction-rule flies the law alone (junctions may gridlock)."
+        ),
+    ] = True,
     figures: Annotated[bool, typer.Option(help="Draw the figures.")] = True,
 ) -> None:
     """Simulate a scenario in fast time: metrics, trajectories and the paper's figures.
@@ -71,7 +78,7 @@ def sim(
         def progress(t: float, completed: int, n_uav: int) -> None:
             bar.update(task, completed=t, done=f"{completed}/{n_uav} completed")
 
-        result = simulate(sc, law=law.value, progress=progress)
+        result = simulate(sc, law=law.value, progress=progress, junctions=junction_rule)
     write_report(result, out_dir, figures=figures)
     _summary(result.metrics, out_dir)
     if result.end_reason == "interrupted":
@@ -95,7 +102,7 @@ def _summary(m: dict[str, Any], out_dir: Path) -> None:
         + (f", all at {when:.2f} s" if when is not None else "")
         + f"; ended: {m['end_reason']}"
         + f" ({m['steps']} steps of {m['control_period_s']} s, {m['wall_s']:.1f} s wall, "
-        f"law {m['law']})"
+        f"law {m['law']}" + (", junction rule" if m.get("junction_rule") else "") + ")"
     )
     out.print(
         f"min filtered separation {f(m['min_filtered_separation_m'])} (after recovery "

@@ -36,6 +36,7 @@ from utm.report.trajectories import Trajectories, TrajectoryRecorder, UAVRecord
 from utm.scenario import Scenario
 from utm.sim.departures import clear_to_enter
 from utm.sim.fleet import FleetState, Status
+from utm.sim.junction_rule import JunctionRule
 from utm.sim.legs import Legs
 from utm.sim.step import LAWS, Law, control_step
 
@@ -90,6 +91,7 @@ def simulate(
     law: Law = "remedied",
     progress: Progress | None = None,
     max_steps: int | None = None,
+    junctions: bool = True,
 ) -> SimResult:
     """Fly every UAV of ``scenario`` until all complete, gridlock, the time limit or Ctrl-C.
 
@@ -104,6 +106,9 @@ def simulate(
         every 1000 steps.
     max_steps : int, optional
         Stop after this many control steps (tests; reported as ``time_limit``).
+    junctions : bool
+        Apply the junction rule (docs/junctions.md, ``utm.sim.junction_rule``; default);
+        False flies the law alone, as before the rule (junctions may gridlock).
 
     Returns
     -------
@@ -126,6 +131,9 @@ def simulate(
     v0 = state.v.copy()
     departure = np.array([u.departure for u in scenario.uavs], dtype=float)
     acc = MetricsAccumulator.for_scenario(scenario)
+    rule = JunctionRule.for_scenario(scenario) if junctions else None
+    if rule is not None and not rule.active:
+        rule = None
     recorder = TrajectoryRecorder(max(1, round(scenario.record_period / h)))
     report_every = max(1, min(PROGRESS_MAX_STEPS, int(min(step_bound, 1e15)) // PROGRESS_CALLS))
 
@@ -145,9 +153,13 @@ def simulate(
         p1, p2, r_t, limit = legs.current(rows, state.leg[rows])
         if rows.size:
             v_max = np.minimum(state.v_max[rows], limit)
+            walls = None
+            if rule is not None:
+                xi_rows = state.p[rows] + state.v[rows] / state.l[rows, None]
+                walls = rule.walls(t, rows, state.leg[rows], xi_rows).pairs()
             p, v, area = control_step(
                 state.p[rows], state.v[rows], state.l[rows], v_max, p1, p2, r_t,
-                params, scenario.r_d, h, law=law,
+                params, scenario.r_d, h, law=law, walls=walls,
             )  # fmt: skip
             state.area[rows] = area
         if recorder.tick():
@@ -198,7 +210,11 @@ def simulate(
     recorder.keep(t, state.p, state.v, state.xi, state.leg, state.area, state.status)
     if progress is not None and reason != "interrupted":
         progress(t, _n_completed(state), n)
-    metrics = {"law": law, **acc.result(steps=steps, wall_s=wall, end_reason=reason)}
+    metrics = {
+        "law": law,
+        "junction_rule": rule is not None,
+        **acc.result(steps=steps, wall_s=wall, end_reason=reason),
+    }
     return SimResult(
         scenario=scenario,
         metrics=metrics,

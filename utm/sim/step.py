@@ -30,6 +30,7 @@ def commands(
     params: ControlParams,
     r_d: float,
     period: float | None,
+    walls: tuple[NDArray[np.intp], FloatArray] | None = None,
 ) -> tuple[FloatArray, NDArray[np.int_]]:
     """Velocity commands of M flying UAVs, each in the frame of its current leg.
 
@@ -48,6 +49,9 @@ def commands(
         Detection radius, m (inf: no limit).
     period : float or None
         Control period h for the discrete-time remedy; None for the paper's law as printed.
+    walls : (pair_i, xi_j), optional
+        Extra neighbour pairs: the junction rule's wall points (``utm.sim.junction_rule``),
+        each a virtual UAV on a stop line that holds its row's UAV before it.
 
     Returns
     -------
@@ -56,7 +60,11 @@ def commands(
     """
     xi = p + v / l[:, None]
     pair_i, pair_j = neighbour_pairs(xi, p, params.r_a + params.r_s, r_d)
-    return fleet_commands(xi, v_max, p_t1, p_t2, r_t, pair_i, xi[pair_j], params, period=period)
+    xi_j = xi[pair_j]
+    if walls is not None and walls[0].size:
+        pair_i = np.concatenate([pair_i, walls[0]])
+        xi_j = np.concatenate([xi_j, walls[1]])
+    return fleet_commands(xi, v_max, p_t1, p_t2, r_t, pair_i, xi_j, params, period=period)
 
 
 def control_step(
@@ -72,6 +80,7 @@ def control_step(
     h: float,
     *,
     law: Law = "remedied",
+    walls: tuple[NDArray[np.intp], FloatArray] | None = None,
 ) -> tuple[FloatArray, FloatArray, NDArray[np.int_]]:
     """:func:`commands` (with the remedy for period ``h`` unless ``law`` is ``printed``), then
     the exact vehicle step over ``h``.
@@ -84,6 +93,8 @@ def control_step(
         Control period, s.
     law : {"remedied", "printed"}
         With or without the discrete-time remedy (:data:`Law`).
+    walls : (pair_i, xi_j), optional
+        The junction rule's wall points, as for :func:`commands`.
 
     Returns
     -------
@@ -93,6 +104,6 @@ def control_step(
         Area of each UAV when its command was computed.
     """
     period = h if law == "remedied" else None
-    v_c, area = commands(p, v, l, v_max, p_t1, p_t2, r_t, params, r_d, period)
+    v_c, area = commands(p, v, l, v_max, p_t1, p_t2, r_t, params, r_d, period, walls)
     p_new, v_new = vehicle_step(p, v, v_c, l, h)
     return p_new, v_new, area

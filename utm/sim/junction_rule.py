@@ -1,0 +1,195 @@
+"""The junction rule (docs/junctions.md): who may pass a junction's stop line, and the wall.
+
+One function, :func:`junction_walls`, decides for any set of UAVs (the M flying UAVs of
+``utm sim``, or an agent and the neighbours it hears) which of them must hold before the
+stop line of the junction they approach, and returns, for each holder, a **wall point**: the
+projection of its filtered position on the stop line. Fed to ``utm.control.fleet_commands``
+as one more neighbour (a virtual UAV standing on the stop line), it holds the UAV by the law's
+own avoidance barrier and, with the discrete-time remedy, provably keeps its xi more than
+2 r_s before the line. Nothing else of the law changes.
+
+The decision reads, for every UAV, its filtered position and the tube of its current leg
+(both in every state an agent publishes), the junction geometry (``utm.airspace.junctions``,
+from the airspace and r_s, r_a) and the time. No identities, no messages, no central grant.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy.spatial import cKDTree
+
+from utm.airspace.junctions import JunctionGeometry, compile_junctions
+from utm.scenario import Scenario
+
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.intp]
+
+
+@dataclass(frozen=True)
+class Walls:
+    """What :func:`junction_walls` decided for M UAVs.
+
+    Attributes
+    ----------
+    hold : (M,) bool
+        Must hold before its stop line this step.
+    point : (M, 2) float
+        The wall point of each holder (NaN where not holding).
+    committed, candidate : (M,) bool
+        Past its commit line (goes on whatever happens); in the claim region, uncommitted.
+    """
+
+    hold: NDArray[np.bool_]
+    point: FloatArray
+    committed: NDArray[np.bool_]
+    candidate: NDArray[np.bool_]
+
+    def pairs(self) -> tuple[IntArray, FloatArray]:
+        """``(pair_i, xi_j)`` rows to append to the law's neighbour pairs."""
+        rows = np.flatnonzero(self.hold).astype(np.intp)
+        return rows, self.point[rows]
+
+
+def junction_walls(
+    geometry: JunctionGeometry,
+    t: float,
+    xi: FloatArray,
+    arm: IntArray,
+    interior: IntArray,
+    core_tree: cKDTree | None = None,
+) -> Walls:
+    """Which of M UAVs hold before their stop line at time ``t``, and their wall points.
+
+    Parameters
+    ----------
+    geometry : JunctionGeometry
+    t : float
+        Time, s (the same clock for every UAV: it rotates the arms' priority).
+    xi : (M, 2) float
+        Filtered positions.
+    arm : (M,) int
+        Arm index of each UAV's current tube (``geometry.arm_of_tube``), -1 if none.
+    interior : (M,) int
+        Cluster of each UAV's current tube if interior to one
+        (``geometry.interior_of_tube``), -1 if none.
+    core_tree : cKDTree, optional
+        A tree on ``geometry.core_xy`` (built if not given).
+
+    Returns
+    -------
+    Walls
+    """
+    g = geometry
+    m = xi.shape[0]
+    hold = np.zeros(m, dtype=bool)
+    point = np.full((m, 2), np.nan)
+    committed = np.zeros(m, dtype=bool)
+    candidate = np.zeros(m, dtype=bool)
+    c_n = g.n_clusters
+    if m == 0 or c_n == 0:
+        return Walls(hold, point, committed, candidate)
+    on_arm = np.flatnonzero(arm >= 0)
+    a = arm[on_arm]
+    s = np.einsum("kj,kj->k", g.arm_end[a] - xi[on_arm], g.arm_u[a])
+    lim = g.arm_wall[a] + 2.0 * g.r_s
+    com = s <= lim
+    cand = ~com & (s <= lim + g.claim)
+    committed[on_arm[com]] = True
+    candidate[on_arm[cand]] = True
+
+    # Occupants: committed UAVs (attributed to their arm), and, unattributed, UAVs on an
+    # interior tube or in a core disk (other than those on one of the cluster's own arms).
+    cl_of = np.full(m, -1, dtype=np.intp)
+    cl_of[on_arm] = g.arm_cluster[a]
+    occ_arm = np.bincount(a[com], minlength=len(g.arm_tubes))
+    occ_cluster = np.bincount(g.arm_cluster[a[com]], minlength=c_n)
+    unattributed = np.bincount(interior[interior >= 0], minlength=c_n)
+    tree = core_tree if core_tree is not None else cKDTree(g.core_xy)
+    hits = tree.query_ball_point(xi, float(g.core_radius.max()))
+    lens = np.fromiter((len(h) for h in hits), dtype=np.intp, count=m)
+    if lens.sum():
+        who = np.repeat(np.arange(m), lens)
+        q = np.concatenate([np.asarray(h, dtype=np.intp) for h in hits if len(h)])
+        inside = np.linalg.norm(xi[who] - g.core_xy[q], axis=1) <= g.core_radius[q]
+        who, cq = who[inside], g.core_cluster[q[inside]]
+        # Once per (UAV, cluster); a UAV on one of the cluster's arms is attributed instead.
+        key = np.unique(who * c_n + cq)
+        who, cq = key // c_n, key % c_n
+        keep = (cl_of[who] != cq) & (interior[who] != cq)
+        unattributed += np.bincount(cq[keep], minlength=c_n)
+
+    # Candidates: the arms' priority rotates with the clock; an arm goes only if no arm with
+    # a candidate ranks above it, and every occupant of the cluster is its own.
+    ca = a[cand]
+    if ca.size:
+        cc = g.arm_cluster[ca]
+        n_arms = g.cluster_n_arms[cc]
+        turn = np.floor(t / g.cluster_turn[cc]).astype(np.int64)
+        prio = (g.arm_rank[ca] - turn) % n_arms
+        best = np.full(c_n, np.iinfo(np.int64).max)
+        np.minimum.at(best, cc, prio)
+        free = (unattributed[cc] == 0) & (occ_cluster[cc] == occ_arm[ca])
+        go = free & (prio == best[cc])
+        rows = on_arm[cand][~go]
+        hold[rows] = True
+        stop = s[cand][~go] - g.arm_wall[ca[~go]]
+        point[rows] = xi[rows] + stop[:, None] * g.arm_u[ca[~go]]
+    return Walls(hold, point, committed, candidate)
+
+
+@dataclass(frozen=True)
+class JunctionRule:
+    """The junction rule bound to a scenario's routes (what ``utm sim`` calls every step).
+
+    Attributes
+    ----------
+    geometry : JunctionGeometry
+    leg_arm, leg_interior : (N, L) int
+        Arm index / interior cluster of every UAV's every leg (-1: none).
+    """
+
+    geometry: JunctionGeometry
+    leg_arm: NDArray[np.intp]
+    leg_interior: NDArray[np.intp]
+    core_tree: cKDTree
+
+    @classmethod
+    def for_scenario(cls, scenario: Scenario) -> JunctionRule:
+        """Compile the airspace's junctions with the scenario's r_s, r_a, h, slowest v_max."""
+        v_ref = min(u.v_max for u in scenario.uavs)
+        geometry = compile_junctions(
+            scenario.airspace,
+            scenario.params.r_s,
+            scenario.params.r_a,
+            v_ref=v_ref,
+            period=scenario.period,
+        )
+        return cls.of(geometry, [u.route for u in scenario.uavs])
+
+    @classmethod
+    def of(cls, geometry: JunctionGeometry, routes: list[tuple[str, ...]]) -> JunctionRule:
+        """Bind ``geometry`` to routes (tube ids per UAV)."""
+        width = max(len(r) for r in routes)
+        leg_arm = np.full((len(routes), width), -1, dtype=np.intp)
+        leg_interior = np.full((len(routes), width), -1, dtype=np.intp)
+        for i, route in enumerate(routes):
+            for k, tube in enumerate(route):
+                leg_arm[i, k] = geometry.arm_of_tube.get(tube, -1)
+                leg_interior[i, k] = geometry.interior_of_tube.get(tube, -1)
+        tree = cKDTree(geometry.core_xy if len(geometry.core_xy) else np.zeros((0, 2)))
+        return cls(geometry, leg_arm, leg_interior, tree)
+
+    @property
+    def active(self) -> bool:
+        """Has the airspace any junction at all?"""
+        return self.geometry.n_clusters > 0
+
+    def walls(self, t: float, rows: IntArray, leg: NDArray[np.int64], xi: FloatArray) -> Walls:
+        """:func:`junction_walls` for flying UAVs ``rows`` on legs ``leg`` (clipped)."""
+        k = np.minimum(leg, self.leg_arm.shape[1] - 1)
+        return junction_walls(
+            self.geometry, t, xi, self.leg_arm[rows, k], self.leg_interior[rows, k], self.core_tree
+        )
