@@ -77,19 +77,42 @@ class _Airway:
 
 
 def _build(doc: Document, stem: str) -> Airspace:
-    name, nodes, tubes, airways, origin, description = _check(doc, stem)
-    # The YAML graph goes before the network graph is built: at city scale both would not fit
-    # in memory together (the document and its root item refer to each other).
+    name, nodes, tubes, airways, origin, description, checkable, spots = _check(doc, stem)
+    # The YAML graph goes before the crossing check and the network graph: at city scale they
+    # would not fit in memory together (the document and its root item refer to each other).
     doc.root = None
+    for earlier, later in crossing_pairs(checkable):
+        place, line, column = spots[later.id]
+        doc.add(
+            place,
+            f"band of tube {later.id!r} crosses the band of tube {earlier.id!r} "
+            f"(line {spots[earlier.id][1]}) but they share no node; "
+            "meet at a common node or move them apart",
+            line,
+            column,
+        )
+    doc.raise_if_problems(AirspaceError)
     return Airspace(name, nodes, tubes, airways=airways, origin=origin, description=description)
+
+
+# Where each tube's airway entry is in the file: (place, line, column).
+_Spot = tuple[str, int, int]
 
 
 def _check(
     doc: Document, stem: str
 ) -> tuple[
-    str, dict[str, Node], dict[str, Tube], dict[str, tuple[str, ...]], GeoOrigin | None, str
+    str,
+    dict[str, Node],
+    dict[str, Tube],
+    dict[str, tuple[str, ...]],
+    GeoOrigin | None,
+    str,
+    list[Tube],
+    dict[str, _Spot],
 ]:
-    """Everything the file says, checked; raises AirspaceError with every problem."""
+    """Everything the file says, checked (problems recorded, not raised), and the tubes the
+    crossing check is to see with the spot of each one's airway entry."""
     top = doc.mapping(required=("nodes", "tubes"), optional=TOP_KEYS)
     if top is None:
         doc.raise_if_problems(AirspaceError)
@@ -163,19 +186,17 @@ def _check(
 
     # The parts of an airway with a zero-length part do not meet at one node: leave them out
     # rather than report them as crossing each other too.
-    checkable = [t for a, ids in parts_of.items() if a not in degenerate for t in ids]
-    for earlier, later in crossing_pairs([tubes[t] for t in checkable]):
-        tube_items[later.id].problem(
-            f"band of tube {later.id!r} crosses the band of tube {earlier.id!r} "
-            f"(line {tube_items[earlier.id].line}) but they share no node; "
-            "meet at a common node or move them apart"
-        )
+    checkable = [tubes[t] for a, ids in parts_of.items() if a not in degenerate for t in ids]
+    spots: dict[str, _Spot] = {}
+    for airway_id, ids in parts_of.items():
+        item = tube_items[airway_id]
+        spot = (item.place, item.line, item.column)  # one tuple for all of an airway's parts
+        spots.update(dict.fromkeys(ids, spot))
     for node_id, item in node_items.items():
         if every_end_known and node_id not in referenced:
             item.problem(f"node {node_id!r} is not used by any tube")
 
-    doc.raise_if_problems(AirspaceError)
-    return name or stem, nodes, tubes, parts_of, origin, description or ""
+    return name or stem, nodes, tubes, parts_of, origin, description or "", checkable, spots
 
 
 def _entries(top: Fields, key: str, what: str) -> list[Item]:
