@@ -19,7 +19,8 @@ ROOT = Path(__file__).resolve().parent.parent
 
 
 def _same(a: yaml.Node, b: yaml.Node) -> bool:
-    if type(a) is not type(b) or a.tag != b.tag:
+    kinds = (yaml.ScalarNode, yaml.SequenceNode, yaml.MappingNode)
+    if [isinstance(a, k) for k in kinds] != [isinstance(b, k) for k in kinds] or a.tag != b.tag:
         return False
     if (a.start_mark.line, a.start_mark.column) != (b.start_mark.line, b.start_mark.column):
         return False
@@ -60,7 +61,7 @@ def test_deep_or_broken_text_falls_back_to_pyyaml() -> None:
     with pytest.raises(yaml.YAMLError):
         yamlcompose.compose("a: [1, 2", yaml.SafeLoader, 100)
     node = yamlcompose.compose("[[[1]]]", yaml.SafeLoader, 2)  # too deep: PyYAML composes it
-    assert isinstance(node.start_mark, yaml.Mark)
+    assert node is not None and not isinstance(node, yamlcompose.SequenceNode)
 
 
 def _reference(tubes: list[Tube]) -> list[tuple[str, str]]:

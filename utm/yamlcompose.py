@@ -35,6 +35,47 @@ class Mark:
         self.column = column
 
 
+class _Placed:
+    """Nodes that keep their start as two ints and make the mark when asked (rarely: only
+    for a problem's line), instead of holding a mark object each: a tenth of the graph."""
+
+    end_mark = None
+    _line: int
+    _column: int
+
+    @property
+    def start_mark(self) -> Mark:
+        return Mark(self._line, self._column)
+
+    @start_mark.setter
+    def start_mark(self, mark: Any) -> None:
+        self._line, self._column = mark.line, mark.column
+
+
+class ScalarNode(_Placed, yaml.ScalarNode):  # type: ignore[misc]  # a property for the mark
+    """A ``yaml.ScalarNode`` placed by line and column."""
+
+    def __init__(self, tag: str, value: str, line: int, column: int, style: str | None) -> None:
+        self.tag, self.value, self.style = tag, value, style
+        self._line, self._column = line, column
+
+
+class SequenceNode(_Placed, yaml.SequenceNode):  # type: ignore[misc]  # a property for the mark
+    """A ``yaml.SequenceNode`` placed by line and column."""
+
+    def __init__(self, tag: str, line: int, column: int, flow_style: bool | None) -> None:
+        self.tag, self.value, self.flow_style = tag, [], flow_style
+        self._line, self._column = line, column
+
+
+class MappingNode(_Placed, yaml.MappingNode):  # type: ignore[misc]  # a property for the mark
+    """A ``yaml.MappingNode`` placed by line and column."""
+
+    def __init__(self, tag: str, line: int, column: int, flow_style: bool | None) -> None:
+        self.tag, self.value, self.flow_style = tag, [], flow_style
+        self._line, self._column = line, column
+
+
 class _RefusedError(Exception):
     """The fast path does not take this text; the pure-Python loader will say why."""
 
@@ -103,8 +144,8 @@ def _compose_document(parser: Any, max_depth: int) -> yaml.Node:
                 raise _RefusedError("duplicate anchor")
             start: Any = event.start_mark
             # One int object per line, shared by its values (ints past 256 are not cached).
-            mark: Any = Mark(lines.setdefault(start.line, start.line), start.column)
-            node = _new_node(parser, event, mark, scalars)
+            line = lines.setdefault(start.line, start.line)
+            node = _new_node(parser, event, line, start.column, scalars)
             if event.anchor is not None:
                 anchors[event.anchor] = node
         if open_nodes:
@@ -127,7 +168,11 @@ def _compose_document(parser: Any, max_depth: int) -> yaml.Node:
 
 
 def _new_node(
-    parser: Any, event: Any, mark: Any, scalars: dict[tuple[str, Any], tuple[str, str]]
+    parser: Any,
+    event: Any,
+    line: int,
+    column: int,
+    scalars: dict[tuple[str, Any], tuple[str, str]],
 ) -> yaml.Node:
     tag = event.tag
     if isinstance(event, ScalarEvent):
@@ -139,8 +184,11 @@ def _new_node(
                 known = scalars[key] = (value, parser.resolve(yaml.ScalarNode, *key))
             value, tag = known
         # libyaml says '' where PyYAML says None for a plain scalar.
-        return yaml.ScalarNode(tag, value, mark, None, style=event.style or None)
-    kind = yaml.SequenceNode if isinstance(event, SequenceStartEvent) else yaml.MappingNode
+        return ScalarNode(tag, value, line, column, event.style or None)
+    if isinstance(event, SequenceStartEvent):
+        if tag is None or tag == "!":
+            tag = parser.resolve(yaml.SequenceNode, None, event.implicit)
+        return SequenceNode(tag, line, column, event.flow_style)
     if tag is None or tag == "!":
-        tag = parser.resolve(kind, None, event.implicit)
-    return kind(tag, [], mark, None, flow_style=event.flow_style)
+        tag = parser.resolve(yaml.MappingNode, None, event.implicit)
+    return MappingNode(tag, line, column, event.flow_style)
