@@ -12,6 +12,7 @@ and ``utm run`` draw the same figures. Drawn on bare Agg figures, never through 
 
 from __future__ import annotations
 
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -190,11 +191,15 @@ def write_figures(
         A file cannot be written.
     """
     out = Path(directory)
-    figures = {
-        "motion.png": motion_figure(traj, airspace),
-        "distance.png": distance_figure(traj, airspace),
-        "speed.png": speed_figure(traj),
-    }
+    # A run in which some UAV never flew (or nobody did) has all-NaN columns: NumPy's
+    # "All-NaN slice" warnings say only that there is nothing to draw there, so no user sees them.
+    with warnings.catch_warnings(), np.errstate(all="ignore"):
+        warnings.simplefilter("ignore", RuntimeWarning)
+        figures = {
+            "motion.png": motion_figure(traj, airspace),
+            "distance.png": distance_figure(traj, airspace),
+            "speed.png": speed_figure(traj),
+        }
     paths = []
     try:
         out.mkdir(parents=True, exist_ok=True)

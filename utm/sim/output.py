@@ -2,10 +2,7 @@
 
 from __future__ import annotations
 
-import warnings
 from pathlib import Path
-
-import numpy as np
 
 from utm.report.figures import write_figures
 from utm.report.metrics import write_metrics
@@ -25,9 +22,5 @@ def write_report(result: SimResult, directory: str | Path, *, figures: bool = Tr
     written = [write_metrics(result.metrics, out)]
     written.extend(result.trajectories.save(out))
     if figures:
-        # A run in which some UAV never flew (or nobody did) has all-NaN columns: NumPy's
-        # "All-NaN slice" warnings say only that there is nothing to draw there.
-        with warnings.catch_warnings(), np.errstate(all="ignore"):
-            warnings.simplefilter("ignore", RuntimeWarning)
-            written.extend(write_figures(result.trajectories, result.scenario.airspace, out))
+        written.extend(write_figures(result.trajectories, result.scenario.airspace, out))
     return written
