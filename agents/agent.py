@@ -460,7 +460,7 @@ class Agent:
     def _ask_route(self) -> tuple[proto.TubeSpec, ...]:
         """The route service's answer to our mission, retried until ROUTE_TIMEOUT."""
         assert self.session is not None and self.cfg.mission is not None
-        request = proto.encode(self.cfg.mission)
+        request = proto.encode(replace(self.cfg.mission, uav=self.cfg.uav))
         key = proto.route_key(self.cfg.fleet)
         deadline = time.time() + ROUTE_TIMEOUT
         while time.time() < deadline and not self.stop.is_set():

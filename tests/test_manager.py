@@ -331,3 +331,27 @@ def test_hostile_messages_are_rejected_logged_and_survived(
     assert not any(e.kind == "completed" for e in events)
     assert meta["manager_received"]["callback_errors"] == 0
     assert sum(meta["manager_rejected"].values()) == len(hostile) + 2
+
+
+def test_a_uav_flying_a_tube_it_was_not_served_is_flagged(
+    manager: tuple[subprocess.Popen[str], int, Path],
+) -> None:
+    proc, port, log = manager
+    endpoint = f"tcp/127.0.0.1:{port}"
+    block = zenoh.CongestionControl.BLOCK
+    with zenoh.open(session_config("peer", connect=[endpoint], listen=["tcp/127.0.0.1:0"])) as s:
+        reply = _ask(s, RouteRequest(tubes=("ab",), uav="uav1"))
+        assert reply.ok is not None
+        time.sleep(0.3)
+        key = protocol.state_key(FLEET, (0, 0), "uav1")
+        s.put(key, _state("uav1", 0, 1.0, 0.0, leg=0), congestion_control=block)  # on "ab"
+        for seq in (1, 2):  # on "bc", never served to uav1: flagged once
+            s.put(key, _state("uav1", seq, 9.0, 0.0, leg=1), congestion_control=block)
+        time.sleep(0.6)
+    assert _stop(proc) == 0
+    db = recorder.connect(log, readonly=True)
+    mismatches = [e for e in recorder.read_events(db) if e.kind == "route_mismatch"]
+    db.close()
+    assert len(mismatches) == 1
+    (m,) = mismatches
+    assert m.uav == "uav1" and m.detail == {"tube": "bc", "served": ["ab"], "leg": 1}

@@ -130,6 +130,8 @@ class Manager:
         self.received = {"states": 0, "events": 0, "malformed": 0, "routes": 0, "rejected": 0,
                          "callback_errors": 0}  # fmt: skip
         self.rejections = Rejections()
+        self._served: dict[str, set[str]] = {}  # tube ids served to each UAV that said its name
+        self._mismatched: set[tuple[str, str]] = set()
         uavs = scenario.uavs
         self.bounds = Bounds.of_tubes(
             [TubeSpec.from_tube(t) for t in scenario.airspace.tubes.values()],
@@ -316,12 +318,26 @@ class Manager:
         if reason is not None:
             self._reject(wall, key, state.uav, reason)
             return
+        self._check_flown_route(wall, state)
         row = StateRow.from_state(state, wall)
         self.received["states"] += 1
         with self._lock:
             events = self.monitor.state(row)
         self.recorder.state(row)
         self._log_events(events)
+
+    def _check_flown_route(self, wall: float, state: State) -> None:
+        """Log ``route_mismatch`` (once per UAV and tube) when a UAV flies a tube that is not
+        on any route the manager served it."""
+        served = self._served.get(state.uav)
+        key = (state.uav, state.tube)
+        if served is None or state.tube in served or key in self._mismatched:
+            return
+        if len(self._mismatched) < 10_000:  # bounded
+            self._mismatched.add(key)
+            detail = {"tube": state.tube, "served": sorted(served), "leg": state.leg}
+            t = self.scenario_time(wall)
+            self.recorder.event(EventRow(wall, "route_mismatch", t, state.uav, detail))
 
     @_guarded
     def _on_event(self, sample: zenoh.Sample) -> None:
@@ -384,6 +400,9 @@ class Manager:
         query.reply(
             query.key_expr, protocol.encode(answer), encoding=zenoh.Encoding(protocol.ENCODING)
         )
+        if request.uav is not None and protocol.is_name(request.uav) and len(self._served) < 10_000:
+            # A union: a request in another's name can only widen what that UAV may fly.
+            self._served.setdefault(request.uav, set()).update(t.id for t in tubes)
         detail = {"request": request.to_dict(), "tubes": [t.id for t in tubes]}
         self.recorder.event(EventRow(wall, "route_served", self.scenario_time(wall), None, detail))
 

@@ -436,12 +436,15 @@ class State:
 @dataclass(frozen=True, slots=True)
 class RouteRequest:
     """A mission sent to the route service: either ``origin`` and ``destination`` node ids
-    (routed by ``utm.routing.route`` with ``weight``) or an explicit ``tubes`` sequence."""
+    (routed by ``utm.routing.route`` with ``weight``) or an explicit ``tubes`` sequence.
+    ``uav`` (optional) names the asking UAV, so that the manager can compare the route it
+    flies with the one served."""
 
     origin: str | None = None
     destination: str | None = None
     tubes: tuple[str, ...] | None = None
     weight: str = "length"
+    uav: str | None = None
 
     def __post_init__(self) -> None:
         by_nodes = self.origin is not None and self.destination is not None
@@ -456,9 +459,11 @@ class RouteRequest:
 
     def to_dict(self) -> dict[str, Any]:
         """The JSON object (docs/protocol.md, "Route service")."""
+        who = {} if self.uav is None else {"uav": self.uav}
         if self.tubes is not None:
-            return {"tubes": list(self.tubes)}
-        return {"origin": self.origin, "destination": self.destination, "weight": self.weight}
+            return {"tubes": list(self.tubes), **who}
+        return {"origin": self.origin, "destination": self.destination, "weight": self.weight,
+                **who}  # fmt: skip
 
     @classmethod
     def decode(cls, data: bytes | str) -> RouteRequest:
@@ -469,11 +474,12 @@ class RouteRequest:
             tubes = obj["tubes"]
             if not isinstance(tubes, list) or not all(isinstance(t, str) for t in tubes):
                 raise f._bad("tubes", "a list of tube ids")
-            return cls(tubes=tuple(tubes))
+            return cls(tubes=tuple(tubes), uav=f.text("uav", optional=True))
         return cls(
             origin=f.string("origin"),
             destination=f.string("destination"),
             weight=f.text("weight", optional=True) or "length",
+            uav=f.text("uav", optional=True),
         )
 
 

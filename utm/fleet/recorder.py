@@ -102,6 +102,7 @@ MANAGER_EVENT_KINDS = (
     "conformance_lost",
     "conformance_regained",
     "message_rejected",
+    "route_mismatch",
 )
 """Event kinds the manager derives itself; docs/fleet.md describes each one's ``detail``."""
 
