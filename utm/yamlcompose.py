@@ -16,8 +16,10 @@ from typing import Any
 import yaml
 from yaml.events import (
     AliasEvent,
+    MappingEndEvent,
     MappingStartEvent,
     ScalarEvent,
+    SequenceEndEvent,
     SequenceStartEvent,
     StreamEndEvent,
 )
@@ -122,45 +124,59 @@ def _compose_document(parser: Any, max_depth: int) -> yaml.Node:
     # as one string object (a city repeats "x", "y", "id"... millions of times).
     scalars: dict[tuple[str, Any], tuple[str, str]] = {}
     lines: dict[int, int] = {}
-    # Open collections, each with the mapping key waiting for its value (None: none waits).
-    open_nodes: list[list[Any]] = []
+    # The open collections: their nodes, and for mappings the key waiting for its value.
+    open_nodes: list[Any] = []
+    keys: list[Any] = []
     root: yaml.Node | None = None
+    get_event, resolve = parser.get_event, parser.resolve
     while True:
-        event = parser.get_event()
-        if not isinstance(event, AliasEvent | ScalarEvent | SequenceStartEvent | MappingStartEvent):
-            open_nodes.pop()  # a collection ends
+        event = get_event()
+        kind = type(event)
+        node: Any
+        if kind is ScalarEvent and event.anchor is None and event.tag is None:
+            # The plain, untagged, unanchored scalar: nearly every value of a city.
+            key = (event.value, event.implicit)
+            known = scalars.get(key)
+            if known is None:
+                known = scalars[key] = (key[0], resolve(yaml.ScalarNode, *key))
+            start = event.start_mark
+            line = lines.setdefault(start.line, start.line)
+            # libyaml says '' where PyYAML says None for a plain scalar.
+            node = ScalarNode(known[1], known[0], line, start.column, event.style or None)
+        elif kind is SequenceEndEvent or kind is MappingEndEvent:
+            open_nodes.pop()
+            keys.pop()
             if not open_nodes:
                 break
             continue
-        if len(open_nodes) + 1 > max_depth:
-            raise _RefusedError("too deep")
-        node: yaml.Node
-        if isinstance(event, AliasEvent):
+        elif kind is AliasEvent:
             if event.anchor not in anchors:
                 raise _RefusedError("undefined alias")
             node = anchors[event.anchor]
         else:
             if event.anchor is not None and event.anchor in anchors:
                 raise _RefusedError("duplicate anchor")
-            start: Any = event.start_mark
-            # One int object per line, shared by its values (ints past 256 are not cached).
+            start = event.start_mark
             line = lines.setdefault(start.line, start.line)
             node = _new_node(parser, event, line, start.column, scalars)
             if event.anchor is not None:
                 anchors[event.anchor] = node
+        if len(open_nodes) >= max_depth:
+            raise _RefusedError("too deep")
         if open_nodes:
-            top = open_nodes[-1]
-            if isinstance(top[0], yaml.SequenceNode):
-                top[0].value.append(node)
-            elif top[1] is None:
-                top[1] = node
+            parent = open_nodes[-1]
+            if type(parent) is SequenceNode:
+                parent.value.append(node)
+            elif keys[-1] is None:
+                keys[-1] = node
             else:
-                top[0].value.append((top[1], node))
-                top[1] = None
+                parent.value.append((keys[-1], node))
+                keys[-1] = None
         else:
             root = node
-        if isinstance(event, SequenceStartEvent | MappingStartEvent):
-            open_nodes.append([node, None])
+        if kind is SequenceStartEvent or kind is MappingStartEvent:
+            open_nodes.append(node)
+            keys.append(None)
         elif not open_nodes:
             break  # the document is one scalar (or alias)
     assert root is not None
