@@ -2,8 +2,8 @@
 name: t_head_on
 defaults: {half_width: 20}
 nodes:
-  - {id: W, x: -300, y: 0}
-  - {id: E, x: 300, y: 0}
+  - {id: W, x: -400, y: 0}
+  - {id: E, x: 400, y: 0}
   - {id: J, x: 0, y: 0}
   - {id: N, x: 0, y: 300}
 tubes:

@@ -8,8 +8,8 @@ control: {r_s: 5, r_a: 10}
 vehicle: {l: 5, v_max: 10}
 uavs:
   - count: 20
-    start: {x: [-295, -40], y: [-14, 14], min_spacing: 11, edge_clearance: 5}
+    start: {x: [-295, -60], y: [-14, 14], min_spacing: 11, edge_clearance: 6}
     route: [WC, CE]
   - count: 20
-    start: {x: [-14, 14], y: [-295, -40], min_spacing: 11, edge_clearance: 5}
+    start: {x: [-14, 14], y: [-295, -60], min_spacing: 11, edge_clearance: 6}
     route: [SC, CN]

@@ -17,11 +17,14 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
+import yaml
 from numpy.typing import NDArray
 
 from utm.airspace.model import Airspace, Tube
+from utm.errors import Problem
 
 MAX_CLUSTER_NODES = 12
 """A cluster grows by merging upstream nodes up to this many nodes; beyond, a warning."""
@@ -230,7 +233,7 @@ def compile_junctions(
     *,
     v_ref: float = 10.0,
     period: float = 0.05,
-    turn_factor: float = 2.0,
+    turn_factor: float = 0.5,
 ) -> JunctionGeometry:
     """Clusters, arms, cores and stop lines of every junction of ``airspace``.
 
@@ -375,3 +378,42 @@ def compile_junctions(
         interior_of_tube=interior,
         warnings=tuple(warnings),
     )
+
+
+def junction_problems(path: str | Path, geometry: JunctionGeometry) -> list[Problem]:
+    """The geometry's warnings as Problems with the file, line and place of the tube or node.
+
+    A tube made from an airway's waypoints (``ID.k``) is reported at its airway's entry.
+    """
+    text = Path(path).read_text(encoding="utf-8")
+    places: dict[tuple[str, str], tuple[str, int, int]] = {}
+    try:
+        root = yaml.compose(text, Loader=yaml.SafeLoader)
+    except yaml.YAMLError:
+        root = None
+    if isinstance(root, yaml.MappingNode):
+        for key, value in root.value:
+            if key.value not in ("nodes", "tubes") or not isinstance(value, yaml.SequenceNode):
+                continue
+            kind = "node" if key.value == "nodes" else "tube"
+            for i, entry in enumerate(value.value):
+                if not isinstance(entry, yaml.MappingNode):
+                    continue
+                for k, v in entry.value:
+                    if k.value == "id" and isinstance(v, yaml.ScalarNode):
+                        mark = entry.start_mark
+                        places[(kind, str(v.value))] = (
+                            f"{key.value}[{i}]",
+                            mark.line + 1,
+                            mark.column + 1,
+                        )
+    out: list[Problem] = []
+    for w in geometry.warnings:
+        where = None
+        if w.tube is not None:
+            where = places.get(("tube", w.tube)) or places.get(("tube", w.tube.split(".")[0]))
+        if where is None:
+            where = places.get(("node", w.node))
+        place, line, column = where if where is not None else ("", None, None)
+        out.append(Problem(str(path), place, f"warning: {w.message}", line, column))
+    return out

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 from enum import StrEnum
 from pathlib import Path
 from typing import Annotated
@@ -12,12 +13,18 @@ from rich.table import Table
 from rich.text import Text
 
 from utm.airspace import load_airspace
-from utm.cli.app import app, out, report_errors
+from utm.airspace.junctions import compile_junctions, junction_problems
+from utm.cli.app import app, err, out, report_errors
 from utm.cli.options import output_file
 from utm.errors import AirspaceError, Problem
 from utm.report.airspace_figure import save_airspace_figure
 from utm.routing import route as find_route
 from utm.routing import route_summary
+
+JUNCTION_R_S = 5.0
+"""Default r_s of ``utm validate``'s junction checks, m (the gallery's and the city's UAVs)."""
+JUNCTION_R_A = 10.0
+"""Default r_a of ``utm validate``'s junction checks, m."""
 
 
 class RouteWeight(StrEnum):
@@ -33,8 +40,30 @@ def validate(
     airspaces: Annotated[
         list[Path], typer.Argument(help="Airspace YAML files to check.", show_default=False)
     ],
+    r_s: Annotated[
+        float,
+        typer.Option("--r-s", help="Safety radius of the junction checks, m."),
+    ] = JUNCTION_R_S,
+    r_a: Annotated[
+        float,
+        typer.Option("--r-a", help="Avoidance radius of the junction checks, m."),
+    ] = JUNCTION_R_A,
+    strict: Annotated[
+        bool, typer.Option(help="Junction warnings are problems too (exit 1).")
+    ] = False,
 ) -> None:
-    """Check airspace files and print every problem (exit 1 if any file is invalid)."""
+    """Check airspace files and print every problem (exit 1 if any file is invalid).
+
+    Junction geometry the junction rule cannot handle well (docs/junctions.md: arms shorter
+    than their stop lines need, tubes at a node less than 10 degrees apart, clusters of many
+    close nodes) is printed as a warning for UAVs of radii --r-s, --r-a; the file is still
+    valid unless --strict.
+    """
+    if not 0.0 < r_s < r_a < math.inf:
+        raise typer.BadParameter(
+            f"need 0 < --r-s < --r-a, finite; got --r-s {r_s:g}, --r-a {r_a:g}",
+            param_hint="--r-a",
+        )
     problems: list[Problem] = []
     for path in airspaces:
         try:
@@ -42,6 +71,12 @@ def validate(
         except AirspaceError as e:
             problems += e.problems
             continue
+        warnings = junction_problems(path, compile_junctions(a, r_s, r_a))
+        if strict:
+            problems += warnings
+        else:
+            for w in warnings:
+                err.print(str(w), markup=False, highlight=False, soft_wrap=True)
         nodes, tubes = len(a.nodes), len(a.tubes)
         summary = (
             f"ok: {path} ({a.name}: {nodes} node{'s' * (nodes != 1)}, "
