@@ -17,6 +17,7 @@ from utm.generate import city_airspace, grid_airspace
 from utm.generate.demand import DemandParams, demand_document, vertiports
 from utm.generate.output import write_generated_airspace
 from utm.scenario import load_scenario
+from utm.sim import simulate
 
 runner = CliRunner()
 
@@ -101,3 +102,15 @@ def test_cli_generate_grid_city_demand(tmp_path: Path) -> None:
     )  # fmt: skip
     assert result.exit_code == 1
     assert "not both" in result.output
+
+
+def test_generated_demand_flies_on_a_generated_grid(tmp_path: Path) -> None:
+    grid = tmp_path / "grid.yaml"
+    write_generated_airspace(grid_airspace(3, 3, 150.0, 10.0, max_speed=10.0), grid)
+    doc = demand_document(
+        load_airspace(grid), grid, tmp_path / "s.yaml", DemandParams(uavs=8, seed=2, schedule=4)
+    )
+    (tmp_path / "s.yaml").write_text(yaml.safe_dump(doc))
+    metrics = simulate(load_scenario(tmp_path / "s.yaml")).metrics
+    assert metrics["all_completed"], metrics["end_reason"]
+    assert metrics["separation_violations"] == 0 and metrics["tube_violations"] == 0
