@@ -72,16 +72,16 @@ MUTANTS: tuple[Mutant, ...] = (
     # --- the discrete-time remedy (utm/control/remedy.py) ---
     Mutant(
         "remedy-minimum-at-assign",
-        "utm/control/remedy.py",
-        "np.minimum.at(factor, pair_i[bind], limit[bind] / step[bind])",
-        "factor[pair_i[bind]] = limit[bind] / step[bind]",
+        "utm/control/tube.py",
+        "tightest = np.minimum.reduceat(values[order], first)",
+        "tightest = values[order][np.append(first[1:], srt.size) - 1]",
         "last binding neighbour wins instead of the tightest (issue 7: 15 conflicts on paper_40)",
     ),
     Mutant(
         "remedy-minimum-at-maximum",
-        "utm/control/remedy.py",
-        "np.minimum.at(factor, pair_i[bind]",
-        "np.maximum.at(factor, pair_i[bind]",
+        "utm/control/tube.py",
+        "np.minimum.reduceat(values[order], first)",
+        "np.maximum.reduceat(values[order], first)",
         "min/max swap: a binding pair never lowers the factor below 1",
     ),
     Mutant(
@@ -101,8 +101,8 @@ MUTANTS: tuple[Mutant, ...] = (
     Mutant(
         "remedy-pair-sign",
         "utm/control/remedy.py",
-        "step = period * np.sum(v_c[pair_i] * unit(w), axis=-1)",
-        "step = -period * np.sum(v_c[pair_i] * unit(w), axis=-1)",
+        "step = period * -dot(v_c[pairs.owner], pairs.directed(pairs.u, -1.0))",
+        "step = period * dot(v_c[pairs.owner], pairs.directed(pairs.u, -1.0))",
         "sign flip: motion away from a neighbour is limited, motion towards it is not",
     ),
     Mutant(
@@ -129,8 +129,8 @@ MUTANTS: tuple[Mutant, ...] = (
     Mutant(
         "remedy-edge-margin-rs-sign",
         "utm/control/remedy.py",
-        "margin = np.asarray(half_width, dtype=float) - params.r_s - e",
-        "margin = np.asarray(half_width, dtype=float) + params.r_s - e",
+        "margin = half_width - params.r_s - e",
+        "margin = half_width + params.r_s - e",
         "sign flip: the edge bound becomes r + r_s, beyond the tube",
     ),
     Mutant(
@@ -173,22 +173,22 @@ MUTANTS: tuple[Mutant, ...] = (
     Mutant(
         "avoid-add-at-assign",
         "utm/control/tube.py",
-        "np.add.at(out, pair_i, push)",
-        "out[pair_i] = push",
+        "out[:, k] = np.bincount(self.owner, self.directed(push[:, k], -1.0), minlength=m)",
+        "out[self.owner, k] = self.directed(push[:, k], -1.0)",
         "last neighbour's push wins instead of the sum over neighbours",
     ),
     Mutant(
         "avoid-sign",
         "utm/control/tube.py",
-        "return -sat(line - np.asarray(avoid, dtype=float) + keep, v_max)",
-        "return -sat(line + np.asarray(avoid, dtype=float) + keep, v_max)",
+        "return TubeTerms(-sat(line - avoid + keep, v_max), e, n_t)",
+        "return TubeTerms(-sat(line + avoid + keep, v_max), e, n_t)",
         "sign flip: UAVs are attracted to each other",
     ),
     Mutant(
         "keep-sign",
         "utm/control/tube.py",
-        "return -sat(line - np.asarray(avoid, dtype=float) + keep, v_max)",
-        "return -sat(line - np.asarray(avoid, dtype=float) - keep, v_max)",
+        "return TubeTerms(-sat(line - avoid + keep, v_max), e, n_t)",
+        "return TubeTerms(-sat(line - avoid - keep, v_max), e, n_t)",
         "sign flip: the tube barrier pushes UAVs out of the tube",
     ),
     Mutant(
@@ -201,7 +201,7 @@ MUTANTS: tuple[Mutant, ...] = (
     Mutant(
         "line-projection-dropped",
         "utm/control/tube.py",
-        "line = remove_along(sat(params.k1 * xi_l, v_max), q2, q3)",
+        "line = remove_unit(sat(params.k1 * xi_l, v_max), u23)",
         "line = sat(params.k1 * xi_l, v_max)",
         "dropped A_23 around sat(k1 xi_l)",
         equivalent="xi_l = A_23 (xi - q2) is already in the range of the projector A_23 and "
@@ -279,6 +279,20 @@ MUTANTS: tuple[Mutant, ...] = (
         "v_c + lag * decay",
         "v_c - lag * decay",
         "sign flip in the exact velocity update",
+    ),
+    Mutant(
+        "mutual-reverse-same-sign",
+        "utm/control/tube.py",
+        "back = -values[:h] if sign < 0 else values[:h]",
+        "back = values[:h]",
+        "a mutual pair's reverse gets the owner's push, not its opposite: both UAVs pushed alike",
+    ),
+    Mutant(
+        "mutual-reverse-dropped",
+        "utm/control/tube.py",
+        "return np.concatenate([values[:h], back, values[h:]])",
+        "return np.concatenate([values[:h], 0.0 * back, values[h:]])",
+        "a mutual pair given once acts on one UAV only (the other neither avoids nor is limited)",
     ),
     Mutant(
         "neighbours-one-direction",

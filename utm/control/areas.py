@@ -7,7 +7,7 @@ from enum import IntEnum
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from utm.control.geometry import to_tube_frame, tube_axes
+from utm.control.geometry import dot, to_tube_frame, tube_axes
 from utm.control.params import ControlParams
 from utm.control.smooth import Array
 
@@ -45,8 +45,11 @@ def classify(xi: ArrayLike, p_t1: ArrayLike, p_t2: ArrayLike, r_t: ArrayLike) ->
     """
     q = to_tube_frame(xi, p_t1, p_t2)
     _, _, length = tube_axes(p_t1, p_t2)
-    x, y = q[..., 0], q[..., 1]
-    r_t = np.asarray(r_t, dtype=float)
+    return areas_of(q[..., 0], q[..., 1], length, np.asarray(r_t, dtype=float))
+
+
+def areas_of(x: Array, y: Array, length: Array, r_t: Array) -> NDArray[np.int_]:
+    """:func:`classify` from tube-frame coordinates (x, y) and the tubes' lengths."""
     return np.select(
         [
             (y > r_t) & (x > 0),
@@ -58,6 +61,21 @@ def classify(xi: ArrayLike, p_t1: ArrayLike, p_t2: ArrayLike, r_t: ArrayLike) ->
         [Area.LEFT_STANDBY, Area.RIGHT_STANDBY, Area.LEFT_READY, Area.RIGHT_READY, Area.TUBE],
         default=Area.EXTENSION,
     ).astype(np.int_)
+
+
+def classify_active(
+    xi: Array, p_t1: Array, p_t2: Array, r_t: Array, params: ControlParams
+) -> tuple[NDArray[np.int_], Array, Array, Array, Array]:
+    """:func:`classify` and :func:`active_tube` fused: the tube axes are computed once.
+
+    Returns
+    -------
+    area, q1, q2, q3, half_width
+    """
+    u, n, length = tube_axes(p_t1, p_t2)
+    rel = xi - p_t1
+    area = areas_of(dot(rel, u), dot(rel, n), length, r_t)
+    return (area, *_helper_tubes(area, p_t1, u, n, length, r_t, params))
 
 
 def active_tube(
@@ -83,9 +101,21 @@ def active_tube(
     area = np.asarray(area, dtype=np.intp)
     r_t = np.broadcast_to(np.asarray(r_t, dtype=float), area.shape)
     u, n, length = tube_axes(p_t1, p_t2)
+    return _helper_tubes(area, np.asarray(p_t1, dtype=float), u, n, length, r_t, params)
+
+
+def _helper_tubes(
+    area: NDArray[np.int_],
+    origin: Array,
+    u: Array,
+    n: Array,
+    length: Array,
+    r_t: Array,
+    params: ControlParams,
+) -> tuple[Array, Array, Array, Array]:
+    """:func:`active_tube` from the tube axes."""
     coeff = _helper_table(params)[area]  # (M, 7, 3): coefficients of L, r_t and 1
     vals = coeff[..., 0] * length[..., None] + coeff[..., 1] * r_t[..., None] + coeff[..., 2]
-    origin = np.asarray(p_t1, dtype=float)
 
     def world(k: int) -> Array:
         return origin + vals[..., k, None] * u + vals[..., k + 1, None] * n

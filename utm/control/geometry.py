@@ -8,11 +8,31 @@ from numpy.typing import ArrayLike
 from utm.control.smooth import Array
 
 
+def norm(v: Array) -> Array:
+    """Norms of the rows of ``v`` (..., 2): ``sqrt(x*x + y*y)``.
+
+    The same value, bit for bit, as ``np.linalg.norm(v, axis=-1)`` (which sums the two
+    squares in the same order), at a tenth of its cost on a length-2 axis.
+    """
+    x, y = v[..., 0], v[..., 1]
+    return np.sqrt(x * x + y * y)
+
+
+def dot(a: Array, b: Array) -> Array:
+    """Row-wise dot products of (..., 2) arrays, as ``np.sum(a * b, axis=-1)`` bit for bit."""
+    return a[..., 0] * b[..., 0] + a[..., 1] * b[..., 1]
+
+
 def unit(v: ArrayLike) -> Array:
     """Rows of ``v`` (..., 2) divided by their norms; zero rows stay zero."""
     v = np.asarray(v, dtype=float)
-    n = np.linalg.norm(v, axis=-1, keepdims=True)
+    n = norm(v)[..., None]
     return np.divide(v, n, out=np.zeros_like(v), where=n > 0)
+
+
+def remove_unit(v: Array, u: Array) -> Array:
+    """``(I - u u^T) v`` row by row for unit rows ``u``: :func:`remove_along` with u given."""
+    return v - dot(v, u)[..., None] * u
 
 
 def remove_along(v: ArrayLike, a: ArrayLike, b: ArrayLike) -> Array:
@@ -26,8 +46,7 @@ def remove_along(v: ArrayLike, a: ArrayLike, b: ArrayLike) -> Array:
     v, a, b : (M, 2) float (or broadcastable)
     """
     v = np.asarray(v, dtype=float)
-    u = unit(np.asarray(a, dtype=float) - np.asarray(b, dtype=float))
-    return v - np.sum(v * u, axis=-1, keepdims=True) * u
+    return remove_unit(v, unit(np.asarray(a, dtype=float) - np.asarray(b, dtype=float)))
 
 
 def projector(a: ArrayLike, b: ArrayLike) -> Array:
@@ -46,8 +65,8 @@ def tube_axes(p_t1: ArrayLike, p_t2: ArrayLike) -> tuple[Array, Array, Array]:
     length : (M,) float
     """
     d = np.asarray(p_t2, dtype=float) - np.asarray(p_t1, dtype=float)
-    length = np.linalg.norm(d, axis=-1)
-    u = unit(d)
+    length = norm(d)
+    u = np.divide(d, length[..., None], out=np.zeros_like(d), where=length[..., None] > 0)
     n = np.stack([-u[..., 1], u[..., 0]], axis=-1)
     return u, n, length
 
@@ -59,7 +78,7 @@ def to_tube_frame(x: ArrayLike, p_t1: ArrayLike, p_t2: ArrayLike) -> Array:
     """
     u, n, _ = tube_axes(p_t1, p_t2)
     rel = np.asarray(x, dtype=float) - np.asarray(p_t1, dtype=float)
-    return np.stack([np.sum(rel * u, axis=-1), np.sum(rel * n, axis=-1)], axis=-1)
+    return np.stack([dot(rel, u), dot(rel, n)], axis=-1)
 
 
 def from_tube_frame(q: ArrayLike, p_t1: ArrayLike, p_t2: ArrayLike) -> Array:

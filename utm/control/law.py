@@ -6,13 +6,20 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.spatial import cKDTree
 
-from utm.control.areas import AREA_LABELS, active_tube, classify
+from utm.control.areas import AREA_LABELS, classify_active
 from utm.control.barriers import V_m, V_t, line_potential
-from utm.control.geometry import remove_along, to_tube_frame, tube_axes
+from utm.control.geometry import norm, remove_along, to_tube_frame, tube_axes, unit
 from utm.control.params import ControlParams
-from utm.control.remedy import check_period, remedy_factor
+from utm.control.remedy import check_period, factor_of
 from utm.control.smooth import Array
-from utm.control.tube import avoidance_sum, lateral, tube_law
+from utm.control.tube import (
+    PairGeometry,
+    avoidance_push,
+    avoidance_sum,
+    lateral,
+    tube_law,
+    tube_terms,
+)
 from utm.errors import ParameterError
 
 
@@ -48,9 +55,17 @@ def _fleet(
     if not np.all(np.isfinite(xi_a)):
         raise ParameterError("xi must be finite")
     p1, p2 = _rows("p_t1", p_t1, m), _rows("p_t2", p_t2, m)
-    if np.any(np.linalg.norm(p2 - p1, axis=-1) <= 0):
+    if np.any(norm(p2 - p1) <= 0):
         raise ParameterError("every tube needs p_t1 != p_t2")
     return xi_a, _values("v_max", v_max, m), p1, p2, _values("r_t", r_t, m)
+
+
+def _index(name: str, a: ArrayLike | None, m: int) -> NDArray[np.intp]:
+    """``a`` as (P,) row indices into M rows (empty for None)."""
+    out = np.zeros(0, dtype=np.intp) if a is None else np.asarray(a, dtype=np.intp).reshape(-1)
+    if out.size and (out.min() < 0 or out.max() >= m):
+        raise ParameterError(f"{name} must index rows of xi")
+    return out
 
 
 def fleet_commands(
@@ -63,6 +78,7 @@ def fleet_commands(
     xi_j: ArrayLike,
     params: ControlParams,
     period: float | None = None,
+    mutual: tuple[ArrayLike, ArrayLike] | None = None,
 ) -> tuple[Array, NDArray[np.int_]]:
     """Commands of the general controller, eq. ``control_general``, each UAV in its own tube.
 
@@ -84,6 +100,11 @@ def fleet_commands(
     period : float or None
         None: the paper's continuous-time law as printed. h (s): the same law with the
         discrete-time safety remedy for a control period h (``utm.control.remedy``).
+    mutual : (a, b), optional
+        (H,) int each: H more pairs of rows, each UAV the other's neighbour (both directions,
+        as :func:`mutual_pairs` gives them). The same as listing ``(a, b)``, then ``(b, a)``,
+        before the pairs of ``pair_i`` (the same commands bit for bit), with each pair's
+        offset and distance computed once.
 
     Returns
     -------
@@ -93,24 +114,55 @@ def fleet_commands(
         ``Area`` of each UAV.
     """
     xi_a, vm, p1, p2, rt = _fleet(xi, v_max, p_t1, p_t2, r_t)
+    m = xi_a.shape[0]
     if np.any(rt <= params.r_s):
         raise ParameterError(f"r_t must be > r_s={params.r_s!r} (a tube wider than a UAV)")
-    pairs = np.asarray(pair_i, dtype=np.intp).reshape(-1)
+    pairs = _index("pair_i", pair_i, m)
     others = np.asarray(xi_j, dtype=float).reshape(-1, 2)
     if pairs.shape[0] != others.shape[0]:
         raise ParameterError(
             f"pair_i and xi_j must have the same length, got {pairs.shape[0]} and {others.shape[0]}"
         )
-    if pairs.size and (pairs.min() < 0 or pairs.max() >= xi_a.shape[0]):
-        raise ParameterError("pair_i must index rows of xi")
-    area = classify(xi_a, p1, p2, rt)
-    q1, q2, q3, width = active_tube(area, p1, p2, rt, params)
-    avoid = avoidance_sum(xi_a, pairs, others, params)
-    v_c = tube_law(xi_a, vm, q1, q2, q3, width, avoid, params)
+    a = _index("mutual", None if mutual is None else mutual[0], m)
+    b = _index("mutual", None if mutual is None else mutual[1], m)
+    if a.shape != b.shape:
+        raise ParameterError(f"mutual pairs need as many a as b, got {a.size} and {b.size}")
+    geometry = PairGeometry.of(xi_a, a, b, pairs, others)
+    area, q1, q2, q3, width = classify_active(xi_a, p1, p2, rt, params)
+    avoid = geometry.scatter_sum(avoidance_push(geometry, params), m)
+    terms = tube_terms(xi_a, vm, q2, unit(q1 - q2), unit(q2 - q3), width, avoid, params)
+    v_c = terms.v_c
     if period is not None:
         check_period(period, vm, width, params)
-        v_c = v_c * remedy_factor(v_c, xi_a, q1, q2, width, pairs, others, params, period)[:, None]
+        v_c = v_c * factor_of(v_c, geometry, terms.e, terms.n_t, width, params, period)[:, None]
     return v_c, area
+
+
+def mutual_pairs(
+    xi: ArrayLike,
+    radius: float,
+    p: ArrayLike | None = None,
+    r_d: float = np.inf,
+) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
+    """Every unordered pair (a, b), a != b, with ``|xi_a - xi_b| <= radius`` (k-d tree), once.
+
+    With positions ``p`` and a finite detection radius ``r_d``, only pairs whose positions are
+    within r_d are kept. Each pair is listed once; as neighbours they count both ways
+    (``fleet_commands(..., mutual=(a, b))``; :func:`neighbour_pairs` lists both directions).
+    """
+    xi_a = np.asarray(xi, dtype=float)
+    if xi_a.shape[0] < 2:
+        empty = np.zeros(0, dtype=np.intp)
+        return empty, empty
+    # An unbalanced, uncompacted tree builds faster; callers rebuild it every step anyway.
+    tree = cKDTree(xi_a, balanced_tree=False, compact_nodes=False)
+    half = tree.query_pairs(radius, output_type="ndarray").astype(np.intp)
+    a, b = half[:, 0], half[:, 1]
+    if p is not None and np.isfinite(r_d):
+        gap = np.asarray(p, dtype=float)[a] - np.asarray(p, dtype=float)[b]
+        seen = gap[:, 0] ** 2 + gap[:, 1] ** 2 <= r_d * r_d
+        a, b = a[seen], b[seen]
+    return a, b
 
 
 def neighbour_pairs(
@@ -137,18 +189,7 @@ def neighbour_pairs(
     -------
     pair_i, pair_j : (P,) int
     """
-    xi_a = np.asarray(xi, dtype=float)
-    if xi_a.shape[0] < 2:
-        empty = np.zeros(0, dtype=np.intp)
-        return empty, empty
-    # An unbalanced, uncompacted tree builds faster; callers rebuild it every step anyway.
-    tree = cKDTree(xi_a, balanced_tree=False, compact_nodes=False)
-    half = tree.query_pairs(radius, output_type="ndarray").astype(np.intp)
-    a, b = half[:, 0], half[:, 1]
-    if p is not None and np.isfinite(r_d):
-        gap = np.asarray(p, dtype=float)[a] - np.asarray(p, dtype=float)[b]
-        seen = gap[:, 0] ** 2 + gap[:, 1] ** 2 <= r_d * r_d
-        a, b = a[seen], b[seen]
+    a, b = mutual_pairs(xi, radius, p, r_d)
     return np.concatenate([a, b]), np.concatenate([b, a])
 
 

@@ -21,10 +21,10 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike
 
-from utm.control.geometry import unit
+from utm.control.geometry import dot, unit
 from utm.control.params import ControlParams
 from utm.control.smooth import Array
-from utm.control.tube import lateral, pair_offsets
+from utm.control.tube import PairGeometry, lateral, scatter_min
 from utm.errors import ParameterError
 
 
@@ -87,20 +87,44 @@ def remedy_factor(
     -------
     (M,) float
     """
-    v_c = np.asarray(v_c, dtype=float)
+    xi = np.asarray(xi, dtype=float)
+    none = np.zeros(0, dtype=np.intp)
+    pairs = PairGeometry.of(
+        xi, none, none, np.asarray(pair_i, dtype=np.intp), np.asarray(xi_j, float).reshape(-1, 2)
+    )
+    xi_t, e = lateral(xi, q1, q2)
+    n_t = unit(xi_t)
+    width = np.asarray(half_width, dtype=float)
+    return factor_of(np.asarray(v_c, dtype=float), pairs, e, n_t, width, params, period)
+
+
+def factor_of(
+    v_c: Array,
+    pairs: PairGeometry,
+    e: Array,
+    n_t: Array,
+    half_width: Array,
+    params: ControlParams,
+    period: float,
+) -> Array:
+    """:func:`remedy_factor` from the step's pair geometry and lateral state (computed once).
+
+    ``e``, ``n_t``: each UAV's lateral offset from its active tube's centreline and its unit
+    direction (``tube.TubeTerms``).
+    """
     gamma = params.margin_share
     factor = np.ones(v_c.shape[0])
-    pair_i = np.asarray(pair_i, dtype=np.intp)
-    w, d = pair_offsets(xi, pair_i, xi_j)
+    d = pairs.directed(pairs.d)
     gap = d - 2.0 * params.r_s
     safe = (gap > 0) & (d > 0)
-    step = period * np.sum(v_c[pair_i] * unit(w), axis=-1)
+    # h (v_c,i . u_ij), u_ij the unit vector from xi_i towards xi_j: minus the stored
+    # neighbour-to-owner vector of each directed pair.
+    step = period * -dot(v_c[pairs.owner], pairs.directed(pairs.u, -1.0))
     limit = 0.5 * gamma * gap
     bind = safe & (step > limit)
-    np.minimum.at(factor, pair_i[bind], limit[bind] / step[bind])
-    xi_t, e = lateral(xi, q1, q2)
-    margin = np.asarray(half_width, dtype=float) - params.r_s - e
-    out = period * np.sum(v_c * unit(xi_t), axis=-1)
+    scatter_min(factor, pairs.owner[bind], limit[bind] / step[bind])
+    margin = half_width - params.r_s - e
+    out = period * dot(v_c, n_t)
     limit_t = gamma * margin
     bind_t = (margin > 0) & (e > 0) & (out > limit_t)
     factor[bind_t] = np.minimum(factor[bind_t], limit_t[bind_t] / out[bind_t])

@@ -37,7 +37,8 @@ def sat(v: ArrayLike, a: ArrayLike) -> Array:
     """
     v = np.asarray(v, dtype=float)
     a = np.asarray(a, dtype=float)
-    norm = np.linalg.norm(v, axis=-1)
+    # sqrt(x*x + y*y): np.linalg.norm(v, axis=-1) bit for bit, without its overhead.
+    norm = np.sqrt(v[..., 0] * v[..., 0] + v[..., 1] * v[..., 1])
     with np.errstate(divide="ignore", invalid="ignore"):
         kappa = np.where(norm > a, a / norm, 1.0)
     return v * kappa[..., None]

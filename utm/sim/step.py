@@ -9,7 +9,7 @@ from numpy.typing import NDArray
 
 from utm.control import ControlParams, fleet_commands
 from utm.control.vehicle import step as vehicle_step
-from utm.sim.neighbours import neighbour_pairs
+from utm.sim.neighbours import mutual_pairs
 
 FloatArray = NDArray[np.float64]
 
@@ -59,12 +59,11 @@ def commands(
     area : (M,) int
     """
     xi = p + v / l[:, None]
-    pair_i, pair_j = neighbour_pairs(xi, p, params.r_a + params.r_s, r_d)
-    xi_j = xi[pair_j]
-    if walls is not None and walls[0].size:
-        pair_i = np.concatenate([pair_i, walls[0]])
-        xi_j = np.concatenate([xi_j, walls[1]])
-    return fleet_commands(xi, v_max, p_t1, p_t2, r_t, pair_i, xi_j, params, period=period)
+    a, b = mutual_pairs(xi, p, params.r_a + params.r_s, r_d)
+    pair_i, xi_j = walls if walls is not None else (np.zeros(0, np.intp), np.zeros((0, 2)))
+    return fleet_commands(
+        xi, v_max, p_t1, p_t2, r_t, pair_i, xi_j, params, period=period, mutual=(a, b)
+    )
 
 
 def control_step(
