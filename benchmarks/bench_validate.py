@@ -46,6 +46,13 @@ try:
 except SystemExit as e:
     sys.exit(e.code)
 """
+# The same file read by load_airspace alone, without the command line's imports (Typer,
+# Rich, Matplotlib, Zenoh: about 100 MB before any file is read).
+_CHILD_LOAD = """
+import sys
+from utm.airspace import load_airspace
+load_airspace(sys.argv[1])
+"""
 
 
 def grid_for(tubes: int) -> tuple[int, int]:
@@ -75,12 +82,12 @@ def baseline_tree(rev: str, directory: Path) -> Path:
     return directory / "baseline"
 
 
-def validate(path: Path, source: Path) -> dict[str, float | int]:
-    """Run ``utm validate path`` with the package at ``source``; seconds, peak MB, exit code."""
+def validate(path: Path, source: Path, code: str = _CHILD) -> dict[str, float | int]:
+    """Run ``utm validate path`` (or ``code``) with the package at ``source``: seconds, peak MB."""
     env = dict(os.environ, PYTHONPATH=str(source))
     start = time.perf_counter()
     child = subprocess.Popen(
-        [sys.executable, "-c", _CHILD, str(path)],
+        [sys.executable, "-c", code, str(path)],
         env=env,
         cwd=source,
         stdout=subprocess.DEVNULL,
@@ -153,13 +160,24 @@ def main() -> None:
             big, n_big = write_grid(args.tubes, directory)
             size_mb = big.stat().st_size / 2**20
             new_big = validate(big, ROOT)
+            load_only = validate(big, ROOT, _CHILD_LOAD)
             ok = new_big["seconds"] <= TARGET_SECONDS and new_big["peak_mb"] <= TARGET_MB
             print(
                 f"{n_big:>8} tubes  new {new_big['seconds']:7.2f} s {new_big['peak_mb']:7.0f} MB"
                 f"  ({size_mb:.0f} MB file; target <= {TARGET_SECONDS:g} s, <= 1 GB: "
                 f"{'met' if ok else 'NOT met'})"
             )
-            results["city"] = {"tubes": n_big, "file_mb": round(size_mb, 1), **new_big, "met": ok}
+            print(
+                f"{'':>8}        load_airspace alone {load_only['seconds']:7.2f} s "
+                f"{load_only['peak_mb']:7.0f} MB"
+            )
+            results["city"] = {
+                "tubes": n_big,
+                "file_mb": round(size_mb, 1),
+                **new_big,
+                "met": ok,
+                "load_airspace_only": load_only,
+            }
     print(json.dumps(results))
 
 
