@@ -98,9 +98,9 @@ def validate(path: Path, source: Path, code: str = _CHILD) -> dict[str, float | 
     assert child.stderr is not None
     errors = child.stderr.read().decode()
     child.stderr.close()
-    code = os.waitstatus_to_exitcode(status)
-    if code != 0:
-        raise SystemExit(f"utm validate {path} failed ({code}):\n{errors[-2000:]}")
+    exit_code = os.waitstatus_to_exitcode(status)
+    if exit_code != 0:
+        raise SystemExit(f"utm validate {path} failed ({exit_code}):\n{errors[-2000:]}")
     return {"seconds": round(seconds, 2), "peak_mb": round(usage.ru_maxrss / 1024, 1)}
 
 
