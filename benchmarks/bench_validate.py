@@ -85,19 +85,20 @@ def baseline_tree(rev: str, directory: Path) -> Path:
 def validate(path: Path, source: Path, code: str = _CHILD) -> dict[str, float | int]:
     """Run ``utm validate path`` (or ``code``) with the package at ``source``: seconds, peak MB."""
     env = dict(os.environ, PYTHONPATH=str(source))
-    start = time.perf_counter()
-    child = subprocess.Popen(
-        [sys.executable, "-c", code, str(path)],
-        env=env,
-        cwd=source,
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.PIPE,
-    )
-    _, status, usage = os.wait4(child.pid, 0)
-    seconds = time.perf_counter() - start
-    assert child.stderr is not None
-    errors = child.stderr.read().decode()
-    child.stderr.close()
+    # stderr to a file, not a pipe: thousands of problems would fill a pipe and hang the wait.
+    with tempfile.TemporaryFile() as stderr:
+        start = time.perf_counter()
+        child = subprocess.Popen(
+            [sys.executable, "-c", code, str(path)],
+            env=env,
+            cwd=source,
+            stdout=subprocess.DEVNULL,
+            stderr=stderr,
+        )
+        _, status, usage = os.wait4(child.pid, 0)
+        seconds = time.perf_counter() - start
+        stderr.seek(0)
+        errors = stderr.read().decode(errors="replace")
     exit_code = os.waitstatus_to_exitcode(status)
     if exit_code != 0:
         raise SystemExit(f"utm validate {path} failed ({exit_code}):\n{errors[-2000:]}")
