@@ -65,9 +65,13 @@ def grid(
         max_speed=max_speed,
         vertiport_every=vertiport_every,
         waypoints=waypoints,
+        name=out_file.stem,
     )
-    header = f"# utm generate grid --rows {rows} --cols {cols} --spacing {spacing:g} " + (
-        f"--half-width {half_width:g}\n"
+    header = (
+        f"# utm generate grid --rows {rows} --cols {cols} --spacing {spacing:g} "
+        f"--half-width {half_width:g} --vertiport-every {vertiport_every} --waypoints {waypoints}"
+        + ("" if max_speed is None else f" --max-speed {max_speed:g}")
+        + "\n"
     )
     write_generated_airspace(a, out_file, header)
     _check_written(out_file)
@@ -100,10 +104,17 @@ def city(
         two_way=two_way,
         vertiports=vertiports,
         max_speed=max_speed,
+        name=out_file.stem,
     )
     for line in report.lines(a):
         _say(line)
-    write_generated_airspace(a, out_file, f"# utm generate city --seed {seed} --size {size:g}\n")
+    options = (
+        f"--seed {seed} --size {size:g} --block {block:g} --jitter {jitter:g} "
+        f"--half-width {half_width:g} --min-half-width {min_half_width:g} --two-way {two_way:g} "
+        f"--vertiports {vertiports:g}"
+        + ("" if max_speed is None else f" --max-speed {max_speed:g}")
+    )
+    write_generated_airspace(a, out_file, f"# utm generate city {options}\n")
     _check_written(out_file)
 
 
@@ -141,9 +152,12 @@ def demand(
         gain=gain,
     )
     document = demand_document(load_airspace(airspace), airspace, out_file, params)
-    write_yaml(
-        document, out_file, f"# utm generate demand {airspace} --uavs {uavs} --seed {seed}\n"
+    how = f"--poisson {poisson:g}" if poisson is not None else f"--schedule {schedule:g}"
+    header = (
+        f"# utm generate demand {airspace} --uavs {uavs} --seed {seed} {how} --r-s {r_s:g} "
+        f"--r-a {r_a:g} --v-max {v_max:g} --l {gain:g}\n"
     )
+    write_yaml(document, out_file, header)
     load_scenario(out_file)  # every mission routed and placed, or the error says why
     _say(
         f"wrote {out_file}: {uavs} missions, departures up to "
