@@ -198,6 +198,11 @@ def core_radii(
                     continue
                 ti, di, _ = rays[i]
                 tj, dj, _ = rays[j]
+                if ti.from_node == tj.to_node and ti.to_node == tj.from_node:
+                    # The two directions of one two-way street share a band all along:
+                    # their opposing streams meet everywhere, not at the node (see
+                    # docs/junctions.md); the core does not try to part them.
+                    continue
                 pairs_d1.append(di)
                 pairs_d2.append(dj)
                 r1.append(ti.half_width)
