@@ -291,9 +291,13 @@ def _largest_component(edges: dict[int, _Edge], report: StreetReport) -> dict[in
 
 
 def _node_name(keys: list[Hashable], vertiport: set[Hashable], index: int) -> str:
+    """``n-<input id>`` (``vp-`` for a vertiport); ``n-<k>`` for a node the input named by its
+    coordinates (GeoJSON) or by a long id; ``-m<k>`` added where several nodes were merged."""
     prefix = "vp" if any(k in vertiport for k in keys) else "n"
-    first = str(keys[0])
-    safe = "".join(c if c.isalnum() or c in "_-" else "_" for c in first)
+    first = keys[0]
+    if isinstance(first, tuple) or len(str(first)) > 24:
+        return f"{prefix}-{index}"
+    safe = "".join(c if c.isalnum() or c in "_-" else "_" for c in str(first))
     return f"{prefix}-{safe}" if len(keys) == 1 else f"{prefix}-{safe}-m{index}"
 
 
