@@ -5,11 +5,13 @@ block, so that each block is an airway of 5 straight tubes, as an imported stree
 polylines are, is written to a temporary directory at two sizes:
 
 - ``--tubes`` (default 250,000): validated by this tree's ``utm validate``;
-- ``--compare-tubes`` (default 20,000): validated by this tree and by the baseline (the tree
-  before the city-scale work, taken from git with ``git archive``), for the ratio.
+- ``--compare-tubes`` (default 20,000): read by ``load_airspace`` (the validation without the
+  command line's start-up) in this tree and in the baseline (the tree before the city-scale
+  work, taken from git with ``git archive``), for the ratio.
 
-Each validation is a fresh ``python -c 'utm validate FILE'`` process; its wall time is
-measured around it and its peak resident memory (ru_maxrss) is read from ``os.wait4``.
+Each run is a fresh ``python -c`` process (``utm validate FILE``, or ``load_airspace(FILE)``);
+its wall time is measured around it and its peak resident memory (ru_maxrss) is read from
+``os.wait4``.
 
 Run::
 
@@ -139,15 +141,19 @@ def main() -> None:
         directory = Path(tmp)
         small, n_small = write_grid(args.compare_tubes, directory)
         old_source = baseline_tree(args.baseline or first_city_scale_commit(), directory)
-        new_small = validate(small, ROOT)
-        old_small = validate(small, old_source)
+        # load_airspace alone: the command line's start-up (about 2 s and 100 MB here, the same
+        # for both trees) would hide the ratio at this size.
+        new_small = validate(small, ROOT, _CHILD_LOAD)
+        old_small = validate(small, old_source, _CHILD_LOAD)
         ratio = old_small["seconds"] / new_small["seconds"]
         memory_ratio = old_small["peak_mb"] / new_small["peak_mb"]
         print(
-            f"{n_small:>8} tubes  old {old_small['seconds']:7.2f} s {old_small['peak_mb']:7.0f} MB"
+            f"{n_small:>8} tubes  old load_airspace {old_small['seconds']:7.2f} s "
+            f"{old_small['peak_mb']:7.0f} MB"
         )
         print(
-            f"{n_small:>8} tubes  new {new_small['seconds']:7.2f} s {new_small['peak_mb']:7.0f} MB"
+            f"{n_small:>8} tubes  new load_airspace {new_small['seconds']:7.2f} s "
+            f"{new_small['peak_mb']:7.0f} MB"
         )
         print(f"{'':>8}        ratio {ratio:6.1f} x time, {memory_ratio:.1f} x memory")
         results["compare"] = {
@@ -164,7 +170,8 @@ def main() -> None:
             load_only = validate(big, ROOT, _CHILD_LOAD)
             ok = new_big["seconds"] <= TARGET_SECONDS and new_big["peak_mb"] <= TARGET_MB
             print(
-                f"{n_big:>8} tubes  new {new_big['seconds']:7.2f} s {new_big['peak_mb']:7.0f} MB"
+                f"{n_big:>8} tubes  new utm validate {new_big['seconds']:7.2f} s "
+                f"{new_big['peak_mb']:7.0f} MB"
                 f"  ({size_mb:.0f} MB file; target <= {TARGET_SECONDS:g} s, <= 1 GB: "
                 f"{'met' if ok else 'NOT met'})"
             )
