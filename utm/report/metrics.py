@@ -133,18 +133,30 @@ def distance_to_go(
     p_t1, p_t2 : (M, 2) float
     r_t : (M,) float
     """
-    length = np.linalg.norm(np.asarray(p_t2) - np.asarray(p_t1), axis=1)
+    axis = np.asarray(p_t2, dtype=float) - np.asarray(p_t1, dtype=float)
+    length = np.sqrt(axis[:, 0] * axis[:, 0] + axis[:, 1] * axis[:, 1])  # np.linalg.norm
     x, outside = frame[:, 0], np.abs(frame[:, 1]) - r_t
     back = np.where(outside > 0, 2.0 * np.maximum(x, 0.0), 0.0)
     return (length - x) + np.maximum(0.0, outside) + back
 
 
-def nearest_distances(points: FloatArray) -> FloatArray:
+def kd_tree(points: FloatArray) -> cKDTree:
+    """A k-d tree on ``points`` for :func:`nearest_distances` and :func:`close_pairs`.
+
+    Unbalanced and uncompacted: it builds about twice as fast, and every query answers the
+    same (distances do not depend on the tree's shape).
+    """
+    return cKDTree(points, balanced_tree=False, compact_nodes=False)
+
+
+def nearest_distances(points: FloatArray, tree: cKDTree | None = None) -> FloatArray:
     """Distance from each point to its nearest other point; inf if there is only one.
 
     Parameters
     ----------
     points : (M, 2) float
+    tree : cKDTree, optional
+        :func:`kd_tree` of ``points``, if already built (used above :data:`SMALL_FLEET`).
 
     Returns
     -------
@@ -159,16 +171,18 @@ def nearest_distances(points: FloatArray) -> FloatArray:
         d2 = gap[..., 0] ** 2 + gap[..., 1] ** 2
         np.fill_diagonal(d2, np.inf)
         return np.sqrt(d2.min(axis=1))
-    d, _ = cKDTree(points).query(points, k=2)
+    d, _ = (tree if tree is not None else kd_tree(points)).query(points, k=2)
     return np.asarray(d[:, 1], dtype=float)
 
 
-def close_pairs(points: FloatArray, radius: float) -> NDArray[np.intp]:
+def close_pairs(points: FloatArray, radius: float, tree: cKDTree | None = None) -> NDArray[np.intp]:
     """Pairs (K, 2) of rows of ``points`` strictly closer than ``radius``, a < b."""
     if len(points) < 2 or radius <= 0:
         return np.empty((0, 2), dtype=np.intp)
-    pairs = cKDTree(points).query_pairs(radius, output_type="ndarray")
-    d = np.linalg.norm(points[pairs[:, 0]] - points[pairs[:, 1]], axis=1)
+    tree = tree if tree is not None else kd_tree(points)
+    pairs = tree.query_pairs(radius, output_type="ndarray")
+    gap = points[pairs[:, 0]] - points[pairs[:, 1]]
+    d = np.sqrt(gap[:, 0] * gap[:, 0] + gap[:, 1] * gap[:, 1])  # np.linalg.norm, bit for bit
     return np.asarray(pairs[d < radius], dtype=np.intp)
 
 
@@ -374,19 +388,27 @@ class MetricsAccumulator:
         p_t2: FloatArray,
         r_t: FloatArray,
         leg: NDArray[np.integer[Any]],
+        xi_tree: cKDTree | None = None,
     ) -> None:
         """:meth:`update` given only the M flying UAVs: ``rows`` (M,) their indices, the
-        other arrays (M, 2) or (M,) their rows (what the simulator has at hand)."""
+        other arrays (M, 2) or (M,) their rows (what the simulator has at hand).
+
+        ``xi_tree``: a :func:`kd_tree` of ``xi`` if the caller has one (the simulator builds
+        it once a step and checks departures against it too).
+        """
         t = float(t)
         rows = np.asarray(rows, dtype=np.intp)
-        leg = np.asarray(leg, dtype=np.int64)
         self.snapshots += 1
+        if rows.size == 0:
+            self._idle(t)
+            return
+        leg = np.asarray(leg, dtype=np.int64)
         entering = np.isnan(self._entry_t[rows])
         self._entry_t[rows[entering]] = t
         new_leg = leg != self._last_leg[rows]
         self._last_leg[rows] = leg
         frame = to_tube_frame(xi, p_t1, p_t2)  # (x, y) of xi in the leg frame, SPEC section 4
-        sep, sep_after, counted = self._separation(t, rows, xi)
+        sep, sep_after, counted = self._separation(t, rows, xi, xi_tree)
         phys, phys_after = self._physical(t, rows, p, counted)
         edge, edge_after = self._tube(t, rows, np.abs(frame[:, 1]), r_t, new_leg)
         self._progress(t, rows, frame, p_t1, p_t2, r_t, new_leg)
@@ -396,6 +418,14 @@ class MetricsAccumulator:
         self.min_separation_after_recovery = min(self.min_separation_after_recovery, phys_after)
         if self.keep_series:
             self._series.add(t, mins, len(rows))
+
+    def _idle(self, t: float) -> None:
+        """A snapshot with nobody flying: what :meth:`update_rows` does on zero rows."""
+        self._pairs_in_violation = np.empty(0, dtype=np.int64)
+        self._phys_in_violation = np.empty(0, dtype=np.int64)
+        self._stalled[:] = False
+        if self.keep_series:
+            self._series.add(t, dict.fromkeys(_MIN_KEYS, float("inf")), 0)
 
     def complete(self, uavs: NDArray[np.integer[Any]] | list[int], t: float) -> None:
         """Record that ``uavs`` (int indices) completed their missions at time ``t``."""
@@ -410,11 +440,13 @@ class MetricsAccumulator:
         return np.minimum(a, b).astype(np.int64) * self.n_uav + np.maximum(a, b)
 
     def _separation(
-        self, t: float, rows: NDArray[np.intp], xi: FloatArray
+        self, t: float, rows: NDArray[np.intp], xi: FloatArray, tree: cKDTree | None = None
     ) -> tuple[float, float, BoolArray]:
         """Filtered separation: minima, windows, episodes; returns the counted UAVs (M,)."""
         two_rs = 2.0 * self.r_s
-        nn = nearest_distances(xi)
+        if tree is None and len(xi) > SMALL_FLEET:
+            tree = kd_tree(xi)
+        nn = nearest_distances(xi, tree)
         free = nn >= two_rs
         closed_before = self._sep_closed[rows]
         late = t - self._entry_t[rows] >= self.recovery_deadline_s[rows] - 1e-9
@@ -428,7 +460,7 @@ class MetricsAccumulator:
             self._note_violation(t)
         violating = np.empty(0, dtype=np.int64)
         if not free.all():
-            pairs = close_pairs(xi, two_rs)
+            pairs = close_pairs(xi, two_rs, tree)
             now = counted[pairs[:, 0]] | counted[pairs[:, 1]]
             before = closed_before[pairs[:, 0]] | closed_before[pairs[:, 1]]
             # A pair that becomes counted by a deadline is inside that UAV's own violation.
@@ -447,12 +479,13 @@ class MetricsAccumulator:
         self, t: float, rows: NDArray[np.intp], p: FloatArray, counted: BoolArray
     ) -> tuple[float, float]:
         """Physical separation: minima and episodes below each counted pair's bound."""
-        nn = nearest_distances(p)
+        tree = kd_tree(p) if len(p) > SMALL_FLEET else None
+        nn = nearest_distances(p, tree)
         rv = self.r_v[rows]
         widest = 2.0 * self.r_s - 2.0 * _min(rv) if rv.size else 0.0
         violating = np.empty(0, dtype=np.int64)
         if nn.size and _min(nn) < widest:
-            pairs = close_pairs(p, widest)
+            pairs = close_pairs(p, widest, tree)
             a, b = pairs[:, 0], pairs[:, 1]
             d = np.linalg.norm(p[a] - p[b], axis=1)
             below = (d < 2.0 * self.r_s - rv[a] - rv[b]) & (counted[a] | counted[b])

@@ -8,7 +8,10 @@ from scipy.spatial import cKDTree
 
 
 def clear_to_enter(
-    starts: NDArray[np.float64], xi_flying: NDArray[np.float64], r_s: float
+    starts: NDArray[np.float64],
+    xi_flying: NDArray[np.float64],
+    r_s: float,
+    flying_tree: cKDTree | None = None,
 ) -> NDArray[np.bool_]:
     """Which of K UAVs due to depart may enter now.
 
@@ -24,21 +27,31 @@ def clear_to_enter(
         Filtered positions of the flying UAVs, m.
     r_s : float
         Safety radius, m.
+    flying_tree : cKDTree, optional
+        A k-d tree on ``xi_flying`` already built (the metrics' tree of the same state).
 
     Returns
     -------
     (K,) bool
     """
     k = len(starts)
-    ok = np.ones(k, dtype=bool)
+    ok = np.zeros(k, dtype=bool)
     if k == 0:
         return ok
+    # Candidates queued at the same start: only the first listed can go (the others have it,
+    # at distance 0, before them), so the checks run once per distinct start, on its first.
+    _, first = np.unique(starts, axis=0, return_index=True)
+    first.sort()
+    spots = starts[first]
+    go = np.ones(first.size, dtype=bool)
     if len(xi_flying):
-        d, _ = cKDTree(xi_flying).query(starts, k=1)
-        ok &= d >= 2.0 * r_s
-    if k > 1:
-        pairs = cKDTree(starts).query_pairs(2.0 * r_s, output_type="ndarray")
+        tree = flying_tree if flying_tree is not None else cKDTree(xi_flying)
+        d, _ = tree.query(spots, k=1)
+        go &= d >= 2.0 * r_s
+    if first.size > 1:
+        pairs = cKDTree(spots).query_pairs(2.0 * r_s, output_type="ndarray")
         # Any candidate with a conflicting candidate before it waits: a conservative, order-
         # stable rule that needs no loop over candidates.
-        ok[np.unique(pairs.max(axis=1))] = False
+        go[np.unique(pairs.max(axis=1))] = False
+    ok[first] = go
     return ok

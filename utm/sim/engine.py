@@ -29,9 +29,10 @@ from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import NDArray
+from scipy.spatial import cKDTree
 
 from utm.control import arrived
-from utm.report.metrics import MetricsAccumulator
+from utm.report.metrics import SMALL_FLEET, MetricsAccumulator, kd_tree
 from utm.report.trajectories import Trajectories, TrajectoryRecorder, UAVRecord
 from utm.scenario import Scenario
 from utm.sim.departures import clear_to_enter
@@ -137,16 +138,22 @@ def simulate(
     recorder = TrajectoryRecorder(max(1, round(scenario.record_period / h)))
     report_every = max(1, min(PROGRESS_MAX_STEPS, int(min(step_bound, 1e15)) // PROGRESS_CALLS))
 
+    # The k-d tree of the flying UAVs' xi that the metrics built at the end of the last step
+    # (None: none built, or the fleet changed since): the next departure check reuses it.
+    shared: dict[str, Any] = {"tree": None}
+
     def measure(t: float) -> None:
         rows = np.flatnonzero(state.flying)
         p1, p2, r_t, _ = legs.current(rows, state.leg[rows])
         xi = state.p[rows] + state.v[rows] / state.l[rows, None]
-        acc.update_rows(t, rows, state.p[rows], xi, p1, p2, r_t, state.leg[rows])
+        tree = kd_tree(xi) if rows.size > SMALL_FLEET else None
+        acc.update_rows(t, rows, state.p[rows], xi, p1, p2, r_t, state.leg[rows], xi_tree=tree)
+        shared["tree"] = tree
 
     def step(k: int) -> EndReason | None:
         """Control step k (from t = k h to (k + 1) h); a reason if the run ends after it."""
         t = k * h
-        _depart(state, t, departure, starts, v0, params.r_s)
+        _depart(state, t, departure, starts, v0, params.r_s, shared["tree"] if k else None)
         if k == 0:
             measure(t)
         rows = np.flatnonzero(state.flying)
@@ -259,14 +266,16 @@ def _depart(
     starts: NDArray[np.float64],
     v0: NDArray[np.float64],
     r_s: float,
+    flying_tree: cKDTree | None = None,
 ) -> None:
-    """Let due, clear UAVs enter (in place)."""
+    """Let due, clear UAVs enter (in place); ``flying_tree``: a k-d tree of the flying UAVs'
+    xi in this state, if one was built."""
     due = np.flatnonzero((state.status == Status.WAITING) & (departure <= t + 1e-9))
     if due.size == 0:
         return
     flying = state.flying
     xi_flying = state.p[flying] + state.v[flying] / state.l[flying, None]
-    enter = due[clear_to_enter(starts[due], xi_flying, r_s)]
+    enter = due[clear_to_enter(starts[due], xi_flying, r_s, flying_tree)]
     state.p[enter] = starts[enter]
     state.v[enter] = v0[enter]
     state.status[enter] = Status.FLYING

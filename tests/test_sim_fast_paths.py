@@ -1,0 +1,56 @@
+"""The simulator's fast paths (issue 10) against what they replace."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from scipy.spatial import cKDTree
+
+from utm.report.metrics import MetricsAccumulator, kd_tree
+from utm.sim.departures import clear_to_enter
+
+
+def _reference_clear(starts: np.ndarray, xi_flying: np.ndarray, r_s: float) -> np.ndarray:
+    """clear_to_enter before issue 10: every candidate checked, all candidate pairs formed."""
+    ok = np.ones(len(starts), dtype=bool)
+    if len(starts) == 0:
+        return ok
+    if len(xi_flying):
+        d, _ = cKDTree(xi_flying).query(starts, k=1)
+        ok &= d >= 2.0 * r_s
+    if len(starts) > 1:
+        pairs = cKDTree(starts).query_pairs(2.0 * r_s, output_type="ndarray")
+        ok[np.unique(pairs.max(axis=1))] = False
+    return ok
+
+
+@pytest.mark.parametrize("seed", range(30))
+def test_grouped_departure_check_is_the_old_check(seed: int) -> None:
+    rng = np.random.default_rng(seed)
+    spots = rng.uniform(0, 60, (rng.integers(1, 12), 2))
+    k = int(rng.integers(0, 80))
+    starts = spots[rng.integers(0, len(spots), k)]  # many queued at the same starts
+    xi_flying = rng.uniform(0, 60, (int(rng.integers(0, 40)), 2))
+    want = _reference_clear(starts, xi_flying, 2.0)
+    np.testing.assert_array_equal(clear_to_enter(starts, xi_flying, 2.0), want)
+    if len(xi_flying):
+        tree = kd_tree(xi_flying)
+        np.testing.assert_array_equal(clear_to_enter(starts, xi_flying, 2.0, tree), want)
+
+
+def test_an_idle_snapshot_changes_what_an_empty_update_did() -> None:
+    """Zero flying rows: the shortcut leaves the accumulator as the full update would."""
+    rng = np.random.default_rng(1)
+    n = 6
+    fast = MetricsAccumulator(n, 2.0, control_period_s=0.05, stall_window_s=1.0)
+    p = rng.uniform(0, 10, (n, 2))
+    p1, p2 = np.zeros((n, 2)), np.tile([100.0, 0.0], (n, 1))
+    r_t, leg = np.full(n, 5.0), np.zeros(n, dtype=np.int64)
+    fast.update(0.0, p, p, np.ones(n, bool), p1, p2, r_t, leg)
+    fast.update(0.05, p, p, np.zeros(n, bool), p1, p2, r_t, leg)
+    assert fast._pairs_in_violation.size == 0 and fast._phys_in_violation.size == 0
+    assert not fast.stalled.any()
+    assert fast.snapshots == 2
+    s = fast.series
+    assert s["n_flying"].tolist() == [6.0, 0.0]
+    assert np.isinf(s["min_filtered_separation"][1])
