@@ -16,6 +16,7 @@ from utm.airspace.checks import crossing_pairs
 from utm.cli import app
 from utm.errors import InputError
 from utm.generate.streetfiles import read_street_file, utm_crs
+from utm.generate.streets import streets_to_airspace
 
 runner = CliRunner()
 
@@ -88,3 +89,40 @@ def test_bad_street_file_is_a_problem(tmp_path: Path) -> None:
 def test_utm_zone() -> None:
     assert utm_crs(13.4, 52.5) == "EPSG:32633"
     assert utm_crs(-58.4, -34.6) == "EPSG:32721"
+
+
+def _graph(edges: list[tuple[str, str, list[tuple[float, float]]]]) -> nx.MultiDiGraph:
+    g = nx.MultiDiGraph()
+    for u, v, pts in edges:
+        for node, p in ((u, pts[0]), (v, pts[-1])):
+            g.add_node(node, x=p[0], y=p[1])
+        g.add_edge(u, v, points=np.array(pts, dtype=float))
+    return g
+
+
+def test_two_close_streets_lose_one_not_both() -> None:
+    # A square loop, and a second loop whose bottom runs 3 m above the first one's.
+    square = [(0.0, 0.0), (200.0, 0.0), (200.0, 200.0), (0.0, 200.0)]
+    edges = [(f"a{k}", f"a{(k + 1) % 4}", [square[k], square[(k + 1) % 4]]) for k in range(4)]
+    edges += [("a0", "b0", [(0.0, 0.0), (40.0, 3.0)]), ("b0", "b1", [(40.0, 3.0), (160.0, 3.0)])]
+    edges += [("b1", "a1", [(160.0, 3.0), (200.0, 0.0)])]
+    a, report = streets_to_airspace(
+        _graph(edges), name="t", half_width=8.0, min_half_width=3.0, merge_distance=4.0
+    )
+    assert report.too_narrow == 1
+    assert not crossing_pairs(list(a.tubes.values()))
+    assert nx.is_strongly_connected(a.graph)
+
+
+def test_bent_two_way_street_is_split_at_shared_nodes() -> None:
+    bent = [(0.0, 0.0), (100.0, 30.0), (200.0, 0.0)]
+    a, report = streets_to_airspace(
+        _graph([("u", "v", bent), ("v", "u", bent[::-1])]),
+        name="t",
+        half_width=8.0,
+        min_half_width=3.0,
+        merge_distance=4.0,
+    )
+    assert any("split 1 bent two-way" in note for note in report.notes)
+    assert len(a.tubes) == 4 and report.too_narrow == 0
+    assert not crossing_pairs(list(a.tubes.values()))
