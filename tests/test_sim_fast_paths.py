@@ -54,3 +54,23 @@ def test_an_idle_snapshot_changes_what_an_empty_update_did() -> None:
     s = fast.series
     assert s["n_flying"].tolist() == [6.0, 0.0]
     assert np.isinf(s["min_filtered_separation"][1])
+
+
+@pytest.mark.parametrize("seed", range(20))
+def test_bounded_nearest_minima_are_exact(seed: int) -> None:
+    from utm.report.metrics import _nearest_min, nearest_distances
+
+    rng = np.random.default_rng(seed)
+    m = int(rng.integers(33, 400))
+    points = rng.uniform(0, float(rng.choice([20.0, 500.0, 1e5])), (m, 2))
+    tree = kd_tree(points)
+    exact = nearest_distances(points, tree)
+    mask = rng.random(m) < 0.3
+    for bound in (0.5, 8.0, 1e9):
+        nn = nearest_distances(points, tree, bound)
+        below = exact < bound
+        np.testing.assert_array_equal(nn[below], exact[below])
+        assert np.all(np.isinf(nn[~below]))
+        assert _nearest_min(nn, points, tree, bound) == exact.min()
+        want = exact[mask].min() if mask.any() else np.inf
+        assert _nearest_min(nn[mask], points[mask], tree, bound) == want

@@ -76,6 +76,10 @@ STALL_FACTOR = 60.0
 PROGRESS_STEP_RS = 0.5
 """A UAV progresses when its distance-to-go drops by this many r_s below its best on the leg."""
 
+NEAREST_BOUND_RS = 4.0
+"""Nearest distances are queried up to this many r_s (exact below; the minima fall back to an
+unbounded query when nothing is that close)."""
+
 SERIES_CAP = 20_000
 """Beyond this many entries, :attr:`MetricsAccumulator.series` pools pairs of entries."""
 
@@ -149,7 +153,9 @@ def kd_tree(points: FloatArray) -> cKDTree:
     return cKDTree(points, balanced_tree=False, compact_nodes=False)
 
 
-def nearest_distances(points: FloatArray, tree: cKDTree | None = None) -> FloatArray:
+def nearest_distances(
+    points: FloatArray, tree: cKDTree | None = None, bound: float = np.inf
+) -> FloatArray:
     """Distance from each point to its nearest other point; inf if there is only one.
 
     Parameters
@@ -157,6 +163,9 @@ def nearest_distances(points: FloatArray, tree: cKDTree | None = None) -> FloatA
     points : (M, 2) float
     tree : cKDTree, optional
         :func:`kd_tree` of ``points``, if already built (used above :data:`SMALL_FLEET`).
+    bound : float
+        Above :data:`SMALL_FLEET`, distances not below ``bound`` may come back as inf (the
+        k-d tree prunes beyond it: about twice as fast); those below are exact.
 
     Returns
     -------
@@ -171,8 +180,22 @@ def nearest_distances(points: FloatArray, tree: cKDTree | None = None) -> FloatA
         d2 = gap[..., 0] ** 2 + gap[..., 1] ** 2
         np.fill_diagonal(d2, np.inf)
         return np.sqrt(d2.min(axis=1))
-    d, _ = (tree if tree is not None else kd_tree(points)).query(points, k=2)
+    tree = tree if tree is not None else kd_tree(points)
+    d, _ = tree.query(points, k=2, distance_upper_bound=bound)
     return np.asarray(d[:, 1], dtype=float)
+
+
+def _nearest_min(nn: FloatArray, points: FloatArray, tree: cKDTree | None, bound: float) -> float:
+    """The smallest exact nearest distance of ``points``, given their bounded ones ``nn``.
+
+    A bounded value below ``bound`` is exact, and every inf stands for a distance not below
+    it; only when no value is below the bound are the exact distances needed (queried).
+    """
+    low = _min(nn)
+    if low < bound or tree is None or len(points) == 0:
+        return low
+    d, _ = tree.query(points, k=2)
+    return _min(np.asarray(d[:, 1], dtype=float))
 
 
 def close_pairs(points: FloatArray, radius: float, tree: cKDTree | None = None) -> NDArray[np.intp]:
@@ -446,7 +469,8 @@ class MetricsAccumulator:
         two_rs = 2.0 * self.r_s
         if tree is None and len(xi) > SMALL_FLEET:
             tree = kd_tree(xi)
-        nn = nearest_distances(xi, tree)
+        bound = NEAREST_BOUND_RS * self.r_s
+        nn = nearest_distances(xi, tree, bound)
         free = nn >= two_rs
         closed_before = self._sep_closed[rows]
         late = t - self._entry_t[rows] >= self.recovery_deadline_s[rows] - 1e-9
@@ -473,14 +497,20 @@ class MetricsAccumulator:
             violating = self._pair_keys(rows, pairs[now])
         self._pairs_in_violation = np.unique(violating)
         self._sep_closed[rows] = counted | recovered
-        return _min(nn), _min(nn[counted | recovered]), counted | recovered
+        after = counted | recovered
+        return (
+            _nearest_min(nn, xi, tree, bound),
+            _nearest_min(nn[after], xi[after], tree, bound),
+            after,
+        )
 
     def _physical(
         self, t: float, rows: NDArray[np.intp], p: FloatArray, counted: BoolArray
     ) -> tuple[float, float]:
         """Physical separation: minima and episodes below each counted pair's bound."""
         tree = kd_tree(p) if len(p) > SMALL_FLEET else None
-        nn = nearest_distances(p, tree)
+        bound = NEAREST_BOUND_RS * self.r_s
+        nn = nearest_distances(p, tree, bound)
         rv = self.r_v[rows]
         widest = 2.0 * self.r_s - 2.0 * _min(rv) if rv.size else 0.0
         violating = np.empty(0, dtype=np.int64)
@@ -495,7 +525,7 @@ class MetricsAccumulator:
                 self.physical_separation_violations += int(onsets.size)
                 self._note_violation(t)
         self._phys_in_violation = violating
-        return _min(nn), _min(nn[counted])
+        return _nearest_min(nn, p, tree, bound), _nearest_min(nn[counted], p[counted], tree, bound)
 
     def _tube(
         self,
