@@ -29,6 +29,9 @@ from utm.errors import Problem
 MAX_CLUSTER_NODES = 12
 """A cluster grows by merging upstream nodes up to this many nodes; beyond, a warning."""
 
+BATCH_CAP = 4
+"""Most committed UAVs of one arm in a cluster where some movement turns back (below)."""
+
 MIN_ANGLE_DEG = 10.0
 """Two tubes at a node closer in direction than this run together: a warning."""
 
@@ -70,6 +73,10 @@ class JunctionGeometry:
     cluster_n_arms : (C,) int
     cluster_turn : (C,) float
         Turn period of each cluster, s (the arm of highest priority rotates every period).
+    cluster_cap : (C,) int
+        Most committed UAVs of one arm at a time: :data:`BATCH_CAP` where a tube leaving a
+        node of the cluster turns back by more than 90 degrees from a tube arriving there
+        (a UAV turning back meets its own batch's followers), else no limit.
     core_xy : (Q, 2) float, core_radius : (Q,) float, core_cluster : (Q,) int
         The core disks of every cluster member node.
     arm_of_tube : dict
@@ -93,6 +100,7 @@ class JunctionGeometry:
     cluster_nodes: tuple[tuple[str, ...], ...]
     cluster_n_arms: NDArray[np.int_]
     cluster_turn: NDArray[np.float64]
+    cluster_cap: NDArray[np.int_]
     core_xy: NDArray[np.float64]
     core_radius: NDArray[np.float64]
     core_cluster: NDArray[np.int_]
@@ -321,9 +329,20 @@ def compile_junctions(
     arm_rank: list[int] = []
     interior: dict[str, int] = {}
     turn: list[float] = []
+    cap: list[int] = []
     for c, members in enumerate(clusters):
         rank = 0
         longest = 0.0
+        back = False
+        for node in members:
+            for _, _, k_in in g.in_edges(node, keys=True):
+                t_in = airspace.tube(k_in)
+                for _, _, k_out in g.out_edges(node, keys=True):
+                    t_out = airspace.tube(k_out)
+                    if t_out.to_node == t_in.from_node:
+                        continue  # the other direction of a two-way street
+                    back |= float(t_in.direction @ t_out.direction) < 0.0
+        cap.append(BATCH_CAP if back else np.iinfo(np.int32).max)
         for node in members:
             for u, _, key in sorted(g.in_edges(node, keys=True), key=lambda e: e[2]):
                 t = airspace.tube(key)
@@ -376,6 +395,7 @@ def compile_junctions(
         cluster_nodes=tuple(tuple(m) for m in clusters),
         cluster_n_arms=np.bincount(np.array(arm_cluster, dtype=np.int_), minlength=len(clusters)),
         cluster_turn=np.array(turn, dtype=float),
+        cluster_cap=np.array(cap, dtype=np.int_),
         core_xy=np.array([airspace.node(n).position for n in q_nodes], dtype=float).reshape(-1, 2),
         core_radius=np.array([radius[n] for n in q_nodes], dtype=float),
         core_cluster=np.array([cluster_of[n] for n in q_nodes], dtype=np.int_),

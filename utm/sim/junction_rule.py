@@ -63,6 +63,9 @@ def junction_walls(
 ) -> Walls:
     """Which of M UAVs hold before their stop line at time ``t``, and their wall points.
 
+    A candidate goes when every occupant of its cluster is a committed UAV of its own arm
+    (fewer than the cluster's batch cap) and no arm with a candidate ranks above its arm.
+
     Parameters
     ----------
     geometry : JunctionGeometry
@@ -131,7 +134,8 @@ def junction_walls(
         prio = (g.arm_rank[ca] - turn) % n_arms
         best = np.full(c_n, np.iinfo(np.int64).max)
         np.minimum.at(best, cc, prio)
-        free = (unattributed[cc] == 0) & (occ_cluster[cc] == occ_arm[ca])
+        own = occ_arm[ca]
+        free = (unattributed[cc] == 0) & (occ_cluster[cc] == own) & (own < g.cluster_cap[cc])
         go = free & (prio == best[cc])
         rows = on_arm[cand][~go]
         hold[rows] = True
