@@ -89,7 +89,20 @@ def V_t(e: ArrayLike, r_t: ArrayLike, p: ControlParams) -> Array:  # noqa: N802 
 def dV_t(e: ArrayLike, r_t: ArrayLike, p: ControlParams) -> Array:  # noqa: N802 (paper's name)
     """d V_t / de (>= 0), analytic."""
     e = np.asarray(e, dtype=float)
-    sig, dsig, den, dden = _vt_parts(e, np.asarray(r_t, dtype=float), p)
+    r_t = np.broadcast_to(np.asarray(r_t, dtype=float), e.shape)
+    # sigma_t(r_t - e) is 0, and so the derivative, wherever r_t - e >= r_a (rounding is
+    # monotonic): most UAVs, in the middle of their tube. Only the others are evaluated.
+    live = r_t - e < p.r_a
+    if e.ndim == 1 and not live.all():
+        out = np.zeros(e.shape)
+        if live.any():
+            out[live] = _dV_t(e[live], r_t[live], p)
+        return out
+    return _dV_t(e, r_t, p)
+
+
+def _dV_t(e: Array, r_t: Array, p: ControlParams) -> Array:  # noqa: N802 (paper's name)
+    sig, dsig, den, dden = _vt_parts(e, r_t, p)
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         val = p.k3 * (dsig * den - sig * dden) / den**2
     return np.where(sig > 0.0, val, 0.0)
