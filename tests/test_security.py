@@ -142,6 +142,15 @@ def open_rogue(config: zenoh.Config) -> zenoh.Session | None:
         return None
 
 
+def route_answers(session: zenoh.Session) -> list[bytes]:
+    """Every answer to a route query (no consolidation, which would keep one per key and
+    could hide a rogue's)."""
+    replies = session.get(
+        f"utm/{FLEET}/route", timeout=2, consolidation=zenoh.ConsolidationMode.NONE
+    )
+    return [r.ok.payload.to_bytes() for r in replies if r.ok is not None]
+
+
 def handshake(session: zenoh.Session, key: str, inbox: Inbox, tag: bytes) -> None:
     """Put ``tag`` on ``key`` until ``inbox`` has it: routes exist after that."""
     assert wait_until(lambda: session.put(key, tag) is None and tag in inbox.payloads(), 5.0), (
@@ -246,12 +255,7 @@ def test_a_stolen_certificate_cannot_answer_route_queries(fleet: Fleet) -> None:
         )
         time.sleep(0.5)
         for _ in range(3):
-            answers = [
-                r.ok.payload.to_bytes()
-                for r in fleet.peers["uav2"].get(f"utm/{FLEET}/route", timeout=2)
-                if r.ok is not None
-            ]
-            assert answers == [b'{"from":"manager"}']
+            assert route_answers(fleet.peers["uav2"]) == [b'{"from":"manager"}']
 
 
 # -- the observer ----------------------------------------------------------------------------
@@ -269,8 +273,7 @@ def test_the_observer_watches_but_cannot_write(fleet: Fleet) -> None:
             ),
             5.0,
         )
-        answers = [r.ok for r in observer.get(f"utm/{FLEET}/route", timeout=2) if r.ok]
-        assert len(answers) == 1  # it may ask
+        assert len(route_answers(observer)) == 1  # it may ask
         observer.declare_queryable(f"utm/{FLEET}/route", lambda q: q.reply(q.key_expr, b"obs"))
         for key in (f"utm/{FLEET}/state/0/0/uav1", f"utm/{FLEET}/status"):
             observer.put(key, b"observer put")
@@ -278,9 +281,7 @@ def test_the_observer_watches_but_cannot_write(fleet: Fleet) -> None:
         time.sleep(0.5)
         for inbox in fleet.inbox.values():
             assert b"observer put" not in inbox.payloads()
-        replies = [r.ok.payload.to_bytes() for r in uav1.get(f"utm/{FLEET}/route", timeout=2)
-                   if r.ok is not None]  # fmt: skip
-        assert replies == [b'{"from":"manager"}']
+        assert route_answers(uav1) == [b'{"from":"manager"}']
         assert fleet.alive == []
 
 
