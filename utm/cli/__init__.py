@@ -8,6 +8,7 @@ from utm.cli import fleet_commands as _fleet_commands  # noqa: F401
 from utm.cli import generate_commands as _generate_commands  # noqa: F401
 from utm.cli import import_commands as _import_commands  # noqa: F401
 from utm.cli import planning_commands as _planning_commands  # noqa: F401
+from utm.cli import report_commands as _report_commands  # noqa: F401
 from utm.cli import sim_commands as _sim_commands  # noqa: F401
 from utm.cli.app import app
 

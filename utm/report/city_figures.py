@@ -271,9 +271,15 @@ class Snapshot:
     """
 
     def __init__(
-        self, ax: Axes, view: CityView, zoom: Axes | None = None, *, size: float = 4.0
+        self,
+        ax: Axes,
+        view: CityView,
+        zoom: Axes | None = None,
+        *,
+        size: float = 4.0,
+        animated: bool = False,
     ) -> None:
-        self.ax, self.view = ax, view
+        self.ax, self.view, self.animated = ax, view, animated
         x0, x1, y0, y1 = map_limits(view)
         draw_faint_tubes(ax, view.airspace)
         ax.set_xlim(x0, x1)
@@ -291,6 +297,8 @@ class Snapshot:
             edgecolor=STATE_COLOURS[State.WAITING],
             linewidths=0.9,
         )
+        self.flying.set_animated(animated)
+        self.waiting.set_animated(animated)
         self.wait_labels: list[Any] = []
         self.zoom: Axes | None = None
         self.circles: EllipseCollection | None = None
@@ -334,6 +342,11 @@ class Snapshot:
                 arrowprops={"arrowstyle": "-|>", "color": BAND_COLOUR, "lw": 0.8, "alpha": 0.8},
             )
 
+    def artists(self) -> list[Any]:
+        """What :meth:`show` changes (drawn over a saved background by the animation)."""
+        out = [self.waiting, *self.wait_labels, self.flying]
+        return out if self.circles is None else [*out, self.circles]
+
     def show(self, k: int) -> dict[State, int]:
         """Draw frame ``k``; returns the counts of each state."""
         v = self.view
@@ -361,6 +374,7 @@ class Snapshot:
                 edgecolors="none",
                 alpha=0.85,
             )
+            self.circles.set_animated(self.animated)
             self.zoom.add_collection(self.circles)
         return v.counts(k)
 
@@ -386,6 +400,7 @@ class Snapshot:
                         ha="center",
                         va="center",
                         zorder=4,
+                        animated=self.animated,
                     )
                 )
 
