@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import itertools
 import json
+import math
 import sqlite3
 from collections import defaultdict
 from collections.abc import Mapping
@@ -299,6 +300,7 @@ def write_log_report(directory: Path, *, figures: bool = True) -> dict[str, Any]
         raise FleetError(f"{log}: its scenario {scenario_path} is gone")
     scenario = load_scenario(scenario_path, seed=meta.get("seed"))
     t_end = run.get("t_end_s")
+    states, events, out_of_time = within_run(scenario, states, events, t_end)
     traj = frames(scenario, states, events, t_end=t_end)
     acc = replay_metrics(traj, scenario.airspace, scenario)
     # Exact completion times from the agents' events, not rounded to the frame period.
@@ -317,11 +319,32 @@ def write_log_report(directory: Path, *, figures: bool = True) -> dict[str, Any]
         **acc.result(steps=len(traj.t), wall_s=float(wall), end_reason=reason),
     }
     metrics.update(fleet_metrics(scenario, meta, states, events, run))
+    metrics["log_rows_out_of_time"] = out_of_time
     write_metrics(metrics, directory)
     traj.save(directory)
     if figures:
         write_figures(traj, scenario.airspace, directory)
     return metrics
+
+
+def within_run(
+    scenario: Scenario, states: list[StateRow], events: list[EventRow], t_end: float | None
+) -> tuple[list[StateRow], list[EventRow], int]:
+    """The states and events not dated after the run's end, and how many were.
+
+    A row dated after the end (end: the run's last time, else the scenario's time limit)
+    cannot be a state of this run: one future-dated row would otherwise stretch the frames to
+    its time (one such row made ``utm report`` take 4 GB and fail).
+    """
+    end = float(scenario.time_limit if t_end is None else t_end) + scenario.period
+
+    def before_end(t: float | None) -> bool:
+        return t is None or (math.isfinite(t) and t <= end)
+
+    kept_states = [s for s in states if before_end(s.t)]
+    kept_events = [e for e in events if before_end(e.t)]
+    dropped = len(states) - len(kept_states) + len(events) - len(kept_events)
+    return kept_states, kept_events, dropped
 
 
 def end_reason(acc: MetricsAccumulator, run: Mapping[str, Any]) -> str:
