@@ -177,14 +177,15 @@ def test_animate_gif(city: CityView, tmp_path: Path) -> None:
     plan = animate(city, out, speed=10.0, progress=lambda k, n: seen.append(k))
     assert seen == list(range(1, len(plan.frames) + 1))
     with Image.open(out) as im:
+        n_frames = int(getattr(im, "n_frames", 1))
         # 60 s at 10x real time and 10 fps: a recorded frame every simulated second.
-        assert im.n_frames == len(plan.frames) == 61
+        assert n_frames == len(plan.frames) == 61
         assert im.info["duration"] == 100
-        im.seek(im.n_frames - 1)
-        colours = {c for _, c in im.convert("RGB").getcolors(1 << 20)}
-    # Flying (blue) and slow (orange) dots are drawn in their own colours.
-    assert any(abs(r - 0x1F) < 30 and abs(g - 0x77) < 30 and abs(b - 0xB4) < 30
-               for r, g, b in colours)  # fmt: skip
+        im.seek(n_frames - 1)
+        pixels = np.asarray(im.convert("RGB")).reshape(-1, 3).astype(int)
+    # Flying (blue) and slow (orange) dots keep their colours on the GIF's palette.
+    for colour in ((0x1F, 0x77, 0xB4), (0xFF, 0x8C, 0x00)):
+        assert (np.abs(pixels - colour).max(axis=1) < 24).sum() > 20, colour
 
 
 def test_mp4_without_ffmpeg_says_what_to_do(
