@@ -1,25 +1,44 @@
-"""Time the simulator's control step at 40, 1,000 and 10,000 flying UAVs over a city.
+"""Time one control step of the simulator at 1k to 100k flying UAVs, by stage, against a floor.
 
-The step is what ``utm.sim`` runs for the flying UAVs every control period: neighbour search
-(k-d tree on filtered positions within r_a + r_s, limited to positions within r_d), the law
-(``utm.control.fleet_commands`` with the discrete-time remedy) and the exact vehicle step.
-Beside it, measured in the same run on the same states, a plain all-pairs NumPy version of
-the same step: the neighbour search done on the full N x N distance table, the same law and
-vehicle step. The all-pairs version is skipped where its tables would exceed ``--max-gb``.
+The step is what ``utm.sim`` runs for the flying UAVs every control period
+(``utm.sim.step.control_step``): neighbour search (k-d tree on filtered positions within
+r_a + r_s, limited to positions within r_d), the law (``utm.control.fleet_commands`` with the
+discrete-time remedy) and the exact vehicle step. Measured in the same run, side by side
+(rounds interleaved, medians over rounds):
 
-UAVs are spread uniformly over the bands of ``airspaces/city_grid.yaml`` (each flying the
-tube it is in, at a random fraction of its v_max along it), with r_s = 2 m, r_a = 5 m,
-v_max 8 to 15 m/s, l = 5 1/s, h = 0.05 s: a dense city (10,000 UAVs leave about 58 m^2 each).
+- **the step by stage**: the same calls ``fleet_commands`` makes, one at a time (neighbour
+  search, classify + active tube, pair geometry, avoidance sum, tube law, remedy, vehicle);
+  their sum is checked to give the step's commands bit for bit;
+- **a bare-NumPy floor** written here: on the same k-d pairs, the least a law of this shape
+  must do (one offset and distance per pair, one push per pair, two ``bincount`` sums, one
+  lateral term and one saturation per UAV, the vehicle update), none of the paper's smooth
+  barrier functions, areas or remedy. ``law / floor`` is how far the law is from it;
+- **the step before issue 10** (``old/new``): the same search, then the law as it was
+  (``tests/test_control_fused.py`` keeps it as the reference the new one is tested against).
+
+Two layouts of UAVs spread over the bands of ``airspaces/city_grid.yaml`` (each flying the
+tube it is in, at a random fraction of its v_max along it; r_s = 2 m, r_a = 5 m, v_max 8 to
+15 m/s, l = 5 1/s, h = 0.05 s):
+
+- ``density``: constant density, N / 1000 copies of the 900 m city side by side (1,000 UAVs
+  per copy, about 810 m^2 each);
+- ``area``: fixed area, all N in one city (10,000 UAVs leave 81 m^2 each, 100,000 UAVs 8 m^2:
+  denser than any real city, a stress test of the pair terms).
+
+Peak memory is what ``tracemalloc`` sees NumPy allocate during one step (the fleet's own
+arrays excluded), per UAV.
 
 Run (one core)::
 
     OMP_NUM_THREADS=1 .venv/bin/python benchmarks/bench_step.py
+    OMP_NUM_THREADS=1 .venv/bin/python benchmarks/bench_step.py --sizes 1000 10000 --rounds 5
 """
 
 from __future__ import annotations
 
 import argparse
 import os
+import sys
 import time
 import tracemalloc
 from collections.abc import Callable
@@ -31,25 +50,38 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 import numpy as np
 
 from utm.airspace import load_airspace
-from utm.control import ControlParams, fleet_commands
+from utm.control import ControlParams
+from utm.control.areas import classify_active
+from utm.control.geometry import unit
+from utm.control.remedy import check_period, factor_of
+from utm.control.tube import PairGeometry, avoidance_push, tube_terms
 from utm.control.vehicle import step as vehicle_step
-from utm.sim.neighbours import neighbour_pairs
+from utm.sim.neighbours import mutual_pairs
 from utm.sim.step import control_step
 
 ROOT = Path(__file__).resolve().parent.parent
 H = 0.05
 R_S, R_A, L_GAIN, V_TOP = 2.0, 5.0, 5.0, 15.0
+R_D = R_S + R_A + 2 * V_TOP / L_GAIN
+TILE = 1000.0  # m between copies of the 900 m city (constant density)
 
 State = tuple[np.ndarray, ...]
 
 
-def fleet(n: int, seed: int = 0) -> State:
-    """``n`` flying UAVs over the city: p, v, l, v_max, p_t1, p_t2, r_t."""
+def fleet(n: int, layout: str, seed: int = 0) -> State:
+    """``n`` flying UAVs: p, v, l, v_max, p_t1, p_t2, r_t."""
     a = load_airspace(ROOT / "airspaces" / "city_grid.yaml")
     tubes = list(a.tubes.values())
     rng = np.random.default_rng(seed)
     pick = rng.integers(0, len(tubes), n)
     start = np.array([t.start for t in tubes])[pick]
+    ends = np.array([t.end for t in tubes])[pick]
+    if layout == "density":
+        copies = max(1, round(n / 1000))
+        side = int(np.ceil(np.sqrt(copies)))
+        k = rng.integers(0, copies, n)
+        shift = np.stack([k % side, k // side], axis=1) * TILE
+        start, ends = start + shift, ends + shift
     d = np.array([t.direction for t in tubes])[pick]
     nrm = np.array([t.normal for t in tubes])[pick]
     length = np.array([t.length for t in tubes])[pick]
@@ -59,104 +91,170 @@ def fleet(n: int, seed: int = 0) -> State:
     p = start + x[:, None] * d + y[:, None] * nrm
     v_max = rng.uniform(8.0, V_TOP, n)
     v = rng.uniform(0.0, 1.0, n)[:, None] * v_max[:, None] * d
-    gain = np.full(n, L_GAIN)
-    ends = np.array([t.end for t in tubes])[pick]
-    return p, v, gain, v_max, start, ends, r_t
+    return p, v, np.full(n, L_GAIN), v_max, start, ends, r_t
 
 
-def all_pairs_step(
-    p: np.ndarray, v: np.ndarray, gain: np.ndarray, v_max: np.ndarray,
-    p_t1: np.ndarray, p_t2: np.ndarray, r_t: np.ndarray,
-    params: ControlParams, r_d: float, h: float,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:  # fmt: skip
-    """The same step with the neighbour search on the full N x N distance tables."""
+def staged(state: State, params: ControlParams, clock: dict[str, float]) -> tuple[np.ndarray, ...]:
+    """The step as ``fleet_commands`` computes it, stage by stage, adding each to ``clock``."""
+    p, v, gain, v_max, p1, p2, r_t = state
+    marks = [time.perf_counter()]
+
+    def lap(name: str) -> None:
+        marks.append(time.perf_counter())
+        clock[name] = clock.get(name, 0.0) + marks[-1] - marks[-2]
+
     xi = p + v / gain[:, None]
-    dxi = np.hypot(xi[:, None, 0] - xi[None, :, 0], xi[:, None, 1] - xi[None, :, 1])
-    dp = np.hypot(p[:, None, 0] - p[None, :, 0], p[:, None, 1] - p[None, :, 1])
-    near = (dxi <= params.r_a + params.r_s) & (dp <= r_d)
-    np.fill_diagonal(near, False)
-    pair_i, pair_j = np.nonzero(near)
-    v_c, area = fleet_commands(xi, v_max, p_t1, p_t2, r_t, pair_i, xi[pair_j], params, period=h)
-    p_new, v_new = vehicle_step(p, v, v_c, gain, h)
+    a, b = mutual_pairs(xi, p, params.r_a + params.r_s, R_D)
+    lap("search")
+    area, q1, q2, q3, width = classify_active(xi, p1, p2, r_t, params)
+    lap("classify+tube")
+    none = np.zeros(0, np.intp)
+    geometry = PairGeometry.of(xi, a, b, none, np.zeros((0, 2)))
+    lap("pair geometry")
+    avoid = geometry.scatter_sum(avoidance_push(geometry, params), len(xi))
+    lap("avoidance")
+    terms = tube_terms(xi, v_max, q2, unit(q1 - q2), unit(q2 - q3), width, avoid, params)
+    lap("tube law")
+    check_period(H, v_max, width, params)
+    v_c = terms.v_c * factor_of(terms.v_c, geometry, terms.e, terms.n_t, width, params, H)[:, None]
+    lap("remedy")
+    p_new, v_new = vehicle_step(p, v, v_c, gain, H)
+    lap("vehicle")
     return p_new, v_new, area
 
 
-def time_steps(step: Callable[..., tuple[np.ndarray, ...]], state: State, params: ControlParams,
-               r_d: float, budget_s: float) -> tuple[float, float]:  # fmt: skip
-    """Median and minimum wall time of one step (s), stepping the fleet forward.
+def floor_step(state: State, params: ControlParams, clock: dict[str, float]) -> None:
+    """Bare NumPy: the least a pairwise law of this shape computes, on the same k-d pairs."""
+    p, v, gain, v_max, p1, p2, _ = state
+    xi = p + v / gain[:, None]
+    a, b = mutual_pairs(xi, p, params.r_a + params.r_s, R_D)
+    t0 = time.perf_counter()
+    m = len(xi)
+    wx, wy = xi[a, 0] - xi[b, 0], xi[a, 1] - xi[b, 1]
+    d2 = wx * wx + wy * wy
+    g = 1.0 / np.maximum(d2, 1e-12)  # one gain per pair
+    owner = np.concatenate([a, b])
+    ax = np.bincount(owner, np.concatenate([wx * g, -wx * g]), minlength=m)
+    ay = np.bincount(owner, np.concatenate([wy * g, -wy * g]), minlength=m)
+    dx, dy = p2[:, 0] - p1[:, 0], p2[:, 1] - p1[:, 1]
+    inv = 1.0 / np.sqrt(dx * dx + dy * dy)
+    ux, uy = dx * inv, dy * inv
+    rx, ry = xi[:, 0] - p2[:, 0], xi[:, 1] - p2[:, 1]
+    along = rx * ux + ry * uy
+    lat = -rx * uy + ry * ux
+    cx = params.k1 * along * ux - ax - lat * uy
+    cy = params.k1 * along * uy - ay + lat * ux
+    norm = np.sqrt(cx * cx + cy * cy)
+    k = np.where(norm > v_max, v_max / np.maximum(norm, 1e-300), 1.0)
+    v_c = -np.stack([cx * k, cy * k], axis=1)
+    decay = np.exp(-gain * H)[:, None]
+    lag = v - v_c
+    _ = p + v_c * H + lag * (1.0 - decay) / gain[:, None], v_c + lag * decay
+    clock["floor"] = clock.get("floor", 0.0) + time.perf_counter() - t0
 
-    On a shared machine the median carries other processes' load; the minimum is the best
-    estimate of the step's own cost.
-    """
+
+def old_step(state: State, params: ControlParams, clock: dict[str, float]) -> None:
+    """The step as it was before issue 10 (tests/test_control_fused.py keeps that law)."""
+    if str(ROOT) not in sys.path:
+        sys.path.insert(0, str(ROOT))
+    from tests.test_control_fused import _reference_commands
+
     p, v, gain, v_max, p1, p2, r_t = state
-    times = []
-    t_end = time.perf_counter() + budget_s
-    while len(times) < 5 or (time.perf_counter() < t_end and len(times) < 200):
-        t0 = time.perf_counter()
-        p, v, _ = step(p, v, gain, v_max, p1, p2, r_t, params, r_d, H)
-        times.append(time.perf_counter() - t0)
-    return float(np.median(times)), float(np.min(times))
+    t0 = time.perf_counter()
+    xi = p + v / gain[:, None]
+    a, b = mutual_pairs(xi, p, params.r_a + params.r_s, R_D)
+    pair_i, pair_j = np.concatenate([a, b]), np.concatenate([b, a])
+    v_c, _ = _reference_commands(xi, v_max, p1, p2, r_t, pair_i, xi[pair_j], params, H)
+    vehicle_step(p, v, v_c, gain, H)
+    clock["old"] = clock.get("old", 0.0) + time.perf_counter() - t0
 
 
-def peak_bytes(step: Callable[..., tuple[np.ndarray, ...]], state: State, params: ControlParams,
-               r_d: float) -> int:  # fmt: skip
-    """Peak memory allocated during one step (tracemalloc; NumPy reports its buffers)."""
-    p, v, gain, v_max, p1, p2, r_t = state
+def full_step(state: State, params: ControlParams, clock: dict[str, float]) -> None:
+    t0 = time.perf_counter()
+    control_step(*state, params, R_D, H)
+    clock["step"] = clock.get("step", 0.0) + time.perf_counter() - t0
+
+
+def peak_bytes(fn: Callable[[], object]) -> int:
     tracemalloc.start()
     tracemalloc.reset_peak()
-    step(p, v, gain, v_max, p1, p2, r_t, params, r_d, H)
+    fn()
     _, peak = tracemalloc.get_traced_memory()
     tracemalloc.stop()
     return int(peak)
 
 
-def _search_only(
-    p: np.ndarray, v: np.ndarray, gain: np.ndarray, *_: object
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Only the neighbour search of the step (its share of the time); the state stays."""
-    xi = p + v / gain[:, None]
-    pair_i, _ = neighbour_pairs(xi, p, R_A + R_S, R_S + R_A + 2 * V_TOP / L_GAIN)
-    return p, v, pair_i
+STAGES = (
+    "search",
+    "classify+tube",
+    "pair geometry",
+    "avoidance",
+    "tube law",
+    "remedy",
+    "vehicle",
+)
+
+
+def measure(n: int, layout: str, params: ControlParams, rounds: int, reps: int) -> dict[str, float]:
+    """Medians over ``rounds`` of the mean of ``reps`` calls each, interleaved; seconds."""
+    state = fleet(n, layout)
+    ref = control_step(*state, params, R_D, H)
+    got = staged(state, params, {})
+    for r, g in zip(ref, got, strict=True):
+        np.testing.assert_array_equal(r, g)  # the staged step is the step, bit for bit
+    samples: dict[str, list[float]] = {}
+    for _ in range(rounds):
+        for fn in (full_step, staged, floor_step, old_step):
+            clock: dict[str, float] = {}
+            for _ in range(reps):
+                fn(state, params, clock)
+            for k, v in clock.items():
+                samples.setdefault(k, []).append(v / reps)
+    out = {k: float(np.median(v)) for k, v in samples.items()}
+    out["law"] = out["step"] - out["search"]  # law + remedy + vehicle, as the floor
+    xi = state[0] + state[1] / state[2][:, None]
+    out["pairs/UAV"] = 2 * len(mutual_pairs(xi, state[0], R_A + R_S, R_D)[0]) / n
+    out["peak B/UAV"] = peak_bytes(lambda: control_step(*state, params, R_D, H)) / n
+    return out
 
 
 def main() -> None:
-    """Run the benchmark and print the table."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--sizes", type=int, nargs="+", default=[40, 1000, 10000])
-    ap.add_argument("--budget", type=float, default=3.0, help="seconds of timing per case")
-    ap.add_argument("--max-gb", type=float, default=2.0, help="skip all-pairs above this")
+    ap.add_argument("--sizes", type=int, nargs="+", default=[1000, 10000, 20000, 100000])
+    ap.add_argument("--layouts", nargs="+", default=["density", "area"])
+    ap.add_argument("--rounds", type=int, default=5)
+    ap.add_argument("--budget", type=float, default=0.4, help="s of calls per case per round")
     args = ap.parse_args()
     params = ControlParams.for_scale(R_S, R_A, V_TOP)
-    r_d = R_S + R_A + 2 * V_TOP / L_GAIN
-    print(f"control step, city_grid, r_s={R_S} r_a={R_A} r_d={r_d} h={H}; one core")
-    head = (f"{'N':>6} {'nbrs/UAV':>8} | {'kd ms/step':>10} {'best ms':>7} {'search ms':>9} "
-            f"{'us/UAV':>7} "
-            f"{'peak MB':>8} | "
-            f"{'all-pairs ms':>12} {'us/UAV':>7} {'peak MB':>8} | {'speed-up':>8}")  # fmt: skip
+    print(f"one control step, city_grid, r_s={R_S} r_a={R_A} r_d={R_D} h={H}; "
+          f"OMP_NUM_THREADS={os.environ.get('OMP_NUM_THREADS')}; medians of {args.rounds} "
+          "interleaved rounds")  # fmt: skip
+    cols = ["search", "classify+tube", "pair geometry", "avoidance", "tube law", "remedy",
+            "vehicle"]  # fmt: skip
+    head = (f"{'layout':>7} {'N':>7} {'pairs/UAV':>9} | {'step ms':>8} {'us/UAV':>6} | "
+            + " ".join(f"{c[:9]:>9}" for c in cols)
+            + f" | {'law+veh':>7} {'floor ms':>8} {'law/floor':>9} | {'old/new':>7}"
+            + f" | {'peak B/UAV':>10}")  # fmt: skip
     print(head)
     print("-" * len(head))
-    for n in args.sizes:
-        state = fleet(n)
-        xi = state[0] + state[1] / state[2][:, None]
-        nbrs = len(neighbour_pairs(xi, state[0], R_A + R_S, r_d)[0]) / n
-        kd_med, kd_best = time_steps(control_step, state, params, r_d, args.budget)
-        nb_med, _ = time_steps(_search_only, state, params, r_d, args.budget / 3)
-        kd_peak = peak_bytes(control_step, state, params, r_d)
-        # Three float64 and two bool N x N tables live at once in the all-pairs search.
-        dense_gb = n * n * (3 * 8 + 2) / 1e9
-        if dense_gb <= args.max_gb:
-            ref = control_step(*state, params, r_d, H)
-            alt = all_pairs_step(*state, params, r_d, H)
-            assert np.allclose(ref[0], alt[0], atol=1e-9), "all-pairs step disagrees"
-            ap_med, _ = time_steps(all_pairs_step, state, params, r_d, args.budget)
-            ap_peak = peak_bytes(all_pairs_step, state, params, r_d)
-            right = (f"{ap_med * 1e3:12.2f} {ap_med / n * 1e6:7.2f} {ap_peak / 1e6:8.1f} | "
-                     f"{ap_med / kd_med:7.1f}x")  # fmt: skip
-        else:
-            right = f"{'skipped: ~' + format(dense_gb, '.1f') + ' GB of tables':>30} | {'':>8}"
-        print(f"{n:6d} {nbrs:8.2f} | {kd_med * 1e3:10.2f} {kd_best * 1e3:7.2f} {nb_med * 1e3:9.2f} "
-              f"{kd_med / n * 1e6:7.2f} "
-              f"{kd_peak / 1e6:8.1f} | {right}")  # fmt: skip
+    per_uav: dict[tuple[str, int], float] = {}
+    for layout in args.layouts:
+        for n in args.sizes:
+            reps = max(1, int(args.budget / max(n * 1.5e-6, 1e-4)))
+            r = measure(n, layout, params, args.rounds, reps)
+            per_uav[(layout, n)] = r["step"] / n
+            print(f"{layout:>7} {n:7d} {r['pairs/UAV']:9.2f} | {r['step'] * 1e3:8.2f} "
+                  f"{r['step'] / n * 1e6:6.2f} | "
+                  + " ".join(f"{r[c] * 1e3:9.3f}" for c in cols)
+                  + f" | {r['law'] * 1e3:7.2f} {r['floor'] * 1e3:8.2f} "
+                  f"{r['law'] / r['floor']:9.2f} | {r['old'] / r['step']:7.2f} | "
+                  f"{r['peak B/UAV']:10.0f}", flush=True)  # fmt: skip
+    for layout in args.layouts:
+        sizes = [n for n in args.sizes if (layout, n) in per_uav]
+        for hi in sizes[1:]:
+            lo = sizes[0]
+            print(f"{layout}: per-UAV step cost {hi} / {lo}: "
+                  f"{per_uav[(layout, hi)] / per_uav[(layout, lo)]:.2f}x")  # fmt: skip
 
 
 if __name__ == "__main__":

@@ -142,9 +142,23 @@ def simulate(
     # (None: none built, or the fleet changed since): the next departure check reuses it.
     shared: dict[str, Any] = {"tree": None}
 
-    def measure(t: float) -> None:
-        rows = np.flatnonzero(state.flying)
-        p1, p2, r_t, _ = legs.current(rows, state.leg[rows])
+    def measure(t: float, stepped: tuple[Any, ...] | None = None) -> None:
+        """Metrics of the flying UAVs now. ``stepped``: the rows just stepped, their legs'
+        p_t1, p_t2, r_t and which of them arrived (reused: only those rows are gathered again)."""
+        if stepped is None:
+            rows = np.flatnonzero(state.flying)
+            p1, p2, r_t, _ = legs.current(rows, state.leg[rows])
+        else:
+            # Nobody departs within a step: the flying UAVs are those stepped, less finishers.
+            stepped_rows, p1, p2, r_t, done = stepped
+            keep = state.flying[stepped_rows]
+            rows = stepped_rows[keep]
+            if done.any() or not keep.all():
+                p1, p2, r_t = p1[keep], p2[keep], r_t[keep]
+                moved = np.flatnonzero(done[keep])
+                if moved.size:
+                    q1, q2, rt, _ = legs.current(rows[moved], state.leg[rows[moved]])
+                    p1[moved], p2[moved], r_t[moved] = q1, q2, rt
         xi = state.p[rows] + state.v[rows] / state.l[rows, None]
         tree = kd_tree(xi) if rows.size > SMALL_FLEET else None
         acc.update_rows(t, rows, state.p[rows], xi, p1, p2, r_t, state.leg[rows], xi_tree=tree)
@@ -183,7 +197,9 @@ def simulate(
                 state.status[finished] = Status.COMPLETED
                 state.area[finished] = -1
                 acc.complete(finished, t)
-        measure(t)
+            measure(t, (rows, p1, p2, r_t, done))
+        else:
+            measure(t)
         if (state.status == Status.COMPLETED).all():
             return "all_completed"
         flying = state.flying
