@@ -58,7 +58,7 @@ def test_an_idle_snapshot_changes_what_an_empty_update_did() -> None:
 
 @pytest.mark.parametrize("seed", range(20))
 def test_bounded_nearest_minima_are_exact(seed: int) -> None:
-    from utm.report.metrics import _nearest_min, nearest_distances
+    from utm.report.metrics import _nearest_minima, nearest_distances
 
     rng = np.random.default_rng(seed)
     m = int(rng.integers(33, 400))
@@ -71,6 +71,5 @@ def test_bounded_nearest_minima_are_exact(seed: int) -> None:
         below = exact < bound
         np.testing.assert_array_equal(nn[below], exact[below])
         assert np.all(np.isinf(nn[~below]))
-        assert _nearest_min(nn, points, tree, bound) == exact.min()
         want = exact[mask].min() if mask.any() else np.inf
-        assert _nearest_min(nn[mask], points[mask], tree, bound) == want
+        assert _nearest_minima(nn, points, tree, bound, mask) == (exact.min(), want)

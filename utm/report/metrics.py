@@ -185,17 +185,21 @@ def nearest_distances(
     return np.asarray(d[:, 1], dtype=float)
 
 
-def _nearest_min(nn: FloatArray, points: FloatArray, tree: cKDTree | None, bound: float) -> float:
-    """The smallest exact nearest distance of ``points``, given their bounded ones ``nn``.
+def _nearest_minima(
+    nn: FloatArray, points: FloatArray, tree: cKDTree | None, bound: float, mask: BoolArray
+) -> tuple[float, float]:
+    """The smallest exact nearest distance of all ``points`` and of ``points[mask]``, given
+    their bounded ones ``nn`` (:func:`nearest_distances` with ``bound``).
 
     A bounded value below ``bound`` is exact, and every inf stands for a distance not below
-    it; only when no value is below the bound are the exact distances needed (queried).
+    it; only when all of a set's values are inf are the exact distances queried (once).
     """
-    low = _min(nn)
-    if low < bound or tree is None or len(points) == 0:
-        return low
-    d, _ = tree.query(points, k=2)
-    return _min(np.asarray(d[:, 1], dtype=float))
+    low, low_mask = _min(nn), _min(nn[mask])
+    needs = (low >= bound and nn.size) or (low_mask >= bound and mask.any())
+    if tree is None or not needs:
+        return low, low_mask
+    exact = nearest_distances(points, tree)
+    return _min(exact), _min(exact[mask])
 
 
 def close_pairs(points: FloatArray, radius: float, tree: cKDTree | None = None) -> NDArray[np.intp]:
@@ -498,11 +502,8 @@ class MetricsAccumulator:
         self._pairs_in_violation = np.unique(violating)
         self._sep_closed[rows] = counted | recovered
         after = counted | recovered
-        return (
-            _nearest_min(nn, xi, tree, bound),
-            _nearest_min(nn[after], xi[after], tree, bound),
-            after,
-        )
+        low, low_after = _nearest_minima(nn, xi, tree, bound, after)
+        return low, low_after, after
 
     def _physical(
         self, t: float, rows: NDArray[np.intp], p: FloatArray, counted: BoolArray
@@ -525,7 +526,7 @@ class MetricsAccumulator:
                 self.physical_separation_violations += int(onsets.size)
                 self._note_violation(t)
         self._phys_in_violation = violating
-        return _nearest_min(nn, p, tree, bound), _nearest_min(nn[counted], p[counted], tree, bound)
+        return _nearest_minima(nn, p, tree, bound, counted)
 
     def _tube(
         self,
