@@ -4,6 +4,7 @@ it is not)."""
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import shutil
 from pathlib import Path
@@ -30,7 +31,7 @@ from utm.report.city_figures import (
     city_view,
     snapshot_frames,
 )
-from utm.report.figures import LOG_SPAN, distance_figure
+from utm.report.figures import LOG_SPAN, distance_figure, write_figures
 from utm.report.trajectories import load_trajectories
 from utm.scenario import load_scenario
 from utm.sim import simulate
@@ -240,3 +241,15 @@ def test_small_runs_keep_the_paper_figures(tmp_path: Path, root: Path) -> None:
     written = write_report(simulate(sc, max_steps=200), tmp_path)
     names = {p.name for p in written}
     assert "motion.png" in names and "density.png" not in names
+
+
+def test_city_figures_of_a_record_nobody_flew(city: CityView, tmp_path: Path) -> None:
+    traj = city.traj
+    k = slice(0, 3)
+    nan = np.full_like(traj.p[k], np.nan)
+    idle = dataclasses.replace(
+        traj, t=traj.t[k], p=nan, v=nan, xi=nan, leg=np.full_like(traj.leg[k], -1),
+        area=np.full_like(traj.area[k], -1), status=np.zeros_like(traj.status[k]),
+    )  # fmt: skip
+    names = {p.name for p in write_figures(idle, city.airspace, tmp_path)}
+    assert {"motion.png", "density.png", "throughput.png", "speed.png"} <= names

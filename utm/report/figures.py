@@ -25,6 +25,7 @@ from matplotlib.axes import Axes
 from matplotlib.collections import PatchCollection
 from matplotlib.figure import Figure
 from matplotlib.patches import Circle, Polygon
+from scipy.ndimage import uniform_filter1d
 
 from utm.airspace import Airspace
 from utm.errors import UTMError
@@ -174,7 +175,8 @@ def distance_figure(
     up.plot(t, filtered, color="tab:blue", lw=1.4, label="filtered |xi_i - xi_j|")
     up.axhline(bound, color="k", ls="--", lw=1.0, label="2 r_s")
     up.set_ylabel("min distance among UAVs (m)" + (", log" if log else ""))
-    up.set_xlim(float(traj.t[0]), float(traj.t[-1]))
+    if traj.t.size and traj.t[-1] > traj.t[0]:
+        up.set_xlim(float(traj.t[0]), float(traj.t[-1]))
     if log:
         up.set_yscale("log")
         lowest = np.nanmin(np.concatenate([physical, filtered, [bound]]))
@@ -245,14 +247,13 @@ def _speed_spread_figure(traj: Trajectories, smooth_s: float = 5.0) -> Figure:
     n_flying = flying.sum(axis=1)
     dt = float(np.median(np.diff(traj.t))) if traj.t.size > 1 else 1.0
     width = max(1, round(smooth_s / max(dt, 1e-9)))
-    kernel = np.ones(width) / width
     shares, upper = [], np.inf
     for lower, _, _ in SPEED_CLASSES:
         with np.errstate(invalid="ignore"):
             inside = (flying & (ratio >= lower) & (ratio < upper)).sum(axis=1)
-        shares.append(np.convolve(inside, kernel, mode="same"))
+        shares.append(uniform_filter1d(inside.astype(float), width, mode="nearest"))
         upper = lower
-    total = np.convolve(n_flying, kernel, mode="same")
+    total = uniform_filter1d(n_flying.astype(float), width, mode="nearest")
     with np.errstate(invalid="ignore", divide="ignore"):
         pct = [np.where(total > 0, 100 * x / total, np.nan) for x in shares]
     ax.stackplot(traj.t, pct, colors=[c for *_, c in SPEED_CLASSES],
@@ -260,7 +261,8 @@ def _speed_spread_figure(traj: Trajectories, smooth_s: float = 5.0) -> Figure:
     ax.set_xlabel("t (s)")
     ax.set_ylabel("% of the UAVs flying")
     ax.set_ylim(0, 100)
-    ax.set_xlim(float(traj.t[0]), float(traj.t[-1]))
+    if traj.t[-1] > traj.t[0]:
+        ax.set_xlim(float(traj.t[0]), float(traj.t[-1]))
     count = ax.twinx()
     count.plot(traj.t, n_flying, color="k", lw=0.9, label="UAVs flying (right axis)")
     count.set_ylabel("UAVs flying", fontsize=8)
