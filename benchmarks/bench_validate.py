@@ -10,8 +10,8 @@ polylines are, is written to a temporary directory at two sizes:
   work, taken from git with ``git archive``), for the ratio.
 
 Each run is a fresh ``python -c`` process (``utm validate FILE``, or ``load_airspace(FILE)``);
-its wall time is measured around it and its peak resident memory (ru_maxrss) is read from
-``os.wait4``.
+its wall time is measured around it and it reports its own peak resident memory (VmHWM).
+The grids are written by another child, so that this process stays small.
 
 Run::
 
@@ -39,8 +39,21 @@ ROOT = Path(__file__).resolve().parent.parent
 WAYPOINTS = 4  # per block: 5 tubes an airway
 TARGET_SECONDS, TARGET_MB = 30.0, 1024.0
 
-_CHILD = """
-import sys
+# Each child reports its own peak resident memory as VmHWM (the high-water mark of its own
+# address space). Not ru_maxrss: Linux carries that across fork and exec, so a child would
+# report the parent's size if the parent were larger.
+_PEAK = """
+def _peak():
+    for line in open("/proc/self/status"):
+        if line.startswith("VmHWM:"):
+            sys.stderr.write("\\nVmHWM_KB " + line.split()[1] + "\\n")
+import atexit
+atexit.register(_peak)
+"""
+_CHILD = (
+    "import sys\n"
+    + _PEAK
+    + """
 sys.argv = ["utm", "validate", sys.argv[1]]
 from utm.cli import main
 try:
@@ -48,12 +61,24 @@ try:
 except SystemExit as e:
     sys.exit(e.code)
 """
+)
 # The same file read by load_airspace alone, without the command line's imports (Typer,
-# Rich, Matplotlib, Zenoh: about 100 MB before any file is read).
-_CHILD_LOAD = """
-import sys
+# Rich, Matplotlib, Zenoh: about 100 MB before any file is read) nor the junction warnings.
+_CHILD_LOAD = (
+    "import sys\n"
+    + _PEAK
+    + """
 from utm.airspace import load_airspace
 load_airspace(sys.argv[1])
+"""
+)
+_WRITE = """
+import sys
+sys.path.insert(0, sys.argv[1])
+from bench_validate import write_grid
+from pathlib import Path
+path, n = write_grid(int(sys.argv[2]), Path(sys.argv[3]))
+print(path, n)
 """
 
 
@@ -97,14 +122,27 @@ def validate(path: Path, source: Path, code: str = _CHILD) -> dict[str, float | 
             stdout=subprocess.DEVNULL,
             stderr=stderr,
         )
-        _, status, usage = os.wait4(child.pid, 0)
+        child.wait()
         seconds = time.perf_counter() - start
         stderr.seek(0)
         errors = stderr.read().decode(errors="replace")
-    exit_code = os.waitstatus_to_exitcode(status)
+    exit_code = child.returncode
     if exit_code != 0:
         raise SystemExit(f"utm validate {path} failed ({exit_code}):\n{errors[-2000:]}")
-    return {"seconds": round(seconds, 2), "peak_mb": round(usage.ru_maxrss / 1024, 1)}
+    peaks = [line.split()[1] for line in errors.splitlines() if line.startswith("VmHWM_KB ")]
+    return {"seconds": round(seconds, 2), "peak_mb": round(int(peaks[-1]) / 1024, 1)}
+
+
+def write_grid_apart(tubes: int, directory: Path) -> tuple[Path, int]:
+    """:func:`write_grid` in a child process, so that this process stays small."""
+    done = subprocess.run(
+        [sys.executable, "-c", _WRITE, str(Path(__file__).parent), str(tubes), str(directory)],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    path, n = done.stdout.split()
+    return Path(path), int(n)
 
 
 def first_city_scale_commit() -> str:
@@ -139,7 +177,7 @@ def main() -> None:
     results: dict[str, object] = {}
     with tempfile.TemporaryDirectory() as tmp:
         directory = Path(tmp)
-        small, n_small = write_grid(args.compare_tubes, directory)
+        small, n_small = write_grid_apart(args.compare_tubes, directory)
         old_source = baseline_tree(args.baseline or first_city_scale_commit(), directory)
         # load_airspace alone: the command line's start-up (about 2 s and 100 MB here, the same
         # for both trees) would hide the ratio at this size.
@@ -164,7 +202,7 @@ def main() -> None:
             "memory_ratio": round(memory_ratio, 2),
         }
         if args.tubes > 0:
-            big, n_big = write_grid(args.tubes, directory)
+            big, n_big = write_grid_apart(args.tubes, directory)
             size_mb = big.stat().st_size / 2**20
             new_big = validate(big, ROOT)
             load_only = validate(big, ROOT, _CHILD_LOAD)
