@@ -4,7 +4,8 @@ Both simulators fly the same fleet, side by side in one run (rounds interleaved,
 simulator in a fresh process, medians over rounds), and report simulated seconds per wall
 second of their stepping loop (set-up excluded on both sides):
 
-- the city: ``utm generate city`` (seed 1), 3 km side (5,000 UAVs: 4.2 km, the same density);
+- the city: ``utm generate city`` (seed 1), 3 km side up to 1,000 UAVs (5,000 UAVs: 6.7 km,
+  the same density as 1,000 in 3 km);
 - the fleet: N UAVs in the air at t = 0, dart-thrown along the tubes (at least 4 r_s apart),
   each routed from its tube to a random node (``utm.routing.route``), v_max 10 m/s,
   r_s = 2 m, r_a = 5 m, l = 5 1/s;
