@@ -80,7 +80,7 @@ def sim(
 
         result = simulate(sc, law=law.value, progress=progress, junctions=junction_rule)
     write_report(result, out_dir, figures=figures)
-    _summary(result.metrics, out_dir)
+    _summary(result.metrics, out_dir, junction_rule)
     if result.end_reason == "interrupted":
         err.print(
             f"interrupted at t = {result.t_end:.2f} s; the report covers the run so far",
@@ -89,7 +89,7 @@ def sim(
         raise typer.Exit(EXIT_INTERRUPTED)
 
 
-def _summary(m: dict[str, Any], out_dir: Path) -> None:
+def _summary(m: dict[str, Any], out_dir: Path, junction_rule: bool = True) -> None:
     """A few lines: how the run ended, the safety minima against their bounds, violations."""
 
     def f(x: float | None) -> str:
@@ -102,7 +102,7 @@ def _summary(m: dict[str, Any], out_dir: Path) -> None:
         + (f", all at {when:.2f} s" if when is not None else "")
         + f"; ended: {m['end_reason']}"
         + f" ({m['steps']} steps of {m['control_period_s']} s, {m['wall_s']:.1f} s wall, "
-        f"law {m['law']}" + (", junction rule" if m.get("junction_rule") else "") + ")"
+        f"law {m['law']}" + (", junction rule" if junction_rule else ", no junction rule") + ")"
     )
     out.print(
         f"min filtered separation {f(m['min_filtered_separation_m'])} (after recovery "

@@ -235,7 +235,6 @@ def simulate(
         progress(t, _n_completed(state), n)
     metrics = {
         "law": law,
-        "junction_rule": rule is not None,
         **acc.result(steps=steps, wall_s=wall, end_reason=reason),
     }
     return SimResult(
