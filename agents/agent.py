@@ -35,8 +35,10 @@ from typing import Any
 
 import numpy as np
 import zenoh
+from scipy.spatial import cKDTree
 
 from agents.vehicle import SimulatedVehicle, Vehicle
+from utm.airspace.junctions import JunctionGeometry
 from utm.control import Area, ControlParams, arrived, fleet_commands
 from utm.errors import FleetError, UTMError
 from utm.fleet import protocol as proto
@@ -44,6 +46,7 @@ from utm.fleet.neighbours import DEFAULT_TIMEOUT_PERIODS, Inbox, NeighbourTable
 from utm.fleet.plausibility import TOO_OLD, Bounds, Rejections, check_state
 from utm.fleet.zenoh_config import DEFAULT_ENDPOINT, DEFAULT_LEASE, Security, session_config
 from utm.sim.departures import clear_to_enter
+from utm.sim.junction_rule import agent_wall, listen_region
 
 Vec = np.ndarray
 VehicleFactory = Callable[[Vec, Vec, float, float, float], Vehicle]
@@ -125,6 +128,9 @@ class AgentConfig:
         The fleet's largest v_m: faster states are refused. None: this UAV's own v_max.
     fleet_size : int or None
         Most neighbours the table holds (the fleet's size); None: 1024.
+    junctions : JunctionGeometry or None
+        The junction rule's geometry (docs/junctions.md), compiled as ``utm sim`` does
+        (``JunctionRule.for_scenario``), identical in every agent; None: the law alone.
     """
 
     uav: str
@@ -155,6 +161,7 @@ class AgentConfig:
     starts: tuple[tuple[float, float], ...] = ()
     fleet_v_max: float | None = None
     fleet_size: int | None = None
+    junctions: JunctionGeometry | None = None
 
     @property
     def period(self) -> float:
@@ -256,6 +263,8 @@ class Agent:
         self._event_pub: zenoh.Publisher | None = None
         self._pending: list[proto.Event] = []
         self._last_p = np.asarray(config.start, dtype=float)
+        g = config.junctions
+        self._core_tree = cKDTree(g.core_xy) if g is not None and g.n_clusters > 0 else None
 
     # -- clock ---------------------------------------------------------------------------
 
@@ -397,7 +406,12 @@ class Agent:
         xi = p + v / cfg.l
         self._subscribe_around(p)
         tube = self.route[self.leg]
-        xi_j = self._neighbours(t, p, xi)
+        xi_j, xi_heard, tubes_heard = self._neighbours(t, p, xi)
+        g = cfg.junctions
+        if g is not None:
+            wall = agent_wall(g, t, xi, tube.id, xi_heard, tubes_heard, self._core_tree)
+            if wall is not None:
+                xi_j = np.vstack([xi_j, wall[None]])
         v_max = min(cfg.v_max, tube.max_speed) if tube.max_speed is not None else cfg.v_max
         v_c, area = fleet_commands(
             xi[None],
@@ -439,21 +453,22 @@ class Agent:
             return False
         if cfg.departure <= 0.0:
             return True
-        xi_n, _ = self.table.arrays(t)
+        xi_n, _, _ = self.table.arrays(t)
         start = np.asarray(cfg.start, dtype=float).reshape(1, 2)
         return bool(clear_to_enter(start, xi_n, cfg.params.r_s)[0])
 
-    def _neighbours(self, t: float, p: Vec, xi: Vec) -> np.ndarray:
-        """``(P, 2)`` filtered positions of the neighbours the law must see (as ``utm sim``)."""
-        xi_n, p_n = self.table.arrays(t)
+    def _neighbours(self, t: float, p: Vec, xi: Vec) -> tuple[np.ndarray, np.ndarray, list[str]]:
+        """``(P, 2)`` filtered positions of the neighbours the law must see (as ``utm sim``),
+        and every state the table holds (filtered positions and tubes, for the junction rule)."""
+        xi_n, p_n, tubes = self.table.arrays(t)
         self.stats.max_neighbours = max(self.stats.max_neighbours, len(xi_n))
         if not len(xi_n):
-            return xi_n
+            return xi_n, xi_n, tubes
         r = self.cfg.params.r_a + self.cfg.params.r_s
         keep = np.sum((xi_n - xi) ** 2, axis=1) <= r * r
         if math.isfinite(self.cfg.r_d):
             keep &= np.sum((p_n - p) ** 2, axis=1) <= self.cfg.r_d**2
-        return xi_n[keep]
+        return xi_n[keep], xi_n, tubes
 
     # -- Zenoh -----------------------------------------------------------------------------
 
@@ -575,12 +590,17 @@ class Agent:
                     self._rejected.append(info)
 
     def _subscribe_around(self, p: Vec) -> None:
-        """Subscribe to the cells within r_d of ``p`` (new ones first), drop the others."""
+        """Subscribe to the cells within r_d of ``p`` and, for the junction rule, those of
+        the listen region of the current tube's junction (new ones first), drop the others."""
         assert self.session is not None
         cfg = self.cfg
         wanted: set[tuple[int, int] | None]
         if math.isfinite(cfg.r_d):
             wanted = set(proto.cells_within(p, cfg.r_d, cfg.cell_side))
+            region = self._listen_region()
+            if region is not None:
+                centre, radius = region
+                wanted |= set(proto.cells_within(centre, radius, cfg.cell_side))
         else:
             wanted = {None}
         if wanted == set(self._subs):
@@ -597,6 +617,14 @@ class Agent:
             )
         for cell in set(self._subs) - wanted:
             self._subs.pop(cell).undeclare()
+
+    def _listen_region(self) -> tuple[np.ndarray, float] | None:
+        """The disk the junction rule needs heard for the current (or first) tube, if any."""
+        g = self.cfg.junctions
+        if g is None or g.n_clusters == 0 or not self.route:
+            return None
+        tube = self.route[self.leg if 0 <= self.leg < len(self.route) else 0]
+        return listen_region(g, tube.id)
 
     def _publish_state(
         self, t: float, p: Vec, v: Vec, xi: Vec, v_c: Vec, tube: str, area: str
@@ -811,6 +839,11 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument(
         "--delay-ms", type=_nonnegative, default=0.0, help="injected delay, ms of scenario time"
     )
+    run.add_argument(
+        "--no-junction-rule",
+        action="store_true",
+        help="fly the law alone at junctions (as utm sim --no-junction-rule)",
+    )
     run.add_argument("--seed", type=int, default=0, help="seed of the injected loss (0)")
     run.add_argument("--time-limit", type=_positive, help="stop and exit 1 after this time, s")
     run.add_argument(
@@ -879,6 +912,7 @@ def _default_cell(r_d: float, params: ControlParams) -> float:
 
 def _from_scenario(args: argparse.Namespace, epoch: float, connect: tuple[str, ...]) -> AgentConfig:
     from utm.scenario import load_scenario  # only agents started from a scenario need it
+    from utm.sim.junction_rule import JunctionRule  # compiles the scenario's junctions
 
     if args.index is None:
         raise FleetError("--scenario needs --index I (0-based) to pick this UAV")
@@ -914,6 +948,7 @@ def _from_scenario(args: argparse.Namespace, epoch: float, connect: tuple[str, .
         starts=tuple(u.start for u in scenario.uavs),
         fleet_v_max=max(u.v_max for u in scenario.uavs),
         fleet_size=scenario.n_uav,
+        junctions=None if args.no_junction_rule else JunctionRule.for_scenario(scenario).geometry,
     )
 
 

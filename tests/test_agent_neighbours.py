@@ -64,7 +64,7 @@ def test_predicted_xi_is_exact_within_one_step(xi, v_c, age) -> None:
     p1, v1 = step(p0, v0, np.array([v_c]), 5.0, age) if age > 0 else (p0, v0)
     table = NeighbourTable(timeout=1.0)
     table.offer(_state("a", 2.0, xi=xi, v_c=v_c), 2.0)
-    xi_now, _ = table.arrays(2.0 + age)
+    xi_now, _, _ = table.arrays(2.0 + age)
     np.testing.assert_allclose(xi_now[0], (p1 + v1 / 5.0)[0], atol=1e-9)
 
 

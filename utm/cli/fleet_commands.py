@@ -212,6 +212,13 @@ def run(
     ] = None,
     figures: Annotated[bool, typer.Option(help="Draw the figures.")] = True,
     insecure: InsecureOption = False,
+    junction_rule: Annotated[
+        bool,
+        typer.Option(
+            help="Every agent holds before junctions by the junction rule (docs/junctions.md), "
+            "as utm sim; --no-junction-rule flies the law alone (junctions may gridlock)."
+        ),
+    ] = True,
 ) -> None:
     """Fly a scenario as one process per UAV over Zenoh, with the manager; write the report.
 
@@ -230,6 +237,7 @@ def run(
         faults=parse_faults(fault or []),
         time_limit=time_limit,
         figures=figures,
+        junction_rule=junction_rule,
     )
     _run(options)
 

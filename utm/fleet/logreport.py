@@ -316,6 +316,8 @@ def write_log_report(directory: Path, *, figures: bool = True) -> dict[str, Any]
     reason = end_reason(acc, run)
     metrics = {
         "law": "remedied",
+        # The agents' switch (run.json; agents apply the rule unless told not to).
+        "junction_rule": bool(run.get("junction_rule", True)),
         **acc.result(steps=len(traj.t), wall_s=float(wall), end_reason=reason),
     }
     metrics.update(fleet_metrics(scenario, meta, states, events, run))

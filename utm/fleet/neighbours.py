@@ -165,8 +165,8 @@ class NeighbourTable:
         self.expire(t_now)
         return list(self._latest.values())
 
-    def arrays(self, t_now: float) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-        """Filtered positions of the fresh neighbours brought to ``t_now``, and positions.
+    def arrays(self, t_now: float) -> tuple[NDArray[np.float64], NDArray[np.float64], list[str]]:
+        """Filtered positions of the fresh neighbours brought to ``t_now``, positions, tubes.
 
         A neighbour's filtered position moves at exactly its held command (d(xi)/dt = v_c,
         SPEC section 5), so ``xi + v_c (t_now - t)`` is exact while the neighbour is still on
@@ -178,10 +178,14 @@ class NeighbourTable:
             Filtered positions at ``t_now``, m.
         p : (P, 2) float
             Positions as last published, m (only compared with the detection radius).
+        tubes : list of str
+            Each neighbour's current tube (``State.tube``), in the same order (the junction
+            rule reads them).
         """
         states = self.states(t_now)
         xi = np.array([s.xi for s in states], dtype=float).reshape(-1, 2)
         v_c = np.array([s.v_c for s in states], dtype=float).reshape(-1, 2)
         age = np.array([t_now - s.t for s in states], dtype=float)
         p = np.array([s.p for s in states], dtype=float).reshape(-1, 2)
-        return xi + v_c * np.maximum(age, 0.0)[:, None], p
+        tubes = [s.tube for s in states]
+        return xi + v_c * np.maximum(age, 0.0)[:, None], p, tubes

@@ -144,6 +144,9 @@ class RunOptions:
         Create the fleet's credentials in ``out/credentials`` and run every session with
         mutual TLS and the fleet's ACL (the default; ``listen`` is then a ``tls/`` endpoint).
         False: plain TCP, loopback only (to measure what security costs).
+    junction_rule : bool
+        Every agent applies the junction rule (docs/junctions.md), as ``utm sim`` does by
+        default; False: the law alone (``--no-junction-rule``).
     """
 
     scenario: Path
@@ -158,6 +161,7 @@ class RunOptions:
     figures: bool = True
     grace: float = processes.DEFAULT_GRACE
     secure: bool = True
+    junction_rule: bool = True
 
 
 @dataclass
@@ -419,6 +423,8 @@ class FleetRun:
         ]  # fmt: skip
         if self.credentials is not None:
             common += ["--credentials", str(self.credentials)]
+        if not o.junction_rule:
+            common.append("--no-junction-rule")
         for i, uav in enumerate(self.scenario.uavs):
             args = [uav.name, "--index", str(i), "--seed", str(i), *common]
             self.agents[uav.name] = processes.spawn(
@@ -506,6 +512,7 @@ class FleetRun:
             "secure": o.secure,
             "drop_rate": o.drop_rate,
             "delay_ms": o.delay_ms,
+            "junction_rule": o.junction_rule,
             "time_limit_s": self.t_limit,
             "epoch_wall": self.epoch,
             "process_start_s": self.process_start_s,

@@ -1,0 +1,158 @@
+"""The agent's control step applies the junction rule as ``utm sim`` does (in-process, no Zenoh).
+
+The step of :class:`agents.agent.Agent` is called directly with its Zenoh I/O stubbed out; its
+neighbour table holds the states of the UAVs that ``utm sim`` flies at that instant.
+"""
+
+from __future__ import annotations
+
+import json
+import threading
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+import agents.agent as agent_mod
+from agents.agent import Agent, build_parser, config_from_args
+from agents.vehicle import Vec
+from tests.fleet_support import free_port, wait_no_descendants
+from utm.cli import app
+from utm.fleet.protocol import State
+from utm.scenario import load_scenario
+from utm.sim import simulate
+from utm.sim.junction_rule import JunctionRule, agent_wall
+
+ROOT = Path(__file__).resolve().parent.parent
+SCENARIO = ROOT / "scenarios/junctions/t_head_on.yaml"
+STEPS = 600
+
+
+class FixedVehicle:
+    def __init__(self, p: Vec, v: Vec, l: float) -> None:  # noqa: E741 (the paper's l_i)
+        self.p, self.v, self.l = p, v, l
+        self.commands: list[Vec] = []
+
+    def state(self, t: float) -> tuple[Vec, Vec]:
+        return self.p, self.v
+
+    def command(self, t: float, v_c: Vec) -> None:
+        self.commands.append(v_c)
+
+    def land(self, t: float) -> None:
+        pass
+
+
+def _agent_at(index: int, extra: list[str], monkeypatch: pytest.MonkeyPatch) -> Agent:
+    args = build_parser().parse_args(
+        ["u", "--scenario", str(SCENARIO), "--index", str(index), "--local-route", *extra]
+    )
+    agent = Agent(config_from_args(args), threading.Event())
+    for name in ("_ingest", "_flush", "_subscribe_around", "_publish_state", "_event"):
+        monkeypatch.setattr(agent, name, lambda *a, **k: None)
+    assert agent.cfg.route is not None
+    agent.route = agent.cfg.route
+    return agent
+
+
+@pytest.mark.parametrize("rule_on", [True, False])
+def test_the_agents_step_appends_the_simulators_wall(
+    rule_on: bool, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    sc = load_scenario(SCENARIO)
+    st = simulate(sc, max_steps=STEPS).state
+    rule = JunctionRule.for_scenario(sc)
+    rows = np.flatnonzero(st.flying)
+    xi = st.p[rows] + st.v[rows] / st.l[rows, None]
+    t = STEPS * sc.period
+    walls = rule.walls(t, rows, st.leg[rows], xi)
+    assert 0 < walls.hold.sum() < len(rows)
+    tubes = [sc.uavs[i].route[min(st.leg[i], len(sc.uavs[i].route) - 1)] for i in rows]
+
+    seen: list[np.ndarray] = []
+    real = agent_mod.fleet_commands
+
+    def spy(*args: Any, **kwargs: Any) -> Any:
+        seen.append(np.array(args[6]))
+        assert len(args[5]) == len(args[6])  # pair_i covers the wall row too
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(agent_mod, "fleet_commands", spy)
+    extra = [] if rule_on else ["--no-junction-rule"]
+    n_walls = 0
+    for k, i in enumerate(rows):
+        agent = _agent_at(int(i), extra, monkeypatch)
+        assert (agent.cfg.junctions is not None) == rule_on
+        agent.vehicle = FixedVehicle(st.p[i].copy(), st.v[i].copy(), float(st.l[i]))
+        agent.leg = int(st.leg[i])
+        for j, o in enumerate(rows):
+            if o == i:
+                continue
+            state = State(
+                uav=sc.uavs[o].name, seq=1, t=t, wall=0.0,
+                p=tuple(st.p[o]), v=tuple(st.v[o]), xi=tuple(xi[j]), v_c=(0.0, 0.0),
+                l=float(st.l[o]), v_max=sc.uavs[o].v_max, leg=int(st.leg[o]),
+                tube=tubes[j], area="tube",
+            )  # fmt: skip
+            assert agent.table.offer(state, t)
+        seen.clear()
+        assert agent._step(t) is False
+        assert len(seen) == 1
+        xi_j = seen[0]
+        r = sc.params.r_a + sc.params.r_s
+        near = [j for j in range(len(rows)) if j != k and np.linalg.norm(xi[j] - xi[k]) <= r]
+        if rule_on and walls.hold[k]:
+            n_walls += 1
+            assert len(xi_j) == len(near) + 1
+            assert xi_j[-1] == pytest.approx(walls.point[k])
+            others = [j for j in range(len(rows)) if j != k]
+            point = agent_wall(
+                rule.geometry, t, xi[k], tubes[k], xi[others], [tubes[j] for j in others]
+            )
+            assert point is not None and xi_j[-1] == pytest.approx(point)
+        else:
+            assert len(xi_j) == len(near)
+    assert n_walls == (int(walls.hold.sum()) if rule_on else 0)
+
+
+SMALL_T = """\
+name: t_small
+airspace: {airspace}
+seed: 1
+time_limit: 120
+control: {{r_s: 5, r_a: 10, k1: 1, k2: 1, k3: 1}}
+vehicle: {{l: 5, v_max: 10}}
+uavs:
+  - count: 3
+    start: {{x: [-120, -40], y: [-14, 14], min_spacing: 11, edge_clearance: 6}}
+    route: [WJ, JN]
+  - count: 3
+    start: {{x: [40, 120], y: [-14, 14], min_spacing: 11, edge_clearance: 6}}
+    route: [EJ, JN]
+"""
+
+
+@pytest.mark.slow
+def test_utm_run_of_a_head_on_t_completes_with_the_rule(tmp_path: Path) -> None:
+    # 3 + 3 UAVs head-on at a T: the law alone gridlocks (utm sim --no-junction-rule: 3 of 6),
+    # six agent processes with the rule all complete, without a violation. Speedup 1.5 keeps
+    # the agents on time on two cores (at 4, about 18 % of their steps miss the deadline).
+    scenario = tmp_path / "t_small.yaml"
+    airspace = ROOT / "airspaces/junctions/t_head_on.yaml"
+    scenario.write_text(SMALL_T.format(airspace=airspace))
+    assert simulate(load_scenario(scenario), junctions=False).metrics["completed"] < 6
+    out = tmp_path / "out"
+    result = CliRunner().invoke(
+        app,
+        ["run", str(scenario), "--out", str(out), "--speedup", "1.5", "--insecure",
+         "--listen", f"tcp/127.0.0.1:{free_port()}", "--no-figures"],
+    )  # fmt: skip
+    assert result.exit_code == 0, result.output
+    assert wait_no_descendants() == []
+    m = json.loads((out / "metrics.json").read_text())
+    assert m["junction_rule"] is True
+    assert m["completed"] == 6 and m["all_completed"]
+    assert m["separation_violations"] == 0 and m["tube_violations"] == 0
+    assert json.loads((out / "run.json").read_text())["junction_rule"] is True
