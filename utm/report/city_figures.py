@@ -31,8 +31,8 @@ from numpy.typing import NDArray
 from scipy.spatial import cKDTree
 
 from utm.airspace import Airspace
-from utm.report.metrics import MetricsAccumulator, recovery_deadlines, stall_window
-from utm.report.trajectories import Trajectories, leg_frames
+from utm.report.metrics import MetricsAccumulator
+from utm.report.trajectories import Trajectories, leg_frames, record_accumulator
 
 CITY_SCALE_UAVS = 60
 """From this many UAVs on, ``write_figures`` draws the motion figure in the city style and adds
@@ -125,7 +125,7 @@ def city_view(
     """
     p_t1, p_t2, r_t = leg_frames(traj, airspace)
     n_legs = np.array([len(u.route) for u in traj.uavs])
-    acc = _accumulator(traj)
+    acc = record_accumulator(traj)  # as replay_metrics builds it from a record alone
     n_frames, n = traj.status.shape
     states = np.where(traj.status == 2, State.COMPLETED, traj.status).astype(np.int8)
     v_max = np.array([u.v_max for u in traj.uavs])
@@ -157,20 +157,6 @@ def city_view(
         progress(n_frames, n_frames)
     return CityView(
         traj, airspace, states, _starts(traj, p_t1), acc, busiest_junction(traj, airspace)
-    )
-
-
-def _accumulator(traj: Trajectories) -> MetricsAccumulator:
-    # As replay_metrics builds it from a record alone (the documented default windows).
-    v_max = np.array([u.v_max for u in traj.uavs])
-    return MetricsAccumulator(
-        traj.n_uav,
-        traj.r_s,
-        control_period_s=traj.control_period_s,
-        names=[u.name for u in traj.uavs],
-        recovery_deadline_s=recovery_deadlines(traj.r_a, v_max),
-        r_v=v_max / np.array([u.l for u in traj.uavs]),
-        stall_window_s=stall_window(traj.r_a, v_max),
     )
 
 

@@ -262,7 +262,7 @@ def replay_metrics(
     p_t1, p_t2, r_t = leg_frames(traj, airspace)
     n_legs = np.array([len(u.route) for u in traj.uavs])
     acc = (
-        _record_accumulator(traj) if scenario is None else MetricsAccumulator.for_scenario(scenario)
+        record_accumulator(traj) if scenario is None else MetricsAccumulator.for_scenario(scenario)
     )
     rows_all = np.arange(traj.n_uav)
     for k, t in enumerate(traj.t):
@@ -278,7 +278,7 @@ def replay_metrics(
     return acc
 
 
-def _record_accumulator(traj: Trajectories) -> MetricsAccumulator:
+def record_accumulator(traj: Trajectories) -> MetricsAccumulator:
     """An accumulator from what a record says (no scenario at hand): the default windows."""
     v_max = np.array([u.v_max for u in traj.uavs])
     return MetricsAccumulator(
