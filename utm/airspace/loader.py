@@ -246,16 +246,24 @@ def _name(item: Item, what: str) -> str | None:
     return text
 
 
-def _metres(item: Item, *, positive: bool = False) -> float | None:
-    """A finite length or coordinate within +-MAX_COORDINATE, or None (and a problem)."""
-    value = item.as_float(positive=positive)
+def bounded_number(
+    item: Item, *, positive: bool = False, minimum: float | None = None, unit: str = ""
+) -> float | None:
+    """A finite number within +-MAX_COORDINATE, or None (and a problem); the scenario
+    loader's coordinates and spacings share the airspace's bound."""
+    value = item.as_float(positive=positive, minimum=minimum)
     if value is not None and abs(value) > MAX_COORDINATE:
         item.problem(
-            f"must be between -{MAX_COORDINATE:g} and {MAX_COORDINATE:g} m "
+            f"must be between -{MAX_COORDINATE:g} and {MAX_COORDINATE:g}{unit} "
             f"(a larger value would overflow lengths and areas), got {value:g}"
         )
         return None
     return value
+
+
+def _metres(item: Item, *, positive: bool = False) -> float | None:
+    """A finite length or coordinate within +-MAX_COORDINATE m, or None (and a problem)."""
+    return bounded_number(item, positive=positive, unit=" m")
 
 
 def _degrees(item: Item, limit: float) -> float | None:

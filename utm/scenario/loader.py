@@ -18,7 +18,7 @@ from numpy.typing import NDArray
 
 from utm import yamlsource
 from utm.airspace import Airspace, Tube, load_airspace
-from utm.airspace.loader import MAX_COORDINATE
+from utm.airspace.loader import MAX_COORDINATE, bounded_number
 from utm.control import ControlParams, max_period
 from utm.errors import AirspaceError, NoRouteError, ParameterError, ScenarioError, UnknownNameError
 from utm.routing import route as find_route
@@ -475,22 +475,8 @@ class _Reader:
         if len(values) != 2:
             item.problem(f"must be [x, y] (2 numbers), got {len(values)} values")
             return None
-        x, y = self._bounded(values[0]), self._bounded(values[1])
+        x, y = bounded_number(values[0]), bounded_number(values[1])
         return None if x is None or y is None else (x, y)
-
-    @staticmethod
-    def _bounded(
-        item: Item, *, positive: bool = False, minimum: float | None = None
-    ) -> float | None:
-        """A number within +-MAX_COORDINATE (the airspace's bound), or None (and a problem)."""
-        value = item.as_float(positive=positive, minimum=minimum)
-        if value is not None and abs(value) > MAX_COORDINATE:
-            item.problem(
-                f"must be between -{MAX_COORDINATE:g} and {MAX_COORDINATE:g} "
-                f"(a larger value would overflow lengths and areas), got {value:g}"
-            )
-            return None
-        return value
 
     def _starts(
         self,
@@ -550,9 +536,9 @@ class _Reader:
             return None
         spacing = None
         if "min_spacing" in m:
-            spacing = self._bounded(m["min_spacing"], minimum=MIN_SPACING)
+            spacing = bounded_number(m["min_spacing"], minimum=MIN_SPACING)
         clearance, around = (
-            self._bounded(m[key], minimum=0.0) if key in m else default
+            bounded_number(m[key], minimum=0.0) if key in m else default
             for key, default in (("edge_clearance", 0.0), ("around_tubes", None))
         )
         box = None
