@@ -220,11 +220,12 @@ def cells_within(p: ArrayLike, radius: float, side: float) -> list[tuple[int, in
     cells = []
     for i in range(cx - reach, cx + reach + 1):
         dx = max(i * side - x, 0.0, x - (i + 1) * side)
-        if dx > radius:
+        if dx > radius and i != cx:
             continue
         for j in range(cy - reach, cy + reach + 1):
             dy = max(j * side - y, 0.0, y - (j + 1) * side)
-            if math.hypot(dx, dy) <= radius:
+            # The cell that cell_of() assigns is always in (x / side can underflow to -0.0).
+            if math.hypot(dx, dy) <= radius or (i, j) == (cx, cy):
                 cells.append((i, j))
     return cells
 
