@@ -1,7 +1,8 @@
-"""The fused law (one pass over the pairs, bincount / reduceat) against the law as it was.
+"""The compiled law (``utm.control.kernel``) against the NumPy law as it was.
 
 ``_reference_commands`` is the implementation before issue 10 (np.add.at, np.minimum.at,
-np.linalg.norm, the pair offsets computed twice), kept here only as a reference. On random
+np.linalg.norm, the pair offsets computed twice), on the NumPy barriers and areas of
+``tests/reference_law.py``, kept here only as a reference. On random
 configurations (conflicts, exact coincidences, every area, walls as one-way pairs, mutual
 pairs given once) the commands must agree bit for bit: the scatter-sums add in the same
 order and the norms sum the same squares, which is what keeps metrics.json identical.
@@ -12,12 +13,14 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from utm.control import ControlParams, fleet_commands
-from utm.control.areas import active_tube, classify
-from utm.control.barriers import dV_m, dV_t
+from utm.control import ControlParams, barriers, fleet_commands, kernel
+from utm.control.areas import active_tube as kernel_active_tube
+from utm.control.areas import classify as kernel_classify
 from utm.control.law import mutual_pairs, neighbour_pairs
 from utm.control.smooth import sat
 from utm.control.tube import scatter_min
+
+from .reference_law import V_m, V_t, active_tube, classify, dV_m, dV_t
 
 _HUGE = 1.0e150
 
@@ -142,3 +145,30 @@ def test_mutual_pairs_validated() -> None:
     with pytest.raises(ParameterError, match="as many"):
         fleet_commands(xi, v_max, p1, p2, r_t, none, np.zeros((0, 2)), params,
                        mutual=(np.array([0, 1]), np.array([2])))  # fmt: skip
+
+
+@pytest.mark.parametrize("seed", range(10))
+def test_kernel_barriers_and_areas_match_numpy_bit_for_bit(seed: int) -> None:
+    params, xi, _, p1, p2, r_t = _configuration(seed, 300)
+    rng = np.random.default_rng(seed)
+    two_rs, top = 2.0 * params.r_s, params.r_a + params.r_s
+    # Both sides of every branch: the arc of s, the stand-off, the bump's ends, d = 0.
+    d = np.concatenate([rng.uniform(0, 1.5 * top, 2000), two_rs * rng.uniform(0.99, 1.01, 500),
+                        [0.0, two_rs, top, 1e-300]])  # fmt: skip
+    e = rng.uniform(0, 12.0, d.size)
+    rt = rng.uniform(params.r_s + 0.5, 12.5, d.size)
+    e[:500] = rt[:500] - params.r_s - rng.uniform(-1e-3, 1e-3, 500)  # near the edge bound
+    with np.errstate(all="ignore"):
+        np.testing.assert_array_equal(barriers.V_m(d, params), V_m(d, params))
+        np.testing.assert_array_equal(barriers.dV_m(d, params), dV_m(d, params))
+        np.testing.assert_array_equal(barriers.V_t(e, rt, params), V_t(e, rt, params))
+        np.testing.assert_array_equal(barriers.dV_t(e, rt, params), dV_t(e, rt, params))
+    area = classify(xi, p1, p2, r_t)
+    np.testing.assert_array_equal(kernel_classify(xi, p1, p2, r_t), area)
+    for got, want in zip(
+        kernel_active_tube(area, p1, p2, r_t, params),
+        active_tube(area, p1, p2, r_t, params),
+        strict=True,
+    ):
+        np.testing.assert_array_equal(got, want)
+    assert kernel.constants(params) is kernel.constants(params)  # cached, read-only

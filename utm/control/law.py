@@ -6,20 +6,13 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.spatial import cKDTree
 
-from utm.control.areas import AREA_LABELS, classify_active
+from utm.control.areas import AREA_LABELS
 from utm.control.barriers import V_m, V_t, line_potential
-from utm.control.geometry import norm, remove_along, to_tube_frame, tube_axes, unit
+from utm.control.geometry import norm, remove_along, to_tube_frame, tube_axes
 from utm.control.params import ControlParams
 from utm.control.remedy import check_period, factor_of
 from utm.control.smooth import Array
-from utm.control.tube import (
-    PairGeometry,
-    avoidance_push,
-    avoidance_sum,
-    lateral,
-    tube_law,
-    tube_terms,
-)
+from utm.control.tube import avoidance_sum, lateral, law_terms, tube_law
 from utm.errors import ParameterError
 
 
@@ -79,6 +72,7 @@ def fleet_commands(
     params: ControlParams,
     period: float | None = None,
     mutual: tuple[ArrayLike, ArrayLike] | None = None,
+    reach: ArrayLike | None = None,
 ) -> tuple[Array, NDArray[np.int_]]:
     """Commands of the general controller, eq. ``control_general``, each UAV in its own tube.
 
@@ -105,6 +99,10 @@ def fleet_commands(
         as :func:`mutual_pairs` gives them). The same as listing ``(a, b)``, then ``(b, a)``,
         before the pairs of ``pair_i`` (the same commands bit for bit), with each pair's
         offset and distance computed once.
+    reach : (P,) float, optional
+        With ``period``: how far (m) each pair's neighbour may truly be from ``xi_j``, its
+        state being aged (``utm.control.remedy.reach_of``); the remedy then keeps the bound
+        against anywhere within it. None: every xi_j is exact.
 
     Returns
     -------
@@ -127,10 +125,7 @@ def fleet_commands(
     b = _index("mutual", None if mutual is None else mutual[1], m)
     if a.shape != b.shape:
         raise ParameterError(f"mutual pairs need as many a as b, got {a.size} and {b.size}")
-    geometry = PairGeometry.of(xi_a, a, b, pairs, others)
-    area, q1, q2, q3, width = classify_active(xi_a, p1, p2, rt, params)
-    avoid = geometry.scatter_sum(avoidance_push(geometry, params), m)
-    terms = tube_terms(xi_a, vm, q2, unit(q1 - q2), unit(q2 - q3), width, avoid, params)
+    geometry, area, terms, width = law_terms(xi_a, vm, p1, p2, rt, a, b, pairs, others, params)
     v_c = terms.v_c
     if period is not None:
         check_period(period, vm, width, params)

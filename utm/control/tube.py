@@ -14,14 +14,11 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from utm.control.barriers import dV_m, dV_t
-from utm.control.geometry import norm, remove_along, remove_unit, unit
+from utm.control import kernel
+from utm.control.areas import helper_table
+from utm.control.geometry import norm, remove_along
 from utm.control.params import ControlParams
-from utm.control.smooth import Array, sat
-
-# Caps a conflict-region barrier term so that its square cannot overflow; sat() brings it
-# to v_max anyway.
-_HUGE = 1.0e150
+from utm.control.smooth import Array
 
 IntArray = NDArray[np.intp]
 
@@ -54,20 +51,13 @@ class PairGeometry:
     u: Array
 
     @classmethod
-    def of(
-        cls,
-        xi: Array,
-        a: IntArray,
-        b: IntArray,
-        one_i: IntArray,
-        xi_j: Array,
-    ) -> PairGeometry:
-        """Geometry of mutual pairs ``(a, b)`` and one-way pairs ``(one_i, xi_j)``."""
-        w = xi[a] - xi[b]
-        if one_i.size:
-            w = np.concatenate([w, xi[one_i] - xi_j])
-        d = norm(w)
-        u = np.divide(w, d[:, None], out=np.zeros_like(w), where=d[:, None] > 0)
+    def of(cls, xi: Array, a: IntArray, b: IntArray, one_i: IntArray, xi_j: Array) -> PairGeometry:
+        """Geometry of mutual pairs ``(a, b)`` and one-way pairs ``(one_i, xi_j)``
+        (``kernel.pair_pushes``; the pushes are not kept)."""
+        f = np.ascontiguousarray
+        rows = a.size + one_i.size
+        d, u = np.empty(rows), np.empty((rows, 2))
+        kernel.pair_geometry(f(xi, dtype=float), f(a), f(b), f(one_i), f(xi_j, dtype=float), d, u)
         return cls(np.concatenate([a, b, one_i]), int(a.size), d, u)
 
     def directed(self, values: Array, sign: float = 1.0) -> Array:
@@ -79,17 +69,6 @@ class PairGeometry:
         h = self.n_mutual
         back = -values[:h] if sign < 0 else values[:h]
         return np.concatenate([values[:h], back, values[h:]])
-
-    def scatter_sum(self, push: Array, m: int) -> Array:
-        """``sum`` over each owner's directed pairs of an odd per-pair vector ``push`` (H + E, 2).
-
-        ``np.bincount`` adds in pair order, as ``np.add.at`` does, so the sums are the same
-        bit for bit.
-        """
-        out = np.zeros((m, 2))
-        for k in (0, 1):
-            out[:, k] = np.bincount(self.owner, self.directed(push[:, k], -1.0), minlength=m)
-        return out
 
 
 def scatter_min(factor: Array, rows: IntArray, values: Array) -> None:
@@ -107,14 +86,14 @@ def scatter_min(factor: Array, rows: IntArray, values: Array) -> None:
     factor[owners] = np.minimum(factor[owners], tightest)
 
 
-def avoidance_push(pairs: PairGeometry, params: ControlParams) -> Array:
-    """``b_ij (xi_i - xi_j)`` of each stored pair (H + E, 2), m/s (odd: the reverse is -push).
-
-    ``b_ij xi_m,ij = (-dV_m/dd) * xi_m,ij / d``: the unit vector keeps the product finite.
-    """
-    d = pairs.d
-    mag = np.minimum(-dV_m(d, params), _HUGE)
-    return pairs.u * np.where(d > 0, mag, 0.0)[:, None]
+def _pairs(
+    xi: Array, a: IntArray, b: IntArray, one_i: IntArray, xi_j: Array, params: ControlParams
+) -> tuple[PairGeometry, Array]:
+    """The pair geometry and every owner's avoidance sum (M, 2) (``kernel.pair_pushes``)."""
+    rows = a.size + one_i.size
+    d, u, avoid = np.empty(rows), np.empty((rows, 2)), np.zeros((xi.shape[0], 2))
+    kernel.pair_pushes(xi, a, b, one_i, xi_j, kernel.constants(params), d, u, avoid)
+    return PairGeometry(np.concatenate([a, b, one_i]), int(a.size), d, u), avoid
 
 
 def avoidance_sum(
@@ -137,12 +116,11 @@ def avoidance_sum(
     -------
     (M, 2) float
     """
-    xi = np.asarray(xi, dtype=float)
+    xi = np.ascontiguousarray(xi, dtype=float)
     none = np.zeros(0, dtype=np.intp)
-    pairs = PairGeometry.of(
-        xi, none, none, np.asarray(pair_i, dtype=np.intp), np.asarray(xi_j, float).reshape(-1, 2)
-    )
-    return pairs.scatter_sum(avoidance_push(pairs, params), xi.shape[0])
+    one_i = np.ascontiguousarray(pair_i, dtype=np.intp)
+    others = np.ascontiguousarray(np.asarray(xi_j, float).reshape(-1, 2))
+    return _pairs(xi, none, none, one_i, others, params)[1]
 
 
 @dataclass(frozen=True)
@@ -164,28 +142,43 @@ class TubeTerms:
     n_t: Array
 
 
-def tube_terms(
+def law_terms(
     xi: Array,
     v_max: Array,
-    q2: Array,
-    u12: Array,
-    u23: Array,
-    half_width: Array,
-    avoid: Array,
+    p_t1: Array,
+    p_t2: Array,
+    r_t: Array,
+    a: IntArray,
+    b: IntArray,
+    one_i: IntArray,
+    xi_j: Array,
     params: ControlParams,
-) -> TubeTerms:
-    """:func:`tube_law` with the unit vectors ``u12 = unit(q1 - q2)``, ``u23 = unit(q2 - q3)``
-    given, keeping the lateral state for the remedy."""
-    rel = xi - q2
-    xi_l = remove_unit(rel, u23)
-    xi_t = remove_unit(rel, u12)
-    line = remove_unit(sat(params.k1 * xi_l, v_max), u23)
-    e = norm(xi_t)
-    n_t = np.divide(xi_t, e[:, None], out=np.zeros_like(xi_t), where=e[:, None] > 0)
-    # c_i A_12 xi_t,i = (dV_t/de) xi_t,i / e; A_12 xi_t = xi_t since A_12 is a projector.
-    mag = np.minimum(dV_t(e, half_width, params), _HUGE)
-    keep = n_t * np.where(e > 0, mag, 0.0)[:, None]
-    return TubeTerms(-sat(line - avoid + keep, v_max), e, n_t)
+) -> tuple[PairGeometry, NDArray[np.int_], TubeTerms, Array]:
+    """The law of eq. ``control_general`` before the remedy, in one compiled pass
+    (``kernel.law_step``): areas, active tubes, pair geometry, avoidance, tube law.
+
+    Returns
+    -------
+    geometry : PairGeometry
+    area : (M,) int
+    terms : TubeTerms
+    half_width : (M,) float
+        Of each UAV's active tube.
+    """
+    m = xi.shape[0]
+    rows = a.size + one_i.size
+    area = np.empty(m, dtype=np.int_)
+    width, e = np.empty(m), np.empty(m)
+    d, u = np.empty(rows), np.empty((rows, 2))
+    v_c, n_t = np.empty((m, 2)), np.empty((m, 2))
+    c = kernel.constants(params)
+    f = np.ascontiguousarray
+    kernel.law_step(
+        f(xi), f(v_max), f(p_t1), f(p_t2), f(r_t), f(a), f(b), f(one_i), f(xi_j),
+        c, helper_table(params), area, width, d, u, v_c, e, n_t,
+    )  # fmt: skip
+    geometry = PairGeometry(np.concatenate([a, b, one_i]), int(a.size), d, u)
+    return geometry, area, TubeTerms(v_c, e, n_t), width
 
 
 def tube_law(
@@ -203,6 +196,7 @@ def tube_law(
     Eq. ``control_highway_dis`` against the tube ``q1 -> q2`` of half-width ``half_width`` whose
     finishing line passes through q2 and q3: line approaching uses ``A_t23 = A(q2, q3)``, tube
     keeping ``A_t12 = A(q1, q2)`` (the helper tubes of eq. ``vsrl``..``vrtr`` the same way).
+    Computed by ``kernel.tube_command``, as in the step.
 
     Parameters
     ----------
@@ -218,12 +212,18 @@ def tube_law(
     (M, 2) float
         Velocity commands, each of norm <= v_max.
     """
-    xi = np.asarray(xi, dtype=float)
-    q1, q2, q3 = (np.broadcast_to(np.asarray(q, dtype=float), xi.shape) for q in (q1, q2, q3))
-    v_max = np.broadcast_to(np.asarray(v_max, dtype=float), xi.shape[:-1])
-    width = np.broadcast_to(np.asarray(half_width, dtype=float), xi.shape[:-1])
-    avoid = np.asarray(avoid, dtype=float)
-    return tube_terms(xi, v_max, q2, unit(q1 - q2), unit(q2 - q3), width, avoid, params).v_c
+    xi = np.ascontiguousarray(xi, dtype=float)
+    m = xi.shape[0]
+
+    def rows(x: ArrayLike, shape: tuple[int, ...]) -> Array:
+        return np.ascontiguousarray(np.broadcast_to(np.asarray(x, dtype=float), shape))
+
+    v_c, e, n_t = np.empty((m, 2)), np.empty(m), np.empty((m, 2))
+    kernel.tube_rows(
+        xi, rows(v_max, (m,)), rows(q1, xi.shape), rows(q2, xi.shape), rows(q3, xi.shape),
+        rows(half_width, (m,)), rows(avoid, xi.shape), kernel.constants(params), v_c, e, n_t,
+    )  # fmt: skip
+    return v_c
 
 
 def lateral(xi: ArrayLike, q1: ArrayLike, q2: ArrayLike) -> tuple[Array, Array]:
@@ -241,11 +241,10 @@ def pair_offsets(xi: ArrayLike, pair_i: NDArray[np.intp], xi_j: ArrayLike) -> tu
 __all__ = [
     "PairGeometry",
     "TubeTerms",
-    "avoidance_push",
     "avoidance_sum",
     "lateral",
+    "law_terms",
     "pair_offsets",
     "scatter_min",
     "tube_law",
-    "tube_terms",
 ]
