@@ -9,7 +9,7 @@ import typer
 
 from utm.airspace import load_airspace
 from utm.cli.app import app, out, report_errors
-from utm.cli.options import SEED_MIN
+from utm.cli.options import SEED_MIN, RoutingChoice
 from utm.errors import ParameterError
 from utm.generate.city import city_airspace
 from utm.generate.demand import DemandParams, demand_document
@@ -135,6 +135,14 @@ def demand(
     r_a: Annotated[float, typer.Option("--r-a", help="Avoidance radius, m.")] = 5.0,
     v_max: Annotated[float, typer.Option(help="Maximum speed, m/s.")] = 10.0,
     gain: Annotated[float, typer.Option("--l", help="Autopilot gain l, 1/s.")] = 5.0,
+    routing: Annotated[
+        RoutingChoice,
+        typer.Option(
+            help="shortest: write {origin, destination} (planned by shortest path at load); "
+            "capacity: write capacity-aware tube lists (each mission routed against the "
+            "occupancy booked by those departing before it)."
+        ),
+    ] = RoutingChoice.shortest,
 ) -> None:
     """Missions between vertiports (nodes vp-*), routed by origin/destination, seeded."""
     if poisson is not None and schedule is not None:
@@ -150,12 +158,15 @@ def demand(
         r_a=r_a,
         v_max=v_max,
         gain=gain,
+        routing=routing.value,
     )
     document = demand_document(load_airspace(airspace), airspace, out_file, params)
     how = f"--poisson {poisson:g}" if poisson is not None else f"--schedule {schedule:g}"
     header = (
         f"# utm generate demand {airspace} --uavs {uavs} --seed {seed} {how} --r-s {r_s:g} "
-        f"--r-a {r_a:g} --v-max {v_max:g} --l {gain:g}\n"
+        f"--r-a {r_a:g} --v-max {v_max:g} --l {gain:g}"
+        + ("" if routing is RoutingChoice.shortest else f" --routing {routing.value}")
+        + "\n"
     )
     write_yaml(document, out_file, header)
     load_scenario(out_file)  # every mission routed and placed, or the error says why

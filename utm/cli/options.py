@@ -7,12 +7,20 @@ before any work starts, not an exception after a long run.
 from __future__ import annotations
 
 import os
+from enum import StrEnum
 from pathlib import Path
 
 import typer
 
 SEED_MIN = 0
 """NumPy seeds are non-negative integers."""
+
+
+class RoutingChoice(StrEnum):
+    """How origin/destination missions are routed (``utm sim``, ``utm generate demand``)."""
+
+    shortest = "shortest"
+    capacity = "capacity"
 
 
 def _blocking_ancestor(path: Path) -> Path | None:

@@ -10,8 +10,9 @@ import typer
 from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
 from utm.cli.app import app, err, out, report_errors
-from utm.cli.options import SEED_MIN, output_directory
-from utm.scenario import load_scenario
+from utm.cli.options import SEED_MIN, RoutingChoice, output_directory
+from utm.routing.replan import replan_capacity
+from utm.scenario import Scenario, load_scenario
 from utm.sim import simulate
 from utm.sim.output import write_report
 
@@ -61,6 +62,14 @@ def sim(
             "--no-junction-rule flies the law alone (junctions may gridlock)."
         ),
     ] = True,
+    routing: Annotated[
+        RoutingChoice,
+        typer.Option(
+            help="shortest: the file's routes (origin/destination missions by shortest path); "
+            "capacity: re-plan origin/destination missions capacity-aware, in order of "
+            "departure, each against the tube occupancy booked by those before it."
+        ),
+    ] = RoutingChoice.shortest,
     figures: Annotated[bool, typer.Option(help="Draw the figures.")] = True,
 ) -> None:
     """Simulate a scenario in fast time: metrics, trajectories and the paper's figures.
@@ -69,6 +78,8 @@ def sim(
     limit. Ctrl-C ends it too: the report of what was flown is still written, exit code 130.
     """
     sc = load_scenario(scenario, seed=seed).with_overrides(period=period, time_limit=time_limit)
+    if routing is RoutingChoice.capacity:
+        sc = _replanned(sc)
     columns = (TextColumn("[bold]{task.description}"), BarColumn(),
                TextColumn("t = {task.completed:.1f} / {task.total:.0f} s  {task.fields[done]}"),
                TimeElapsedColumn())  # fmt: skip
@@ -87,6 +98,19 @@ def sim(
             highlight=False,
         )
         raise typer.Exit(EXIT_INTERRUPTED)
+
+
+def _replanned(sc: Scenario) -> Scenario:
+    """``sc`` with capacity-aware routes, and a line saying how many changed."""
+    planned = replan_capacity(sc)
+    n_od = sum(u.od is not None for u in sc.uavs)
+    changed = sum(a.route != b.route for a, b in zip(sc.uavs, planned.uavs, strict=True))
+    out.print(
+        f"capacity-aware routing: {n_od} origin/destination missions re-planned, "
+        f"{changed} on another route than the shortest",
+        highlight=False,
+    )
+    return planned
 
 
 def _summary(m: dict[str, Any], out_dir: Path, junction_rule: bool = True) -> None:

@@ -22,7 +22,7 @@ import numpy as np
 from utm.airspace.model import Airspace
 from utm.errors import NoRouteError, ParameterError
 from utm.generate.grid import VERTIPORT_PREFIX
-from utm.routing import route
+from utm.routing import CapacityModel, Mission, plan_missions, route
 
 
 @dataclass(frozen=True)
@@ -46,6 +46,9 @@ class DemandParams:
     slack : float
         ``time_limit`` = last departure + ``slack`` x the longest route's free-flight time
         + 60 s.
+    routing : {"shortest", "capacity"}
+        shortest: routes written as ``{origin, destination}`` (the loader plans the shortest);
+        capacity: capacity-aware routes (``utm.routing.capacity``), written as tube lists.
     """
 
     uavs: int
@@ -57,6 +60,7 @@ class DemandParams:
     v_max: float = 10.0
     gain: float = 5.0
     slack: float = 3.0
+    routing: str = "shortest"
 
 
 def vertiports(airspace: Airspace) -> list[str]:
@@ -131,6 +135,10 @@ def demand_document(
                 "departure": t,
             }
         )
+    if params.routing == "capacity":
+        longest = max(longest, _plan_capacity(airspace, uavs, params))
+    elif params.routing != "shortest":
+        raise ParameterError(f"routing must be 'shortest' or 'capacity', got {params.routing!r}")
     time_limit = math.ceil((times[-1] if times else 0.0) + params.slack * longest + 60.0)
     relative = os.path.relpath(Path(airspace_path).resolve(), Path(scenario_path).resolve().parent)
     how = (
@@ -151,3 +159,18 @@ def demand_document(
         "vehicle": {"l": params.gain, "v_max": params.v_max},
         "uavs": uavs,
     }
+
+
+def _plan_capacity(airspace: Airspace, uavs: list[dict[str, Any]], params: DemandParams) -> float:
+    """Replace each UAV's origin/destination by its capacity-aware tube list, in place;
+    returns the longest free-flight time of the planned routes, s."""
+    missions = [
+        Mission(u["route"]["origin"], u["route"]["destination"], u["departure"], params.v_max)
+        for u in uavs
+    ]
+    model = CapacityModel(params.r_s, params.r_a)
+    longest = 0.0
+    for uav, planned in zip(uavs, plan_missions(airspace, missions, model), strict=True):
+        uav["route"] = [t.id for t in planned.tubes]
+        longest = max(longest, planned.free_time)
+    return longest

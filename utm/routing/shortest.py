@@ -66,7 +66,9 @@ def route(
         try:
             nodes = nx.dijkstra_path(graph, origin, destination, weight=edge_weight)
         except nx.NetworkXNoPath:
-            raise NoRouteError(origin, destination, _why(airspace, origin, destination)) from None
+            raise NoRouteError(
+                origin, destination, explain_no_route(airspace, origin, destination)
+            ) from None
         return _tubes(graph, nodes, tube_weight)
     # A loop: the lightest first tube out of the origin plus the lightest way back.
     best: tuple[float, list[str]] | None = None
@@ -170,7 +172,7 @@ def _tubes(graph: nx.MultiDiGraph, nodes: list[str], tube_weight: TubeWeight) ->
     return tubes
 
 
-def _why(airspace: Airspace, origin: str, destination: str) -> str:
+def explain_no_route(airspace: Airspace, origin: str, destination: str) -> str:
     if airspace.graph.out_degree(origin) == 0:
         return f"no tube leaves {origin!r}"
     if airspace.graph.in_degree(destination) == 0:

@@ -369,6 +369,9 @@ class _Reader:
                 routes[k] = rotated
         if not group and self.eps_0 is not None:
             self._not_arrived(m["start"], starts[0], airspace.tube(routes[0][0]))
+        od = None
+        if isinstance(m["route"].node, yaml.MappingNode) and not self._is_loop(m["route"]):
+            od = (airspace.tube(first[0]).from_node, airspace.tube(first[-1]).to_node)
         assert v_max is not None and gain is not None and departure is not None
         assert names is not None and velocity is not None
         return [
@@ -380,6 +383,7 @@ class _Reader:
                 l=gain[k],
                 route=routes[k],
                 departure=departure[k],
+                od=od,
             )
             for k in range(count)
         ]

@@ -42,6 +42,10 @@ class UAVSpec:
         Time it enters, s. 0: in the air at the start of the run, as in the paper (initial
         conflicts included); later: it enters at the first control step at or after this
         time at which its start is clear of every flying UAV's safety area.
+    od : tuple of str or None
+        (origin, destination) node ids when the file gave the route in that form (planned by
+        ``utm.routing``, so it may be re-planned, e.g. capacity-aware); None for a route
+        given as tubes or as a loop.
     """
 
     name: str
@@ -51,6 +55,7 @@ class UAVSpec:
     l: float  # noqa: E741 (the paper's l_i)
     route: tuple[str, ...]
     departure: float = 0.0
+    od: tuple[str, str] | None = None
 
 
 @dataclass(frozen=True)
