@@ -111,11 +111,16 @@ def junction_walls(
     occ_cluster = np.bincount(g.arm_cluster[a[com]], minlength=c_n)
     unattributed = np.bincount(interior[interior >= 0], minlength=c_n)
     tree = core_tree if core_tree is not None else cKDTree(g.core_xy)
-    hits = tree.query_ball_point(xi, float(g.core_radius.max()))
-    lens = np.fromiter((len(h) for h in hits), dtype=np.intp, count=m)
-    if lens.sum():
-        who = np.repeat(np.arange(m), lens)
-        q = np.concatenate([np.asarray(h, dtype=np.intp) for h in hits if len(h)])
+    # Every (core, UAV) pair within the largest core radius, in C (no Python list per UAV);
+    # the exact test below decides, and the keys are deduplicated (order does not matter).
+    near = tree.sparse_distance_matrix(
+        cKDTree(xi, balanced_tree=False, compact_nodes=False),
+        float(g.core_radius.max()),
+        output_type="ndarray",
+    )
+    if near.size:
+        who = near["j"].astype(np.intp)
+        q = near["i"].astype(np.intp)
         inside = np.linalg.norm(xi[who] - g.core_xy[q], axis=1) <= g.core_radius[q]
         who, cq = who[inside], g.core_cluster[q[inside]]
         # Once per (UAV, cluster); a UAV on one of the cluster's arms is attributed instead.
