@@ -1,12 +1,15 @@
 """Agent processes at 20 Hz in real time: CPU, memory, loop jitter, missed deadlines, latency.
 
-Run: ``.venv/bin/python benchmarks/bench_agents.py [--fleets 6 20 50] [--seconds 15] [--secure]``
+Run: ``.venv/bin/python benchmarks/bench_agents.py [--fleets 6 20 50] [--seconds 15] [--secure]
+[--routers K]``
 
 ``--secure``: every session with the fleet's mutual TLS and access-control rules, as ``utm run``
 flies them (docs/protocol.md, "Security"); by default plain TCP, to compare.
 
-For each fleet size N, a router session opened here stands in for the manager and N agent
-processes (``python -m agents.agent``) fly one wide tube side by side, 2 m apart with
+For each fleet size N, a router session opened here stands in for the manager (with
+``--routers K``: K router processes, ``python -m utm.fleet.router``, run apart as
+``utm run --routers K`` runs them, and the session here and every agent are their clients) and
+N agent processes (``python -m agents.agent``) fly one wide tube side by side, 2 m apart with
 r_d = 3 m, so that each hears its neighbours as in a dense fleet. Their clock starts once all
 are up; after ``--seconds`` of flight each gets SIGTERM and prints its loop statistics. CPU time
 and resident memory are read from /proc. The baseline, measured in this process in the same
@@ -33,8 +36,9 @@ import numpy as np
 import zenoh
 
 from utm.control import ControlParams, fleet_commands
-from utm.fleet import credentials
+from utm.fleet import credentials, processes
 from utm.fleet import protocol as proto
+from utm.fleet.runner import router_endpoints, router_name
 from utm.fleet.zenoh_config import Security, session_config
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -81,16 +85,34 @@ def run_fleet(
     mode: str = "peer",
     lease: float = 1.0,
     secure: bool = False,
+    routers: int = 0,
 ) -> dict[str, float | int]:
-    """Fly n agents for ``seconds`` of wall time; the fleet's figures."""
+    """Fly n agents for ``seconds`` of wall time; the fleet's figures.
+
+    ``routers`` > 0: that many router processes apart, agents their clients (``mode`` unused).
+    """
     with tempfile.TemporaryDirectory(prefix="bench-credentials-") as tmp:
         security = None
         extra: list[str] = []
         if secure:
-            credentials.create_fleet(Path(tmp), "bench", [f"u{i}" for i in range(n)])
+            names = {router_name(i): [] for i in range(routers)}
+            credentials.create_fleet(Path(tmp), "bench", [f"u{i}" for i in range(n)], routers=names)
             security = Security.load(Path(tmp), credentials.MANAGER, "bench")
             extra = ["--credentials", tmp]
-        return _run_fleet(n, seconds, rate_hz, mode, lease, security, extra)
+        return _run_fleet(n, seconds, rate_hz, mode, lease, security, extra, routers)
+
+
+def _start_routers(endpoints: list[str], extra: list[str]) -> list[processes.Child]:
+    """Router processes on ``endpoints``, linked as a mesh, each waited for."""
+    children = []
+    for i, endpoint in enumerate(endpoints):
+        args = ["--name", router_name(i), "--listen", endpoint, "--fleet", "bench", *extra]
+        for other in endpoints[:i] + endpoints[i + 1 :]:
+            args += ["--connect", other]
+        children.append(processes.spawn(router_name(i), "utm.fleet.router", args, ready=True))
+    for child in children:
+        processes.wait_ready(child, 20.0)
+    return children
 
 
 def _run_fleet(
@@ -101,9 +123,17 @@ def _run_fleet(
     lease: float,
     security: Security | None,
     extra: list[str],
+    n_routers: int = 0,
 ) -> dict[str, float | int]:
     scheme = "tls" if security is not None else "tcp"
     endpoint = f"{scheme}/127.0.0.1:{free_port()}"
+    # The routers take the free port and the next ones (one taken fails the run loudly).
+    endpoints = router_endpoints(endpoint, n_routers)
+    routers = _start_routers(endpoints, extra) if n_routers else []
+    if n_routers:
+        conf = session_config("client", connect=endpoints, security=security)
+    else:
+        conf = session_config("router", listen=[endpoint], security=security)
     rows = max(1, int(np.ceil(np.sqrt(n))))
     tube = proto.TubeSpec("wide", "A", "B", (0.0, 0.0), (1000.0, 0.0), rows * SPACING + 5.0)
     route = proto.encode(proto.RouteReply((tube,))).decode()
@@ -112,7 +142,7 @@ def _run_fleet(
     startup = 5.0 + 1.5 * n
     epoch = time.time() + startup
     procs: list[subprocess.Popen[str]] = []
-    with zenoh.open(session_config("router", listen=[endpoint], security=security)) as router:
+    with zenoh.open(conf) as router:
         ready: set[str] = set()
         router.declare_subscriber(
             proto.event_wildcard("bench"),
@@ -122,11 +152,15 @@ def _run_fleet(
             for i in range(n):
                 x = 10.0 + SPACING * (i // rows)
                 y = SPACING * (i % rows - (rows - 1) / 2)
+                connect = ["--connect", endpoint, "--mode", mode]
+                if n_routers:  # each agent starts at another router, as utm run does
+                    order = endpoints[i % n_routers :] + endpoints[: i % n_routers]
+                    connect = [a for e in order for a in ("--connect", e)] + ["--mode", "client"]
                 cmd = [sys.executable, "-m", "agents.agent", f"u{i}", "--fleet", "bench",
-                       "--connect", endpoint, "--start", f"{x},{y}", "--route-json", route,
+                       *connect, "--start", f"{x},{y}", "--route-json", route,
                        "--v-max", str(V_MAX), "--r-s", str(R_S), "--r-a", str(R_A),
                        "--r-d", str(R_D), "--rate-hz", str(rate_hz), "--epoch", str(epoch),
-                       "--mode", mode, "--lease", str(lease), "--print-stats",
+                       "--lease", str(lease), "--print-stats",
                        *extra]  # fmt: skip
                 procs.append(subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.PIPE, text=True))
                 deadline = min(epoch, time.time() + 20.0)
@@ -137,11 +171,16 @@ def _run_fleet(
             late = n - len(ready)
             time.sleep(1.0)  # let every loop settle before measuring CPU
             cpu0 = [cpu_seconds(p.pid) for p in procs]
+            router_cpu0 = [cpu_seconds(r.pid) for r in routers]
             wall0 = time.time()
             time.sleep(seconds)
             cpu = [
                 (cpu_seconds(p.pid) - c) / (time.time() - wall0)
                 for p, c in zip(procs, cpu0, strict=True)
+            ]
+            router_cpu = [
+                (cpu_seconds(r.pid) - c) / (time.time() - wall0)
+                for r, c in zip(routers, router_cpu0, strict=True)
             ]
             rss = [rss_mb(p.pid) for p in procs]
             stopped = time.time()
@@ -167,6 +206,7 @@ def _run_fleet(
                 if p.poll() is None:
                     p.kill()
                     p.wait()
+            processes.stop(routers)
     if not stats:
         raise SystemExit(f"no agent of the fleet of {n} reported its statistics")
     hard = sum(bool(s.get("hard_exit")) for s in stats)
@@ -193,6 +233,7 @@ def _run_fleet(
         "neighbours_mean": float(np.mean([s["max_neighbours"] for s in stats])),
         "cpu_pct_per_agent": 100.0 * float(np.mean(cpu)),
         "cpu_pct_total": 100.0 * float(np.sum(cpu)),
+        "cpu_pct_routers": 100.0 * float(np.sum(router_cpu)),
         "rss_mb_per_agent": float(np.mean(rss)),
     }
 
@@ -206,6 +247,9 @@ def main() -> None:
     ap.add_argument("--lease", type=float, default=1.0, help="agents' Zenoh lease, s")
     ap.add_argument(
         "--secure", action="store_true", help="mutual TLS and the fleet's ACL (as utm run)"
+    )
+    ap.add_argument(
+        "--routers", type=int, default=0, help="router processes apart, agents their clients"
     )
     args = ap.parse_args()
     base = law_baseline()
@@ -224,7 +268,9 @@ def main() -> None:
     print(f"load average before: {os.getloadavg()[0]:.2f}")
     sustained = 0
     for n in args.fleets:
-        r = run_fleet(n, args.seconds, args.rate_hz, args.mode, args.lease, args.secure)
+        r = run_fleet(
+            n, args.seconds, args.rate_hz, args.mode, args.lease, args.secure, args.routers
+        )
         print(
             f"{n:>4} {r['missed_pct']:>8.2f} {r['worst_agent_missed_pct']:>7.2f} "
             f"{r['jitter_p50_ms']:>6.2f} {r['jitter_p99_ms']:>6.2f} {r['work_p50_ms']:>7.2f} "

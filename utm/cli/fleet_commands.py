@@ -1,4 +1,5 @@
-"""``utm serve``, ``utm run``, ``utm demo`` and ``utm report``: fleets of agent processes."""
+"""``utm serve``, ``utm router``, ``utm credentials``, ``utm run``, ``utm demo`` and
+``utm report``: fleets of agent processes."""
 
 from __future__ import annotations
 
@@ -17,11 +18,13 @@ from rich.progress import Progress as Bar
 from utm.cli.app import app, err, out, report_errors
 from utm.cli.options import output_directory
 from utm.errors import FleetError
-from utm.fleet import credentials
+from utm.fleet import credentials, processes
 from utm.fleet.logreport import write_log_report
 from utm.fleet.manager import ManagerConfig
 from utm.fleet.manager import serve as serve_manager
-from utm.fleet.runner import Progress, RunOptions, parse_faults, run_fleet
+from utm.fleet.router import DEFAULT_ROUTER, RouterConfig
+from utm.fleet.router import serve as serve_router
+from utm.fleet.runner import MAX_ROUTERS, Progress, RunOptions, parse_faults, run_fleet
 from utm.fleet.zenoh_config import DEFAULT_ENDPOINT, is_loopback, split_endpoint
 from utm.scenario import load_scenario
 from utm.shipped import shipped_file
@@ -86,6 +89,41 @@ InsecureOption = Annotated[
 ]
 
 
+def _check_endpoints(values: list[str] | None) -> list[str] | None:
+    for value in values or ():
+        try:
+            split_endpoint(value)
+        except FleetError as error:
+            raise typer.BadParameter(str(error)) from None
+    return values
+
+
+def _check_secure(endpoints: list[str], insecure: bool, what: str) -> None:
+    """A usage error unless every endpoint is ``tls/`` (or ``tcp/`` loopback with insecure)."""
+    for endpoint in endpoints:
+        kind, host, _port = split_endpoint(endpoint)
+        if insecure and (kind != "tcp" or not is_loopback(host)):
+            raise typer.BadParameter(
+                f"--insecure takes only tcp/ loopback endpoints, not {endpoint}",
+                param_hint=what,
+            )
+        if not insecure and kind != "tls":
+            raise typer.BadParameter(
+                f"{endpoint}: the fleet's sessions are mutual TLS, use tls/HOST:PORT",
+                param_hint=what,
+            )
+
+
+ConnectOption = Annotated[
+    list[str] | None,
+    typer.Option(
+        "--connect",
+        help="Endpoint of a router run apart (utm router), repeatable.",
+        callback=_check_endpoints,
+    ),
+]
+
+
 def _endpoint(listen: str | None, insecure: bool) -> str:
     """The endpoint to listen on; a usage error if it does not go with ``--insecure``."""
     endpoint = (
@@ -134,8 +172,12 @@ def serve(
         ),
     ] = None,
     insecure: InsecureOption = False,
+    connect: ConnectOption = None,
 ) -> None:
     """Run the traffic manager: Zenoh router, route service, monitor, status and log.
+
+    With --connect (repeatable), the manager is instead a Zenoh client of routers run apart
+    (``utm router``), and --listen is not used: docs/deployment.md.
 
     Every session is mutual TLS with the fleet's certificates and its access-control rules
     (docs/protocol.md, "Security"). An agent on another host joins with its own certificate:
@@ -147,23 +189,141 @@ def serve(
     uses observer.pem and observer.key the same way.
     """
     endpoint = _endpoint(listen, insecure)
+    routers = list(connect or [])
+    _check_secure(routers, insecure, "--connect")
     _kind, host, _port = split_endpoint(endpoint)
     cred = None
     if not insecure:
         cred = credentials_dir if credentials_dir is not None else log.parent / "credentials"
+        if routers and not (cred / credentials.MEMBERS_FILE).exists():
+            raise typer.BadParameter(
+                f"no fleet credentials in {cred}: create them with `utm credentials` (the "
+                "routers need certificates of the same CA)",
+                param_hint="--credentials",
+            )
         if not (cred / credentials.MEMBERS_FILE).exists():
             names = [u.name for u in load_scenario(scenario).uavs]
             credentials.create_fleet(cred, fleet, names, hosts=[host])
             out.print(f"created the fleet's credentials in {cred}/")
-    config = ManagerConfig(scenario, log, endpoint, fleet, epoch, speedup, credentials=cred)
+    config = ManagerConfig(
+        scenario, log, endpoint, fleet, epoch, speedup, credentials=cred, connect=tuple(routers)
+    )
     stop = threading.Event()
     # SIGTERM closes the log cleanly, as Ctrl-C does (else the next start logs an outage).
     signal.signal(signal.SIGTERM, lambda _signum, _frame: stop.set())
-    out.print(f"traffic manager on {endpoint}, fleet {fleet!r}, log {log} (Ctrl-C to stop)")
+    where = f"client of {', '.join(routers)}" if routers else f"on {endpoint}"
+    out.print(f"traffic manager {where}, fleet {fleet!r}, log {log} (Ctrl-C to stop)")
     try:
         serve_manager(config, stop)
     except KeyboardInterrupt:
         stop.set()
+
+
+@app.command()
+@report_errors
+def router(
+    listen: Annotated[
+        list[str],
+        typer.Option(
+            help="Endpoint to listen on (repeatable): tls/HOST:PORT, or tcp/127.0.0.1:PORT "
+            "with --insecure.",
+            callback=_check_endpoints,
+        ),
+    ],
+    connect: Annotated[
+        list[str] | None,
+        typer.Option(
+            help="Another router's endpoint to link to (repeatable; retried until it answers).",
+            callback=_check_endpoints,
+        ),
+    ] = None,
+    name: Annotated[
+        str, typer.Option(help="This router's name: the CN of its certificate.")
+    ] = DEFAULT_ROUTER,
+    fleet: Annotated[str, typer.Option(help="Fleet name, the key prefix utm/<fleet>/.")] = "utm",
+    credentials_dir: Annotated[
+        Path | None,
+        typer.Option(
+            "--credentials",
+            help="Directory with ca.pem, fleet.json and NAME.pem, NAME.key (utm credentials).",
+        ),
+    ] = None,
+    insecure: InsecureOption = False,
+) -> None:
+    """Run a Zenoh router of the fleet apart from the manager (docs/deployment.md).
+
+    Agents (``--mode client``) and the manager (``utm serve --connect``) are its clients;
+    routers given each other's endpoints with --connect form a mesh. It enforces the fleet's
+    access-control rules on everything it receives.
+    """
+    _check_secure([*listen, *(connect or [])], insecure, "--listen/--connect")
+    if not insecure and credentials_dir is None:
+        raise typer.BadParameter(
+            "a router of a secure fleet needs its certificate (or --insecure on loopback)",
+            param_hint="--credentials",
+        )
+    stop = processes.StopSignals()
+    config = RouterConfig(
+        name=name,
+        listen=tuple(listen),
+        connect=tuple(connect or ()),
+        fleet=fleet,
+        credentials=None if insecure else credentials_dir,
+    )
+
+    def stopped(timeout: float) -> bool:
+        return stop.wait(timeout)
+
+    out.print(f"router {name} on {', '.join(listen)}, fleet {fleet!r} (Ctrl-C to stop)")
+    serve_router(config, stopped)
+
+
+@app.command(name="credentials")
+@report_errors
+def make_credentials(
+    directory: Annotated[Path, typer.Argument(help="Directory to write them to (created).")],
+    scenario: Annotated[
+        Path | None, typer.Option(help="Take the UAV ids from this scenario's UAVs.")
+    ] = None,
+    uav: Annotated[list[str] | None, typer.Option(help="A UAV id (repeatable).")] = None,
+    router_spec: Annotated[
+        list[str] | None,
+        typer.Option(
+            "--router",
+            help="A router run apart: NAME=HOST[,HOST...], the hosts or addresses it listens "
+            "on (repeatable).",
+        ),
+    ] = None,
+    manager_host: Annotated[
+        list[str] | None,
+        typer.Option(help="A host or address the manager listens on (repeatable)."),
+    ] = None,
+    fleet: Annotated[str, typer.Option(help="Fleet name.")] = "utm",
+    keep_ca_key: Annotated[
+        bool, typer.Option(help="Keep ca.key, to issue more certificates later.")
+    ] = False,
+) -> None:
+    """Create a fleet's credentials: a CA, and certificates of the manager, the observer, each
+    router and each UAV (docs/deployment.md says which files go to which machine)."""
+    names = [u.name for u in load_scenario(scenario).uavs] if scenario is not None else []
+    names += uav or []
+    if not names:
+        raise typer.BadParameter("give the UAVs: --scenario FILE or --uav ID", param_hint="--uav")
+    routers: dict[str, list[str]] = {}
+    for spec in router_spec or []:
+        router_name, _, hosts = spec.partition("=")
+        if not router_name or not hosts:
+            raise typer.BadParameter(
+                f"expected NAME=HOST[,HOST...], got {spec!r}", param_hint="--router"
+            )
+        routers[router_name] = [h for h in hosts.split(",") if h]
+    made = credentials.create_fleet(
+        directory, fleet, names, manager_host or [], keep_ca_key=keep_ca_key, routers=routers
+    )
+    out.print(
+        f"fleet {fleet!r}: {len(made)} identities in {directory}/ ({len(names)} UAVs, "
+        f"{len(routers)} routers)"
+    )
 
 
 @app.command()
@@ -201,7 +361,9 @@ def run(
         list[str] | None,
         typer.Option(
             help="Inject a fault (repeatable): kill-agent:UAV@T (SIGKILL an agent at scenario "
-            "time T), kill-manager@T:DOWN (SIGKILL the manager, restart it DOWN s later)."
+            "time T), kill-manager@T:DOWN (SIGKILL the manager, restart it DOWN s later), "
+            "kill-router:I@T[:DOWN] (SIGKILL router I of --routers, restart it DOWN s later "
+            "or never)."
         ),
     ] = None,
     time_limit: Annotated[
@@ -219,6 +381,17 @@ def run(
             "as utm sim; --no-junction-rule flies the law alone (junctions may gridlock)."
         ),
     ] = True,
+    routers: Annotated[
+        int,
+        typer.Option(
+            min=0,
+            max=MAX_ROUTERS,
+            help="Run N Zenoh routers apart from the manager, linked as a mesh, on --listen's "
+            "port and the next ones; the manager and the agents are their clients (a manager "
+            "restart cuts no neighbour traffic; a dead router's clients use another). 0: the "
+            "manager is the router and the agents its peers.",
+        ),
+    ] = 0,
 ) -> None:
     """Fly a scenario as one process per UAV over Zenoh, with the manager; write the report.
 
@@ -238,6 +411,7 @@ def run(
         time_limit=time_limit,
         figures=figures,
         junction_rule=junction_rule,
+        routers=routers,
     )
     _run(options)
 

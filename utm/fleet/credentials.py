@@ -7,14 +7,17 @@ certificate's common name (CN) is the identity the access-control rules are writ
 
 - ``manager``: the traffic manager (router, route service, status);
 - one per UAV, CN = the UAV id: may speak only as that UAV;
-- ``observer``: read-only (subscribe, get), for dashboards, tests and ``utm run`` itself.
+- ``observer``: read-only (subscribe, get), for dashboards, tests and ``utm run`` itself;
+- one per Zenoh router run apart from the manager (``utm router``), named in ``fleet.json``:
+  trusted like the manager, since it forwards everyone's messages.
 
 Layout of a credentials directory (``DIR/credentials`` of a run)::
 
     ca.pem                     the CA's certificate (public: every session's trust root)
     ca.key                     the CA's private key (only where more certificates may be
                                issued: ``utm serve``; a ``utm run`` deletes it once done)
-    fleet.json                 the fleet name and its UAV ids (the ACL rules are built from it)
+    fleet.json                 the fleet name, its UAV ids and its routers' names (the ACL
+                               rules are built from it)
     <name>.pem, <name>.key     each identity's certificate and private key (keys mode 0600)
 
 Keys are ECDSA P-256, certificates valid for 30 days, with subject alternative names
@@ -28,7 +31,7 @@ import datetime
 import ipaddress
 import json
 import os
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -220,6 +223,7 @@ def create_fleet(
     hosts: Sequence[str] = (),
     *,
     keep_ca_key: bool = False,
+    routers: Mapping[str, Sequence[str]] | None = None,
 ) -> dict[str, Identity]:
     """Create a fleet's credentials: a new CA, the manager, the observer and every UAV.
 
@@ -236,6 +240,9 @@ def create_fleet(
     keep_ca_key : bool
         Keep ``ca.key`` (to issue more certificates later); by default it is deleted, so
         that nobody can mint an identity of this fleet afterwards.
+    routers : mapping of str to sequence of str, optional
+        Routers run apart from the manager (``utm router``): name -> the hosts or addresses
+        it listens on (its certificate must name them).
 
     Returns
     -------
@@ -247,15 +254,21 @@ def create_fleet(
     FleetError
         A UAV id is reserved or malformed, or the directory is not writable.
     """
+    routers = dict(routers or {})
+    for name in routers:
+        if name in RESERVED:
+            raise FleetError(f"a router may not be named {name!r}: that identity is reserved")
     for uav in uavs:
-        if uav in RESERVED:
+        if uav in RESERVED or uav in routers:
             raise FleetError(f"a UAV may not be named {uav!r}: that identity is reserved")
     try:
         create_ca(directory, fleet)
         made = {MANAGER: issue(directory, MANAGER, hosts), OBSERVER: issue(directory, OBSERVER)}
+        for name, router_hosts in routers.items():
+            made[name] = issue(directory, name, router_hosts)
         for uav in uavs:
             made[uav] = issue(directory, uav)
-        members = {"fleet": fleet, "uavs": list(uavs)}
+        members = {"fleet": fleet, "uavs": list(uavs), "routers": list(routers)}
         _write(directory / MEMBERS_FILE, (json.dumps(members) + "\n").encode(), private=False)
         if not keep_ca_key:
             (directory / f"{CA_NAME}.key").unlink()
@@ -285,6 +298,26 @@ def members(directory: Path) -> tuple[str, tuple[str, ...]]:
     return fleet, tuple(uavs)
 
 
+def routers(directory: Path) -> tuple[str, ...]:
+    """The names of the fleet's routers in a credentials directory (none in older ones).
+
+    Raises
+    ------
+    FleetError
+        ``fleet.json`` is missing or its ``routers`` entry is malformed.
+    """
+    path = directory / MEMBERS_FILE
+    try:
+        names = json.loads(path.read_text()).get("routers", [])
+        if not isinstance(names, list) or not all(isinstance(n, str) for n in names):
+            raise TypeError("routers: not a list of strings")
+    except FileNotFoundError:
+        raise FleetError(f"no fleet credentials in {directory}: {path} is missing") from None
+    except (ValueError, AttributeError, TypeError) as error:
+        raise FleetError(f"{path}: malformed ({error})") from None
+    return tuple(names)
+
+
 def common_name(certificate: Path) -> str:
     """The CN of a PEM certificate."""
     cert = x509.load_pem_x509_certificate(certificate.read_bytes())
@@ -304,4 +337,5 @@ __all__ = [
     "issue",
     "load_identity",
     "members",
+    "routers",
 ]

@@ -83,6 +83,10 @@ class ManagerConfig:
     credentials : Path or None
         The fleet's credentials directory (utm.fleet.credentials): the router speaks mutual
         TLS as ``manager`` and enforces the fleet's ACL. None: plain TCP on loopback only.
+    connect : tuple of str
+        Endpoints of routers run apart (``utm router``, docs/deployment.md): the manager is
+        then a Zenoh client of one of them (the next one if it dies) instead of the fleet's
+        router, and ``listen`` is not used. Empty: the manager is the router.
     """
 
     scenario: Path
@@ -93,6 +97,7 @@ class ManagerConfig:
     speedup: float = 1.0
     meta: dict[str, Any] | None = None
     credentials: Path | None = None
+    connect: tuple[str, ...] = ()
 
 
 def _reason(error: FleetError) -> str:
@@ -200,10 +205,16 @@ class Manager:
         security = None
         if self.config.credentials is not None:
             security = Security.load(self.config.credentials, MANAGER, self.config.fleet)
-        config = session_config("router", listen=[self.config.listen], security=security)
+        if self.config.connect:
+            config = session_config("client", connect=self.config.connect, security=security)
+        else:
+            config = session_config("router", listen=[self.config.listen], security=security)
         try:
             session = zenoh.open(config)
         except zenoh.ZError as error:
+            if self.config.connect:
+                where = ", ".join(self.config.connect)
+                raise FleetError(f"cannot connect to a router at {where}") from error
             text = str(error)
             reason = "port in use" if "in use" in text else text.split(" at /")[0]
             raise FleetError(f"cannot listen on {self.config.listen}: {reason}") from error
@@ -515,6 +526,12 @@ def main(argv: Sequence[str] | None = None) -> int:
         default=None,
         help="the fleet's credentials directory (mutual TLS as 'manager', ACL)",
     )
+    parser.add_argument(
+        "--connect",
+        action="append",
+        metavar="ENDPOINT",
+        help="a router run apart (repeatable): be its client instead of the fleet's router",
+    )
     parser.add_argument("--ready-file", type=Path, default=None, help="written once listening")
     parser.add_argument(
         "--standby-file", type=Path, default=None, help="wait for this file before starting"
@@ -544,6 +561,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         epoch=args.epoch,
         speedup=args.speedup,
         credentials=args.credentials,
+        connect=tuple(args.connect or ()),
     )
     try:
         serve(config, stop, ready_file=args.ready_file, standby_file=args.standby_file)

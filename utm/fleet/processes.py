@@ -3,19 +3,25 @@
 Every process is started with :mod:`subprocess` (a fresh interpreter, never a fork of a process
 that holds a Zenoh session: Zenoh's runtime threads do not survive a fork). Stopping is
 terminate (SIGTERM), wait a grace period, then kill (SIGKILL), so nothing outlives its run.
+
+A child started with ``ready=True`` tells its parent over a pipe that it is up
+(:func:`signal_ready` in the child, :func:`wait_ready` in the parent), and a child stops on
+SIGTERM, SIGINT or the death of its parent through :class:`StopSignals`.
 """
 
 from __future__ import annotations
 
 import contextlib
 import os
+import select
 import signal
 import subprocess
 import sys
 import time
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
+from types import FrameType
 
 from utm.errors import FleetError
 
@@ -37,12 +43,15 @@ class Child:
         File receiving its stdout and stderr, if any.
     generation : int
         For a process restarted several times (the manager): which start this is.
+    ready_fd : int or None
+        Read end of the pipe on which it says it is up (started with ``ready=True``).
     """
 
     name: str
     popen: subprocess.Popen[bytes]
     log: Path | None = None
     generation: int = 0
+    ready_fd: int | None = None
     _log_file: object = field(default=None, repr=False)
 
     @property
@@ -69,6 +78,8 @@ def spawn(
     *,
     log: Path | None = None,
     env: dict[str, str] | None = None,
+    ready: bool = False,
+    prefix: Sequence[str] = (),
 ) -> Child:
     """Start ``python -m module args...`` with this interpreter.
 
@@ -84,6 +95,11 @@ def spawn(
         Where its stdout and stderr go (appended); None: discarded.
     env : dict or None
         Extra environment variables.
+    ready : bool
+        Give it the write end of a pipe (``--ready-fd N`` is appended to ``args``) on which it
+        says it is up; wait for that with :func:`wait_ready`.
+    prefix : sequence of str
+        A command the interpreter is run under (e.g. ``ip netns exec NS``).
 
     Raises
     ------
@@ -94,21 +110,127 @@ def spawn(
     environment["PYTHONUNBUFFERED"] = "1"
     if env:
         environment.update(env)
+    read_end, write_end = os.pipe() if ready else (None, None)
+    command = [*prefix, sys.executable, "-m", module, *args]
+    if write_end is not None:
+        command += ["--ready-fd", str(write_end)]
     out = open(log, "ab") if log is not None else subprocess.DEVNULL  # noqa: SIM115
     try:
         popen = subprocess.Popen(
-            [sys.executable, "-m", module, *args],
+            command,
             stdin=subprocess.DEVNULL,
             stdout=out,
             stderr=subprocess.STDOUT,
             env=environment,
             close_fds=True,
+            pass_fds=() if write_end is None else (write_end,),
         )
     except OSError as error:
         if log is not None:
             out.close()  # type: ignore[union-attr]
+        if read_end is not None:
+            os.close(read_end)
         raise FleetError(f"cannot start {name}: {error}") from error
-    return Child(name=name, popen=popen, log=log, _log_file=out if log is not None else None)
+    finally:
+        if write_end is not None:
+            os.close(write_end)  # the child's now: its exit closes the pipe
+    return Child(
+        name=name,
+        popen=popen,
+        log=log,
+        ready_fd=read_end,
+        _log_file=out if log is not None else None,
+    )
+
+
+READY = b"ready\n"
+
+
+def signal_ready(fd: int | None) -> None:
+    """In a child started with ``ready=True``: tell the parent it is up (``--ready-fd``)."""
+    if fd is None:
+        return
+    with contextlib.suppress(OSError):  # a parent that stopped waiting closed its end
+        os.write(fd, READY)
+    with contextlib.suppress(OSError):
+        os.close(fd)
+
+
+def wait_ready(
+    child: Child, timeout: float, *, cancelled: Callable[[], bool] | None = None
+) -> None:
+    """Wait until ``child`` says it is up on its ready pipe.
+
+    Parameters
+    ----------
+    child : Child
+        Started with ``ready=True``.
+    timeout : float
+        Wall seconds.
+    cancelled : callable, optional
+        Polled every 50 ms; KeyboardInterrupt when it returns True (the runner was interrupted).
+
+    Raises
+    ------
+    FleetError
+        It exited (or closed the pipe) before, or did not say it within ``timeout``; the
+        message holds the last lines of its log.
+    """
+    fd = child.ready_fd
+    if fd is None:
+        raise FleetError(f"{child.name} was not started with a ready pipe")
+    deadline = time.monotonic() + timeout
+    try:
+        while True:
+            if cancelled is not None and cancelled():
+                raise KeyboardInterrupt
+            left = deadline - time.monotonic()
+            if left <= 0:
+                raise FleetError(f"{child.name} did not start within {timeout:g} s")
+            readable, _w, _x = select.select([fd], [], [], min(0.05, left))
+            if readable:
+                if os.read(fd, len(READY)) == READY:
+                    return
+                child.popen.wait(timeout=5.0)  # closed without a word: it is exiting
+                raise FleetError(f"{child.name} did not start:\n{child.tail(20)}")
+    finally:
+        os.close(fd)
+        child.ready_fd = None
+
+
+class StopSignals:
+    """Stop requests of a child process: SIGTERM, SIGINT, or its parent gone.
+
+    The handlers only set a flag (no lock: a handler that takes a lock the interrupted main
+    thread holds deadlocks it). :meth:`wait` polls that flag, and whether the parent that
+    started this process (``exit_with_parent``) still is its parent: a runner killed with
+    SIGKILL cannot stop its children, they notice that they were re-parented.
+    """
+
+    def __init__(self, exit_with_parent: int | None = None) -> None:
+        self.parent = exit_with_parent
+        self.signal: int | None = None
+        for signum in (signal.SIGTERM, signal.SIGINT):
+            signal.signal(signum, self._on_signal)
+
+    def _on_signal(self, signum: int, _frame: FrameType | None) -> None:
+        self.signal = signum
+
+    @property
+    def requested(self) -> bool:
+        """Whether a stop was asked for (a signal, or the parent is gone)."""
+        if self.signal is not None:
+            return True
+        return self.parent is not None and os.getppid() != self.parent
+
+    def wait(self, timeout: float | None = None, poll: float = 0.1) -> bool:
+        """Sleep until a stop is requested (True) or ``timeout`` s have passed (False)."""
+        deadline = None if timeout is None else time.monotonic() + timeout
+        while not self.requested:
+            if deadline is not None and time.monotonic() >= deadline:
+                return False
+            time.sleep(poll)
+        return True
 
 
 def stop(children: Iterable[Child], *, grace: float = DEFAULT_GRACE) -> dict[str, int]:
@@ -138,6 +260,9 @@ def stop(children: Iterable[Child], *, grace: float = DEFAULT_GRACE) -> dict[str
         if child._log_file is not None:
             child._log_file.close()  # type: ignore[attr-defined]
             child._log_file = None
+        if child.ready_fd is not None:
+            os.close(child.ready_fd)
+            child.ready_fd = None
     return codes
 
 

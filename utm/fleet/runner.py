@@ -3,14 +3,19 @@
 :class:`FleetRun` checks its input (scenario, port, output directory) before it starts
 anything, then:
 
-1. starts the traffic manager (``python -m utm.fleet.manager``) and waits until it listens;
+1. with ``routers = N > 0``, starts N Zenoh routers of its own (``python -m utm.fleet.router``,
+   linked as a mesh) and waits until they listen; then starts the traffic manager
+   (``python -m utm.fleet.manager``, a client of those routers, or else the fleet's router)
+   and waits until it is up;
 2. picks the run epoch (scenario t = 0) a moment ahead, so every agent has started before it,
    and starts one agent process per UAV (``python -m agents.agent``), each told the scenario,
-   its index, the epoch, the speed-up and the injected loss and delay;
+   its index, the epoch, the speed-up and the injected loss and delay (with routers, every
+   agent is a Zenoh client of them, each starting at a different one);
 3. watches: the manager's status messages (over its own Zenoh client session) for progress,
    the agent processes for exits, and the clock for faults to inject and for the time limit;
    a manager that dies is restarted on the same log (after the planned outage, if the death was
-   an injected fault), so the agents reconnect to it by themselves;
+   an injected fault), so the agents reconnect to it by themselves; a router that dies is
+   restarted too (unless a fault killed it for good): its clients meanwhile use another;
 4. when every agent has exited (completed, stopped or lost) or the time limit has passed, stops
    every process it started (SIGTERM, then SIGKILL after a grace period; the same on Ctrl-C or
    SIGTERM to the runner), writes ``run.json`` and turns the log into the report
@@ -23,6 +28,7 @@ its own Zenoh session only after the manager is up and closes it before it retur
 from __future__ import annotations
 
 import contextlib
+import errno
 import json
 import math
 import os
@@ -56,6 +62,12 @@ from utm.scenario import Scenario, load_scenario
 MANAGER_READY_TIMEOUT = 20.0
 """Wall seconds the manager gets to start listening."""
 
+ROUTER_READY_TIMEOUT = 20.0
+"""Wall seconds a router gets to start listening."""
+
+MAX_ROUTERS = 16
+"""Most routers ``utm run`` starts (each one more process on this machine)."""
+
 _REPORT_FILES = (
     *(LOG_FILE + suffix for suffix in ("", "-wal", "-shm")),
     RUN_FILE,
@@ -80,12 +92,15 @@ class Fault:
 
     ``kill-agent:UAV@T``: SIGKILL the agent of UAV (its name, or its 0-based index) at T.
     ``kill-manager@T:D``: SIGKILL the manager at T and start it again D scenario seconds later.
+    ``kill-router:I@T``: SIGKILL router I (0-based, of ``--routers``) at T, for good;
+    ``kill-router:I@T:D``: and start it again D scenario seconds later.
     """
 
     kind: str
     at: float
     uav: str | None = None
-    down: float = 0.0
+    down: float | None = 0.0
+    router: int | None = None
 
     @classmethod
     def parse(cls, text: str) -> Fault:
@@ -97,9 +112,13 @@ class Fault:
         if m:
             down = _number(m.group(2), text) if m.group(2) else 0.0
             return cls("kill-manager", _number(m.group(1), text), down=down)
+        m = re.fullmatch(r"kill-router:(\d+)@([0-9.eE+]+)(?::([0-9.eE+]+))?", text.strip())
+        if m:
+            back = _number(m.group(3), text) if m.group(3) else None
+            return cls("kill-router", _number(m.group(2), text), down=back, router=int(m.group(1)))
         raise FleetError(
-            f"malformed fault {text!r}: use kill-agent:UAV@T or kill-manager@T:DOWN "
-            "(T and DOWN in scenario seconds)"
+            f"malformed fault {text!r}: use kill-agent:UAV@T, kill-manager@T:DOWN or "
+            "kill-router:I@T[:DOWN] (T and DOWN in scenario seconds)"
         )
 
 
@@ -147,6 +166,10 @@ class RunOptions:
     junction_rule : bool
         Every agent applies the junction rule (docs/junctions.md), as ``utm sim`` does by
         default; False: the law alone (``--no-junction-rule``).
+    routers : int
+        0: the manager is the fleet's router and agents are its peers (the default). N > 0:
+        N routers of their own (``utm router``), linked as a mesh, listening on ``listen``'s
+        port and the N - 1 next ones; the manager and every agent are their clients.
     """
 
     scenario: Path
@@ -162,6 +185,7 @@ class RunOptions:
     grace: float = processes.DEFAULT_GRACE
     secure: bool = True
     junction_rule: bool = True
+    routers: int = 0
 
 
 @dataclass
@@ -185,6 +209,26 @@ class RunResult:
     wall_s: float
 
 
+def router_endpoints(listen: str, n: int) -> list[str]:
+    """The endpoints of ``n`` routers: ``listen`` and the next ``n - 1`` ports on its host.
+
+    Raises
+    ------
+    FleetError
+        A port beyond 65535.
+    """
+    kind, host, port = split_endpoint(listen)
+    if port + n - 1 > 65535:
+        raise FleetError(f"{n} routers from {listen} need ports beyond 65535")
+    shown = f"[{host}]" if ":" in host else host
+    return [f"{kind}/{shown}:{port + i}" for i in range(n)]
+
+
+def router_name(index: int) -> str:
+    """The name (certificate CN) of router ``index`` of a run."""
+    return f"router-{index}"
+
+
 def check_endpoint_free(endpoint: str) -> None:
     """Raise FleetError if a TCP endpoint's port is already taken on its host.
 
@@ -200,7 +244,7 @@ def check_endpoint_free(endpoint: str) -> None:
         try:
             s.bind((host, port))
         except OSError as error:
-            reason = "port in use" if error.errno == 98 else (error.strerror or str(error))
+            reason = "port in use" if error.errno == errno.EADDRINUSE else str(error.strerror)
             raise FleetError(f"cannot listen on {endpoint}: {reason}") from None
 
 
@@ -253,7 +297,15 @@ class FleetRun:
             options.time_limit if options.time_limit is not None else self.scenario.time_limit
         )
         names = [u.name for u in self.scenario.uavs]
+        if not 0 <= options.routers <= MAX_ROUTERS:
+            raise FleetError(f"--routers must be in 0..{MAX_ROUTERS}, got {options.routers}")
+        self.router_endpoints = router_endpoints(options.listen, options.routers)
         for fault in options.faults:
+            if fault.router is not None and fault.router >= options.routers:
+                raise FleetError(
+                    f"fault kill-router:{fault.router}: this run has {options.routers} "
+                    "router(s) of its own (--routers)"
+                )
             uav = fault.uav
             if (
                 uav is not None
@@ -269,6 +321,7 @@ class FleetRun:
         self.credentials = self.out / CREDENTIALS_DIR if options.secure else None
         self.manager: Child | None = None
         self.standby: Child | None = None
+        self.routers: dict[int, Child] = {}
         self._generation = 0
         self.process_start_s = float("nan")
         self.agents: dict[str, Child] = {}
@@ -288,11 +341,13 @@ class FleetRun:
         FleetError
             Port in use, manager or agents failed to start, output not writable.
         """
-        check_endpoint_free(self.options.listen)
+        for endpoint in self.router_endpoints or [self.options.listen]:
+            check_endpoint_free(endpoint)
         self._prepare_out()
         began = time.time()
         with self._signals():
             try:
+                self._start_routers()
                 self._start_manager()
                 with self._watch() as _session:
                     self._start_agents()
@@ -326,7 +381,10 @@ class FleetRun:
         if self.credentials is not None:
             # New keys for every run; the CA key is dropped, so nobody can mint more.
             names = [u.name for u in self.scenario.uavs]
-            credentials.create_fleet(self.credentials, self.options.fleet, names)
+            routers: dict[str, list[str]] = {
+                router_name(i): [] for i in range(self.options.routers)
+            }
+            credentials.create_fleet(self.credentials, self.options.fleet, names, routers=routers)
 
     def _manager_args(self, generation: int, standby: bool) -> list[str]:
         o = self.options
@@ -341,6 +399,8 @@ class FleetRun:
         ]  # fmt: skip
         if self.credentials is not None:
             args += ["--credentials", str(self.credentials)]
+        for endpoint in self.router_endpoints:
+            args += ["--connect", endpoint]
         if math.isfinite(self.epoch):  # else the go file will say it
             args += ["--epoch", repr(self.epoch)]
         if standby:
@@ -383,6 +443,34 @@ class FleetRun:
             time.sleep(0.01)
         ready.unlink(missing_ok=True)
 
+    def _spawn_router(self, index: int) -> Child:
+        o = self.options
+        args = [
+            "--name", router_name(index),
+            "--listen", self.router_endpoints[index],
+            "--fleet", o.fleet,
+            "--exit-with-parent", str(os.getpid()),
+        ]  # fmt: skip
+        for j, other in enumerate(self.router_endpoints):
+            if j != index:
+                args += ["--connect", other]
+        if self.credentials is not None:
+            args += ["--credentials", str(self.credentials)]
+        child = processes.spawn(
+            router_name(index),
+            "utm.fleet.router",
+            args,
+            log=self.logs / f"{router_name(index)}.log",
+            ready=True,
+        )
+        self.routers[index] = child
+        return child
+
+    def _start_routers(self) -> None:
+        started = [self._spawn_router(i) for i in range(self.options.routers)]
+        for child in started:  # they start side by side
+            processes.wait_ready(child, ROUTER_READY_TIMEOUT, cancelled=self._interrupted.is_set)
+
     def _start_manager(self) -> None:
         # The first manager starts as a standby, which times how long this machine takes to
         # start a process now; the epoch (given to the manager through its go file, and to
@@ -412,7 +500,6 @@ class FleetRun:
         o = self.options
         common = [
             "--fleet", o.fleet,
-            "--connect", o.listen,
             "--scenario", str(o.scenario),
             "--epoch", repr(self.epoch),
             "--speedup", repr(o.speedup),
@@ -427,6 +514,14 @@ class FleetRun:
             common.append("--no-junction-rule")
         for i, uav in enumerate(self.scenario.uavs):
             args = [uav.name, "--index", str(i), "--seed", str(i), *common]
+            if self.router_endpoints:
+                # Each agent starts at another router and fails over to the next ones.
+                n = len(self.router_endpoints)
+                args += ["--mode", "client"]
+                for j in range(n):
+                    args += ["--connect", self.router_endpoints[(i + j) % n]]
+            else:
+                args += ["--connect", o.listen]
             self.agents[uav.name] = processes.spawn(
                 f"agent {uav.name}", "agents.agent", args, log=self.logs / f"{uav.name}.log"
             )
@@ -437,13 +532,26 @@ class FleetRun:
         o = self.options
         pending = sorted(o.faults, key=lambda f: f.at)
         restart_at: float | None = None
+        router_back: dict[int, float | None] = {}  # router -> wall time to restart it
         deadline = self.epoch + self.t_limit / o.speedup + 2.0 * o.grace
         while not self._interrupted.is_set():
             now = time.time()
             t = self.scenario_time()
             while pending and t >= pending[0].at:
                 fault = pending.pop(0)
+                if fault.kind == "kill-router":
+                    assert fault.router is not None
+                    router_back[fault.router] = self._kill_router(fault, now)
+                    continue
                 restart_at = self._inject(fault, now) or restart_at
+            for index, router in self.routers.items():
+                if not router.alive() and index not in router_back:
+                    self._note(f"{router.name} exited ({router.popen.returncode}); restarting it")
+                    router_back[index] = now
+            for index, when in list(router_back.items()):
+                if when is not None and now >= when:
+                    self._restart_router(index)
+                    del router_back[index]
             manager = self.manager
             if manager is not None and not manager.alive() and restart_at is None:
                 code = manager.popen.returncode
@@ -481,7 +589,26 @@ class FleetRun:
         if self.manager is not None:
             processes.kill(self.manager)
         self._note(f"fault: killed the manager at t = {record['t_s']:.2f} s")
-        return now + fault.down / self.options.speedup
+        return now + (fault.down or 0.0) / self.options.speedup
+
+    def _kill_router(self, fault: Fault, now: float) -> float | None:
+        """Kill a router (fault); the wall time to restart it at, None for never."""
+        assert fault.router is not None
+        t = self.scenario_time()
+        self.applied.append({**asdict(fault), "wall": now, "t_s": t})
+        processes.kill(self.routers[fault.router])
+        self._note(f"fault: killed {router_name(fault.router)} at t = {t:.2f} s")
+        return None if fault.down is None else now + fault.down / self.options.speedup
+
+    def _restart_router(self, index: int) -> None:
+        old = self.routers[index]
+        processes.stop([old], grace=0.0)
+        child = self._spawn_router(index)
+        processes.wait_ready(child, ROUTER_READY_TIMEOUT, cancelled=self._interrupted.is_set)
+        t = self.scenario_time()
+        self.applied.append({"kind": "router-restarted", "router": index, "wall": time.time(),
+                             "t_s": t})  # fmt: skip
+        self._note(f"{child.name} restarted at t = {t:.2f} s")
 
     def _restart_manager(self) -> None:
         old = self.manager
@@ -508,6 +635,7 @@ class FleetRun:
             "scenario": str(o.scenario.resolve()),
             "speedup": o.speedup,
             "listen": o.listen,
+            "routers": self.router_endpoints,
             "fleet": o.fleet,
             "secure": o.secure,
             "drop_rate": o.drop_rate,
@@ -528,6 +656,7 @@ class FleetRun:
                 name: e for name, e in self.exited.items() if e["code"] == 0
             },
             "manager_exit_codes": {k: v for k, v in codes.items() if k.startswith("manager")},
+            "router_exit_codes": {k: v for k, v in codes.items() if k.startswith("router")},
             "interrupted": self._interrupted.is_set(),
         }
         try:
@@ -537,9 +666,10 @@ class FleetRun:
 
     # ------------------------------------------------------------------ helpers
     def _children(self) -> list[Child]:
-        # Agents first, so the manager still logs their last events; the manager last.
+        # Agents first, so the manager still logs their last events; the manager, then the
+        # routers that carry its traffic, last.
         managers = [m for m in (self.manager, self.standby) if m is not None]
-        return [*self.agents.values(), *managers]
+        return [*self.agents.values(), *managers, *self.routers.values()]
 
     def _note(self, text: str) -> None:
         if self.progress is not None:
@@ -555,11 +685,12 @@ class FleetRun:
         security = None
         if self.credentials is not None:
             security = Security.load(self.credentials, credentials.OBSERVER, self.options.fleet)
-        conf = session_config("client", connect=[self.options.listen], security=security)
+        where = self.router_endpoints or [self.options.listen]
+        conf = session_config("client", connect=where, security=security)
         try:
             session = zenoh.open(conf)
         except zenoh.ZError as error:
-            raise FleetError(f"cannot connect to the manager at {self.options.listen}") from error
+            raise FleetError(f"cannot connect to the fleet at {', '.join(where)}") from error
         try:
             session.declare_subscriber(protocol.status_key(self.options.fleet), self._on_status)
             yield session

@@ -62,11 +62,14 @@ class Security:
         Fleet name (the ACL rules cover ``utm/<fleet>/**``).
     uavs : tuple of str
         Every UAV id of the fleet: each gets its own rules.
+    routers : tuple of str
+        The names of the fleet's routers run apart from the manager (``utm router``).
     """
 
     identity: credentials.Identity
     fleet: str
     uavs: tuple[str, ...]
+    routers: tuple[str, ...] = ()
 
     @classmethod
     def load(cls, directory: Path, name: str, fleet: str | None = None) -> Security:
@@ -82,7 +85,12 @@ class Security:
             raise FleetError(
                 f"the credentials in {directory} are fleet {members_fleet!r}'s, not {fleet!r}'s"
             )
-        return cls(credentials.load_identity(directory, name), members_fleet, uavs)
+        return cls(
+            credentials.load_identity(directory, name),
+            members_fleet,
+            uavs,
+            credentials.routers(directory),
+        )
 
 
 def split_endpoint(endpoint: str) -> tuple[str, str, int]:
@@ -114,7 +122,7 @@ def is_loopback(host: str) -> bool:
         return False
 
 
-def acl_config(fleet: str, uavs: Sequence[str]) -> dict[str, Any]:
+def acl_config(fleet: str, uavs: Sequence[str], routers: Sequence[str] = ()) -> dict[str, Any]:
     """The fleet's access-control rules (Zenoh ``access_control``), by certificate name.
 
     Everything is denied unless a rule allows it. On what a session *receives* (ingress):
@@ -123,6 +131,8 @@ def acl_config(fleet: str, uavs: Sequence[str]) -> dict[str, Any]:
       (``event/<uav>``), hold its own liveliness token, subscribe to states and ask for routes;
     - the manager may send anything of the fleet: it answers routes, puts the status, and its
       router forwards what it received, which it has checked on its own ingress;
+    - so may the routers run apart from the manager (``routers``): they forward what their
+      clients sent, which they checked on their own ingress;
     - the observer may only subscribe and query.
 
     What a session sends (egress) within the fleet's keys is allowed to every member.
@@ -137,10 +147,14 @@ def acl_config(fleet: str, uavs: Sequence[str]) -> dict[str, Any]:
         {"id": "observer", "permission": "allow", "flows": ["ingress"],
          "messages": list(_READ_MESSAGES), "key_exprs": everything},
     ]  # fmt: skip
-    members = [credentials.MANAGER, credentials.OBSERVER, *uavs]
+    for router in routers:
+        protocol.check_name(router, "router name")
+        if router in credentials.RESERVED or router in uavs:
+            raise FleetError(f"a router may not be named {router!r}: that identity is taken")
+    members = [credentials.MANAGER, credentials.OBSERVER, *routers, *uavs]
     subjects: list[dict[str, Any]] = [
         {"id": "members", "cert_common_names": members},
-        {"id": "manager", "cert_common_names": [credentials.MANAGER]},
+        {"id": "manager", "cert_common_names": [credentials.MANAGER, *routers]},
         {"id": "observer", "cert_common_names": [credentials.OBSERVER]},
     ]
     policies: list[dict[str, Any]] = [
@@ -285,7 +299,7 @@ def session_config(
         }
         # Every session enforces the rules on what it receives: peers link to each other
         # directly, so checking at the router alone would not do.
-        document["access_control"] = acl_config(security.fleet, security.uavs)
+        document["access_control"] = acl_config(security.fleet, security.uavs, security.routers)
     try:
         return zenoh.Config.from_json5(json.dumps(document))
     except zenoh.ZError as error:
