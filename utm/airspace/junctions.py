@@ -23,8 +23,10 @@ import numpy as np
 import yaml
 from numpy.typing import NDArray
 
+from utm import yamlcompose
 from utm.airspace.model import Airspace, Tube
 from utm.errors import Problem
+from utm.yamlsource import MAX_DEPTH
 
 MAX_CLUSTER_NODES = 12
 """A cluster grows by merging upstream nodes up to this many nodes; beyond, a warning."""
@@ -60,13 +62,18 @@ class JunctionGeometry:
         Safety and avoidance radii, the band separation beyond a core (m), and the length
         of the claim region before each commit line (m).
     arm_tubes : tuple of str
-        Tube id of each arm.
+        Tube id of each **arm tube** (K): the tubes of every arm, an arm being the tube
+        into a cluster node and the waypoint tubes before it (see :func:`compile_junctions`),
+        its last tube first.
     arm_cluster, arm_rank : (K,) int
-        Cluster of each arm and its rank among its cluster's arms (turn order).
+        Cluster of each arm tube and its arm's rank among its cluster's arms (turn order).
     arm_end, arm_u : (K, 2) float
-        End point (the node) and unit direction of each arm.
+        End point and unit direction of each arm tube (its own, not the arm's).
     arm_wall : (K,) float
-        Distance of the stop line before the arm's end, m.
+        Distance of the arm's stop line before the arm tube's end, m, measured along the
+        chain (negative: the stop line lies on a later tube of the arm). So for a UAV on
+        arm tube k with ``s = (arm_end[k] - xi) . arm_u[k]``, ``s - arm_wall[k]`` is its
+        distance to the stop line whichever tube of the arm it is on.
     arm_half_width : (K,) float
     cluster_nodes : tuple of tuple of str
         Node ids of each cluster.
@@ -80,10 +87,17 @@ class JunctionGeometry:
     core_xy : (Q, 2) float, core_radius : (Q,) float, core_cluster : (Q,) int
         The core disks of every cluster member node.
     arm_of_tube : dict
-        Tube id to arm index.
+        Tube id to arm tube index.
     interior_of_tube : dict
         Tube id (both ends in one cluster) to cluster index.
     warnings : tuple of JunctionWarning
+    arm_path : (K,) int
+        The arm each arm tube belongs to (0 .. n_paths - 1): the rule counts an arm's
+        committed UAVs over all its tubes. ``arange(K)`` where every arm is one tube.
+    arm_start : (K, 2) float
+        Start point of each arm tube.
+    arm_last : (K,) bool
+        The arm tube holding the far end of its arm's claim region (its first tube).
     """
 
     r_s: float
@@ -107,6 +121,14 @@ class JunctionGeometry:
     arm_of_tube: dict[str, int] = field(default_factory=dict)
     interior_of_tube: dict[str, int] = field(default_factory=dict)
     warnings: tuple[JunctionWarning, ...] = ()
+    arm_path: NDArray[np.int_] = field(default_factory=lambda: np.zeros(0, dtype=np.int_))
+    arm_start: NDArray[np.float64] = field(default_factory=lambda: np.zeros((0, 2)))
+    arm_last: NDArray[np.bool_] = field(default_factory=lambda: np.zeros(0, dtype=bool))
+
+    @property
+    def n_paths(self) -> int:
+        """Number of arms (paths into a cluster), each of one or more arm tubes."""
+        return int(self.arm_path.max()) + 1 if len(self.arm_path) else 0
 
     @property
     def n_clusters(self) -> int:
@@ -120,16 +142,20 @@ class JunctionGeometry:
         its arms' commit and claim regions): ``(centre (2,), radius m)``.
         """
         q = self.core_cluster == cluster
-        arms = self.arm_cluster == cluster
+        arms = (self.arm_cluster == cluster) & self.arm_last
         far = self.arm_end[arms] - self.arm_u[arms] * (
             self.arm_wall[arms, None] + 2 * self.r_s + self.claim
         )
-        pts = np.concatenate([self.core_xy[q], far])
+        # The bends of arms of several tubes (their other tubes' starts).
+        bends = (self.arm_cluster == cluster) & ~self.arm_last
+        corners = self.arm_start[bends]
+        pts = np.concatenate([self.core_xy[q], far, corners])
         centre = pts.mean(axis=0)
         reach = np.concatenate(
             [
                 np.linalg.norm(self.core_xy[q] - centre, axis=1) + self.core_radius[q],
                 np.linalg.norm(far - centre, axis=1) + self.arm_half_width[arms] + self.gap,
+                np.linalg.norm(corners - centre, axis=1) + self.arm_half_width[bends] + self.gap,
             ]
         )
         return centre, float(reach.max())
@@ -175,49 +201,96 @@ def separation_distance(
     return np.where(ok_far, hi, _FAR)
 
 
-def _rays(airspace: Airspace, node: str) -> list[tuple[Tube, NDArray[np.float64], bool]]:
-    """Tubes at ``node``: (tube, unit ray pointing away from the node, True if incoming)."""
-    out: list[tuple[Tube, NDArray[np.float64], bool]] = []
-    g = airspace.graph
-    for _, _, key in g.in_edges(node, keys=True):
-        t = airspace.tube(key)
-        out.append((t, -t.direction, True))
-    for _, _, key in g.out_edges(node, keys=True):
-        t = airspace.tube(key)
-        out.append((t, t.direction, False))
-    return out
+def _grouped(tubes: list[Tube], by: list[str]) -> list[Tube]:
+    """``tubes`` stably grouped by ``by``, groups in order of first appearance."""
+    first: dict[str, int] = {}
+    for k, key in enumerate(by):
+        first.setdefault(key, k)
+    order = sorted(range(len(tubes)), key=lambda k: first[by[k]])
+    return [tubes[k] for k in order]
+
+
+class _Network:
+    """The airspace graph as plain lists and floats, read once (a city has 10^5 nodes).
+
+    ``ins[n]`` / ``outs[n]``: the tubes into / out of node n, in networkx's edge order;
+    ``direction[t]``: tube t's unit direction, the same floats as ``Tube.direction``.
+    """
+
+    def __init__(self, airspace: Airspace) -> None:
+        tubes = airspace.tubes
+        self.airspace = airspace
+        self.ins: dict[str, list[Tube]] = {n: [] for n in airspace.nodes}
+        self.outs: dict[str, list[Tube]] = {n: [] for n in airspace.nodes}
+        for t in tubes.values():
+            self.ins[t.to_node].append(t)
+            self.outs[t.from_node].append(t)
+        # networkx lists a node's edges grouped by neighbour (in order of its first edge),
+        # then by insertion: the same order, unless one neighbour has edges apart.
+        for at in self.ins.values():
+            if len(at) > 2:
+                at[:] = _grouped(at, [t.from_node for t in at])
+        for at in self.outs.values():
+            if len(at) > 2:
+                at[:] = _grouped(at, [t.to_node for t in at])
+        start = np.array([t.start for t in tubes.values()], dtype=float).reshape(-1, 2)
+        end = np.array([t.end for t in tubes.values()], dtype=float).reshape(-1, 2)
+        delta = end - start
+        unit = delta / np.hypot(delta[:, 0], delta[:, 1])[:, None]
+        self.direction: dict[str, tuple[float, float]] = dict(
+            zip(tubes, map(tuple, unit.tolist()), strict=True)
+        )
+
+    def dot(self, a: Tube, b: Tube) -> float:
+        """Cosine of the angle between the directions of tubes a and b."""
+        (ax, ay), (bx, by) = self.direction[a.id], self.direction[b.id]
+        return ax * bx + ay * by
+
+    def rays(self, node: str) -> list[tuple[Tube, tuple[float, float]]]:
+        """Tubes at ``node``, incoming first: (tube, unit ray pointing away from the node)."""
+        out: list[tuple[Tube, tuple[float, float]]] = []
+        for t in self.ins[node]:
+            x, y = self.direction[t.id]
+            out.append((t, (-x, -y)))
+        for t in self.outs[node]:
+            out.append((t, self.direction[t.id]))
+        return out
 
 
 def core_radii(
-    airspace: Airspace, nodes: list[str], gap: float
+    net: _Network, nodes: list[str], gap: float, skip: set[str] | frozenset[str] = frozenset()
 ) -> tuple[dict[str, float], list[JunctionWarning]]:
-    """Core radius of each node (m): the largest pairwise separation distance at it."""
-    pairs_d1: list[NDArray[np.float64]] = []
-    pairs_d2: list[NDArray[np.float64]] = []
+    """Core radius of each node (m): the largest pairwise separation distance at it.
+
+    Nodes in ``skip`` (pass-through nodes) get no core, only the angle warning.
+    """
+    pairs_d1: list[tuple[float, float]] = []
+    pairs_d2: list[tuple[float, float]] = []
     r1: list[float] = []
     r2: list[float] = []
     owner: list[int] = []
     warnings: list[JunctionWarning] = []
     for k, node in enumerate(nodes):
-        rays = _rays(airspace, node)
-        for i in range(len(rays)):
-            for j in range(len(rays)):
+        rays = net.rays(node)
+        solve = node not in skip
+        for i, (ti, di) in enumerate(rays):
+            for j, (tj, dj) in enumerate(rays):
                 if i == j:
                     continue
-                ti, di, _ = rays[i]
-                tj, dj, _ = rays[j]
                 if ti.from_node == tj.to_node and ti.to_node == tj.from_node:
                     # The two directions of one two-way street share a band all along:
                     # their opposing streams meet everywhere, not at the node (see
                     # docs/junctions.md); the core does not try to part them.
                     continue
-                pairs_d1.append(di)
-                pairs_d2.append(dj)
-                r1.append(ti.half_width)
-                r2.append(tj.half_width)
-                owner.append(k)
+                if solve:
+                    pairs_d1.append(di)
+                    pairs_d2.append(dj)
+                    r1.append(ti.half_width)
+                    r2.append(tj.half_width)
+                    owner.append(k)
                 if i < j:
-                    angle = math.degrees(math.acos(max(-1.0, min(1.0, float(di @ dj)))))
+                    cosine = di[0] * dj[0] + di[1] * dj[1]
+                    angle = math.degrees(math.acos(max(-1.0, min(1.0, cosine))))
                     if angle < MIN_ANGLE_DEG:
                         warnings.append(
                             JunctionWarning(
@@ -229,14 +302,72 @@ def core_radii(
                                 "open the angle or join them into one tube",
                             )
                         )
-    radius = dict.fromkeys(nodes, 0.0)
+    radius = {n: 0.0 for n in nodes if n not in skip}
     if owner:
-        s = separation_distance(
-            np.array(pairs_d1), np.array(r1), np.array(pairs_d2), np.array(r2), gap
-        )
-        for k, v in zip(owner, s, strict=True):
-            radius[nodes[k]] = max(radius[nodes[k]], float(v))
+        # Many junctions repeat one geometry (a grid): each distinct pair is solved once.
+        rows = np.column_stack([np.array(pairs_d1), np.array(r1), np.array(pairs_d2), np.array(r2)])
+        unique, inverse = np.unique(rows, axis=0, return_inverse=True)
+        s = separation_distance(unique[:, 0:2], unique[:, 2], unique[:, 3:5], unique[:, 5], gap)[
+            inverse.reshape(-1)
+        ]
+        for k, v in zip(owner, s.tolist(), strict=True):
+            radius[nodes[k]] = max(radius[nodes[k]], v)
     return radius, warnings
+
+
+@dataclass(frozen=True)
+class _Chain:
+    """The tubes before a node back to the nearest node that is not a pass-through.
+
+    ``tubes[0]`` ends at the node, ``tubes[k + 1]`` ends where ``tubes[k]`` starts;
+    ``offsets[k]`` is the along-chain distance from the end of ``tubes[k]`` to the node as
+    the rule measures it (shortened at bends, see :func:`_chain`), ``length`` that measure
+    at the far start, and ``far`` the first node upstream that is not a pass-through (or
+    the node where the walk closed a ring of pass-through nodes).
+    """
+
+    tubes: tuple[Tube, ...]
+    offsets: tuple[float, ...]
+    length: float
+    far: str
+
+
+def _chain(net: _Network, tube: Tube, pass_through: set[str], r_a: float) -> _Chain:
+    """The chain of ``tube`` and the waypoint tubes before it (one in, one out nodes).
+
+    A UAV switches to the next tube of a chain where it crosses the finishing line, not at
+    the bend itself: up to r_t to the side and, for its filtered position, ahead or behind
+    (taken as at most r_a). Measured along the next tube, its distance to the node can then
+    be shorter than along the one it left, by up to |u_k - u_(k+1)| (r_t + r_a). Each bend
+    (at most 90 degrees at a pass-through node) shortens the offsets upstream of it by that
+    much, so the distance the rule measures never drops at a switch (a held UAV cannot
+    become committed by changing tubes); straight chains are exact.
+    """
+    tubes, offsets = [tube], [0.0]
+    length = tube.length
+    seen = {tube.to_node}
+    t = tube
+    while t.from_node in pass_through and t.from_node not in seen:
+        seen.add(t.from_node)
+        (up,) = net.ins[t.from_node]
+        (ux, uy), (tx, ty) = net.direction[up.id], net.direction[t.id]
+        offset = length - math.hypot(ux - tx, uy - ty) * (up.half_width + r_a)
+        tubes.append(up)
+        offsets.append(offset)
+        length = offset + up.length
+        t = up
+    return _Chain(tuple(tubes), tuple(offsets), length, t.from_node)
+
+
+def _pass_through(net: _Network) -> set[str]:
+    """Nodes with one tube in and one out that turn by at most 90 degrees: waypoints and
+    corners. A sharper turn is a turn-back (the dead end of a two-way street, a hairpin),
+    where UAVs leaving fly back alongside those arriving: that node stays a node."""
+    return {
+        n
+        for n, ins in net.ins.items()
+        if len(ins) == 1 and len(outs := net.outs[n]) == 1 and net.dot(ins[0], outs[0]) >= 0.0
+    }
 
 
 def compile_junctions(
@@ -249,6 +380,11 @@ def compile_junctions(
     turn_factor: float = 0.5,
 ) -> JunctionGeometry:
     """Clusters, arms, cores and stop lines of every junction of ``airspace``.
+
+    A node with one tube in and one out (a waypoint, a corner) is a **pass-through**: no
+    junction, never a cluster member. An arm is the chain of tubes before a cluster node
+    back through pass-through nodes; its stop line, commit line and claim region are
+    measured along the chain, so they may lie on an earlier tube of it.
 
     Parameters
     ----------
@@ -268,21 +404,36 @@ def compile_junctions(
     """
     gap = r_a + r_s
     claim = r_a + r_s + 2.0 * v_ref * period + r_s
-    g = airspace.graph
-    seeds = [n for n in airspace.nodes if g.in_degree(n) >= 2]
+    net = _Network(airspace)
+    ins, outs = net.ins, net.outs
+    pass_through = _pass_through(net)
+    seeds = [n for n in airspace.nodes if len(ins[n]) >= 2]
     all_nodes = list(airspace.nodes)
-    radius, warnings = core_radii(airspace, [n for n in all_nodes if g.degree(n) >= 2], gap)
+    radius, warnings = core_radii(
+        net,
+        [n for n in all_nodes if len(ins[n]) + len(outs[n]) >= 2],
+        gap,
+        skip=pass_through,
+    )
     for n in all_nodes:
         radius.setdefault(n, gap)
 
     def wall(t: Tube) -> float:
         return radius[t.to_node] + r_a
 
-    def needed(t: Tube) -> float:
-        """Arm length needed: stop line, commit margin, claim, clear of the start's core."""
-        return (
-            wall(t) + 2 * r_s + claim + (radius[t.from_node] if g.in_degree(t.from_node) else 0.0)
-        )
+    chains: dict[str, _Chain] = {}
+
+    def chain(t: Tube) -> _Chain:
+        """The chain ending with tube ``t`` (each walked once)."""
+        found = chains.get(t.id)
+        if found is None:
+            found = chains[t.id] = _chain(net, t, pass_through, r_a)
+        return found
+
+    def short(ch: _Chain) -> bool:
+        """Too short for stop line, commit margin, claim and the far node's core."""
+        far_core = radius[ch.far] if ins[ch.far] else 0.0
+        return ch.length < wall(ch.tubes[0]) + 2 * r_s + claim + far_core
 
     cluster_of: dict[str, int] = {}
     clusters: list[list[str]] = []
@@ -294,13 +445,12 @@ def compile_junctions(
         stack = [seed]
         while stack:
             node = stack.pop()
-            for u, _, key in g.in_edges(node, keys=True):
-                t = airspace.tube(key)
-                if u in cluster_of or t.length >= needed(t) or g.in_degree(u) == 0:
+            for t in ins[node]:
+                ch = chain(t)
+                u = ch.far
+                if u in cluster_of or not short(ch) or not ins[u] or u in pass_through:
                     continue
                 if len(members) >= MAX_CLUSTER_NODES:
-                    continue
-                if u in cluster_of:
                     continue
                 members.append(u)
                 cluster_of[u] = len(clusters)
@@ -312,10 +462,10 @@ def compile_junctions(
         merged = False
         for c, members in enumerate(clusters):
             for node in members:
-                for u, _, key in g.in_edges(node, keys=True):
-                    t = airspace.tube(key)
-                    other = cluster_of.get(u)
-                    if other is not None and other != c and t.length < needed(t):
+                for t in ins[node]:
+                    ch = chain(t)
+                    other = cluster_of.get(ch.far)
+                    if other is not None and other != c and short(ch):
                         for m in clusters[other]:
                             cluster_of[m] = c
                         clusters[c] = clusters[c] + clusters[other]
@@ -327,38 +477,59 @@ def compile_junctions(
     arm_tubes: list[str] = []
     arm_cluster: list[int] = []
     arm_rank: list[int] = []
+    arm_path: list[int] = []
+    arm_wall: list[float] = []
+    arm_last: list[bool] = []
     interior: dict[str, int] = {}
     turn: list[float] = []
     cap: list[int] = []
+    n_paths = 0
     for c, members in enumerate(clusters):
         rank = 0
         longest = 0.0
         back = False
         for node in members:
-            for _, _, k_in in g.in_edges(node, keys=True):
-                t_in = airspace.tube(k_in)
-                for _, _, k_out in g.out_edges(node, keys=True):
-                    t_out = airspace.tube(k_out)
+            for t_in in ins[node]:
+                for t_out in outs[node]:
                     if t_out.to_node == t_in.from_node:
                         continue  # the other direction of a two-way street
-                    back |= float(t_in.direction @ t_out.direction) < 0.0
+                    back |= net.dot(t_in, t_out) < 0.0
         cap.append(BATCH_CAP if back else np.iinfo(np.int32).max)
         for node in members:
-            for u, _, key in sorted(g.in_edges(node, keys=True), key=lambda e: e[2]):
-                t = airspace.tube(key)
-                if cluster_of.get(u) == c:
-                    interior[key] = c
+            for t_arm in sorted(ins[node], key=lambda t: t.id):
+                key = t_arm.id
+                ch = chain(t_arm)
+                t = ch.tubes[0]
+                if cluster_of.get(ch.far) == c:
+                    interior.update(dict.fromkeys((u.id for u in ch.tubes), c))
                     continue
-                arm_tubes.append(key)
-                arm_cluster.append(c)
-                arm_rank.append(rank)
+                reach = wall(t) + 2 * r_s + claim
+                # The arm's tubes: the chain up to the one holding the claim region's far end.
+                covers = [
+                    off + u.length >= reach for off, u in zip(ch.offsets, ch.tubes, strict=True)
+                ]
+                n_tubes = covers.index(True) + 1 if True in covers else len(ch.tubes)
+                for k in range(n_tubes):
+                    arm_tubes.append(ch.tubes[k].id)
+                    arm_cluster.append(c)
+                    arm_rank.append(rank)
+                    arm_path.append(n_paths)
+                    arm_wall.append(wall(t) - ch.offsets[k])
+                    arm_last.append(k == n_tubes - 1)
                 rank += 1
-                if t.length < wall(t) + 2 * r_s:
+                n_paths += 1
+                if ch.length < wall(t) + 2 * r_s:
+                    what = (
+                        f"tube {key!r} is"
+                        if len(ch.tubes) == 1
+                        else f"tube {key!r} with the {len(ch.tubes) - 1} waypoint tubes before "
+                        "it is"
+                    )
                     warnings.append(
                         JunctionWarning(
                             node,
                             key,
-                            f"tube {key!r} is {t.length:.1f} m long, shorter than the "
+                            f"{what} {ch.length:.1f} m long, shorter than the "
                             f"{wall(t) + 2 * r_s:.1f} m the junction rule needs before node "
                             f"{node!r} (its stop line {wall(t):.1f} m before the node, and "
                             f"2 r_s): lengthen it, narrow the tubes at {node!r} or open "
@@ -380,6 +551,9 @@ def compile_junctions(
 
     arms = [airspace.tube(t) for t in arm_tubes]
     q_nodes = [n for m in clusters for n in m]
+    paths = np.array(arm_path, dtype=np.int_)
+    path_cluster = np.zeros(n_paths, dtype=np.int_)
+    path_cluster[paths] = np.array(arm_cluster, dtype=np.int_)
     return JunctionGeometry(
         r_s=r_s,
         r_a=r_a,
@@ -389,19 +563,24 @@ def compile_junctions(
         arm_cluster=np.array(arm_cluster, dtype=np.int_),
         arm_rank=np.array(arm_rank, dtype=np.int_),
         arm_end=np.array([t.end for t in arms], dtype=float).reshape(-1, 2),
-        arm_u=np.array([t.direction for t in arms], dtype=float).reshape(-1, 2),
-        arm_wall=np.array([wall(t) for t in arms], dtype=float),
+        arm_u=np.array([net.direction[t.id] for t in arms], dtype=float).reshape(-1, 2),
+        arm_wall=np.array(arm_wall, dtype=float),
         arm_half_width=np.array([t.half_width for t in arms], dtype=float),
         cluster_nodes=tuple(tuple(m) for m in clusters),
-        cluster_n_arms=np.bincount(np.array(arm_cluster, dtype=np.int_), minlength=len(clusters)),
+        cluster_n_arms=np.bincount(path_cluster, minlength=len(clusters)),
         cluster_turn=np.array(turn, dtype=float),
         cluster_cap=np.array(cap, dtype=np.int_),
-        core_xy=np.array([airspace.node(n).position for n in q_nodes], dtype=float).reshape(-1, 2),
+        core_xy=np.array(
+            [(airspace.nodes[n].x, airspace.nodes[n].y) for n in q_nodes], dtype=float
+        ).reshape(-1, 2),
         core_radius=np.array([radius[n] for n in q_nodes], dtype=float),
         core_cluster=np.array([cluster_of[n] for n in q_nodes], dtype=np.int_),
         arm_of_tube={t: k for k, t in enumerate(arm_tubes)},
         interior_of_tube=interior,
         warnings=tuple(warnings),
+        arm_path=paths,
+        arm_start=np.array([t.start for t in arms], dtype=float).reshape(-1, 2),
+        arm_last=np.array(arm_last, dtype=bool),
     )
 
 
@@ -410,10 +589,12 @@ def junction_problems(path: str | Path, geometry: JunctionGeometry) -> list[Prob
 
     A tube made from an airway's waypoints (``ID.k``) is reported at its airway's entry.
     """
+    if not geometry.warnings:
+        return []  # nothing to place: a city's file is not read a second time
     text = Path(path).read_text(encoding="utf-8")
     places: dict[tuple[str, str], tuple[str, int, int]] = {}
     try:
-        root = yaml.compose(text, Loader=yaml.SafeLoader)
+        root = yamlcompose.compose(text, yaml.SafeLoader, MAX_DEPTH)  # libyaml when it can
     except yaml.YAMLError:
         root = None
     if isinstance(root, yaml.MappingNode):
