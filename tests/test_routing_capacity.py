@@ -6,17 +6,24 @@ from __future__ import annotations
 
 import json
 import math
+import time
 from collections import Counter
 from pathlib import Path
 
 import pytest
 import yaml
+import zenoh
 from typer.testing import CliRunner
 
+from tests.fleet_support import free_port, wait_no_descendants
+from tests.test_manager import FLEET, _ask, _now, _start_manager, _stop
 from utm.airspace import Airspace, load_airspace, parse_airspace
 from utm.airspace.model import Tube
 from utm.cli import app
 from utm.errors import NoRouteError, ParameterError, UnknownNameError
+from utm.fleet import protocol, recorder
+from utm.fleet.protocol import RouteReply, RouteRequest, State
+from utm.fleet.zenoh_config import session_config
 from utm.generate import grid_airspace
 from utm.generate.demand import DemandParams, demand_document
 from utm.generate.output import write_generated_airspace
@@ -30,6 +37,7 @@ from utm.routing import (
     tube_capacity,
 )
 from utm.routing.capacity import CapacityRouter
+from utm.routing.live import LiveTraffic, Seen
 from utm.routing.replan import replan_capacity
 from utm.scenario import load_scenario
 
@@ -246,3 +254,111 @@ def test_cli_route_capacity_aware_against_traffic(tmp_path: Path) -> None:
         assert result.exit_code == 2, result.output
     result = runner.invoke(app, [*args, "--traffic", str(path)])  # without --capacity-aware
     assert result.exit_code == 2 and "--capacity-aware" in result.output
+
+
+def _seen_on(airspace: Airspace, tube_id: str, count: int, v_max: float = 10.0) -> list[Seen]:
+    """``count`` UAVs spread along the first half of a tube."""
+    tube = airspace.tube(tube_id)
+    (x0, y0), (x1, y1) = tube.start, tube.end
+    return [
+        Seen(f"u{k}", tube_id, (x0 + (x1 - x0) * k / (2 * count), y0 + (y1 - y0) * k / (2 * count)),
+             v_max)
+        for k in range(count)
+    ]  # fmt: skip
+
+
+# As PARALLEL, but the north way is shorter (2 x 128.1 m against 2 x 141.4 m).
+SHORT_NORTH = PARALLEL.replace("{id: N, x: 100, y: 100}", "{id: N, x: 100, y: 80}")
+
+
+def test_live_traffic_books_the_uavs_in_the_air_and_the_plans_served() -> None:
+    a = parse_airspace(SHORT_NORTH, "short_north.yaml")
+    live = LiveTraffic(a, MODEL)
+    mission = Mission("A", "B", 0.0, 10.0)
+    assert [t.id for t in live.route(mission, 0.0, []).tubes] == ["AN", "NB"]  # an empty sky
+    # 40 UAVs on AN: the south way is now faster.
+    crowd = _seen_on(a, "AN", 40)
+    bookings = live.bookings(0.0, crowd)
+    assert bookings.count("AN") == 40
+    # Each books the rest of AN at its speed: the first, at AN's start, all of it.
+    assert bookings.occupancy("AN", 0.0, 0.0) == 40
+    assert bookings.occupancy("AN", a.tube("AN").length / 10.0 + 0.1, 1e3) == 0.0
+    assert [t.id for t in live.route(mission, 0.0, crowd).tubes] == ["AS", "SB"]
+    # Time-dependent: the same crowd on NB has left it by the time the mission gets there.
+    assert [t.id for t in live.route(mission, 0.0, _seen_on(a, "NB", 40)).tubes] == ["AN", "NB"]
+    # Served plans book their routes: 40 missions asked one after the other spread out.
+    for k in range(40):
+        live.route(Mission("A", "B", 0.0, 10.0), 0.0, [], uav=f"m{k}")
+    ways = Counter(tuple(t.id for t in p.tubes) for p in live.plans.values())
+    assert ways[("AN", "NB")] > 0 and ways[("AS", "SB")] > 0
+    # A UAV heard on its planned route books only the rest of it; a finished one nothing.
+    m0 = live.plans["m0"]
+    first = m0.tubes[0]
+    heard = [Seen("m0", m0.tubes[1].id, m0.tubes[1].start, 10.0)]
+    before = live.bookings(0.0, []).count(first.id)
+    assert live.bookings(0.0, heard).count(first.id) == before - 1
+    assert live.bookings(0.0, [], finished=["m0"]).count(first.id) == before - 1
+    # Unknown tubes in a state (refused elsewhere) are ignored, not an error.
+    assert live.bookings(0.0, [Seen("x", "nope", (0.0, 0.0), 10.0)]).count("nope") == 0
+
+
+def test_manager_route_service_weighs_the_occupancy_it_hears(tmp_path: Path) -> None:
+    """A real manager process: a capacity query avoids a tube full of reported UAVs."""
+    (tmp_path / "short_north.yaml").write_text(SHORT_NORTH)
+    scenario = tmp_path / "s.yaml"
+    scenario.write_text(
+        "airspace: short_north.yaml\ntime_limit: 600\ncontrol: {r_s: 2, r_a: 5}\n"
+        "vehicle: {l: 5, v_max: 10}\nuavs:\n"
+        "  - {name: uav1, start: [0, 0], route: {origin: A, destination: B}}\n"
+    )
+    port = free_port()
+    log = tmp_path / "fleet.sqlite"
+    proc = _start_manager(scenario, log, port, tmp_path / "ready")
+    try:
+        endpoint = f"tcp/127.0.0.1:{port}"
+        config = session_config("peer", connect=[endpoint], listen=["tcp/127.0.0.1:0"])
+        with zenoh.open(config) as s:
+
+            def ask(weight: str) -> list[str]:
+                request = RouteRequest(origin="A", destination="B", weight=weight)
+                reply = _ask(s, request)
+                assert reply.ok is not None, reply.err
+                return [t.id for t in RouteReply.decode(reply.ok.payload.to_bytes()).tubes]
+
+            assert ask("capacity") == ["AN", "NB"]  # nobody in the air yet
+            a = parse_airspace(SHORT_NORTH, "short_north.yaml")
+            block = zenoh.CongestionControl.BLOCK
+
+            def report_crowd(seq: int) -> None:  # 40 UAVs on AN, as their agents would
+                for k, seen in enumerate(_seen_on(a, "AN", 40)):
+                    direction = a.tube("AN").direction
+                    v = (float(direction[0]), float(direction[1]))
+                    state = State(
+                        uav=f"flyer{k}", seq=seq, t=_now(), wall=time.time(), p=seen.p, v=v,
+                        xi=(seen.p[0] + v[0] / 5.0, seen.p[1] + v[1] / 5.0), v_c=v, l=5.0,
+                        v_max=10.0, leg=0, tube="AN", area="tube",
+                    )  # fmt: skip
+                    key = protocol.state_key(FLEET, (0, 0), f"flyer{k}")
+                    s.put(key, protocol.encode(state), congestion_control=block)
+
+            # States count for 1 s of scenario time: report again until the service has
+            # heard them (a loaded machine delays delivery), for at most 10 s.
+            deadline = time.monotonic() + 10
+            answers = []
+            for seq in range(1000):
+                report_crowd(seq)
+                time.sleep(0.2)
+                answers.append(ask("capacity"))
+                if answers[-1] != ["AN", "NB"] or time.monotonic() > deadline:
+                    break
+            assert answers[-1] == ["AS", "SB"], answers  # it heard the crowd on AN
+            report_crowd(seq + 1)
+            assert ask("length") == ["AN", "NB"]  # shortest paths ignore it
+    finally:
+        assert _stop(proc) == 0
+    assert wait_no_descendants() == []
+    db = recorder.connect(log, readonly=True)
+    served = [e for e in recorder.read_events(db) if e.kind == "route_served"]
+    db.close()
+    assert [e.detail["tubes"] for e in served][-2:] == [["AS", "SB"], ["AN", "NB"]]
+    assert served[0].detail["tubes"] == ["AN", "NB"]

@@ -45,7 +45,9 @@ from utm.fleet.plausibility import Bounds, Rejections, check_event, check_state
 from utm.fleet.protocol import ErrorReply, Event, RouteReply, RouteRequest, State, Status, TubeSpec
 from utm.fleet.recorder import EventRow, Recorder, StateRow
 from utm.fleet.zenoh_config import DEFAULT_ENDPOINT, Security, session_config
+from utm.routing import CapacityModel, Mission
 from utm.routing import route as find_route
+from utm.routing.live import LiveTraffic, Seen
 from utm.scenario import Scenario, load_scenario
 
 CONFLICT_CHECK_PERIOD = 0.1
@@ -137,6 +139,10 @@ class Manager:
         self.rejections = Rejections()
         self._served: dict[str, set[str]] = {}  # tube ids served to each UAV that said its name
         self._mismatched: set[tuple[str, str]] = set()
+        # weight "capacity": routes against the occupancy the states show (utm.routing.live)
+        self.traffic = LiveTraffic(
+            scenario.airspace, CapacityModel(scenario.params.r_s, scenario.params.r_a)
+        )
         uavs = scenario.uavs
         self.bounds = Bounds.of_tubes(
             [TubeSpec.from_tube(t) for t in scenario.airspace.tubes.values()],
@@ -430,12 +436,31 @@ class Manager:
         airspace = self.scenario.airspace
         if request.tubes is None:
             assert request.origin is not None and request.destination is not None
+            if request.weight == "capacity":
+                return self._capacity_route(request.origin, request.destination, request.uav)
             return find_route(airspace, request.origin, request.destination, request.weight)
         tubes = [airspace.tube(t) for t in request.tubes]
         for a, b in itertools.pairwise(tubes):
             if a.to_node != b.from_node:
                 raise FleetError(f"tube {b.id!r} does not start where tube {a.id!r} ends")
         return tubes
+
+    def _capacity_route(self, origin: str, destination: str, uav: str | None) -> list[Any]:
+        """The route against the tube occupancy now: the UAVs heard recently and the plans
+        served before (``utm.routing.live``); a scenario UAV departs at its departure time."""
+        now = self.scenario_time(time.time())
+        with self._lock:
+            rows = self.monitor.latest_states(now)
+            finished = self.monitor.finished()
+        seen = [Seen(r.uav, r.tube, (r.px, r.py), r.v_max) for r in rows]
+        spec = next((u for u in self.scenario.uavs if u.name == uav), None)
+        speed = spec.v_max if spec is not None else max(u.v_max for u in self.scenario.uavs)
+        departure = max(now, spec.departure) if spec is not None else now
+        name = uav if uav is not None and protocol.is_name(uav) else None
+        planned = self.traffic.route(
+            Mission(origin, destination, departure, speed), now, seen, finished, uav=name
+        )
+        return list(planned.tubes)
 
 
 def serve(

@@ -260,6 +260,21 @@ class Monitor:
         """The newest scenario time of any state received, s."""
         return max((tr.last.t for tr in self._tracks.values() if tr.last is not None), default=None)
 
+    def latest_states(self, now: float) -> list[StateRow]:
+        """The latest state of each UAV heard within ``stale_after`` before ``now`` (scenario
+        s) that has not completed, stopped or failed (the traffic in the air now)."""
+        return [
+            tr.last
+            for tr in self._tracks.values()
+            if tr.last is not None
+            and tr.status not in _FINAL
+            and tr.last.t >= now - self.stale_after
+        ]
+
+    def finished(self) -> set[str]:
+        """UAVs that completed, stopped, failed or were lost."""
+        return {tr.uav for tr in self._tracks.values() if tr.status in _FINAL or tr.status == LOST}
+
     def names(self, status: str) -> list[str]:
         """UAVs now in ``status``, sorted."""
         return sorted(tr.uav for tr in self._tracks.values() if tr.seen and tr.status == status)
