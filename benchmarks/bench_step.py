@@ -7,7 +7,7 @@ discrete-time remedy) and the exact vehicle step. Measured in the same run, side
 (rounds interleaved, medians over rounds):
 
 - **the step by stage**: the same calls ``fleet_commands`` makes, one at a time (neighbour
-  search, classify + active tube, pair geometry, avoidance sum, tube law, remedy, vehicle);
+  search, the compiled law (areas, active tubes, pair terms, tube law), remedy, vehicle);
   their sum is checked to give the step's commands bit for bit;
 - **a bare-NumPy floor** written here: on the same k-d pairs, the least a law of this shape
   must do (one offset and distance per pair, one push per pair, two ``bincount`` sums, one
@@ -51,10 +51,8 @@ import numpy as np
 
 from utm.airspace import load_airspace
 from utm.control import ControlParams
-from utm.control.areas import classify_active
-from utm.control.geometry import unit
 from utm.control.remedy import check_period, factor_of
-from utm.control.tube import PairGeometry, avoidance_push, tube_terms
+from utm.control.tube import law_terms
 from utm.control.vehicle import step as vehicle_step
 from utm.sim.neighbours import mutual_pairs
 from utm.sim.step import control_step
@@ -106,15 +104,11 @@ def staged(state: State, params: ControlParams, clock: dict[str, float]) -> tupl
     xi = p + v / gain[:, None]
     a, b = mutual_pairs(xi, p, params.r_a + params.r_s, R_D)
     lap("search")
-    area, q1, q2, q3, width = classify_active(xi, p1, p2, r_t, params)
-    lap("classify+tube")
     none = np.zeros(0, np.intp)
-    geometry = PairGeometry.of(xi, a, b, none, np.zeros((0, 2)))
-    lap("pair geometry")
-    avoid = geometry.scatter_sum(avoidance_push(geometry, params), len(xi))
-    lap("avoidance")
-    terms = tube_terms(xi, v_max, q2, unit(q1 - q2), unit(q2 - q3), width, avoid, params)
-    lap("tube law")
+    geometry, area, terms, width = law_terms(
+        xi, v_max, p1, p2, r_t, a, b, none, np.zeros((0, 2)), params
+    )
+    lap("law")
     check_period(H, v_max, width, params)
     v_c = terms.v_c * factor_of(terms.v_c, geometry, terms.e, terms.n_t, width, params, H)[:, None]
     lap("remedy")
@@ -184,15 +178,7 @@ def peak_bytes(fn: Callable[[], object]) -> int:
     return int(peak)
 
 
-STAGES = (
-    "search",
-    "classify+tube",
-    "pair geometry",
-    "avoidance",
-    "tube law",
-    "remedy",
-    "vehicle",
-)
+STAGES = ("search", "law", "remedy", "vehicle")
 
 
 def measure(n: int, layout: str, params: ControlParams, rounds: int, reps: int) -> dict[str, float]:
@@ -229,8 +215,7 @@ def main() -> None:
     print(f"one control step, city_grid, r_s={R_S} r_a={R_A} r_d={R_D} h={H}; "
           f"OMP_NUM_THREADS={os.environ.get('OMP_NUM_THREADS')}; medians of {args.rounds} "
           "interleaved rounds")  # fmt: skip
-    cols = ["search", "classify+tube", "pair geometry", "avoidance", "tube law", "remedy",
-            "vehicle"]  # fmt: skip
+    cols = list(STAGES)
     head = (f"{'layout':>7} {'N':>7} {'pairs/UAV':>9} | {'step ms':>8} {'us/UAV':>6} | "
             + " ".join(f"{c[:9]:>9}" for c in cols)
             + f" | {'law+veh':>7} {'floor ms':>8} {'law/floor':>9} | {'old/new':>7}"

@@ -73,3 +73,23 @@ def test_bounded_nearest_minima_are_exact(seed: int) -> None:
         assert np.all(np.isinf(nn[~below]))
         want = exact[mask].min() if mask.any() else np.inf
         assert _nearest_minima(nn, points, tree, bound, mask) == (exact.min(), want)
+
+
+@pytest.mark.parametrize("seed", range(20))
+def test_grid_nearest_is_the_trees_bit_for_bit(seed: int) -> None:
+    from utm.report.nearest import nearest_within
+
+    rng = np.random.default_rng(seed)
+    scale = float(rng.choice([5.0, 60.0, 3000.0, 1e6]))
+    ref = rng.uniform(-scale, scale, (int(rng.integers(1, 600)), 2))
+    ref[rng.random(len(ref)) < 0.05] = ref[0]  # coincident points: distance 0
+    query = rng.uniform(-1.2 * scale, 1.2 * scale, (int(rng.integers(1, 300)), 2))
+    tree = cKDTree(ref)
+    for bound in (0.3, 4.0, 8.0, 50.0):
+        d, _ = tree.query(query, k=1)
+        want = np.where(d < bound, d, np.inf)
+        np.testing.assert_array_equal(nearest_within(ref, query, bound), want)
+        if len(ref) > 1:
+            d2, _ = tree.query(ref, k=2)
+            want = np.where(d2[:, 1] < bound, d2[:, 1], np.inf)
+            np.testing.assert_array_equal(nearest_within(ref, None, bound), want)

@@ -56,6 +56,7 @@ from scipy.spatial import cKDTree
 
 from utm.control.geometry import to_tube_frame
 from utm.errors import UTMError
+from utm.report.nearest import nearest_within
 
 if TYPE_CHECKING:
     from utm.scenario import Scenario
@@ -165,7 +166,8 @@ def nearest_distances(
         :func:`kd_tree` of ``points``, if already built (used above :data:`SMALL_FLEET`).
     bound : float
         Above :data:`SMALL_FLEET`, distances not below ``bound`` may come back as inf (the
-        k-d tree prunes beyond it: about twice as fast); those below are exact.
+        search stops there: much faster); those below are exact. With a finite bound and no
+        tree, a grid answers (``utm.report.nearest``, the same values as the tree).
 
     Returns
     -------
@@ -180,6 +182,8 @@ def nearest_distances(
         d2 = gap[..., 0] ** 2 + gap[..., 1] ** 2
         np.fill_diagonal(d2, np.inf)
         return np.sqrt(d2.min(axis=1))
+    if tree is None and np.isfinite(bound):
+        return nearest_within(points, None, bound)  # no tree to build: a grid, compiled
     tree = tree if tree is not None else kd_tree(points)
     d, _ = tree.query(points, k=2, distance_upper_bound=bound)
     return np.asarray(d[:, 1], dtype=float)
@@ -196,7 +200,7 @@ def _nearest_minima(
     """
     low, low_mask = _min(nn), _min(nn[mask])
     needs = (low >= bound and nn.size) or (low_mask >= bound and mask.any())
-    if tree is None or not needs:
+    if not needs or len(points) <= SMALL_FLEET:  # a small fleet's table is exact, unbounded
         return low, low_mask
     exact = nearest_distances(points, tree)
     return _min(exact), _min(exact[mask])
@@ -471,8 +475,6 @@ class MetricsAccumulator:
     ) -> tuple[float, float, BoolArray]:
         """Filtered separation: minima, windows, episodes; returns the counted UAVs (M,)."""
         two_rs = 2.0 * self.r_s
-        if tree is None and len(xi) > SMALL_FLEET:
-            tree = kd_tree(xi)
         bound = NEAREST_BOUND_RS * self.r_s
         nn = nearest_distances(xi, tree, bound)
         free = nn >= two_rs
@@ -509,14 +511,15 @@ class MetricsAccumulator:
         self, t: float, rows: NDArray[np.intp], p: FloatArray, counted: BoolArray
     ) -> tuple[float, float]:
         """Physical separation: minima and episodes below each counted pair's bound."""
-        tree = kd_tree(p) if len(p) > SMALL_FLEET else None
+        # No tree: the bounded nearest distances come from a grid; a tree is built only if a
+        # pair is close (close_pairs) or nothing is near (the exact minima).
         bound = NEAREST_BOUND_RS * self.r_s
-        nn = nearest_distances(p, tree, bound)
+        nn = nearest_distances(p, None, bound)
         rv = self.r_v[rows]
         widest = 2.0 * self.r_s - 2.0 * _min(rv) if rv.size else 0.0
         violating = np.empty(0, dtype=np.int64)
         if nn.size and _min(nn) < widest:
-            pairs = close_pairs(p, widest, tree)
+            pairs = close_pairs(p, widest)
             a, b = pairs[:, 0], pairs[:, 1]
             d = np.linalg.norm(p[a] - p[b], axis=1)
             below = (d < 2.0 * self.r_s - rv[a] - rv[b]) & (counted[a] | counted[b])
@@ -526,7 +529,7 @@ class MetricsAccumulator:
                 self.physical_separation_violations += int(onsets.size)
                 self._note_violation(t)
         self._phys_in_violation = violating
-        return _nearest_minima(nn, p, tree, bound, counted)
+        return _nearest_minima(nn, p, None, bound, counted)
 
     def _tube(
         self,

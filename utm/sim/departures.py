@@ -6,6 +6,8 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.spatial import cKDTree
 
+from utm.report.nearest import nearest_within
+
 
 def clear_to_enter(
     starts: NDArray[np.float64],
@@ -44,10 +46,12 @@ def clear_to_enter(
     first.sort()
     spots = starts[first]
     go = np.ones(first.size, dtype=bool)
-    if len(xi_flying):
-        tree = flying_tree if flying_tree is not None else cKDTree(xi_flying)
-        d, _ = tree.query(spots, k=1)
+    if len(xi_flying) and flying_tree is not None:
+        d, _ = flying_tree.query(spots, k=1)
         go &= d >= 2.0 * r_s
+    elif len(xi_flying):
+        # Only whether a flying UAV is nearer than 2 r_s matters: a bounded grid query.
+        go &= ~(nearest_within(xi_flying, spots, 2.0 * r_s) < 2.0 * r_s)
     if first.size > 1:
         pairs = cKDTree(spots).query_pairs(2.0 * r_s, output_type="ndarray")
         # Any candidate with a conflicting candidate before it waits: a conservative, order-

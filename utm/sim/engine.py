@@ -29,10 +29,9 @@ from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.spatial import cKDTree
 
 from utm.control import arrived
-from utm.report.metrics import SMALL_FLEET, MetricsAccumulator, kd_tree
+from utm.report.metrics import MetricsAccumulator
 from utm.report.trajectories import Trajectories, TrajectoryRecorder, UAVRecord
 from utm.scenario import Scenario
 from utm.sim.departures import clear_to_enter
@@ -138,10 +137,6 @@ def simulate(
     recorder = TrajectoryRecorder(max(1, round(scenario.record_period / h)))
     report_every = max(1, min(PROGRESS_MAX_STEPS, int(min(step_bound, 1e15)) // PROGRESS_CALLS))
 
-    # The k-d tree of the flying UAVs' xi that the metrics built at the end of the last step
-    # (None: none built, or the fleet changed since): the next departure check reuses it.
-    shared: dict[str, Any] = {"tree": None}
-
     def measure(t: float, stepped: tuple[Any, ...] | None = None) -> None:
         """Metrics of the flying UAVs now. ``stepped``: the rows just stepped, their legs'
         p_t1, p_t2, r_t and which of them arrived (reused: only those rows are gathered again)."""
@@ -160,14 +155,12 @@ def simulate(
                     q1, q2, rt, _ = legs.current(rows[moved], state.leg[rows[moved]])
                     p1[moved], p2[moved], r_t[moved] = q1, q2, rt
         xi = state.p[rows] + state.v[rows] / state.l[rows, None]
-        tree = kd_tree(xi) if rows.size > SMALL_FLEET else None
-        acc.update_rows(t, rows, state.p[rows], xi, p1, p2, r_t, state.leg[rows], xi_tree=tree)
-        shared["tree"] = tree
+        acc.update_rows(t, rows, state.p[rows], xi, p1, p2, r_t, state.leg[rows])
 
     def step(k: int) -> EndReason | None:
         """Control step k (from t = k h to (k + 1) h); a reason if the run ends after it."""
         t = k * h
-        _depart(state, t, departure, starts, v0, params.r_s, shared["tree"] if k else None)
+        _depart(state, t, departure, starts, v0, params.r_s)
         if k == 0:
             measure(t)
         rows = np.flatnonzero(state.flying)
@@ -281,16 +274,14 @@ def _depart(
     starts: NDArray[np.float64],
     v0: NDArray[np.float64],
     r_s: float,
-    flying_tree: cKDTree | None = None,
 ) -> None:
-    """Let due, clear UAVs enter (in place); ``flying_tree``: a k-d tree of the flying UAVs'
-    xi in this state, if one was built."""
+    """Let due, clear UAVs enter (in place)."""
     due = np.flatnonzero((state.status == Status.WAITING) & (departure <= t + 1e-9))
     if due.size == 0:
         return
     flying = state.flying
     xi_flying = state.p[flying] + state.v[flying] / state.l[flying, None]
-    enter = due[clear_to_enter(starts[due], xi_flying, r_s, flying_tree)]
+    enter = due[clear_to_enter(starts[due], xi_flying, r_s)]
     state.p[enter] = starts[enter]
     state.v[enter] = v0[enter]
     state.status[enter] = Status.FLYING

@@ -1,0 +1,85 @@
+"""Nearest distances below a bound, on a uniform grid, compiled (numba).
+
+What the metrics and the departure check ask every step: for each point, the distance to the
+nearest other point if it is below a bound (a few r_s). A grid of cells a little wider than
+the bound answers it with the 3 x 3 cells around each point, in one pass and no tree to build.
+
+The distances are ``sqrt(dx * dx + dy * dy)``, the value a k-d tree reports bit for bit
+(``tests/test_sim_fast_paths.py``), and the minimum over the candidates is exact: the square
+root is monotonic, so the smallest squared distance gives the smallest distance.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+from numpy.typing import NDArray
+
+FloatArray = NDArray[np.float64]
+
+# Cells are this much wider than the bound, so rounding in the cell index can never put two
+# points closer than the bound more than one cell apart.
+_CELL_MARGIN = 1.0 + 1e-9
+
+
+@njit(cache=True, error_model="numpy")
+def _nearest_within(ref: FloatArray, query: FloatArray, bound: float, same: bool) -> FloatArray:
+    n, q = ref.shape[0], query.shape[0]
+    out = np.full(q, np.inf)
+    if n == 0 or q == 0:
+        return out
+    cell = bound * _CELL_MARGIN
+    x0, y0 = ref[:, 0].min(), ref[:, 1].min()
+    cx = np.floor((ref[:, 0] - x0) / cell).astype(np.int64)
+    cy = np.floor((ref[:, 1] - y0) / cell).astype(np.int64)
+    nx, ny = cx.max() + 1, cy.max() + 1
+    key = cx * ny + cy
+    order = np.argsort(key, kind="mergesort")
+    skey = key[order]
+    for k in range(q):
+        px, py = query[k, 0], query[k, 1]
+        qx = math.floor((px - x0) / cell)
+        qy = math.floor((py - y0) / cell)
+        best = np.inf
+        for ix in range(max(qx - 1, 0), min(qx + 1, nx - 1) + 1):
+            for iy in range(max(qy - 1, 0), min(qy + 1, ny - 1) + 1):
+                want = ix * ny + iy
+                j = np.searchsorted(skey, want)
+                while j < n and skey[j] == want:
+                    r = order[j]
+                    j += 1
+                    if same and r == k:
+                        continue
+                    dx, dy = px - ref[r, 0], py - ref[r, 1]
+                    d2 = dx * dx + dy * dy
+                    if d2 < best:
+                        best = d2
+        d = math.sqrt(best)
+        if d < bound:
+            out[k] = d
+    return out
+
+
+def nearest_within(ref: FloatArray, query: FloatArray | None, bound: float) -> FloatArray:
+    """Distance from each query point to the nearest ``ref`` point where it is < ``bound``.
+
+    Parameters
+    ----------
+    ref : (N, 2) float
+    query : (Q, 2) float, or None for ``ref`` itself (each point's nearest *other* point)
+    bound : float
+        Finite, > 0, m.
+
+    Returns
+    -------
+    (Q,) float
+        The exact distance where it is below ``bound``, inf elsewhere.
+    """
+    if not (np.isfinite(bound) and bound > 0):
+        raise ValueError(f"bound must be finite and > 0, got {bound!r}")
+    ref = np.ascontiguousarray(ref, dtype=float).reshape(-1, 2)
+    same = query is None
+    points = ref if query is None else np.ascontiguousarray(query, dtype=float).reshape(-1, 2)
+    return np.asarray(_nearest_within(ref, points, float(bound), same))
