@@ -131,33 +131,31 @@ def sat2(x: float, y: float, a: float) -> tuple[float, float]:
 
 # ----------------------------------------------------------------------------- barriers
 @_jit(inline="always")
-def _vm_den(d: float, c: Array) -> tuple[float, float]:
-    """The V_m denominator ``eps_m d + 2 r_s (x - s(x))`` and its derivative, x = d / 2 r_s."""
+def _vm_parts(d: float, c: Array) -> tuple[float, float, float, float]:
+    """sigma_m, d sigma_m / dd, the V_m denominator ``eps_m d + 2 r_s (x - s(x))`` and its
+    derivative, at distance d (x = d / 2 r_s)."""
     x = d / c[TWO_RS]
     # d - 2 r_s: the exact form of 2 r_s (x - 1) where s(x) = 1.
     gap = d - c[TWO_RS] if x >= c[S_PLAIN] else c[TWO_RS] * s_gap(x, c)
-    return c[EPS_M] * d + gap, c[EPS_M] + ds_gap(x, c)
+    den = c[EPS_M] * d + gap
+    dden = c[EPS_M] + ds_gap(x, c)
+    sig = sigma(d, c[TWO_RS], c[R_AS])
+    dsig = dsigma(d, c[TWO_RS], c[R_AS])
+    return sig, dsig, den, dden
 
 
 @_jit()
 def v_m(d: float, c: Array) -> float:
     """Inter-UAV barrier V_m, eq. ``Vmij`` (barriers.V_m)."""
-    sig = sigma(d, c[TWO_RS], c[R_AS])
-    if not sig > 0.0:
-        return 0.0
-    den, _ = _vm_den(d, c)
-    return c[K2] * sig / den
+    sig, _, den, _ = _vm_parts(d, c)
+    return c[K2] * sig / den if sig > 0.0 else 0.0
 
 
 @_jit()
 def dv_m(d: float, c: Array) -> float:
     """d V_m / dd (<= 0), analytic (barriers.dV_m)."""
-    sig = sigma(d, c[TWO_RS], c[R_AS])
-    if not sig > 0.0:
-        return 0.0
-    dsig = dsigma(d, c[TWO_RS], c[R_AS])
-    den, dden = _vm_den(d, c)
-    return c[K2] * (dsig * den - sig * dden) / (den * den)
+    sig, dsig, den, dden = _vm_parts(d, c)
+    return c[K2] * (dsig * den - sig * dden) / (den * den) if sig > 0.0 else 0.0
 
 
 @_jit(inline="always")
@@ -183,20 +181,20 @@ def _vt_parts(e: float, r_t: float, c: Array) -> tuple[float, float, float, floa
 def v_t(e: float, r_t: float, c: Array) -> float:
     """Tube barrier V_t of Section IV-A-3 (barriers.V_t)."""
     sig, _, den, _ = _vt_parts(e, r_t, c)
-    if not sig > 0.0:
-        return 0.0
-    return c[K3] * sig / den
+    return c[K3] * sig / den if sig > 0.0 else 0.0
 
 
 @_jit()
 def dv_t(e: float, r_t: float, c: Array) -> float:
-    """d V_t / de (>= 0), analytic (barriers.dV_t); 0 wherever r_t - e >= r_a."""
+    """d V_t / de (>= 0), analytic (barriers.dV_t).
+
+    sigma_t(r_t - e), and so the derivative, is 0 wherever r_t - e >= r_a (rounding is
+    monotonic): most UAVs, in the middle of their tube. Only the others are evaluated.
+    """
     if not r_t - e < c[R_A]:
         return 0.0
     sig, dsig, den, dden = _vt_parts(e, r_t, c)
-    if not sig > 0.0:
-        return 0.0
-    return c[K3] * (dsig * den - sig * dden) / (den * den)
+    return c[K3] * (dsig * den - sig * dden) / (den * den) if sig > 0.0 else 0.0
 
 
 @_jit()
@@ -408,26 +406,26 @@ def area_of(x: float, y: float, length: float, r_t: float) -> int:
 
 
 @_jit(inline="always")
-def _axes(p1: Array, p2: Array, i: int) -> tuple[float, float, float]:
-    """Unit direction and length of row i's tube (geometry.tube_axes)."""
+def _axes(p1: Array, p2: Array, i: int) -> tuple[float, float, float, float, float]:
+    """Unit direction, unit left normal and length of row i's tube (geometry.tube_axes)."""
     dx, dy = p2[i, 0] - p1[i, 0], p2[i, 1] - p1[i, 1]
     length = math.sqrt(dx * dx + dy * dy)
-    if length > 0.0:
-        return dx / length, dy / length, length
-    return 0.0, 0.0, length
+    ux, uy = (dx / length, dy / length) if length > 0.0 else (0.0, 0.0)
+    nx, ny = -uy, ux  # left normal
+    return ux, uy, nx, ny, length
 
 
 @_jit(inline="always")
 def _helper(
-    k: int, p1: Array, r_t: Array, table: Array, tubes: Array, i: int, ux: float, uy: float,
-    length: float,
+    k: int, p1: Array, r_t: Array, table: Array, tubes: Array, i: int,
+    axes: tuple[float, float, float, float, float],
 ) -> None:  # fmt: skip
     """Row i's active tube for area k into ``tubes[i]``: q1, q2, q3 (world) and half-width.
 
     ``table`` (6, 7, 3): each area's tube-frame x1, y1, x2, y2, x3, y3 and half-width as
-    ``a L + b r_t + c`` (areas.helper_table); the frame's second axis is the left normal.
+    ``a L + b r_t + c`` (areas.helper_table); ``axes``: :func:`_axes` of row i.
     """
-    nx, ny = -uy, ux  # left normal
+    ux, uy, nx, ny, length = axes
     for j in range(7):
         val = table[k, j, 0] * length + table[k, j, 1] * r_t[i] + table[k, j, 2]
         if j == 6 or j % 2 == 0:
@@ -445,12 +443,13 @@ def classify_rows(
     """Area (areas.classify) and, if ``tubes`` has M rows, active tube (areas.active_tube) of
     every row, in place; ``tubes`` (M, 7): q1, q2, q3 and the half-width."""
     for i in range(xi.shape[0]):
-        ux, uy, length = _axes(p1, p2, i)
+        axes = _axes(p1, p2, i)
+        ux, uy, nx, ny, length = axes
         rx, ry = xi[i, 0] - p1[i, 0], xi[i, 1] - p1[i, 1]
-        k = area_of(rx * ux + ry * uy, rx * -uy + ry * ux, length, r_t[i])
+        k = area_of(rx * ux + ry * uy, rx * nx + ry * ny, length, r_t[i])
         area[i] = k
         if tubes.shape[0]:
-            _helper(k, p1, r_t, table, tubes, i, ux, uy, length)
+            _helper(k, p1, r_t, table, tubes, i, axes)
 
 
 @_jit()
@@ -459,8 +458,7 @@ def helper_rows(
 ) -> None:
     """Active tube of every row for the given areas, in place (areas.active_tube)."""
     for i in range(area.shape[0]):
-        ux, uy, length = _axes(p1, p2, i)
-        _helper(area[i], p1, r_t, table, tubes, i, ux, uy, length)
+        _helper(area[i], p1, r_t, table, tubes, i, _axes(p1, p2, i))
 
 
 @_jit()
