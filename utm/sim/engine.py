@@ -38,6 +38,7 @@ from utm.sim.departures import clear_to_enter
 from utm.sim.fleet import FleetState, Status
 from utm.sim.junction_rule import JunctionRule
 from utm.sim.legs import Legs
+from utm.sim.link_faults import AgedLinks, LinkFaults
 from utm.sim.step import LAWS, Law, control_step
 
 Progress = Callable[[float, int, int], None]
@@ -92,6 +93,7 @@ def simulate(
     progress: Progress | None = None,
     max_steps: int | None = None,
     junctions: bool = True,
+    links: LinkFaults | None = None,
 ) -> SimResult:
     """Fly every UAV of ``scenario`` until all complete, gridlock, the time limit or Ctrl-C.
 
@@ -109,6 +111,9 @@ def simulate(
     junctions : bool
         Apply the junction rule (docs/junctions.md, ``utm.sim.junction_rule``; default);
         False flies the law alone, as before the rule (junctions may gridlock).
+    links : LinkFaults, optional
+        Lose and delay the neighbour states each UAV sees, as ``utm run --drop-rate
+        --delay-ms`` does to its agents (``utm.sim.link_faults``); None: perfect links.
 
     Returns
     -------
@@ -134,6 +139,9 @@ def simulate(
     rule = JunctionRule.for_scenario(scenario) if junctions else None
     if rule is not None and not rule.active:
         rule = None
+    aged = None
+    if links is not None and links.active:
+        aged = AgedLinks(links, n, h, state.v_max)
     recorder = TrajectoryRecorder(max(1, round(scenario.record_period / h)))
     report_every = max(1, min(PROGRESS_MAX_STEPS, int(min(step_bound, 1e15)) // PROGRESS_CALLS))
 
@@ -171,10 +179,16 @@ def simulate(
             if rule is not None:
                 xi_rows = state.p[rows] + state.v[rows] / state.l[rows, None]
                 walls = rule.walls(t, rows, state.leg[rows], xi_rows).pairs()
-            p, v, area = control_step(
-                state.p[rows], state.v[rows], state.l[rows], v_max, p1, p2, r_t,
-                params, scenario.r_d, h, law=law, walls=walls,
-            )  # fmt: skip
+            if aged is None:
+                p, v, area = control_step(
+                    state.p[rows], state.v[rows], state.l[rows], v_max, p1, p2, r_t,
+                    params, scenario.r_d, h, law=law, walls=walls,
+                )  # fmt: skip
+            else:
+                p, v, area = aged.control_step(
+                    k, rows, state.p[rows], state.v[rows], state.l[rows], v_max, p1, p2, r_t,
+                    params, scenario.r_d, h if law == "remedied" else None, walls,
+                )  # fmt: skip
             state.area[rows] = area
         if recorder.tick():
             recorder.keep(t, state.p, state.v, state.xi, state.leg, state.area, state.status)
@@ -230,6 +244,12 @@ def simulate(
         "law": law,
         **acc.result(steps=steps, wall_s=wall, end_reason=reason),
     }
+    if aged is not None:  # only then: utm run's metrics carry every key of a plain utm sim
+        metrics["link_faults"] = {
+            **aged.faults.summary(),
+            "states_lost": aged.lost,
+            "neighbour_timeout_s": aged.timeout,
+        }
     return SimResult(
         scenario=scenario,
         metrics=metrics,
