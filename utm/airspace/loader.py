@@ -16,6 +16,7 @@ from pathlib import Path
 import yaml
 
 from utm import yamlsource
+from utm.airspace import plainfile
 from utm.airspace.checks import crossing_pairs
 from utm.airspace.geo import GeoOrigin
 from utm.airspace.model import Airspace, Node, Tube
@@ -52,14 +53,27 @@ def load_airspace(path: str | Path) -> Airspace:
     AirspaceError
         With every problem of the file, each naming file, place and line.
     """
-    with gc_paused():  # a city: 10^7 objects, no garbage cycles to look for
-        return _build(yamlsource.read(path), Path(path).stem)
+    try:
+        data = Path(path).read_bytes()
+    except OSError:
+        with gc_paused():
+            return _build(yamlsource.read(path), Path(path).stem)  # words the error
+    return parse_airspace(data, str(path))
 
 
 def parse_airspace(text: str | bytes, file: str = "<airspace>") -> Airspace:
-    """Check and build an airspace from YAML ``text``; problems are reported under ``file``."""
-    with gc_paused():
-        return _build(yamlsource.parse(text, file), Path(file).stem)
+    """Check and build an airspace from YAML ``text``; problems are reported under ``file``.
+
+    A valid file in the plain layout utm writes is read by ``plainfile`` (the same airspace,
+    a fraction of the time); any other text, and any file with a problem, is composed as
+    YAML and checked item by item, so that every problem is found and placed.
+    """
+    stem = Path(file).stem
+    with gc_paused():  # a city: 10^7 objects, no garbage cycles to look for
+        fast = _build_plain(text, file, stem)
+        if fast is not None:
+            return fast
+        return _build(yamlsource.parse(text, file), stem)
 
 
 @dataclass
@@ -117,10 +131,7 @@ def _check(
     if top is None:
         doc.raise_if_problems(AirspaceError)
         raise AssertionError("unreachable: a document without a mapping has a problem")
-    name = top["name"].as_str() if "name" in top else stem
-    description = top["description"].as_str() if "description" in top else ""
-    origin, origin_given = _origin(top)
-    half_width, max_speed = _defaults(top)
+    name, description, origin, origin_given, half_width, max_speed = _header(top, stem)
 
     nodes: dict[str, Node] = {}
     node_items: dict[str, Item] = {}
@@ -197,6 +208,119 @@ def _check(
             item.problem(f"node {node_id!r} is not used by any tube")
 
     return name or stem, nodes, tubes, parts_of, origin, description or "", checkable, spots
+
+
+def _header(
+    top: Fields, stem: str
+) -> tuple[str | None, str | None, GeoOrigin | None, bool, float | None, float | None]:
+    """name, description, origin (and whether one was given) and the defaults' half-width
+    and max speed; problems recorded."""
+    name = top["name"].as_str() if "name" in top else stem
+    description = top["description"].as_str() if "description" in top else ""
+    origin, origin_given = _origin(top)
+    half_width, max_speed = _defaults(top)
+    return name, description, origin, origin_given, half_width, max_speed
+
+
+def _build_plain(text: str | bytes, file: str, stem: str) -> Airspace | None:
+    """The airspace of a valid file in the plain layout (``plainfile``), else None.
+
+    The same checks as :func:`_check` and :func:`_build`, as yes/no questions: the first
+    failed one sends the file to the YAML path, which reports it (and any other) in full.
+    """
+    if isinstance(text, bytes):
+        try:
+            text = text.decode("utf-8")
+        except UnicodeDecodeError:
+            return None
+    plain = plainfile.split(text)
+    if plain is None or not plain.nodes or not plain.tubes:
+        return None
+    doc = yamlsource.parse(plain.header, file)
+    header: tuple[str | None, str | None, GeoOrigin | None, bool, float | None, float | None]
+    header = (stem, "", None, False, None, None)
+    if doc.root is not None:
+        top = doc.root.as_mapping(optional=TOP_KEYS[:4])
+        if top is None:
+            return None
+        header = _header(top, stem)
+    if doc.problems:
+        return None
+    name, description, origin, _, default_half_width, default_max_speed = header
+
+    def fits(value: float) -> bool:
+        return math.isfinite(value) and abs(value) <= MAX_COORDINATE
+
+    nodes: dict[str, Node] = {}
+    for node_id, x, y in plain.nodes:
+        if node_id in nodes or not (fits(x) and fits(y)):
+            return None
+        nodes[node_id] = Node(node_id, x, y)
+    explicit, unused = frozenset(nodes), set(nodes)
+    tubes: dict[str, Tube] = {}
+    airways: dict[str, tuple[str, ...]] = {}
+    for entry in plain.tubes:
+        a, b = entry.from_node, entry.to_node
+        if entry.id in airways or a not in explicit or b not in explicit:
+            return None
+        half_width = default_half_width if entry.half_width is None else entry.half_width
+        if half_width is None or not (fits(half_width) and half_width > 0.0):
+            return None
+        max_speed = default_max_speed if entry.max_speed is None else entry.max_speed
+        speed = entry.max_speed
+        if speed is not None and not (math.isfinite(speed) and speed > 0.0):
+            return None
+        if not all(fits(x) and fits(y) for x, y in entry.waypoints):
+            return None
+        unused.discard(a)
+        unused.discard(b)
+        points = [(nodes[a].x, nodes[a].y), *entry.waypoints, (nodes[b].x, nodes[b].y)]
+        parts = _straight_tubes(entry.id, a, b, points, half_width, max_speed, nodes)
+        for tube in parts:
+            if not tube.length >= MIN_LENGTH:  # also NaN
+                return None
+            tubes[tube.id] = tube
+        airways[entry.id] = tuple(t.id for t in parts)
+    if unused or crossing_pairs(list(tubes.values())):
+        return None
+    return Airspace(
+        name or stem, nodes, tubes, airways=airways, origin=origin, description=description or ""
+    )
+
+
+def _straight_tubes(
+    airway_id: str,
+    a: str,
+    b: str,
+    points: list[tuple[float, float]],
+    half_width: float,
+    max_speed: float | None,
+    nodes: dict[str, Node],
+) -> list[Tube]:
+    """The straight tubes of airway ``airway_id`` through ``points`` (from ``a`` to ``b``).
+
+    An airway with n waypoints becomes n + 1 tubes ``id.1`` ... ``id.(n+1)``; tube ``id.k``
+    ends at the implicit node ``id.k`` (its k-th waypoint, added to ``nodes``), the last one
+    at ``b``. Without waypoints, the airway is one tube ``id``.
+    """
+    n = len(points) - 1
+    if n == 1:
+        return [Tube(airway_id, a, b, points[0], points[1], half_width, max_speed)]
+    ids = [a] + [f"{airway_id}.{k}" for k in range(1, n)] + [b]
+    for k in range(1, n):
+        nodes[ids[k]] = Node(ids[k], *points[k])
+    return [
+        Tube(
+            f"{airway_id}.{k + 1}",
+            ids[k],
+            ids[k + 1],
+            points[k],
+            points[k + 1],
+            half_width,
+            max_speed,
+        )
+        for k in range(n)
+    ]
 
 
 def _entries(top: Fields, key: str, what: str) -> list[Item]:
@@ -351,30 +475,14 @@ def _parts(airway: _Airway, nodes: dict[str, Node]) -> list[tuple[Tube, Item, st
     points = [(nodes[a].x, nodes[a].y)]
     points += [p for _, p in airway.waypoints if p is not None]
     points.append((nodes[b].x, nodes[b].y))
-    n = len(points) - 1
-    if n == 1:
-        tube = Tube(airway.id, a, b, points[0], points[1], airway.half_width, airway.max_speed)
+    tubes = _straight_tubes(airway.id, a, b, points, airway.half_width, airway.max_speed, nodes)
+    if len(tubes) == 1:
         return [
-            (tube, airway.item, f"tube {airway.id!r} has zero length: 'from' and 'to' coincide")
+            (tubes[0], airway.item, f"tube {airway.id!r} has zero length: 'from' and 'to' coincide")
         ]
-    ids = [a] + [f"{airway.id}.{k}" for k in range(1, n)] + [b]
-    for k in range(1, n):
-        nodes[ids[k]] = Node(ids[k], *points[k])
     wheres = [
         (w, "waypoint coincides with the point before it (zero-length tube)")
         for w, _ in airway.waypoints
     ]
     wheres.append((airway.item, "'to' coincides with the last waypoint (zero-length tube)"))
-    parts = []
-    for k in range(n):
-        tube = Tube(
-            f"{airway.id}.{k + 1}",
-            ids[k],
-            ids[k + 1],
-            points[k],
-            points[k + 1],
-            airway.half_width,
-            airway.max_speed,
-        )
-        parts.append((tube, *wheres[k]))
-    return parts
+    return [(tube, *where) for tube, where in zip(tubes, wheres, strict=True)]
