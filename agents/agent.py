@@ -40,13 +40,14 @@ from scipy.spatial import cKDTree
 from agents.vehicle import SimulatedVehicle, Vehicle
 from utm.airspace.junctions import JunctionGeometry
 from utm.control import Area, ControlParams, arrived, fleet_commands
+from utm.control.remedy import AgedPairs, gap_floor
 from utm.errors import FleetError, UTMError
 from utm.fleet import protocol as proto
-from utm.fleet.neighbours import DEFAULT_TIMEOUT_PERIODS, Inbox, NeighbourTable
+from utm.fleet.neighbours import DEFAULT_TIMEOUT_PERIODS, Heard, Inbox, NeighbourTable
 from utm.fleet.plausibility import TOO_OLD, Bounds, Rejections, check_state
 from utm.fleet.zenoh_config import DEFAULT_ENDPOINT, DEFAULT_LEASE, Security, session_config
-from utm.sim.departures import clear_to_enter
 from utm.sim.junction_rule import agent_wall, listen_region
+from utm.sim.link_faults import LinkFaults, entry_margin
 
 Vec = np.ndarray
 VehicleFactory = Callable[[Vec, Vec, float, float, float], Vehicle]
@@ -108,7 +109,8 @@ class AgentConfig:
     rate_hz : float
         Control rate in scenario time; the period is h = 1 / rate_hz.
     neighbour_timeout : float
-        Neighbour states older than this are dropped.
+        Neighbour states older than this are dropped (default: 5 periods plus the injected
+        delay, so that a delayed link still delivers states within the time-out).
     drop_rate, delay : float
         Injected loss probability and delay (scenario s) of received states.
     seed : int
@@ -247,7 +249,9 @@ class Agent:
         self.vehicle_factory = vehicle_factory
         seed = (config.seed * 1_000_003 + zlib.crc32(config.uav.encode())) % 2**32
         self.inbox = Inbox(config.drop_rate, config.delay, seed)
-        self.table = NeighbourTable(config.neighbour_timeout, config.fleet_size or 1024)
+        self.table = NeighbourTable(
+            config.neighbour_timeout, config.fleet_size or 1024, period=config.period
+        )
         self.rejections = Rejections()
         self.bounds: Bounds | None = None
         self._rejected: list[dict[str, Any]] = []  # from Zenoh threads, published by the loop
@@ -263,6 +267,9 @@ class Agent:
         self._event_pub: zenoh.Publisher | None = None
         self._pending: list[proto.Event] = []
         self._last_p = np.asarray(config.start, dtype=float)
+        # Our filtered position at each recent step (gap floors of aged neighbours).
+        self._own_xi: dict[int, Vec] = {}
+        self._own_xi_size = 2 + math.ceil(config.neighbour_timeout / config.period)
         g = config.junctions
         self._core_tree = cKDTree(g.core_xy) if g is not None and g.n_clusters > 0 else None
 
@@ -406,12 +413,14 @@ class Agent:
         xi = p + v / cfg.l
         self._subscribe_around(p)
         tube = self.route[self.leg]
-        xi_j, xi_heard, tubes_heard = self._neighbours(t, p, xi)
+        near, heard = self._neighbours(t, p, xi)
+        xi_j, aged = near.xi, self._aged(t, xi, near)
         g = cfg.junctions
         if g is not None:
-            wall = agent_wall(g, t, xi, tube.id, xi_heard, tubes_heard, self._core_tree)
-            if wall is not None:
+            wall = agent_wall(g, t, xi, tube.id, heard.xi, heard.tubes, self._core_tree)
+            if wall is not None:  # a fixed point: known exactly
                 xi_j = np.vstack([xi_j, wall[None]])
+                aged = AgedPairs.concat(aged, AgedPairs.exact(1))
         v_max = min(cfg.v_max, tube.max_speed) if tube.max_speed is not None else cfg.v_max
         v_c, area = fleet_commands(
             xi[None],
@@ -423,7 +432,11 @@ class Agent:
             xi_j,
             cfg.params,
             period=cfg.period,
+            aged=aged,
         )
+        self._own_xi[round(t / cfg.period)] = xi
+        while len(self._own_xi) > self._own_xi_size:
+            del self._own_xi[next(iter(self._own_xi))]
         self.vehicle.command(t, v_c[0])
         self._publish_state(t, p, v, xi, v_c[0], tube.id, Area(int(area[0])).label)
         return False
@@ -453,22 +466,40 @@ class Agent:
             return False
         if cfg.departure <= 0.0:
             return True
-        xi_n, _, _ = self.table.arrays(t)
-        start = np.asarray(cfg.start, dtype=float).reshape(1, 2)
-        return bool(clear_to_enter(start, xi_n, cfg.params.r_s)[0])
+        heard = self.table.heard(t)
+        start = np.asarray(cfg.start, dtype=float)
+        # The others have not heard us yet: clear by 2 r_s, plus what they may close unaware
+        # (utm.sim.link_faults.entry_margin, as utm sim), plus where each may be unseen.
+        fastest = max(cfg.fleet_v_max or cfg.v_max, cfg.v_max)
+        margin = entry_margin(LinkFaults(cfg.drop_rate, cfg.delay), cfg.period, fastest)
+        gap = np.sqrt(np.sum((heard.xi - start) ** 2, axis=1)) - heard.reach
+        return bool(np.all(gap >= 2.0 * cfg.params.r_s + margin))
 
-    def _neighbours(self, t: float, p: Vec, xi: Vec) -> tuple[np.ndarray, np.ndarray, list[str]]:
-        """``(P, 2)`` filtered positions of the neighbours the law must see (as ``utm sim``),
-        and every state the table holds (filtered positions and tubes, for the junction rule)."""
-        xi_n, p_n, tubes = self.table.arrays(t)
-        self.stats.max_neighbours = max(self.stats.max_neighbours, len(xi_n))
-        if not len(xi_n):
-            return xi_n, xi_n, tubes
-        r = self.cfg.params.r_a + self.cfg.params.r_s
-        keep = np.sum((xi_n - xi) ** 2, axis=1) <= r * r
+    def _neighbours(self, t: float, p: Vec, xi: Vec) -> tuple[Heard, Heard]:
+        """The neighbours the law must see (as ``utm sim``: xi within r_a + r_s, or within it
+        once their reach is counted), and every state the table holds (for the junction rule)."""
+        heard = self.table.heard(t)
+        self.stats.max_neighbours = max(self.stats.max_neighbours, len(heard.xi))
+        if not len(heard.xi):
+            return heard, heard
+        r = self.cfg.params.r_a + self.cfg.params.r_s + heard.reach
+        keep = np.sum((heard.xi - xi) ** 2, axis=1) <= r * r
         if math.isfinite(self.cfg.r_d):
-            keep &= np.sum((p_n - p) ** 2, axis=1) <= self.cfg.r_d**2
-        return xi_n[keep], xi_n, tubes
+            keep &= np.sum((heard.p - p) ** 2, axis=1) <= self.cfg.r_d**2
+        return heard.where(keep), heard
+
+    def _aged(self, t: float, xi: Vec, near: Heard) -> AgedPairs:
+        """What the remedy may assume of aged neighbours: their reach, and the gap floor from
+        our own xi at the step each one's state was last exact (``remedy.gap_floor``)."""
+        h = self.cfg.period
+        steps = np.rint(near.age / h).astype(int)  # states are stamped on the step grid
+        k_now = round(t / h)
+        gap_then = np.zeros(len(steps))
+        for row, n in enumerate(steps):
+            own = xi if n <= 1 else self._own_xi.get(k_now - n + 1)
+            if own is not None:
+                gap_then[row] = np.linalg.norm(own - near.xi[row]) - 2.0 * self.cfg.params.r_s
+        return AgedPairs(near.reach, gap_floor(gap_then, np.maximum(steps - 1, 0), self.cfg.params))
 
     # -- Zenoh -----------------------------------------------------------------------------
 
@@ -833,7 +864,8 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument(
         "--neighbour-timeout",
         type=_positive,
-        help=f"drop neighbour states older than this, s ({DEFAULT_TIMEOUT_PERIODS} periods)",
+        help=f"drop neighbour states older than this, s ({DEFAULT_TIMEOUT_PERIODS} periods "
+        "plus --delay-ms)",
     )
     run.add_argument("--drop-rate", type=_fraction, default=0.0, help="injected loss, 0..1")
     run.add_argument(
@@ -881,7 +913,7 @@ def config_from_args(args: argparse.Namespace) -> AgentConfig:
     else:
         cfg = _from_explicit(args, epoch, connect)
     rate = args.rate_hz if args.rate_hz is not None else cfg.rate_hz
-    timeout = args.neighbour_timeout or DEFAULT_TIMEOUT_PERIODS / rate
+    timeout = args.neighbour_timeout or DEFAULT_TIMEOUT_PERIODS / rate + args.delay_ms / 1e3
     cell = args.cell_size or cfg.cell_side
     cfg = replace(
         cfg,

@@ -10,10 +10,12 @@ import typer
 from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
 from utm.cli.app import app, err, out, report_errors
+from utm.cli.fleet_commands import _delay, _fraction
 from utm.cli.options import SEED_MIN, RoutingChoice, output_directory
 from utm.routing.replan import replan_capacity
 from utm.scenario import Scenario, load_scenario
 from utm.sim import simulate
+from utm.sim.link_faults import LinkFaults
 from utm.sim.output import write_report
 
 EXIT_INTERRUPTED = 130
@@ -70,6 +72,20 @@ def sim(
             "departure, each against the tube occupancy booked by those before it."
         ),
     ] = RoutingChoice.shortest,
+    drop_rate: Annotated[
+        float,
+        typer.Option(
+            help="Fraction of neighbour states each UAV loses (0..1), as utm run's agents.",
+            callback=_fraction,
+        ),
+    ] = 0.0,
+    delay_ms: Annotated[
+        float,
+        typer.Option(
+            help="Delay of every neighbour state, ms of scenario time, as utm run's agents.",
+            callback=_delay,
+        ),
+    ] = 0.0,
     figures: Annotated[bool, typer.Option(help="Draw the figures.")] = True,
 ) -> None:
     """Simulate a scenario in fast time: metrics, trajectories and the paper's figures.
@@ -89,7 +105,10 @@ def sim(
         def progress(t: float, completed: int, n_uav: int) -> None:
             bar.update(task, completed=t, done=f"{completed}/{n_uav} completed")
 
-        result = simulate(sc, law=law.value, progress=progress, junctions=junction_rule)
+        links = LinkFaults(drop_rate, delay_ms / 1e3, sc.seed)
+        result = simulate(
+            sc, law=law.value, progress=progress, junctions=junction_rule, links=links
+        )
     write_report(result, out_dir, figures=figures)
     _summary(result.metrics, out_dir, junction_rule)
     if result.end_reason == "interrupted":
@@ -147,6 +166,13 @@ def _summary(m: dict[str, Any], out_dir: Path, junction_rule: bool = True) -> No
         f"[{style}]violations: separation {sv}, tube {tv}, physical separation {pv}; "
         f"unrecovered {unrecovered}, stalled {stalled}, not completed {missing}[/{style}]"
     )
+    faults = m.get("link_faults")
+    if faults is not None:
+        out.print(
+            f"links: {faults['drop_rate']:g} of states lost, {faults['delay_ms']:g} ms delay "
+            f"({faults['states_lost']} states lost; neighbour time-out "
+            f"{faults['neighbour_timeout_s']:g} s)"
+        )
     out.print(f"report written to {out_dir}/ (metrics.json, trajectories.npz, routes.json, *.png)")
 
 

@@ -10,7 +10,7 @@ from utm.control.areas import AREA_LABELS
 from utm.control.barriers import V_m, V_t, line_potential
 from utm.control.geometry import norm, remove_along, to_tube_frame, tube_axes
 from utm.control.params import ControlParams
-from utm.control.remedy import check_period, factor_of
+from utm.control.remedy import AgedPairs, check_period, factor_of
 from utm.control.smooth import Array
 from utm.control.tube import avoidance_sum, lateral, law_terms, tube_law
 from utm.errors import ParameterError
@@ -72,7 +72,7 @@ def fleet_commands(
     params: ControlParams,
     period: float | None = None,
     mutual: tuple[ArrayLike, ArrayLike] | None = None,
-    reach: ArrayLike | None = None,
+    aged: AgedPairs | None = None,
 ) -> tuple[Array, NDArray[np.int_]]:
     """Commands of the general controller, eq. ``control_general``, each UAV in its own tube.
 
@@ -99,10 +99,11 @@ def fleet_commands(
         as :func:`mutual_pairs` gives them). The same as listing ``(a, b)``, then ``(b, a)``,
         before the pairs of ``pair_i`` (the same commands bit for bit), with each pair's
         offset and distance computed once.
-    reach : (P,) float, optional
-        With ``period``: how far (m) each pair's neighbour may truly be from ``xi_j``, its
-        state being aged (``utm.control.remedy.reach_of``); the remedy then keeps the bound
-        against anywhere within it. None: every xi_j is exact.
+    aged : AgedPairs, optional
+        With ``period``: (P,) each, what is known of each pair's neighbour when its state is
+        aged (``utm.control.remedy.AgedPairs``: how far it may truly be from ``xi_j``, and a
+        lower bound of the true gap); the remedy then keeps the bound against anywhere it
+        may be. None: every xi_j is exact.
 
     Returns
     -------
@@ -129,7 +130,8 @@ def fleet_commands(
     v_c = terms.v_c
     if period is not None:
         check_period(period, vm, width, params)
-        v_c = v_c * factor_of(v_c, geometry, terms.e, terms.n_t, width, params, period)[:, None]
+        factor = factor_of(v_c, geometry, terms.e, terms.n_t, width, params, period, aged)
+        v_c = v_c * factor[:, None]
     return v_c, area
 
 

@@ -14,9 +14,24 @@ or an edge already in conflict is not constrained, so the paper's escape (Remark
 untouched. Scaling by a positive factor keeps the law's direction, its equilibria and the sign
 of dV/dt; for a safe configuration the factor is 1 once h is small enough, so the remedy
 vanishes as h -> 0.
+
+Aged neighbour states (loss, delay, a silent agent; docs/control-law.md, "Aged neighbour
+states"). A one-way neighbour may come as :class:`AgedPairs`: its true filtered position lies
+within ``reach`` rho_j of the xi_j given, and the true gap is at least ``floor`` (what the
+remedy itself guarantees since the pair's last exactly known gap). The constraint towards it
+becomes
+
+  ``h (v_c,i . u_ij + |v_c,i| min(2, 2 rho_j / (d_ij - rho_j)))_+
+  <= gamma max(d_ij - 2 r_s - rho_j, floor_j) / 2``,
+
+which implies the exact-state constraint on the true pair whatever the neighbour did unseen:
+the true gap is at least the right-hand bracket and the true direction differs from u_ij by at
+most ``2 rho_j / d_true``. With rho = 0 and floor <= the gap it is the constraint above.
 """
 
 from __future__ import annotations
+
+from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -57,6 +72,63 @@ def check_period(period: float, v_max: Array, half_width: Array, params: Control
         )
 
 
+@dataclass(frozen=True)
+class AgedPairs:
+    """What is known of each one-way pair's neighbour when its state is aged.
+
+    Attributes
+    ----------
+    reach : (E,) float
+        How far its true filtered position may be from the xi_j given, m (:func:`reach_of`).
+    floor : (E,) float
+        A lower bound of the true gap ``d - 2 r_s``, m (:func:`gap_floor`; 0: none).
+    """
+
+    reach: Array
+    floor: Array
+
+    @classmethod
+    def exact(cls, n: int) -> AgedPairs:
+        """n neighbours known exactly (junction wall points, fresh states)."""
+        return cls(np.zeros(n), np.zeros(n))
+
+    @classmethod
+    def concat(cls, *parts: AgedPairs) -> AgedPairs:
+        return cls(
+            np.concatenate([p.reach for p in parts]), np.concatenate([p.floor for p in parts])
+        )
+
+
+def gap_floor(gap_then: ArrayLike, unseen_steps: ArrayLike, params: ControlParams) -> Array:
+    """Lower bound of a pair's true gap ``unseen_steps`` periods after it was ``gap_then``.
+
+    Each step the remedy lets each UAV of a pair close at most gamma / 2 of the true gap
+    (both run it, and by induction both had valid bounds), so the gap shrinks by at most a
+    factor (1 - gamma) per step. ``gap_then``: the exact gap when the neighbour's state was
+    last exact (its xi moved on by its held command, and our own xi then), m; <= 0: no bound.
+    """
+    shrink = (1.0 - params.margin_share) ** np.asarray(unseen_steps, dtype=float)
+    return np.maximum(np.asarray(gap_then, dtype=float), 0.0) * shrink
+
+
+def reach_of(age: ArrayLike, v_max: ArrayLike, period: float) -> Array:
+    """How far (m) a neighbour's filtered position may be from its last state moved on by its
+    held command for ``min(age, h)``: it may have flown ``age - h`` s on commands we have not
+    seen, at most v_max each (d(xi)/dt = v_c, |v_c| <= v_max; SPEC section 5).
+
+    Parameters
+    ----------
+    age : (E,) float
+        Scenario time since each neighbour state's time stamp, s.
+    v_max : (E,) float
+        Each neighbour's maximum speed (its state's ``v_max``), m/s.
+    period : float
+        The neighbour's control period h, s: its command is held for h after the stamp.
+    """
+    unseen = np.maximum(np.asarray(age, dtype=float) - period, 0.0)
+    return np.asarray(v_max, dtype=float) * unseen
+
+
 def remedy_factor(
     v_c: ArrayLike,
     xi: ArrayLike,
@@ -67,8 +139,9 @@ def remedy_factor(
     xi_j: ArrayLike,
     params: ControlParams,
     period: float,
+    aged: AgedPairs | None = None,
 ) -> Array:
-    """Largest factor in (0, 1] per UAV with which ``factor * v_c`` meets every constraint.
+    """Largest factor in [0, 1] per UAV with which ``factor * v_c`` meets every constraint.
 
     Parameters
     ----------
@@ -82,6 +155,9 @@ def remedy_factor(
     xi_j : (P, 2) float
     period : float
         Control period h (s).
+    aged : AgedPairs, optional
+        (P,) each: what is known of each neighbour whose state is aged; None: every xi_j is
+        exact.
 
     Returns
     -------
@@ -95,7 +171,7 @@ def remedy_factor(
     xi_t, e = lateral(xi, q1, q2)
     n_t = unit(xi_t)
     width = np.asarray(half_width, dtype=float)
-    return factor_of(np.asarray(v_c, dtype=float), pairs, e, n_t, width, params, period)
+    return factor_of(np.asarray(v_c, dtype=float), pairs, e, n_t, width, params, period, aged)
 
 
 def factor_of(
@@ -106,11 +182,13 @@ def factor_of(
     half_width: Array,
     params: ControlParams,
     period: float,
+    aged: AgedPairs | None = None,
 ) -> Array:
     """:func:`remedy_factor` from the step's pair geometry and lateral state (computed once).
 
     ``e``, ``n_t``: each UAV's lateral offset from its active tube's centreline and its unit
-    direction (``tube.TubeTerms``).
+    direction (``tube.TubeTerms``). ``aged``: one row per one-way pair (the pairs after the 2H
+    mutual directions), or None.
     """
     gamma = params.margin_share
     factor = np.ones(v_c.shape[0])
@@ -121,11 +199,49 @@ def factor_of(
     # neighbour-to-owner vector of each directed pair.
     step = period * -dot(v_c[pairs.owner], pairs.directed(pairs.u, -1.0))
     limit = 0.5 * gamma * gap
-    bind = safe & (step > limit)
-    scatter_min(factor, pairs.owner[bind], limit[bind] / step[bind])
+    if aged is not None:
+        step, limit = _aged(v_c, pairs, step, limit, aged, params, period)
+    # A limit <= 0 (an aged neighbour within its reach of 2 r_s) stops any approach: factor 0.
+    bind = safe & (step > limit) & (step > 0)
+    scatter_min(factor, pairs.owner[bind], np.maximum(limit[bind], 0.0) / step[bind])
     margin = half_width - params.r_s - e
     out = period * dot(v_c, n_t)
     limit_t = gamma * margin
     bind_t = (margin > 0) & (e > 0) & (out > limit_t)
     factor[bind_t] = np.minimum(factor[bind_t], limit_t[bind_t] / out[bind_t])
     return factor
+
+
+def _aged(
+    v_c: Array,
+    pairs: PairGeometry,
+    step: Array,
+    limit: Array,
+    aged: AgedPairs,
+    params: ControlParams,
+    period: float,
+) -> tuple[Array, Array]:
+    """The one-way pairs' ``step`` and ``limit`` for neighbours known only within their
+    reach (module docstring): the gap is the larger of its two lower bounds, and the approach
+    grows by ``h |v_c,i|`` times the most the true direction can differ from the seen one."""
+    first = 2 * pairs.n_mutual
+    n = step.size - first
+    reach = np.asarray(aged.reach, dtype=float)
+    floor = np.asarray(aged.floor, dtype=float)
+    if reach.shape != (n,) or floor.shape != (n,):
+        raise ParameterError(
+            f"aged pairs need one reach and floor per one-way pair ({n}), "
+            f"got {reach.shape} and {floor.shape}"
+        )
+    if not np.all(np.isfinite(reach) & (reach >= 0) & np.isfinite(floor)):
+        raise ParameterError("reach must be finite and >= 0, floor finite")
+    step, limit = step.copy(), limit.copy()
+    owner = pairs.owner[first:]
+    d = pairs.d[pairs.n_mutual :]
+    speed = np.sqrt(np.sum(v_c[owner] ** 2, axis=-1))
+    # |u - u_seen| <= 2 |error| / d_true and d_true >= max(2 r_s, d - reach) for a safe pair.
+    near = np.maximum(2.0 * params.r_s, d - reach)
+    step[first:] += period * speed * np.minimum(2.0, 2.0 * reach / near)
+    gap = d - 2.0 * params.r_s
+    limit[first:] = 0.5 * params.margin_share * np.maximum(gap - reach, floor)
+    return step, limit

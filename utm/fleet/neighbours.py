@@ -17,6 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from utm.control.remedy import reach_of
 from utm.errors import FleetError
 from utm.fleet.protocol import State
 
@@ -96,6 +97,47 @@ class Inbox:
         return out
 
 
+@dataclass(frozen=True)
+class Heard:
+    """What the table holds at one time, one row per neighbour (same order everywhere).
+
+    Attributes
+    ----------
+    xi : (P, 2) float
+        Each neighbour's filtered position moved on by its held command for at most one
+        period (exact while the neighbour is still on the step it published), m.
+    reach : (P,) float
+        How far its true filtered position may be from ``xi`` (``remedy.reach_of``): what it
+        could have flown since on commands not heard, m.
+    age : (P,) float
+        Scenario time since each state's time stamp, s.
+    p : (P, 2) float
+        Positions as last published, m (only compared with the detection radius).
+    tubes : list of str
+        Each neighbour's current tube (``State.tube``; the junction rule reads them).
+    uavs : list of str
+    """
+
+    xi: NDArray[np.float64]
+    reach: NDArray[np.float64]
+    age: NDArray[np.float64]
+    p: NDArray[np.float64]
+    tubes: list[str]
+    uavs: list[str]
+
+    def where(self, keep: NDArray[np.bool_]) -> Heard:
+        """The rows where ``keep`` is true."""
+        rows = np.flatnonzero(keep)
+        return Heard(
+            self.xi[rows],
+            self.reach[rows],
+            self.age[rows],
+            self.p[rows],
+            [self.tubes[k] for k in rows],
+            [self.uavs[k] for k in rows],
+        )
+
+
 class NeighbourTable:
     """The latest state of each neighbour, forgotten after ``timeout`` s of scenario time.
 
@@ -108,15 +150,22 @@ class NeighbourTable:
         Most senders held at once: a state of a new sender beyond that is refused (counted in
         ``refused``), so that a flood of made-up senders cannot grow the table or the law's
         work without bound.
+    period : float
+        How long a neighbour holds each published command (the fleet's control period h,
+        s): a state is extrapolated for at most that long; beyond, its age is its
+        :attr:`Heard.reach` (inf: extrapolated for ever, reach 0).
     """
 
-    def __init__(self, timeout: float, max_size: int = 1024) -> None:
+    def __init__(self, timeout: float, max_size: int = 1024, period: float = np.inf) -> None:
         if not timeout > 0:
             raise FleetError(f"the neighbour time-out must be > 0 s, got {timeout}")
         if not max_size >= 1:
             raise FleetError(f"the neighbour table needs room for one, got {max_size}")
+        if not period > 0:
+            raise FleetError(f"the neighbours' control period must be > 0 s, got {period}")
         self.timeout = float(timeout)
         self.max_size = int(max_size)
+        self.period = float(period)
         self._latest: dict[str, State] = {}
         self.duplicates = 0
         self.expired = 0
@@ -165,27 +214,27 @@ class NeighbourTable:
         self.expire(t_now)
         return list(self._latest.values())
 
-    def arrays(self, t_now: float) -> tuple[NDArray[np.float64], NDArray[np.float64], list[str]]:
-        """Filtered positions of the fresh neighbours brought to ``t_now``, positions, tubes.
+    def heard(self, t_now: float) -> Heard:
+        """The fresh neighbours at ``t_now`` (expired ones dropped first), as :class:`Heard`.
 
         A neighbour's filtered position moves at exactly its held command (d(xi)/dt = v_c,
         SPEC section 5), so ``xi + v_c (t_now - t)`` is exact while the neighbour is still on
-        the step it published, and the best estimate after a lost message.
-
-        Returns
-        -------
-        xi : (P, 2) float
-            Filtered positions at ``t_now``, m.
-        p : (P, 2) float
-            Positions as last published, m (only compared with the detection radius).
-        tubes : list of str
-            Each neighbour's current tube (``State.tube``), in the same order (the junction
-            rule reads them).
+        the step it published (one period); after that (a lost or late message) it may have
+        flown anywhere within ``v_max`` times the rest of the age.
         """
         states = self.states(t_now)
         xi = np.array([s.xi for s in states], dtype=float).reshape(-1, 2)
         v_c = np.array([s.v_c for s in states], dtype=float).reshape(-1, 2)
         age = np.array([t_now - s.t for s in states], dtype=float)
+        # A neighbour's command is at most its v_max; the larger of the two is what it can do.
+        fastest = np.maximum([s.v_max for s in states], np.sqrt(np.sum(v_c**2, axis=1)))
+        held = np.clip(age, 0.0, self.period)
+        reach = reach_of(age, fastest, self.period) if np.isfinite(self.period) else 0 * age
         p = np.array([s.p for s in states], dtype=float).reshape(-1, 2)
-        tubes = [s.tube for s in states]
-        return xi + v_c * np.maximum(age, 0.0)[:, None], p, tubes
+        tubes, uavs = [s.tube for s in states], [s.uav for s in states]
+        return Heard(xi + v_c * held[:, None], reach, age, p, tubes, uavs)
+
+    def arrays(self, t_now: float) -> tuple[NDArray[np.float64], NDArray[np.float64], list[str]]:
+        """``xi``, ``p`` and ``tubes`` of :meth:`heard`."""
+        heard = self.heard(t_now)
+        return heard.xi, heard.p, heard.tubes

@@ -38,7 +38,7 @@ from utm.sim.departures import clear_to_enter
 from utm.sim.fleet import FleetState, Status
 from utm.sim.junction_rule import JunctionRule
 from utm.sim.legs import Legs
-from utm.sim.link_faults import AgedLinks, LinkFaults
+from utm.sim.link_faults import AgedLinks, LinkFaults, entry_margin
 from utm.sim.step import LAWS, Law, control_step
 
 Progress = Callable[[float, int, int], None]
@@ -139,9 +139,11 @@ def simulate(
     rule = JunctionRule.for_scenario(scenario) if junctions else None
     if rule is not None and not rule.active:
         rule = None
-    aged = None
+    aged, r_enter = None, params.r_s
     if links is not None and links.active:
         aged = AgedLinks(links, n, h, state.v_max)
+        fastest = float(state.v_max.max()) if n else 0.0
+        r_enter = params.r_s + 0.5 * entry_margin(links, h, fastest)  # 2 r_enter clear
     recorder = TrajectoryRecorder(max(1, round(scenario.record_period / h)))
     report_every = max(1, min(PROGRESS_MAX_STEPS, int(min(step_bound, 1e15)) // PROGRESS_CALLS))
 
@@ -168,7 +170,7 @@ def simulate(
     def step(k: int) -> EndReason | None:
         """Control step k (from t = k h to (k + 1) h); a reason if the run ends after it."""
         t = k * h
-        _depart(state, t, departure, starts, v0, params.r_s)
+        _depart(state, t, departure, starts, v0, r_enter)
         if k == 0:
             measure(t)
         rows = np.flatnonzero(state.flying)
