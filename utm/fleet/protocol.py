@@ -31,6 +31,7 @@ from collections.abc import Mapping
 from dataclasses import asdict, dataclass, field
 from typing import Any, Literal, Protocol
 
+import msgspec
 import numpy as np
 from numpy.typing import ArrayLike
 
@@ -251,6 +252,8 @@ class _Payload(Protocol):
 
 def encode(payload: _Payload) -> bytes:
     """UTF-8 JSON of a payload (compact, no NaN: JSON has none)."""
+    if type(payload) is State:  # the message sent most: the same bytes, 20 times cheaper
+        return payload.encode()
     try:
         return json.dumps(payload.to_dict(), separators=(",", ":"), allow_nan=False).encode()
     except ValueError as error:
@@ -413,9 +416,41 @@ class State:
             "area": self.area,
         }
 
+    def encode(self) -> bytes:
+        """:func:`encode` of this state, by msgspec: the JSON document ``json.dumps`` writes
+        (a number may be spelled otherwise, 1e-9 for 1e-09, and reads back bit for bit). The
+        numbers are checked first: msgspec would write a NaN as null."""
+        if not math.isfinite(_sum_of_numbers(self)):  # NaN or inf anywhere makes it so
+            raise FleetError("cannot encode State: a number is not finite")
+        return _STATE_JSON.encode(self)
+
     @classmethod
     def decode(cls, data: bytes | str) -> State:
-        """Parse a state message; FleetError if malformed."""
+        """Parse a state message; FleetError if malformed.
+
+        msgspec decodes a well-formed state with its types checked (no bool for a number, no
+        float for an integer; bench_wire.py: several times cheaper than json.loads and a check
+        per field), then a few sums bound its numbers and strings. Anything that fails, or
+        would need a closer look, goes through :meth:`decode_checked`, which decides and says
+        what is wrong: both always agree (tests/test_wire.py)."""
+        if len(data) <= MAX_PAYLOAD:
+            try:
+                w = _STATE_WIRE.decode(data)
+            except msgspec.DecodeError:  # ValidationError too
+                return cls.decode_checked(data)
+            if (
+                math.isfinite(_sum_of_numbers(w))
+                and -MAX_INT < w.seq < MAX_INT
+                and -MAX_INT < w.leg < MAX_INT
+                and len(w.uav) + len(w.tube) + len(w.area) <= MAX_TEXT
+            ):
+                return w
+        return cls.decode_checked(data)
+
+    @classmethod
+    def decode_checked(cls, data: bytes | str) -> State:
+        """:meth:`decode` with the standard library and a check per field, naming the first
+        field that is wrong in its FleetError."""
         f = _Fields(_load(data, "state"), "state")
         return cls(
             uav=f.string("uav"),
@@ -432,6 +467,18 @@ class State:
             tube=f.string("tube"),
             area=f.string("area"),
         )
+
+
+def _sum_of_numbers(s: State) -> float:
+    """The sum of a state's real numbers: finite only if every one is (a finite sum that
+    overflows is a false alarm, and only sends a state the slow way)."""
+    return (s.t + s.wall + s.p[0] + s.p[1] + s.v[0] + s.v[1] + s.xi[0] + s.xi[1] + s.v_c[0]
+            + s.v_c[1] + s.l + s.v_max)  # fmt: skip
+
+
+# msgspec reads State itself (a dataclass): its annotations are the wire's types.
+_STATE_WIRE = msgspec.json.Decoder(State)
+_STATE_JSON = msgspec.json.Encoder()
 
 
 @dataclass(frozen=True, slots=True)
