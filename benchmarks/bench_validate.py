@@ -7,11 +7,15 @@ polylines are, is written to a temporary directory at two sizes:
 - ``--tubes`` (default 250,000): validated by this tree's ``utm validate``;
 - ``--compare-tubes`` (default 20,000): read by ``load_airspace`` (the validation without the
   command line's start-up) in this tree and in the baseline (the tree before the city-scale
-  work, taken from git with ``git archive``), for the ratio.
+  work, taken from git with ``git archive``), for the ratio; and validated by ``utm
+  validate`` in this tree and in the tree before pass-through nodes stopped being junctions
+  (``--validate-baseline``), whose junction clusters swallowed the grid.
 
 Each run is a fresh ``python -c`` process (``utm validate FILE``, or ``load_airspace(FILE)``);
-its wall time is measured around it and it reports its own peak resident memory (VmHWM).
-The grids are written by another child, so that this process stays small.
+its wall time is measured around it, its CPU time (user + system) taken from the kernel when
+it ends (the machine is shared: wall time grows with the load, CPU time much less), and it
+reports its own peak resident memory (VmHWM). The grids are written by another child, so
+that this process stays small. The load average is printed with the results.
 
 Run::
 
@@ -110,7 +114,8 @@ def baseline_tree(rev: str, directory: Path) -> Path:
 
 
 def validate(path: Path, source: Path, code: str = _CHILD) -> dict[str, float | int]:
-    """Run ``utm validate path`` (or ``code``) with the package at ``source``: seconds, peak MB."""
+    """Run ``utm validate path`` (or ``code``) with the package at ``source``: wall and CPU
+    seconds, peak MB, and the number of lines it wrote to stderr (warnings)."""
     env = dict(os.environ, PYTHONPATH=str(source))
     # stderr to a file, not a pipe: thousands of problems would fill a pipe and hang the wait.
     with tempfile.TemporaryFile() as stderr:
@@ -122,15 +127,21 @@ def validate(path: Path, source: Path, code: str = _CHILD) -> dict[str, float | 
             stdout=subprocess.DEVNULL,
             stderr=stderr,
         )
-        child.wait()
+        _, status, usage = os.wait4(child.pid, 0)
         seconds = time.perf_counter() - start
         stderr.seek(0)
         errors = stderr.read().decode(errors="replace")
-    exit_code = child.returncode
+    exit_code = os.waitstatus_to_exitcode(status)
     if exit_code != 0:
         raise SystemExit(f"utm validate {path} failed ({exit_code}):\n{errors[-2000:]}")
-    peaks = [line.split()[1] for line in errors.splitlines() if line.startswith("VmHWM_KB ")]
-    return {"seconds": round(seconds, 2), "peak_mb": round(int(peaks[-1]) / 1024, 1)}
+    lines = errors.splitlines()
+    peaks = [line.split()[1] for line in lines if line.startswith("VmHWM_KB ")]
+    return {
+        "seconds": round(seconds, 2),
+        "cpu_seconds": round(usage.ru_utime + usage.ru_stime, 2),
+        "peak_mb": round(int(peaks[-1]) / 1024, 1),
+        "warnings": sum(": warning: " in line for line in lines),
+    }
 
 
 def write_grid_apart(tubes: int, directory: Path) -> tuple[Path, int]:
@@ -143,6 +154,19 @@ def write_grid_apart(tubes: int, directory: Path) -> tuple[Path, int]:
     )
     path, n = done.stdout.split()
     return Path(path), int(n)
+
+
+def added_by(needle: str, path: str) -> str:
+    """The parent of the oldest commit that added ``needle`` to ``path``."""
+    found = subprocess.run(
+        ["git", "-C", str(ROOT), "log", "--format=%H", "-S", needle, "--", path],
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout.split()
+    if not found:
+        raise SystemExit(f"cannot find the commit that added {needle!r} to {path}; give it")
+    return found[-1] + "~1"
 
 
 def first_city_scale_commit() -> str:
@@ -173,6 +197,11 @@ def main() -> None:
     parser.add_argument("--tubes", type=int, default=250_000)
     parser.add_argument("--compare-tubes", type=int, default=20_000)
     parser.add_argument("--baseline", help="git revision of the old tree (default: see doc)")
+    parser.add_argument(
+        "--validate-baseline",
+        help="git revision whose utm validate the new one is compared with at --compare-tubes "
+        "(default: the tree before pass-through nodes stopped being junctions)",
+    )
     args = parser.parse_args()
     results: dict[str, object] = {}
     with tempfile.TemporaryDirectory() as tmp:
@@ -201,29 +230,56 @@ def main() -> None:
             "time_ratio": round(ratio, 1),
             "memory_ratio": round(memory_ratio, 2),
         }
+        junction_rev = args.validate_baseline or added_by(
+            "def _pass_through(", "utm/airspace/junctions.py"
+        )
+        (directory / "junctions").mkdir()
+        junction_source = baseline_tree(junction_rev, directory / "junctions")
+        old_check = validate(small, junction_source)
+        new_check = validate(small, ROOT)
+        for label, r in (("old", old_check), ("new", new_check)):
+            print(
+                f"{n_small:>8} tubes  {label} utm validate {r['seconds']:7.2f} s "
+                f"({r['cpu_seconds']:.2f} s CPU) {r['peak_mb']:7.0f} MB, "
+                f"{r['warnings']} junction warnings"
+            )
+        check_ratio = old_check["cpu_seconds"] / new_check["cpu_seconds"]
+        print(f"{'':>8}        ratio {check_ratio:6.1f} x CPU time ({junction_rev})")
+        results["compare_validate"] = {
+            "tubes": n_small,
+            "baseline": junction_rev,
+            "old": old_check,
+            "new": new_check,
+            "cpu_ratio": round(check_ratio, 1),
+        }
         if args.tubes > 0:
             big, n_big = write_grid_apart(args.tubes, directory)
             size_mb = big.stat().st_size / 2**20
             new_big = validate(big, ROOT)
             load_only = validate(big, ROOT, _CHILD_LOAD)
             ok = new_big["seconds"] <= TARGET_SECONDS and new_big["peak_mb"] <= TARGET_MB
+            ok_cpu = new_big["cpu_seconds"] <= TARGET_SECONDS and new_big["peak_mb"] <= TARGET_MB
             print(
                 f"{n_big:>8} tubes  new utm validate {new_big['seconds']:7.2f} s "
-                f"{new_big['peak_mb']:7.0f} MB"
+                f"({new_big['cpu_seconds']:.2f} s CPU) {new_big['peak_mb']:7.0f} MB, "
+                f"{new_big['warnings']} junction warnings"
                 f"  ({size_mb:.0f} MB file; target <= {TARGET_SECONDS:g} s, <= 1 GB: "
-                f"{'met' if ok else 'NOT met'})"
+                f"{'met' if ok else 'NOT met'}; in CPU time: {'met' if ok_cpu else 'NOT met'})"
             )
             print(
                 f"{'':>8}        load_airspace alone {load_only['seconds']:7.2f} s "
-                f"{load_only['peak_mb']:7.0f} MB"
+                f"({load_only['cpu_seconds']:.2f} s CPU) {load_only['peak_mb']:7.0f} MB"
             )
             results["city"] = {
                 "tubes": n_big,
                 "file_mb": round(size_mb, 1),
                 **new_big,
                 "met": ok,
+                "met_in_cpu_time": ok_cpu,
                 "load_airspace_only": load_only,
             }
+    results["load_average"] = [round(v, 2) for v in os.getloadavg()]
+    print(f"load average {' '.join(f'{v:.2f}' for v in os.getloadavg())}")
     print(json.dumps(results))
 
 

@@ -26,6 +26,7 @@ from numpy.typing import NDArray
 from utm import yamlcompose
 from utm.airspace.model import Airspace, Tube
 from utm.errors import Problem
+from utm.gcpause import gc_paused
 from utm.yamlsource import MAX_DEPTH
 
 MAX_CLUSTER_NODES = 12
@@ -258,12 +259,10 @@ class _Network:
 
 
 def core_radii(
-    net: _Network, nodes: list[str], gap: float, skip: set[str] | frozenset[str] = frozenset()
+    net: _Network, nodes: list[str], gap: float
 ) -> tuple[dict[str, float], list[JunctionWarning]]:
-    """Core radius of each node (m): the largest pairwise separation distance at it.
-
-    Nodes in ``skip`` (pass-through nodes) get no core, only the angle warning.
-    """
+    """Core radius of each node (m): the largest pairwise separation distance at it, and the
+    warnings of tubes leaving it less than :data:`MIN_ANGLE_DEG` apart."""
     pairs_d1: list[tuple[float, float]] = []
     pairs_d2: list[tuple[float, float]] = []
     r1: list[float] = []
@@ -272,7 +271,6 @@ def core_radii(
     warnings: list[JunctionWarning] = []
     for k, node in enumerate(nodes):
         rays = net.rays(node)
-        solve = node not in skip
         for i, (ti, di) in enumerate(rays):
             for j, (tj, dj) in enumerate(rays):
                 if i == j:
@@ -282,12 +280,11 @@ def core_radii(
                     # their opposing streams meet everywhere, not at the node (see
                     # docs/junctions.md); the core does not try to part them.
                     continue
-                if solve:
-                    pairs_d1.append(di)
-                    pairs_d2.append(dj)
-                    r1.append(ti.half_width)
-                    r2.append(tj.half_width)
-                    owner.append(k)
+                pairs_d1.append(di)
+                pairs_d2.append(dj)
+                r1.append(ti.half_width)
+                r2.append(tj.half_width)
+                owner.append(k)
                 if i < j:
                     cosine = di[0] * dj[0] + di[1] * dj[1]
                     angle = math.degrees(math.acos(max(-1.0, min(1.0, cosine))))
@@ -302,16 +299,19 @@ def core_radii(
                                 "open the angle or join them into one tube",
                             )
                         )
-    radius = {n: 0.0 for n in nodes if n not in skip}
+    radius = dict.fromkeys(nodes, 0.0)
     if owner:
         # Many junctions repeat one geometry (a grid): each distinct pair is solved once.
-        rows = np.column_stack([np.array(pairs_d1), np.array(r1), np.array(pairs_d2), np.array(r2)])
-        unique, inverse = np.unique(rows, axis=0, return_inverse=True)
-        s = separation_distance(unique[:, 0:2], unique[:, 2], unique[:, 3:5], unique[:, 5], gap)[
-            inverse.reshape(-1)
+        index: dict[tuple[float, float, float, float, float, float], int] = {}
+        which = [
+            index.setdefault((a[0], a[1], ra, b[0], b[1], rb), len(index))
+            for a, ra, b, rb in zip(pairs_d1, r1, pairs_d2, r2, strict=True)
         ]
-        for k, v in zip(owner, s.tolist(), strict=True):
-            radius[nodes[k]] = max(radius[nodes[k]], v)
+        rows = np.array(list(index), dtype=float).reshape(-1, 6)
+        solved = separation_distance(rows[:, 0:2], rows[:, 2], rows[:, 3:5], rows[:, 5], gap)
+        s = solved.tolist()
+        for k, q in zip(owner, which, strict=True):
+            radius[nodes[k]] = max(radius[nodes[k]], s[q])
     return radius, warnings
 
 
@@ -402,6 +402,13 @@ def compile_junctions(
     -------
     JunctionGeometry
     """
+    with gc_paused():  # a city: 10^6 small containers, no garbage cycles to look for
+        return _compile(airspace, r_s, r_a, v_ref, period, turn_factor)
+
+
+def _compile(
+    airspace: Airspace, r_s: float, r_a: float, v_ref: float, period: float, turn_factor: float
+) -> JunctionGeometry:
     gap = r_a + r_s
     claim = r_a + r_s + 2.0 * v_ref * period + r_s
     net = _Network(airspace)
@@ -409,11 +416,12 @@ def compile_junctions(
     pass_through = _pass_through(net)
     seeds = [n for n in airspace.nodes if len(ins[n]) >= 2]
     all_nodes = list(airspace.nodes)
+    # A pass-through node has no core, and its two tubes are more than 90 degrees apart as
+    # rays from it, so no angle warning either: only the other nodes are looked at.
     radius, warnings = core_radii(
         net,
-        [n for n in all_nodes if len(ins[n]) + len(outs[n]) >= 2],
+        [n for n in all_nodes if len(ins[n]) + len(outs[n]) >= 2 and n not in pass_through],
         gap,
-        skip=pass_through,
     )
     for n in all_nodes:
         radius.setdefault(n, gap)
