@@ -189,3 +189,38 @@ def test_network_lists_edges_in_networkx_order() -> None:
         assert [t.id for t in net.outs[n]] == [k for _, _, k in g.out_edges(n, keys=True)]
         for t in net.ins[n]:
             assert net.direction[t.id] == tuple(t.direction.tolist())
+
+
+def test_a_batch_is_one_arm_whichever_of_its_tubes_its_uavs_are_on() -> None:
+    # W's committed UAV is on the arm's last tube, W's candidate two tubes back: the candidate
+    # joins its own arm's batch (while W has priority) and S's candidate waits; once S has
+    # priority, both candidates hold (the cluster holds W's batch).
+    g = compile_junctions(parse_airspace(_plus(9)), 5.0, 10.0)
+    w10, w8, s8 = g.arm_of_tube["WC.10"], g.arm_of_tube["WC.8"], g.arm_of_tube["SC.8"]
+    assert g.arm_path[w10] == g.arm_path[w8] != g.arm_path[s8]
+    xi = np.array([[-20.0, 0.0], [-70.0, 0.0], [0.0, -70.0]])
+    arm = np.array([w10, w8, s8])
+    holds = []
+    for t in (0.1, float(g.cluster_turn[0]) + 0.1):
+        w = junction_walls(g, t, xi, arm, np.full(3, -1))
+        assert w.committed.tolist() == [True, False, False]
+        holds.append(w.hold.tolist())
+    assert sorted(holds) == [[False, False, True], [False, True, True]]
+
+
+def test_a_two_way_street_of_parted_lanes_puts_no_batch_cap() -> None:
+    # The west street is two-way, as two lanes 25 m apart joined to W and C by 30-degree
+    # diagonals: at C the arriving lane and the leaving one turn back on each other (a U-turn
+    # back to W that no shortest route flies), which is no reason for the batch cap.
+    text = (
+        "name: lanes\ndefaults: {half_width: 5}\nnodes:\n"
+        "  - {id: W, x: -300, y: 0}\n  - {id: C, x: 0, y: 0}\n  - {id: E, x: 300, y: 0}\n"
+        "  - {id: S, x: 0, y: -300}\n  - {id: N, x: 0, y: 300}\n"
+        "tubes:\n"
+        "  - {id: WC, from: W, to: C, waypoints: [{x: -278.35, y: -12.5}, {x: -21.65, y: -12.5}]}\n"
+        "  - {id: CW, from: C, to: W, waypoints: [{x: -21.65, y: 12.5}, {x: -278.35, y: 12.5}]}\n"
+        "  - {id: SC, from: S, to: C}\n  - {id: CN, from: C, to: N}\n  - {id: CE, from: C, to: E}\n"
+    )
+    g = compile_junctions(parse_airspace(text), 5.0, 10.0)
+    assert g.cluster_nodes == (("C",),)
+    assert g.cluster_cap.tolist() == [np.iinfo(np.int32).max]

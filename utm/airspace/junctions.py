@@ -438,6 +438,20 @@ def _compile(
             found = chains[t.id] = _chain(net, t, pass_through, r_a)
         return found
 
+    ends: dict[str, str] = {}
+
+    def exit_end(t: Tube) -> str:
+        """The first node after tube ``t`` that is not a pass-through."""
+        end = ends.get(t.id)
+        if end is None:
+            seen = {t.from_node}
+            u = t
+            while u.to_node in pass_through and u.to_node not in seen:
+                seen.add(u.to_node)
+                (u,) = outs[u.to_node]
+            end = ends[t.id] = u.to_node
+        return end
+
     def short(ch: _Chain) -> bool:
         """Too short for stop line, commit margin, claim and the far node's core."""
         far_core = radius[ch.far] if ins[ch.far] else 0.0
@@ -499,8 +513,10 @@ def _compile(
         for node in members:
             for t_in in ins[node]:
                 for t_out in outs[node]:
-                    if t_out.to_node == t_in.from_node:
-                        continue  # the other direction of a two-way street
+                    if exit_end(t_out) == chain(t_in).far:
+                        # The other direction of a two-way street (also as two parted lanes
+                        # with waypoints): a U-turn back where the UAV came from.
+                        continue
                     back |= net.dot(t_in, t_out) < 0.0
         cap.append(BATCH_CAP if back else np.iinfo(np.int32).max)
         for node in members:

@@ -107,7 +107,8 @@ def junction_walls(
     # interior tube or in a core disk (other than those on one of the cluster's own arms).
     cl_of = np.full(m, -1, dtype=np.intp)
     cl_of[on_arm] = g.arm_cluster[a]
-    occ_arm = np.bincount(a[com], minlength=len(g.arm_tubes))
+    # An arm's committed UAVs, over all its tubes (an arm is a chain through waypoints).
+    occ_arm = np.bincount(g.arm_path[a[com]], minlength=g.n_paths)
     occ_cluster = np.bincount(g.arm_cluster[a[com]], minlength=c_n)
     unattributed = np.bincount(interior[interior >= 0], minlength=c_n)
     tree = core_tree if core_tree is not None else cKDTree(g.core_xy)
@@ -139,7 +140,7 @@ def junction_walls(
         prio = (g.arm_rank[ca] - turn) % n_arms
         best = np.full(c_n, np.iinfo(np.int64).max)
         np.minimum.at(best, cc, prio)
-        own = occ_arm[ca]
+        own = occ_arm[g.arm_path[ca]]
         free = (unattributed[cc] == 0) & (occ_cluster[cc] == own) & (own < g.cluster_cap[cc])
         go = free & (prio == best[cc])
         rows = on_arm[cand][~go]
