@@ -228,14 +228,19 @@ def run_level(
         print(
             f"  {network:12s} {rate:5g}/s n={sc.n_uav:5d} {routing:8s} "
             f"{row['completed']}/{sc.n_uav} {row['completions_per_h']:7.0f}/h "
-            f"(free {row['free_flow_per_h']:6.0f}/h) trip {row['mean_trip_s']:.1f} s "
-            f"delay mean {row['mean_delay_s']:.1f} p95 {row['p95_delay_s']:.1f} s "
+            f"(free {row['free_flow_per_h']:6.0f}/h) trip {_s(row['mean_trip_s'])} s "
+            f"delay mean {_s(row['mean_delay_s'])} p95 {_s(row['p95_delay_s'])} s "
+            f"{row['end_reason']} "
             f"viol {row['separation_violations']}/{row['tube_violations']}/"
             f"{row['physical_separation_violations']} changed {changed} "
             f"wall {row['wall_s']:.0f} s load {load_average()}",
             flush=True,
         )
     return rows
+
+
+def _s(x: float | None) -> str:
+    return "-" if x is None else f"{x:.1f}"
 
 
 def saturation(rows: list[dict[str, Any]], network: str, routing: str) -> float | None:
@@ -269,8 +274,9 @@ def tables(rows: list[dict[str, Any]]) -> str:
         )
         lines.append(
             f"| {r['network']} | {r['demand_per_h']:,.0f} | {r['n']} | {r['routing']}{same} | "
-            f"{r['completed']} | {r['completions_per_h']:,.0f} | {r['free_flow_per_h']:,.0f} | "
-            f"{r['mean_trip_s']:.1f} | {r['mean_delay_s']:.1f} | {r['p95_delay_s']:.1f} | {viol} | "
+            f"{r['completed']} ({r['end_reason']}) | {r['completions_per_h']:,.0f} | "
+            f"{r['free_flow_per_h']:,.0f} | "
+            f"{_s(r['mean_trip_s'])} | {_s(r['mean_delay_s'])} | {_s(r['p95_delay_s'])} | {viol} | "
             f"{r['routes_changed']} |"
         )
     lines += [
@@ -299,35 +305,24 @@ def figure(rows: list[dict[str, Any]], path: Path) -> None:
     ncols = len(generated) + (1 if gallery else 0)
     fig, axes = plt.subplots(2, ncols, figsize=(5.2 * ncols, 8), squeeze=False)
     for c, net in enumerate(generated):
-        for routing, style in (("shortest", "o-"), ("capacity", "s-")):
+        for routing, marker, colour, label in (
+            ("shortest", "o", "C0", "shortest paths"),
+            ("capacity", "s", "C1", "capacity-aware"),
+        ):
             rs = sorted(
                 (r for r in rows if r["network"] == net and r["routing"] == routing),
                 key=lambda r: r["rate_per_s"],
             )
             x = [r["demand_per_h"] for r in rs]
-            axes[0][c].plot(
-                x,
-                [r["completions_per_h"] for r in rs],
-                style,
-                label=f"{routing} paths" if routing == "shortest" else "capacity-aware",
-            )
-            axes[1][c].plot(
-                x,
-                [r["mean_delay_s"] for r in rs],
-                style,
-                label=f"{routing} mean" if routing == "shortest" else "capacity-aware mean",
-            )
-            axes[1][c].plot(
-                x,
-                [r["p95_delay_s"] for r in rs],
-                style[0] + ":",
-                alpha=0.6,
-                label=f"{routing} p95" if routing == "shortest" else "capacity-aware p95",
-            )
+            axes[0][c].plot(x, [r["completions_per_h"] for r in rs], marker + "-", color=colour,
+                            label=label)  # fmt: skip
+            axes[1][c].plot(x, [r["mean_delay_s"] for r in rs], marker + "-", color=colour,
+                            label=f"{label}, mean")  # fmt: skip
+            axes[1][c].plot(x, [r["p95_delay_s"] for r in rs], marker + ":", color=colour,
+                            alpha=0.6, label=f"{label}, p95")  # fmt: skip
             if routing == "shortest":
-                axes[0][c].plot(
-                    x, [r["free_flow_per_h"] for r in rs], "k--", lw=1, label="free flow"
-                )
+                free = [r["free_flow_per_h"] for r in rs]
+                axes[0][c].plot(x, free, "k--", lw=1, label="free flow")
         axes[0][c].set_title(f"{net}: completions per hour")
         axes[1][c].set_title(f"{net}: delay against free flow")
     if gallery:
@@ -346,7 +341,7 @@ def figure(rows: list[dict[str, Any]], path: Path) -> None:
                 x, [r["mean_delay_s"] for r in rs], "o-", color=line.get_color(), label=net
             )
         axes[0][c].set_title("junction gallery: completions per hour\n(dashed: free flow)")
-        axes[1][c].set_title("junction gallery: mean delay")
+        axes[1][c].set_title("junction gallery: mean delay (completed missions)")
     for ax in axes[0]:
         ax.set_xlabel("demand (missions per hour)")
         ax.set_ylabel("completions per hour")
@@ -376,8 +371,16 @@ def main(argv: Sequence[str] | None = None) -> int:
     )
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--out", type=Path, default=ROOT / "docs" / "figures" / "throughput")
+    ap.add_argument(
+        "--replot", action="store_true", help="redraw tables and figure from --out's JSON"
+    )
     args = ap.parse_args(argv)
     args.out.mkdir(parents=True, exist_ok=True)
+    if args.replot:
+        saved = json.loads((args.out / "throughput.json").read_text())["rows"]
+        (args.out / "throughput.md").write_text(tables(saved) + "\n")
+        figure(saved, args.out / "throughput.png")
+        return 0
     started = time.perf_counter()
     print(f"load average at start: {load_average()}", flush=True)
     rows: list[dict[str, Any]] = []
