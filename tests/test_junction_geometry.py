@@ -6,14 +6,17 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from typer.testing import CliRunner
 
 from utm.airspace import load_airspace, parse_airspace
 from utm.airspace.junctions import JunctionGeometry, _Network, compile_junctions
 from utm.airspace.model import Airspace, Node, Tube
+from utm.cli import app
 from utm.generate.grid import grid_airspace
 from utm.sim.junction_rule import junction_walls
 
 ROOT = Path(__file__).resolve().parent.parent
+runner = CliRunner()
 
 # What compile_junctions(gallery airspace, r_s 5, r_a 10) gave before arms became chains
 # (commit 62abb03): clusters, each arm's stop line distance, interior tubes, core radii.
@@ -224,3 +227,29 @@ def test_a_two_way_street_of_parted_lanes_puts_no_batch_cap() -> None:
     g = compile_junctions(parse_airspace(text), 5.0, 10.0)
     assert g.cluster_nodes == (("C",),)
     assert g.cluster_cap.tolist() == [np.iinfo(np.int32).max]
+
+
+def test_utm_sim_warns_of_junctions_for_its_own_radii(tmp_path: Path) -> None:
+    # The + junction's 300 m arms are long enough for r_s 5, r_a 10 (utm validate's defaults:
+    # no warning) but not for this fleet's r_s 10, r_a 150 (stop line 330 m before C).
+    plus = ROOT / "airspaces/junctions/plus.yaml"
+    scenario = tmp_path / "wide.yaml"
+    scenario.write_text(
+        f"name: wide\nairspace: {plus}\nseed: 1\ntime_limit: 1\n"
+        "control: {r_s: 10, r_a: 150}\nvehicle: {l: 5, v_max: 10}\n"
+        "uavs:\n  - count: 1\n    start: {x: [-260, -240], y: [-2, 2], min_spacing: 5}\n"
+        "    route: [WC, CE]\n"
+    )
+    checked = runner.invoke(app, ["validate", str(plus)])
+    assert checked.exit_code == 0 and "warning" not in checked.stderr
+    result = runner.invoke(
+        app, ["sim", str(scenario), "--out", str(tmp_path / "o"), "--no-figures"]
+    )
+    assert result.exit_code == 0, result.output
+    for place in ("11:5: tubes[0]: warning: tube 'WC'", "13:5: tubes[2]: warning: tube 'SC'"):
+        assert f"{plus}:{place} is 300.0 m long, shorter than the 350.0 m" in result.stderr
+    quiet = runner.invoke(
+        app,
+        ["sim", str(scenario), "--out", str(tmp_path / "q"), "--no-figures", "--no-junction-rule"],
+    )
+    assert quiet.exit_code == 0 and "warning" not in quiet.stderr

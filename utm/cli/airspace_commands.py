@@ -13,7 +13,7 @@ from rich.table import Table
 from rich.text import Text
 
 from utm.airspace import Airspace, Tube, load_airspace
-from utm.airspace.junctions import compile_junctions, junction_problems
+from utm.airspace.junctions import JunctionGeometry, compile_junctions, junction_problems
 from utm.cli.app import app, err, out, report_errors
 from utm.cli.options import output_file
 from utm.errors import AirspaceError, ParameterError, Problem
@@ -84,12 +84,11 @@ def validate(
         except AirspaceError as e:
             problems += e.problems
             continue
-        warnings = junction_problems(path, compile_junctions(a, r_s, r_a))
+        geometry = compile_junctions(a, r_s, r_a)
         if strict:
-            problems += warnings
+            problems += junction_problems(path, geometry)
         else:
-            for w in warnings:
-                err.print(str(w), markup=False, highlight=False, soft_wrap=True)
+            print_junction_warnings(path, geometry)
         nodes, tubes = len(a.nodes), len(a.tubes)
         summary = (
             f"ok: {path} ({a.name}: {nodes} node{'s' * (nodes != 1)}, "
@@ -98,6 +97,13 @@ def validate(
         out.print(summary, markup=False, highlight=False, soft_wrap=True)
     if problems:
         raise AirspaceError(problems)
+
+
+def print_junction_warnings(path: str | Path, geometry: JunctionGeometry) -> None:
+    """Print the junction warnings of the airspace file ``path`` (file:line:col, place) on
+    stderr: ``utm validate`` for --r-s/--r-a, ``utm sim`` for its scenario's own radii."""
+    for w in junction_problems(path, geometry):
+        err.print(str(w), markup=False, highlight=False, soft_wrap=True)
 
 
 @app.command()

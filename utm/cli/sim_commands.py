@@ -9,12 +9,14 @@ from typing import Annotated, Any
 import typer
 from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
+from utm.cli.airspace_commands import print_junction_warnings
 from utm.cli.app import app, err, out, report_errors
 from utm.cli.fleet_commands import _delay, _fraction
 from utm.cli.options import SEED_MIN, RoutingChoice, output_directory
 from utm.routing.replan import replan_capacity
 from utm.scenario import Scenario, load_scenario
 from utm.sim import simulate
+from utm.sim.junction_rule import JunctionRule
 from utm.sim.link_faults import LinkFaults
 from utm.sim.output import write_report
 
@@ -96,6 +98,8 @@ def sim(
     sc = load_scenario(scenario, seed=seed).with_overrides(period=period, time_limit=time_limit)
     if routing is RoutingChoice.capacity:
         sc = _replanned(sc)
+    if junction_rule and sc.airspace_file:  # the junction checks for this fleet's r_s, r_a
+        print_junction_warnings(sc.airspace_file, JunctionRule.for_scenario(sc).geometry)
     columns = (TextColumn("[bold]{task.description}"), BarColumn(),
                TextColumn("t = {task.completed:.1f} / {task.total:.0f} s  {task.fields[done]}"),
                TimeElapsedColumn())  # fmt: skip
