@@ -175,18 +175,24 @@ class Airspace:
             airways = {t: (t,) for t in self.tubes}
         self.airways: Mapping[str, tuple[str, ...]] = MappingProxyType(dict(airways))
         self.origin = origin
-        graph = nx.MultiDiGraph(name=name)
-        graph.add_nodes_from(self.nodes)
         for tube in self.tubes.values():
             for end in (tube.from_node, tube.to_node):
                 if end not in self.nodes:
                     raise UnknownNameError("node", end, list(self.nodes))
+
+    @functools.cached_property
+    def graph(self) -> nx.MultiDiGraph:
+        """The network graph (see the class docstring), built when first asked for: at city
+        scale it costs as much as the tubes themselves, and validating never needs it."""
+        graph = nx.MultiDiGraph(name=self.name)
+        graph.add_nodes_from(self.nodes)
+        for tube in self.tubes.values():
             attrs: dict[str, object] = {"tube": tube, "length": tube.length}
             if tube.max_speed is not None:
                 attrs["max_speed"] = tube.max_speed
                 attrs["time"] = tube.length / tube.max_speed
             graph.add_edge(tube.from_node, tube.to_node, key=tube.id, **attrs)
-        self.graph = graph
+        return graph
 
     def __repr__(self) -> str:
         return f"Airspace({self.name!r}, {len(self.nodes)} nodes, {len(self.tubes)} tubes)"
