@@ -112,17 +112,3 @@ def test_two_close_streets_lose_one_not_both() -> None:
     assert report.too_narrow == 1
     assert not crossing_pairs(list(a.tubes.values()))
     assert nx.is_strongly_connected(a.graph)
-
-
-def test_bent_two_way_street_is_split_at_shared_nodes() -> None:
-    bent = [(0.0, 0.0), (100.0, 30.0), (200.0, 0.0)]
-    a, report = streets_to_airspace(
-        _graph([("u", "v", bent), ("v", "u", bent[::-1])]),
-        name="t",
-        half_width=8.0,
-        min_half_width=3.0,
-        merge_distance=4.0,
-    )
-    assert any("split 1 bent two-way" in note for note in report.notes)
-    assert len(a.tubes) == 4 and report.too_narrow == 0
-    assert not crossing_pairs(list(a.tubes.values()))

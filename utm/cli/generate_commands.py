@@ -90,10 +90,20 @@ def city(
         float, typer.Option(help="Narrower airways are dropped (r_s plus a margin), m.")
     ] = 3.0,
     two_way: Annotated[float, typer.Option(help="Share of two-way streets.")] = 0.2,
+    lane_gap: Annotated[
+        float,
+        typer.Option(
+            help="Least distance between the bands of a two-way street's two lanes, m "
+            "(r_s + r_a of the fleet)."
+        ),
+    ] = 7.0,
     vertiports: Annotated[float, typer.Option(help="Share of nodes that are vertiports.")] = 0.15,
     max_speed: Annotated[float | None, typer.Option(help="Speed limit, m/s.")] = None,
 ) -> None:
-    """An irregular city: perturbed Voronoi streets, one- and two-way, strongly connected."""
+    """An irregular city: perturbed Voronoi streets, one- and two-way, strongly connected.
+
+    A two-way street is two parted one-way lanes, keep-right, --lane-gap apart.
+    """
     a, report = city_airspace(
         seed,
         size,
@@ -102,6 +112,7 @@ def city(
         half_width=half_width,
         min_half_width=min_half_width,
         two_way=two_way,
+        lane_gap=lane_gap,
         vertiports=vertiports,
         max_speed=max_speed,
         name=out_file.stem,
@@ -111,7 +122,7 @@ def city(
     options = (
         f"--seed {seed} --size {size:g} --block {block:g} --jitter {jitter:g} "
         f"--half-width {half_width:g} --min-half-width {min_half_width:g} --two-way {two_way:g} "
-        f"--vertiports {vertiports:g}"
+        f"--lane-gap {lane_gap:g} --vertiports {vertiports:g}"
         + ("" if max_speed is None else f" --max-speed {max_speed:g}")
     )
     write_generated_airspace(a, out_file, f"# utm generate city {options}\n")

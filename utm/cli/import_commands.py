@@ -44,6 +44,14 @@ def streets(
     r_s: Annotated[
         float, typer.Option("--r-s", help="Safety radius the airspace is for, m.")
     ] = 2.0,
+    r_a: Annotated[
+        float,
+        typer.Option(
+            "--r-a",
+            help="Avoidance radius the airspace is for, m: a two-way street's lanes are "
+            "r_s + r_a apart.",
+        ),
+    ] = 5.0,
     margin: Annotated[
         float, typer.Option(help="Airways narrower than r_s + margin are dropped, m.")
     ] = 1.0,
@@ -57,7 +65,8 @@ def streets(
 ) -> None:
     """Turn a street graph into an airspace that validates, and say what was changed.
 
-    Streets are projected to their UTM zone; two-way streets become two one-way tubes;
+    Streets are projected to their UTM zone; two-way streets become two parted one-way
+    lanes (keep right, their bands r_s + r_a apart);
     near-duplicate nodes are merged, tiny edges and parallel duplicates dropped, polylines
     simplified (and kept as waypoint chains); each airway gets the widest half-width up to
     --half-width that keeps it clear of every tube it shares no node with; airways narrower
@@ -75,6 +84,7 @@ def streets(
         half_width=half_width,
         min_half_width=r_s + margin,
         merge_distance=2.0 * half_width if merge is None else merge,
+        lane_gap=r_s + r_a,
         simplify=simplify,
         max_speed=max_speed,
         description=(

@@ -6,9 +6,9 @@ irregular polygons and intersections mostly three-way, as in an old town. Street
 one-way by a strong orientation (Robbins: depth-first search, tree edges away from the root,
 the others back towards it), which keeps every intersection reachable from every other; the
 bridges of the street graph and a random share ``two_way`` of the others are two-way (two
-one-way tubes on the same centreline). The graph then goes through
-:func:`~utm.generate.streets.streets_to_airspace` (merging, half-width fit), so the airspace
-is valid and strongly connected by construction.
+parted one-way lanes, keep-right: :func:`~utm.generate.streets.lane_polyline`). The graph
+then goes through :func:`~utm.generate.streets.streets_to_airspace` (merging, half-width
+fit), so the airspace is valid and strongly connected by construction.
 """
 
 from __future__ import annotations
@@ -31,6 +31,7 @@ def city_airspace(
     half_width: float = 8.0,
     min_half_width: float = 3.0,
     two_way: float = 0.2,
+    lane_gap: float = 7.0,
     vertiports: float = 0.15,
     max_speed: float | None = None,
     name: str | None = None,
@@ -51,6 +52,8 @@ def city_airspace(
         Widest r_t, and the least an airway may have before it is dropped, m.
     two_way : float
         Share of the (non-bridge) streets that are two-way.
+    lane_gap : float
+        Least distance between the bands of a two-way street's lanes (r_s + r_a), m.
     vertiports : float
         Share of the intersections that are vertiports (ids ``vp-*``), at least 2.
     max_speed : float, optional
@@ -79,6 +82,7 @@ def city_airspace(
         half_width=half_width,
         min_half_width=min_half_width,
         merge_distance=block / 4,
+        lane_gap=lane_gap,
         max_speed=max_speed,
         description=description,
         vertiport=chosen,

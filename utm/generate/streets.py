@@ -3,17 +3,19 @@
 The input is a ``networkx.MultiDiGraph`` in local metres: node attributes ``x``, ``y``; edge
 attribute ``points`` (an (k, 2) array, the street's polyline from its start node to its end
 node; a straight edge if absent). Every edge is one one-way airway (a two-way street is
-two edges, one each way). :func:`streets_to_airspace` then
+two edges, one each way, which become two parted lanes). :func:`streets_to_airspace` then
 
 1. merges nodes closer than ``merge_distance`` (near-duplicate nodes, tiny edges),
 2. simplifies each polyline (points within ``simplify`` m of the line are dropped) and keeps
    the shortest of parallel edges between the same two nodes,
-3. keeps the largest strongly connected component,
-4. finds, for every two tubes that share no node, the widest half-width at which their bands
+3. parts the two directions of every two-way street into keep-right lanes, each offset
+   from the centreline so that their bands are ``lane_gap`` apart (:func:`lane_polyline`),
+4. keeps the largest strongly connected component,
+5. finds, for every two tubes that share no node, the widest half-width at which their bands
    stay apart (:func:`~utm.generate.clearance.pair_limits`),
-5. where that is below ``min_half_width`` (too narrow for r_s plus a margin), drops one
-   airway of the pair (the one in most such pairs), and repeats 3-5 until none is left,
-6. gives each airway the widest half-width up to ``half_width`` that keeps it clear of every
+6. where that is below ``min_half_width`` (too narrow for r_s plus a margin), drops one
+   airway of the pair (the one in most such pairs), and repeats 4-6 until none is left,
+7. gives each airway the widest half-width up to ``half_width`` that keeps it clear of every
    tube it shares no node with,
 
 and says what it did in a :class:`StreetReport`.
@@ -21,6 +23,7 @@ and says what it did in a :class:`StreetReport`.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Hashable
 from dataclasses import dataclass, field
 from typing import Any
@@ -28,6 +31,8 @@ from typing import Any
 import networkx as nx
 import numpy as np
 import shapely
+import shapely.ops
+from numpy.typing import NDArray
 from scipy.spatial import cKDTree
 
 from utm.airspace.geo import GeoOrigin
@@ -35,6 +40,11 @@ from utm.airspace.model import Airspace, Node, Tube
 from utm.errors import ParameterError
 from utm.generate.clearance import Edge as _Edge
 from utm.generate.clearance import fewest_to_drop, pair_limits
+
+LANE_ANGLE_DEG = 30.0
+"""The diagonals joining a two-way street's lanes to its nodes leave the street at this
+angle: the two lanes of a street then meet a node 60 degrees apart, as the streets of a
+three-way junction meet 120 degrees apart."""
 
 
 @dataclass
@@ -81,6 +91,7 @@ def streets_to_airspace(
     half_width: float,
     min_half_width: float,
     merge_distance: float,
+    lane_gap: float = 7.0,
     simplify: float = 1.0,
     max_speed: float | None = None,
     description: str = "",
@@ -100,6 +111,10 @@ def streets_to_airspace(
         Airways that cannot be this wide are dropped (r_s plus a margin), m.
     merge_distance : float
         Nodes closer than this are merged into one (at their centroid), m.
+    lane_gap : float
+        Least distance between the bands of a two-way street's two lanes, m: r_a + r_s of
+        the fleet, so that UAVs in opposite lanes are out of each other's avoidance range
+        (default 7: r_s 2, r_a 5, as ``utm generate demand``).
     simplify : float
         Polyline points within this distance of the simplified line are dropped, m.
     max_speed : float, optional
@@ -127,7 +142,7 @@ def streets_to_airspace(
     report = StreetReport(nodes_in=graph.number_of_nodes(), edges_in=graph.number_of_edges())
     positions, edges = _merge_nodes(graph, merge_distance, report)
     edges = _simplify(positions, edges, simplify, merge_distance, report)
-    edges = _share_two_way(positions, edges, report)
+    edges = _part_two_way(edges, half_width + lane_gap / 2.0, merge_distance, report)
     while True:
         edges = _largest_component(edges, report)
         first, second, limit = pair_limits(edges, half_width, next_node=max(positions) + 1)
@@ -242,41 +257,76 @@ def _simplify(
     return out
 
 
-def _share_two_way(
-    positions: dict[int, Any], edges: dict[int, _Edge], report: StreetReport
+def _part_two_way(
+    edges: dict[int, _Edge], offset: float, min_part: float, report: StreetReport
 ) -> dict[int, _Edge]:
-    """Split both directions of a bent two-way street at shared, explicit nodes.
+    """Part both directions of every two-way street into lanes, keep-right.
 
-    As two airways with waypoints, the two directions would have different implicit nodes
-    on the same centreline, so their middle parts would share no node and overlap: the
-    validator would rightly call that a crossing. Made of straight edges between explicit
-    nodes that both directions use, every part shares its nodes with its opposite.
+    On one centreline the two directions share a band all along the street, so a UAV
+    leaving a junction meets, head-on, a UAV held at that junction's stop line (and any
+    oncoming UAV): they lock 2 r_s apart. Instead each direction becomes its own lane,
+    ``offset`` to the right of its direction of travel (bands ``2 offset - 2 r_t`` apart,
+    at least the lane gap), joined to the shared street nodes by straight diagonals
+    :data:`LANE_ANGLE_DEG` off the street (docs/junctions.md, "Two-way streets").
     """
     by_ends = {(a, b): n for n, (a, b, _) in edges.items()}
     out = dict(edges)
-    next_node = max(positions) + 1
-    next_edge = max(edges, default=0) + 1
-    split = 0
-    for (a, b), n in sorted(by_ends.items()):
-        back = by_ends.get((b, a))
-        if back is None or n > back or len(edges[n][2]) <= 2:
+    parted = 0
+    for (a, b), n in by_ends.items():
+        if (b, a) not in by_ends:
             continue
-        pts = edges[n][2]
-        ids = [a]
-        for k, p in enumerate(pts[1:-1], start=1):
-            positions[next_node] = (float(p[0]), float(p[1]), [f"{a}-{b}-{k}"])
-            ids.append(next_node)
-            next_node += 1
-        ids.append(b)
-        del out[n], out[back]
-        for u, v, q, r in zip(ids, ids[1:], pts, pts[1:], strict=False):
-            out[next_edge] = (u, v, np.array([q, r]))
-            out[next_edge + 1] = (v, u, np.array([r, q]))
-            next_edge += 2
-        split += 1
-    if split:
-        report.notes.append(f"split {split} bent two-way streets at nodes both directions share")
+        out[n] = (a, b, lane_polyline(edges[n][2], offset, min_part))
+        parted += 1
+    if parted:
+        report.notes.append(
+            f"parted {parted // 2} two-way streets into two one-way lanes {offset:.2f} m either "
+            "side of the centreline (keep right)"
+        )
     return out
+
+
+def lane_polyline(
+    points: NDArray[np.float64], offset: float, min_part: float
+) -> NDArray[np.float64]:
+    """The keep-right lane of a street polyline: from its start node, a diagonal
+    :data:`LANE_ANGLE_DEG` off the street out to ``offset`` m right of the centreline, the
+    centreline's parallel there, and a diagonal back into the end node. A street too short
+    for both diagonals and ``min_part`` between them is a V (one point, ``offset`` right of
+    the middle)."""
+    line = shapely.LineString(points)
+    length = line.length
+    run = offset / math.tan(math.radians(LANE_ANGLE_DEG))
+    start, end = points[0], points[-1]
+    if length >= 2.0 * run + min_part:
+        middle = np.asarray(shapely.ops.substring(line, run, length - run).coords)
+        inner = _offset_right(middle, offset)
+        # Where bends bring offset points closer than a tube is worth, drop them.
+        kept = [inner[0]]
+        for p in inner[1:-1]:
+            if np.hypot(*(p - kept[-1])) >= min_part and np.hypot(*(p - inner[-1])) >= min_part:
+                kept.append(p)
+        kept.append(inner[-1])
+        inner = np.array(kept)
+    else:
+        chord = (end - start) / np.hypot(*(end - start))
+        mid = np.asarray(line.interpolate(0.5, normalized=True).coords[0])
+        inner = (mid + offset * np.array([chord[1], -chord[0]]))[None, :]
+    return np.vstack([start, inner, end])
+
+
+def _offset_right(points: NDArray[np.float64], offset: float) -> NDArray[np.float64]:
+    """Each vertex moved ``offset`` m right of the polyline: end points along their segment's
+    normal, bends along the bisector (a mitre join, lengthened by at most 2x at sharp bends).
+    Point for point, unlike Shapely's offset_curve (which splits a line at its loops)."""
+    d = np.diff(points, axis=0)
+    d = d / np.hypot(d[:, 0], d[:, 1])[:, None]
+    right = np.stack([d[:, 1], -d[:, 0]], axis=1)
+    normals = np.vstack([right[:1], right[:-1] + right[1:], right[-1:]])
+    normals[1:-1] /= np.hypot(normals[1:-1, 0], normals[1:-1, 1])[:, None]
+    # cos of half the turn at each vertex: the mitre needs offset / cos to stay offset away.
+    cos_half = np.ones(len(points))
+    cos_half[1:-1] = np.einsum("kj,kj->k", normals[1:-1], right[1:])
+    return np.asarray(points + normals * (offset / np.maximum(cos_half, 0.5))[:, None])
 
 
 def _largest_component(edges: dict[int, _Edge], report: StreetReport) -> dict[int, _Edge]:
