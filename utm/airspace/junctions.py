@@ -241,6 +241,7 @@ class _Network:
         self.direction: dict[str, tuple[float, float]] = dict(
             zip(tubes, map(tuple, unit.tolist()), strict=True)
         )
+        self.length: dict[str, float] = {k: t.length for k, t in tubes.items()}
 
     def dot(self, a: Tube, b: Tube) -> float:
         """Cosine of the angle between the directions of tubes a and b."""
@@ -344,7 +345,7 @@ def _chain(net: _Network, tube: Tube, pass_through: set[str], r_a: float) -> _Ch
     become committed by changing tubes); straight chains are exact.
     """
     tubes, offsets = [tube], [0.0]
-    length = tube.length
+    length = net.length[tube.id]
     seen = {tube.to_node}
     t = tube
     while t.from_node in pass_through and t.from_node not in seen:
@@ -354,7 +355,7 @@ def _chain(net: _Network, tube: Tube, pass_through: set[str], r_a: float) -> _Ch
         offset = length - math.hypot(ux - tx, uy - ty) * (up.half_width + r_a)
         tubes.append(up)
         offsets.append(offset)
-        length = offset + up.length
+        length = offset + net.length[up.id]
         t = up
     return _Chain(tuple(tubes), tuple(offsets), length, t.from_node)
 
@@ -513,11 +514,10 @@ def _compile(
         for node in members:
             for t_in in ins[node]:
                 for t_out in outs[node]:
-                    if exit_end(t_out) == chain(t_in).far:
-                        # The other direction of a two-way street (also as two parted lanes
-                        # with waypoints): a U-turn back where the UAV came from.
-                        continue
-                    back |= net.dot(t_in, t_out) < 0.0
+                    # Not the other direction of a two-way street (also as two parted
+                    # lanes with waypoints): a U-turn back where the UAV came from.
+                    if net.dot(t_in, t_out) < 0.0 and exit_end(t_out) != chain(t_in).far:
+                        back = True
         cap.append(BATCH_CAP if back else np.iinfo(np.int32).max)
         for node in members:
             for t_arm in sorted(ins[node], key=lambda t: t.id):
@@ -530,7 +530,8 @@ def _compile(
                 reach = wall(t) + 2 * r_s + claim
                 # The arm's tubes: the chain up to the one holding the claim region's far end.
                 covers = [
-                    off + u.length >= reach for off, u in zip(ch.offsets, ch.tubes, strict=True)
+                    off + net.length[u.id] >= reach
+                    for off, u in zip(ch.offsets, ch.tubes, strict=True)
                 ]
                 n_tubes = covers.index(True) + 1 if True in covers else len(ch.tubes)
                 for k in range(n_tubes):
