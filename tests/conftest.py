@@ -13,3 +13,33 @@ ROOT = Path(__file__).resolve().parent.parent
 def root() -> Path:
     """The repository root (where airspaces/ and scenarios/ live)."""
     return ROOT
+
+
+FLEET_SOURCES = ("agents.agent", "utm.fleet.manager", "utm.fleet.router")
+"""Modules whose functions or classes in a test module make it a fleet test."""
+
+
+def _is_fleet_module(module: object) -> bool:
+    """Whether a test module works with real fleet parts: it imports zenoh, the agent, the
+    manager or the routers, or checks for processes left behind (it starts some)."""
+    names = vars(module)
+    if "zenoh" in names or "wait_no_descendants" in names:
+        return True
+    for value in names.values():
+        source = getattr(value, "__module__", None) or getattr(value, "__name__", "")
+        if isinstance(source, str) and source.startswith(FLEET_SOURCES):
+            return True
+    return False
+
+
+def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
+    """Mark every test of a fleet module ``fleet`` (``pytest -m "not fleet"``: unit tests only)."""
+    seen: dict[object, bool] = {}
+    for item in items:
+        module = getattr(item, "module", None)
+        if module is None:
+            continue
+        if module not in seen:
+            seen[module] = _is_fleet_module(module)
+        if seen[module]:
+            item.add_marker(pytest.mark.fleet)
