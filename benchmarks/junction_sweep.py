@@ -20,7 +20,6 @@ Usage::
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import time
 from collections import Counter
 from collections.abc import Iterable
@@ -29,9 +28,9 @@ from typing import Any
 
 import numpy as np
 
-from utm.scenario import Scenario, load_scenario
+from utm.scenario import load_scenario
 from utm.sim import simulate
-from utm.sim.batch import side_by_side
+from utm.sim.batch import free_flow
 
 GALLERY = Path(__file__).resolve().parent.parent / "scenarios" / "junctions"
 
@@ -41,16 +40,6 @@ def gallery(only: Iterable[str] = ()) -> list[Path]:
     files = sorted(GALLERY.glob("*.yaml"))
     wanted = set(only)
     return [f for f in files if not wanted or f.stem in wanted]
-
-
-def free_flow(sc: Scenario) -> np.ndarray:
-    """Completion time of every UAV of ``sc`` flying alone (s, NaN if it did not finish)."""
-    x0, y0, x1, y1 = sc.airspace.bounds()
-    spacing = 4.0 * (x1 - x0 + y1 - y0) + 10.0 * sc.r_d + 1000.0
-    trials = [dataclasses.replace(sc, uavs=(u,)) for u in sc.uavs]
-    combined, _ = side_by_side(trials, spacing)
-    r = simulate(combined)
-    return np.array([np.nan if c is None else c for c in r.metrics["completion_times_s"]])
 
 
 def run(path: Path, seed: int, baseline: bool) -> dict[str, Any]:

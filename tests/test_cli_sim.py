@@ -48,9 +48,19 @@ def test_summary_says_how_the_run_ended(tmp_path: Path) -> None:
 
 def test_law_printed_is_recorded(tmp_path: Path) -> None:
     out = tmp_path / "out"
+    # The gain of for_scale without a period (0.225): its stand-off, 0.15 m, is thinner than
+    # one step at 10 m/s, so the printed law overshoots. The period-aware default (3.6, a
+    # 0.6 m stand-off) happens to stop this pair in time even without the remedy.
+    scenario = tmp_path / "head_on.yaml"
+    scenario.write_text(
+        Path(HEAD_ON)
+        .read_text()
+        .replace("head_on_airspace.yaml", str(CASES / "head_on_airspace.yaml"))
+        .replace("control: {r_s: 5, r_a: 10}", "control: {r_s: 5, r_a: 10, k2: 0.225}")
+    )
     args = [
         "sim",
-        HEAD_ON,
+        str(scenario),
         "--out",
         str(out),
         "--no-figures",

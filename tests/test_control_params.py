@@ -68,6 +68,36 @@ def test_for_scale_is_small_at_laboratory_scale():
     assert p.eps_0 == pytest.approx(0.016)
 
 
+def test_for_scale_with_a_period_keeps_the_stand_off_at_a_share_of_the_remedy_hold_gap():
+    # issue 9's loop: r_s = 2, r_a = 5 m, 15 m/s, h = 0.05 s, gamma = 0.5: the remedy holds a
+    # UAV at 2 h v / gamma = 3 m behind another as fast; the stand-off is 0.3 of that
+    p = ControlParams.for_scale(r_s=2.0, r_a=5.0, v_max=15.0, period=0.05)
+    assert p.k2 == pytest.approx(15.0 * 0.9**2)
+    q = ControlParams.for_scale(r_s=2.0, r_a=5.0, v_max=15.0)
+    assert q.k2 == pytest.approx(15.0 * (0.03 * 3.0) ** 2)
+    assert (p.k1, p.k3) == (q.k1, q.k3) and p.k3 == q.k2  # only the UAV barrier's gain moves
+    # a smaller share of the margin per step is a longer hold gap, so a larger gain
+    r = ControlParams.for_scale(r_s=2.0, r_a=5.0, v_max=15.0, period=0.05, margin_share=0.25)
+    assert r.k2 == pytest.approx(4.0 * p.k2)
+    # a short period: the band's stand-off (3 % of it) is the larger, as without a period
+    s = ControlParams.for_scale(r_s=2.0, r_a=5.0, v_max=15.0, period=1e-4)
+    assert s.k2 == q.k2
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "message"),
+    [
+        ({"period": 0.0}, "period must be a finite number > 0"),
+        ({"period": float("inf")}, "period must be a finite number > 0"),
+        ({"period": 0.05, "margin_share": 1.0}, r"margin_share must be in \(0, 1\)"),
+        ({"hold_fraction": 0.0}, r"hold_fraction must be in \(0, 1\]"),
+    ],
+)
+def test_for_scale_rejects_a_bad_period_or_share(kwargs, message):
+    with pytest.raises(ParameterError, match=message):
+        ControlParams.for_scale(r_s=2.0, r_a=5.0, v_max=15.0, **kwargs)
+
+
 def test_for_scale_rejects_bad_inputs():
     with pytest.raises(ParameterError, match="v_max must be"):
         ControlParams.for_scale(r_s=20.0, r_a=30.0, v_max=0.0)

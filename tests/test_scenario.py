@@ -127,10 +127,10 @@ def test_origin_destination_route_and_defaults(tmp_path: Path) -> None:
     u = sc.uavs[0]
     assert u.route == ("a1-b1", "b1-c1", "c1-d1")
     assert (u.name, u.l, u.v_max, u.departure) == ("courier", 4.0, 12.0, 3.0)
-    # omitted gains come from ControlParams.for_scale at the fleet's scale
+    # omitted gains come from ControlParams.for_scale at the fleet's scale and period
     from utm.control import ControlParams
 
-    assert sc.params == ControlParams.for_scale(5.0, 10.0, 12.0)
+    assert sc.params == ControlParams.for_scale(5.0, 10.0, 12.0, period=0.05)
     assert sc.r_d == pytest.approx(5 + 10 + 2 * 12 / 4)  # r_s + r_a + 2 r_v
     assert sc.record_period == pytest.approx(0.1)
 
@@ -173,3 +173,29 @@ def test_the_documented_example_loads(tmp_path: Path) -> None:
     assert od[0].from_node == "b1" and od[-1].to_node == "d4"
     assert all(len(u.route) == 8 for u in sc.uavs[2:])
     assert simulate(sc, max_steps=5).metrics["steps"] == 5
+
+
+def test_a_period_override_derives_the_default_gain_again_and_keeps_given_ones(
+    tmp_path: Path,
+) -> None:
+    from utm.control import ControlParams
+
+    def scenario(control: str) -> Path:
+        f = tmp_path / "s.yaml"
+        f.write_text(
+            f"airspace: {ROOT / 'airspaces' / 'city_grid.yaml'}\n"
+            "time_limit: 100\n"
+            f"control: {control}\n"
+            "vehicle: {l: 4, v_max: 12}\n"
+            "uavs:\n"
+            "  - {start: [0, -50], route: {origin: a1, destination: d1}}\n"
+        )
+        return f
+
+    sc = load_scenario(scenario("{r_s: 5, r_a: 10, margin_share: 0.25}"))
+    assert "k2" in sc.derived_params and "margin_share" not in sc.derived_params
+    fine = sc.with_overrides(period=0.01)
+    want = ControlParams.for_scale(5.0, 10.0, 12.0, period=0.01, margin_share=0.25)
+    assert fine.params == want and fine.params.k2 < sc.params.k2
+    given = load_scenario(scenario("{r_s: 5, r_a: 10, k2: 2.5}"))
+    assert given.with_overrides(period=0.01).params.k2 == 2.5

@@ -10,6 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from utm.control import ControlParams
 from utm.report import trajectories
 from utm.report.trajectories import TrajectoryRecorder
 from utm.scenario import load_scenario
@@ -161,8 +162,11 @@ def test_law_is_recorded_and_checked() -> None:
 
 def test_printed_law_breaks_the_bound_the_remedy_keeps() -> None:
     # At h = 0.05 s the head-on pair under the law as printed overshoots into 2 r_s (the
-    # barrier acts in continuous time); with the remedy it stops outside.
+    # barrier acts in continuous time); with the remedy it stops outside. The gain is that of
+    # for_scale without a period (stand-off 0.15 m, thinner than a step): the period-aware
+    # default's 0.6 m stand-off happens to stop this pair in time even without the remedy.
     sc = load_scenario(CASES / "head_on_gridlock.yaml").with_overrides(time_limit=40.0)
+    sc = replace(sc, params=replace(sc.params, k2=ControlParams.for_scale(5.0, 10.0, 10.0).k2))
     printed = simulate(sc, law="printed", junctions=False).metrics
     remedied = simulate(sc, junctions=False).metrics
     two_rs = 2 * sc.params.r_s

@@ -11,6 +11,14 @@ from utm.errors import ParameterError
 STAND_OFF_FRACTION = 0.03
 """Stand-off gap of the barriers as a fraction of the avoidance band r_a - r_s (for_scale)."""
 
+HOLD_FRACTION = 0.3
+"""Stand-off gap of the UAV barrier as a fraction of the remedy's hold gap 2 h v_max / gamma
+(for_scale with a control period): large enough that a fast UAV held behind a slower one is
+steered round it (issue 9's overtaking loop, benchmarks/overtaking.py)."""
+
+DEFAULT_MARGIN_SHARE = 0.5
+"""Default share gamma of the remaining margin the discrete-time remedy lets a UAV use per step."""
+
 HELPER_HALF_WIDTH = 1.0e4
 """Default half-width r_sr = r_rt of the helper tubes (m), as the paper's simulation uses."""
 
@@ -53,7 +61,7 @@ class ControlParams:
     r_sr: float
     r_rt: float
     eps_0: float
-    margin_share: float = 0.5
+    margin_share: float = DEFAULT_MARGIN_SHARE
 
     def __post_init__(self) -> None:
         for f in fields(self):
@@ -96,18 +104,29 @@ class ControlParams:
         r_sr: float = HELPER_HALF_WIDTH,
         r_rt: float = HELPER_HALF_WIDTH,
         eps_0: float | None = None,
-        margin_share: float = 0.5,
+        margin_share: float = DEFAULT_MARGIN_SHARE,
         stand_off_fraction: float = STAND_OFF_FRACTION,
+        period: float | None = None,
+        hold_fraction: float = HOLD_FRACTION,
     ) -> ControlParams:
         """Default gains derived from the airspace and vehicle scale (docs/control-law.md).
 
         Near contact the repulsion's speed is about ``k2 / g^2`` at gap ``g = d - 2 r_s``, so it
         balances the fastest UAV at the stand-off gap ``g* = sqrt(k2 / v_max)``. Holding
         ``g* = stand_off_fraction (r_a - r_s)`` makes the law look the same at every scale:
-        ``k2 = k3 = v_max (stand_off_fraction (r_a - r_s))^2``. ``k1 = v_max / (r_a - r_s)``
-        lets a UAV slow down only within one avoidance band of its finishing line, so it still
-        crosses into the next area (buffer r_b = r_a) at full speed.
-        ``eps_0 = r_s / 10`` by default, ``r_b = r_a``.
+        ``k3 = v_max (stand_off_fraction (r_a - r_s))^2``, and k2 the same without a period.
+
+        With a control period h the discrete-time remedy holds a UAV that follows another at
+        speed v at the gap ``2 h v / gamma`` (gamma = margin_share), scaling its command down
+        without turning it. There a repulsion of ``k2 / g^2`` far below v_max hardly turns
+        the command, and a fast UAV queues behind a slow one for good. So the UAV barrier's
+        stand-off is also kept at ``hold_fraction`` of the hold gap at v_max:
+        ``k2 = v_max max(stand_off_fraction (r_a - r_s), hold_fraction 2 h v_max / gamma)^2``.
+        Only a gain changes, so the law's and the remedy's guarantees are untouched.
+
+        ``k1 = v_max / (r_a - r_s)`` lets a UAV slow down only within one avoidance band of its
+        finishing line, so it still crosses into the next area (buffer r_b = r_a) at full
+        speed. ``eps_0 = r_s / 10`` by default, ``r_b = r_a``.
 
         Parameters
         ----------
@@ -115,6 +134,11 @@ class ControlParams:
             Safety and avoidance radius (m).
         v_max : float
             The fleet's largest maximum speed v_m,i (m/s).
+        period : float, optional
+            Control period h (s) the remedied law runs at. None: the law as printed, in
+            continuous time (no hold gap).
+        hold_fraction : float
+            In (0, 1]: the UAV barrier's stand-off gap over the remedy's hold gap at v_max.
         """
         if not (isinstance(v_max, int | float) and math.isfinite(v_max) and v_max > 0):
             raise ParameterError(f"v_max must be a finite number > 0, got {v_max!r}")
@@ -122,16 +146,28 @@ class ControlParams:
             raise ParameterError(
                 f"stand_off_fraction must be in (0, 1), got {stand_off_fraction!r}"
             )
+        if not 0.0 < hold_fraction <= 1.0:
+            raise ParameterError(f"hold_fraction must be in (0, 1], got {hold_fraction!r}")
+        if period is not None and not (
+            isinstance(period, int | float) and math.isfinite(period) and period > 0
+        ):
+            raise ParameterError(f"period must be a finite number > 0 s, got {period!r}")
         band = r_a - r_s
         if not band > 0:
             raise ParameterError(f"r_a must be > r_s, got r_a={r_a!r}, r_s={r_s!r}")
-        k = v_max * (stand_off_fraction * band) ** 2
+        stand_off = stand_off_fraction * band
+        k3 = v_max * stand_off**2
+        if period is not None:
+            if not (isinstance(margin_share, int | float) and 0.0 < margin_share < 1.0):
+                raise ParameterError(f"margin_share must be in (0, 1), got {margin_share!r}")
+            hold_gap = 2.0 * period * v_max / margin_share
+            stand_off = max(stand_off, hold_fraction * hold_gap)
         return cls(
             r_s=r_s,
             r_a=r_a,
             k1=v_max / band,
-            k2=k,
-            k3=k,
+            k2=v_max * stand_off**2,
+            k3=k3,
             eps_m=eps,
             eps_t=eps,
             eps_s=eps,

@@ -279,8 +279,11 @@ def _nearest(x: FloatArray) -> float:
 
 
 def law_params(config: CalcSpeedConfig, r_s: float) -> ControlParams:
-    """The law's parameters: the scale-aware defaults, with the file's gain overrides."""
-    params = ControlParams.for_scale(r_s=r_s, r_a=config.r_a, v_max=config.v_max)
+    """The law's parameters: the scale-aware defaults at the control period (as ``utm sim``
+    derives them), with the file's gain overrides."""
+    params = ControlParams.for_scale(
+        r_s=r_s, r_a=config.r_a, v_max=config.v_max, period=config.period
+    )
     return dataclasses.replace(params, **config.gains) if config.gains else params
 
 

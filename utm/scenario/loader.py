@@ -20,6 +20,7 @@ from utm import yamlsource
 from utm.airspace import Airspace, Tube, load_airspace
 from utm.airspace.loader import MAX_COORDINATE, bounded_number
 from utm.control import ControlParams, max_period
+from utm.control.params import DEFAULT_MARGIN_SHARE
 from utm.errors import AirspaceError, NoRouteError, ParameterError, ScenarioError, UnknownNameError
 from utm.routing import route as find_route
 from utm.scenario.model import MIN_PERIOD, Scenario, UAVSpec
@@ -100,6 +101,7 @@ class _Reader:
         self.seed_override = seed
         self.bad_defaults: set[str] = set()
         self.eps_0: float | None = None  # the arrival tolerance, known before the UAVs
+        self.derived: frozenset[str] = frozenset()  # parameters for_scale gave, not the file
 
     def scenario(self) -> Scenario | None:
         top = self.top
@@ -122,7 +124,7 @@ class _Reader:
         self.eps_0 = self._arrival_tolerance(top["control"])
         rng = np.random.default_rng(seed if seed is not None else 0)
         uavs = self._uavs(top["uavs"], airspace, vehicle, rng)
-        params = self._params(top["control"], uavs)
+        params = self._params(top["control"], uavs, period)
         if params is not None and uavs and airspace is not None:
             params = self._wide_enough(top["control"], params, uavs, airspace)
         record_period = self._record_period(period)
@@ -155,6 +157,7 @@ class _Reader:
             record_period=float(record_period),  # type: ignore[arg-type]
             recovery_deadline=recovery_deadline,
             stall_window=stall_window,
+            derived_params=self.derived,
         )
 
     # ------------------------------------------------------------------ sections
@@ -186,7 +189,10 @@ class _Reader:
                         self.bad_defaults.add(key)  # reported once, there
         return out
 
-    def _params(self, item: Item, uavs: list[UAVSpec] | None) -> ControlParams | None:
+    def _params(
+        self, item: Item, uavs: list[UAVSpec] | None, period: float | None
+    ) -> ControlParams | None:
+        """The file's parameters, the rest from ``for_scale`` at the fleet's scale and period."""
         m = item.as_mapping(required={"r_s", "r_a"}, optional=CONTROL_KEYS)
         if m is None:
             return None
@@ -208,8 +214,16 @@ class _Reader:
             return None
         v_max = max(u.v_max for u in uavs)
         try:
-            defaults = ControlParams.for_scale(given["r_s"], given["r_a"], v_max)
-            return dataclasses.replace(defaults, **given)
+            defaults = ControlParams.for_scale(
+                given["r_s"],
+                given["r_a"],
+                v_max,
+                period=period,
+                margin_share=given.get("margin_share", DEFAULT_MARGIN_SHARE),
+            )
+            params = dataclasses.replace(defaults, **given)
+            self.derived = frozenset(f.name for f in dataclasses.fields(params)) - set(given)
+            return params
         except ParameterError as e:
             item.problem(str(e))
             return None

@@ -90,6 +90,10 @@ class Scenario:
     stall_window : float or None
         The file's ``stall_window``, s: a flying UAV that makes no progress along its route for
         this long is stalled (gridlock detection). None: the documented default.
+    derived_params : frozenset of str
+        The ``params`` fields the file left out, which ``ControlParams.for_scale`` filled in at
+        the file's period; another period (:meth:`with_overrides`) derives them again, so a
+        default gain always fits the period flown. Empty: every parameter is kept as given.
     """
 
     name: str
@@ -105,6 +109,7 @@ class Scenario:
     record_period: float = 0.1
     recovery_deadline: float | None = None
     stall_window: float | None = None
+    derived_params: frozenset[str] = frozenset()
 
     @property
     def n_uav(self) -> int:
@@ -120,6 +125,20 @@ class Scenario:
         """``(N, 2) float``: every UAV's start, m."""
         return np.array([u.start for u in self.uavs], dtype=float).reshape(-1, 2)
 
+    def _params_at(self, period: float) -> ControlParams:
+        """``params`` with the derived parameters derived again for control period ``period``."""
+        if not self.derived_params or not self.uavs:
+            return self.params
+        p = self.params
+        fresh = ControlParams.for_scale(
+            p.r_s,
+            p.r_a,
+            max(u.v_max for u in self.uavs),
+            period=period,
+            margin_share=p.margin_share,
+        )
+        return replace(p, **{name: getattr(fresh, name) for name in self.derived_params})
+
     def with_overrides(
         self,
         *,
@@ -129,6 +148,8 @@ class Scenario:
         """A copy with another control period and/or time limit (the CLI's options).
 
         The record period is kept in simulated time, rounded to a whole number of periods.
+        Parameters the file left to ``ControlParams.for_scale`` are derived again at the new
+        period (the UAV barrier's default gain k2 depends on it); those it set are kept.
 
         Raises
         ------
@@ -152,7 +173,7 @@ class Scenario:
                 )
         new = self
         if period is not None:
-            new = replace(new, period=float(period))
+            new = replace(new, period=float(period), params=self._params_at(float(period)))
         if time_limit is not None:
             new = replace(new, time_limit=float(time_limit))
         return new

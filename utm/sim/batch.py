@@ -9,9 +9,13 @@ from __future__ import annotations
 
 import dataclasses
 
+import numpy as np
+from numpy.typing import NDArray
+
 from utm.airspace import Airspace, Node, Tube
 from utm.errors import ParameterError
 from utm.scenario import Scenario, UAVSpec
+from utm.sim.engine import simulate
 
 
 def side_by_side(trials: list[Scenario], spacing: float) -> tuple[Scenario, list[slice]]:
@@ -67,3 +71,17 @@ def side_by_side(trials: list[Scenario], spacing: float) -> tuple[Scenario, list
         uavs=tuple(uavs),
     )  # fmt: skip
     return combined, slices
+
+
+def free_flow(sc: Scenario) -> NDArray[np.float64]:
+    """Completion time of every UAV of ``sc`` flying alone (s, NaN if it did not finish).
+
+    The same start, route, vehicle and law, nobody else in the air: each UAV's trial is flown
+    side by side with the others' in one simulation.
+    """
+    x0, y0, x1, y1 = sc.airspace.bounds()
+    spacing = 4.0 * (x1 - x0 + y1 - y0) + 10.0 * sc.r_d + 1000.0
+    trials = [dataclasses.replace(sc, uavs=(u,)) for u in sc.uavs]
+    combined, _ = side_by_side(trials, spacing)
+    times = simulate(combined).metrics["completion_times_s"]
+    return np.array([np.nan if c is None else c for c in times], dtype=float)
