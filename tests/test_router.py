@@ -226,3 +226,19 @@ def test_kill_router_needs_that_router(tmp_path: Path) -> None:
     code, _text = _run(["run", str(scenario), "--out", str(tmp_path / "o"), "--routers", "17"])
     assert code == 2
     assert processes.descendants() == []
+
+
+def test_a_router_stops_when_its_parent_is_gone(tmp_path: Path) -> None:
+    """--exit-with-parent PID: a router whose parent is not PID (its runner was SIGKILLed and
+    it was re-parented) stops by itself, and says so by exiting 0."""
+    endpoint = f"tcp/127.0.0.1:{free_port()}"
+    child = processes.spawn(
+        "router", "utm.fleet.router",
+        ["--listen", endpoint, "--exit-with-parent", "1"],  # this test is not PID 1
+        log=tmp_path / "router.log", ready=True,
+    )  # fmt: skip
+    try:
+        processes.wait_ready(child, 20.0)
+        assert child.popen.wait(timeout=10.0) == 0
+    finally:
+        processes.stop([child], grace=1.0)

@@ -4,8 +4,6 @@
 from __future__ import annotations
 
 import math
-import signal
-import threading
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -208,9 +206,10 @@ def serve(
     config = ManagerConfig(
         scenario, log, endpoint, fleet, epoch, speedup, credentials=cred, connect=tuple(routers)
     )
-    stop = threading.Event()
     # SIGTERM closes the log cleanly, as Ctrl-C does (else the next start logs an outage).
-    signal.signal(signal.SIGTERM, lambda _signum, _frame: stop.set())
+    # The handlers only set a flag: an Event set from a handler can deadlock the manager's
+    # loop, which waits on that Event in this same thread.
+    stop = processes.StopSignals().as_event()
     where = f"client of {', '.join(routers)}" if routers else f"on {endpoint}"
     out.print(f"traffic manager {where}, fleet {fleet!r}, log {log} (Ctrl-C to stop)")
     try:

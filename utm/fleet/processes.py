@@ -17,6 +17,7 @@ import select
 import signal
 import subprocess
 import sys
+import threading
 import time
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
@@ -222,6 +223,19 @@ class StopSignals:
         if self.signal is not None:
             return True
         return self.parent is not None and os.getppid() != self.parent
+
+    def as_event(self, poll: float = 0.1) -> threading.Event:
+        """An Event set (by a helper thread, never by the signal handler) once a stop is
+        requested: for code that waits on an Event, such as the manager's loop."""
+        event = threading.Event()
+
+        def watch() -> None:
+            while not self.requested:
+                time.sleep(poll)
+            event.set()
+
+        threading.Thread(target=watch, name="utm-stop-signals", daemon=True).start()
+        return event
 
     def wait(self, timeout: float | None = None, poll: float = 0.1) -> bool:
         """Sleep until a stop is requested (True) or ``timeout`` s have passed (False)."""
