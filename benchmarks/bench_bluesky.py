@@ -17,6 +17,11 @@ second of their stepping loop (set-up excluded on both sides):
   ``ASAS ON``, ``RESO MVP``, protected zone ``ZONER`` 2 r_s = 4 m, ``ZONEDH`` 1 ft,
   ``DTLOOK`` 5 s, ``RMETHV OFF`` (all at one altitude: horizontal resolution only).
 
+Both real-time factors are also given per CPU second of the process (``time.process_time``
+over the same loop; utm's set-up, timed alone with ``max_steps=0``, subtracted): on a machine
+shared with other jobs the wall clock also counts the time a process waits for a core, the CPU
+clock does not.
+
 BlueSky is never a dependency of utm: it runs in its own virtual environment, created on
 first use in ``.venv-bluesky/`` (``pip install bluesky-simulator==1.1.1``), or the one given
 by ``--bluesky-python``.
@@ -127,9 +132,15 @@ UTM_RUN = textwrap.dedent(
     from utm.sim import simulate
     sc = load_scenario(sys.argv[1])
     steps = int(sys.argv[2])
+    simulate(sc, max_steps=1)  # JIT caches loaded, as for BlueSky's two warm-up steps
+    c0 = time.process_time()
+    simulate(sc, max_steps=0)  # the set-up alone (junction compile, legs): not the loop
+    c1 = time.process_time()
     r = simulate(sc, max_steps=steps)
+    cpu = time.process_time() - c1 - (c1 - c0)
     flying = int(r.state.flying.sum())
-    print(json.dumps({"sim_s": r.t_end, "wall_s": r.metrics["wall_s"], "flying": flying}))
+    print(json.dumps({"sim_s": r.t_end, "wall_s": r.metrics["wall_s"], "cpu_s": cpu,
+                      "flying": flying}))
     """
 )
 
@@ -155,12 +166,13 @@ BLUESKY_RUN = textwrap.dedent(
     with contextlib.redirect_stdout(io.StringIO()):
         bs.sim.step()
         bs.sim.step()
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         s0 = bs.sim.simt
         for _ in range(steps):
             bs.sim.step()
-        wall = time.perf_counter() - t0
-    print(json.dumps({"sim_s": bs.sim.simt - s0, "wall_s": wall, "flying": bs.traf.ntraf,
+        wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+    print(json.dumps({"sim_s": bs.sim.simt - s0, "wall_s": wall, "cpu_s": cpu,
+                      "flying": bs.traf.ntraf,
                       "conflicts": len(bs.traf.cd.confpairs_unique)}))
     """
 )
@@ -201,7 +213,8 @@ def main() -> None:
     print(f"BlueSky 1.1.1 vs utm sim, city demand, dt = h = {H} s, one core per process; "
           f"medians of {args.rounds} interleaved rounds")  # fmt: skip
     head = (f"{'UAVs':>6} | {'BlueSky x RT':>12} {'steps':>5} {'conflicts':>9} | "
-            f"{'utm x RT':>9} {'steps':>5} {'flying':>6} | {'utm / BlueSky':>13}")  # fmt: skip
+            f"{'utm x RT':>9} {'steps':>5} {'flying':>6} | {'utm / BlueSky':>13} | "
+            f"{'CPU: BlueSky':>12} {'utm':>7} {'utm/BS':>7}")  # fmt: skip
     print(head)
     print("-" * len(head))
     for n in args.sizes:
@@ -211,17 +224,23 @@ def main() -> None:
         probe = run([bs_py, "-c", BLUESKY_RUN, str(bs_path), "3"])
         per_step = probe["wall_s"] / 3
         bs_steps = int(np.clip(args.bluesky_budget / max(per_step, 1e-6), 10, 400))
-        bs_rt, utm_rt, conflicts, flying = [], [], 0.0, 0.0
+        bs_rt, utm_rt, bs_cpu, utm_cpu, conflicts, flying = [], [], [], [], 0.0, 0.0
         for _ in range(args.rounds):
             b = run([bs_py, "-c", BLUESKY_RUN, str(bs_path), str(bs_steps)])
             u = run([sys.executable, "-c", UTM_RUN, str(sc_path), str(args.utm_steps)])
             bs_rt.append(b["sim_s"] / b["wall_s"])
             utm_rt.append(u["sim_s"] / u["wall_s"])
+            # Simulated s per CPU s of the process: what the loop costs without the time it
+            # waits for a core on a loaded machine.
+            bs_cpu.append(b["sim_s"] / b["cpu_s"])
+            utm_cpu.append(u["sim_s"] / u["cpu_s"])
             conflicts, flying = b["conflicts"], u["flying"]
         b_med, u_med = float(np.median(bs_rt)), float(np.median(utm_rt))
+        bc_med, uc_med = float(np.median(bs_cpu)), float(np.median(utm_cpu))
         print(
             f"{n:6d} | {b_med:12.2f} {bs_steps:5d} {conflicts:9.0f} | {u_med:9.1f} "
-            f"{args.utm_steps:5d} {flying:6.0f} | {u_med / b_med:12.1f}x",
+            f"{args.utm_steps:5d} {flying:6.0f} | {u_med / b_med:12.1f}x | "
+            f"{bc_med:12.2f} {uc_med:7.1f} {uc_med / bc_med:6.1f}x",
             flush=True,
         )
 

@@ -32,6 +32,7 @@ Run (one core)::
 
     OMP_NUM_THREADS=1 .venv/bin/python benchmarks/bench_step.py
     OMP_NUM_THREADS=1 .venv/bin/python benchmarks/bench_step.py --sizes 1000 10000 --rounds 5
+    OMP_NUM_THREADS=1 .venv/bin/python benchmarks/bench_step.py --clock cpu  # on a loaded machine
 """
 
 from __future__ import annotations
@@ -65,6 +66,10 @@ TILE = 1000.0  # m between copies of the 900 m city (constant density)
 
 State = tuple[np.ndarray, ...]
 
+# The clock of every timing: wall (perf_counter) or this process's CPU time (--clock cpu, which
+# leaves out the time spent waiting for a core on a machine shared with other jobs).
+now = time.perf_counter
+
 
 def fleet(n: int, layout: str, seed: int = 0) -> State:
     """``n`` flying UAVs: p, v, l, v_max, p_t1, p_t2, r_t."""
@@ -95,10 +100,10 @@ def fleet(n: int, layout: str, seed: int = 0) -> State:
 def staged(state: State, params: ControlParams, clock: dict[str, float]) -> tuple[np.ndarray, ...]:
     """The step as ``fleet_commands`` computes it, stage by stage, adding each to ``clock``."""
     p, v, gain, v_max, p1, p2, r_t = state
-    marks = [time.perf_counter()]
+    marks = [now()]
 
     def lap(name: str) -> None:
-        marks.append(time.perf_counter())
+        marks.append(now())
         clock[name] = clock.get(name, 0.0) + marks[-1] - marks[-2]
 
     xi = p + v / gain[:, None]
@@ -122,7 +127,7 @@ def floor_step(state: State, params: ControlParams, clock: dict[str, float]) -> 
     p, v, gain, v_max, p1, p2, _ = state
     xi = p + v / gain[:, None]
     a, b = mutual_pairs(xi, p, params.r_a + params.r_s, R_D)
-    t0 = time.perf_counter()
+    t0 = now()
     m = len(xi)
     wx, wy = xi[a, 0] - xi[b, 0], xi[a, 1] - xi[b, 1]
     d2 = wx * wx + wy * wy
@@ -144,7 +149,7 @@ def floor_step(state: State, params: ControlParams, clock: dict[str, float]) -> 
     decay = np.exp(-gain * H)[:, None]
     lag = v - v_c
     _ = p + v_c * H + lag * (1.0 - decay) / gain[:, None], v_c + lag * decay
-    clock["floor"] = clock.get("floor", 0.0) + time.perf_counter() - t0
+    clock["floor"] = clock.get("floor", 0.0) + now() - t0
 
 
 def old_step(state: State, params: ControlParams, clock: dict[str, float]) -> None:
@@ -154,19 +159,19 @@ def old_step(state: State, params: ControlParams, clock: dict[str, float]) -> No
     from tests.test_control_fused import _reference_commands
 
     p, v, gain, v_max, p1, p2, r_t = state
-    t0 = time.perf_counter()
+    t0 = now()
     xi = p + v / gain[:, None]
     a, b = mutual_pairs(xi, p, params.r_a + params.r_s, R_D)
     pair_i, pair_j = np.concatenate([a, b]), np.concatenate([b, a])
     v_c, _ = _reference_commands(xi, v_max, p1, p2, r_t, pair_i, xi[pair_j], params, H)
     vehicle_step(p, v, v_c, gain, H)
-    clock["old"] = clock.get("old", 0.0) + time.perf_counter() - t0
+    clock["old"] = clock.get("old", 0.0) + now() - t0
 
 
 def full_step(state: State, params: ControlParams, clock: dict[str, float]) -> None:
-    t0 = time.perf_counter()
+    t0 = now()
     control_step(*state, params, R_D, H)
-    clock["step"] = clock.get("step", 0.0) + time.perf_counter() - t0
+    clock["step"] = clock.get("step", 0.0) + now() - t0
 
 
 def peak_bytes(fn: Callable[[], object]) -> int:
@@ -210,11 +215,15 @@ def main() -> None:
     ap.add_argument("--layouts", nargs="+", default=["density", "area"])
     ap.add_argument("--rounds", type=int, default=5)
     ap.add_argument("--budget", type=float, default=0.4, help="s of calls per case per round")
+    ap.add_argument("--clock", choices=["wall", "cpu"], default="wall",
+                    help="perf_counter (wall) or process_time (this process's CPU)")  # fmt: skip
     args = ap.parse_args()
+    global now
+    now = time.process_time if args.clock == "cpu" else time.perf_counter
     params = ControlParams.for_scale(R_S, R_A, V_TOP)
     print(f"one control step, city_grid, r_s={R_S} r_a={R_A} r_d={R_D} h={H}; "
           f"OMP_NUM_THREADS={os.environ.get('OMP_NUM_THREADS')}; medians of {args.rounds} "
-          "interleaved rounds")  # fmt: skip
+          f"interleaved rounds; {args.clock} clock")  # fmt: skip
     cols = list(STAGES)
     head = (f"{'layout':>7} {'N':>7} {'pairs/UAV':>9} | {'step ms':>8} {'us/UAV':>6} | "
             + " ".join(f"{c[:9]:>9}" for c in cols)
