@@ -77,3 +77,12 @@ def test_a_non_finite_state_is_not_encoded() -> None:
                         "t", "tube")  # fmt: skip
     with pytest.raises(FleetError, match="not finite"):
         proto.encode(state)
+
+
+def test_numpy_numbers_are_written_as_numbers() -> None:
+    import numpy as np
+
+    state = proto.State("u", np.int64(3), np.float32(1.5), np.float64(2.0), (np.float64(1), 2.0),
+                        (0, 0), (0, 0), (0, 0), 5, 1.0, np.int32(0), "t", "tube")  # fmt: skip
+    assert json.loads(proto.encode(state))["seq"] == 3
+    assert proto.State.decode(proto.encode(state)).t == 1.5

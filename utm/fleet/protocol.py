@@ -154,9 +154,17 @@ def uav_of_alive_key(fleet: str, key: str) -> str:
     return uav
 
 
-def route_key(fleet: str) -> str:
-    """``utm/<fleet>/route``: the manager's route service (a queryable)."""
-    return f"{fleet_prefix(fleet)}/route"
+LANDED = "landed"
+"""``State.area`` of a UAV's last states, sent as it lands: its neighbours stop holding it."""
+
+
+def route_key(fleet: str, uav: str | None = None) -> str:
+    """``utm/<fleet>/route``: the manager's route service (a queryable), for observers and
+    plain fleets; ``utm/<fleet>/route/<uav>``: the same service for one UAV, the only route key
+    its certificate may query (docs/protocol.md, "Security"), so a request cannot claim
+    another UAV."""
+    base = f"{fleet_prefix(fleet)}/route"
+    return base if uav is None else f"{base}/{uav}"
 
 
 def event_key(fleet: str, uav: str) -> str:
@@ -478,7 +486,18 @@ def _sum_of_numbers(s: State) -> float:
 
 # msgspec reads State itself (a dataclass): its annotations are the wire's types.
 _STATE_WIRE = msgspec.json.Decoder(State)
-_STATE_JSON = msgspec.json.Encoder()
+
+
+def _plain_number(value: object) -> object:
+    """msgspec's hook for what it cannot write itself: NumPy scalars, as Python numbers."""
+    if isinstance(value, np.integer):
+        return int(value)
+    if isinstance(value, np.floating):
+        return float(value)
+    raise NotImplementedError(f"cannot encode {type(value).__name__}")
+
+
+_STATE_JSON = msgspec.json.Encoder(enc_hook=_plain_number)
 
 
 @dataclass(frozen=True, slots=True)
