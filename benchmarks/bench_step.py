@@ -14,7 +14,9 @@ discrete-time remedy) and the exact vehicle step. Measured in the same run, side
   lateral term and one saturation per UAV, the vehicle update), none of the paper's smooth
   barrier functions, areas or remedy. ``law / floor`` is how far the law is from it;
 - **the step before issue 10** (``old/new``): the same search, then the law as it was
-  (``tests/test_control_fused.py`` keeps it as the reference the new one is tested against).
+  (``tests/test_control_fused.py`` keeps it as the reference the new one is tested against);
+- **the step of a baseline commit** (``--baseline REV``, ``base/new``): that commit's
+  ``utm.sim.step.control_step`` on the same fleet, in a child process right after each case.
 
 Two layouts of UAVs spread over the bands of ``airspaces/city_grid.yaml`` (each flying the
 tube it is in, at a random fraction of its v_max along it; r_s = 2 m, r_a = 5 m, v_max 8 to
@@ -33,13 +35,18 @@ Run (one core)::
     OMP_NUM_THREADS=1 .venv/bin/python benchmarks/bench_step.py
     OMP_NUM_THREADS=1 .venv/bin/python benchmarks/bench_step.py --sizes 1000 10000 --rounds 5
     OMP_NUM_THREADS=1 .venv/bin/python benchmarks/bench_step.py --clock cpu  # on a loaded machine
+    OMP_NUM_THREADS=1 .venv/bin/python benchmarks/bench_step.py --baseline 62abb03  # + that commit
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import os
+import subprocess
 import sys
+import tempfile
+import textwrap
 import time
 import tracemalloc
 from collections.abc import Callable
@@ -52,8 +59,6 @@ import numpy as np
 
 from utm.airspace import load_airspace
 from utm.control import ControlParams
-from utm.control.remedy import check_period, factor_of
-from utm.control.tube import law_terms
 from utm.control.vehicle import step as vehicle_step
 from utm.sim.neighbours import mutual_pairs
 from utm.sim.step import control_step
@@ -99,6 +104,9 @@ def fleet(n: int, layout: str, seed: int = 0) -> State:
 
 def staged(state: State, params: ControlParams, clock: dict[str, float]) -> tuple[np.ndarray, ...]:
     """The step as ``fleet_commands`` computes it, stage by stage, adding each to ``clock``."""
+    from utm.control.remedy import check_period, factor_of
+    from utm.control.tube import law_terms
+
     p, v, gain, v_max, p1, p2, r_t = state
     marks = [now()]
 
@@ -209,6 +217,51 @@ def measure(n: int, layout: str, params: ControlParams, rounds: int, reps: int) 
     return out
 
 
+# The step of another tree (``--baseline``): this file's fleet, that tree's control_step.
+BASELINE_RUN = textwrap.dedent(
+    """
+    import importlib.util, json, sys, time
+    import numpy as np
+    spec = importlib.util.spec_from_file_location("bench_step", sys.argv[1])
+    bench = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(bench)
+    from utm.control import ControlParams
+    from utm.sim.step import control_step
+    n, layout, rounds, reps = int(sys.argv[2]), sys.argv[3], int(sys.argv[4]), int(sys.argv[5])
+    now = time.process_time if sys.argv[6] == "cpu" else time.perf_counter
+    params = ControlParams.for_scale(bench.R_S, bench.R_A, bench.V_TOP)
+    state = bench.fleet(n, layout)
+    control_step(*state, params, bench.R_D, bench.H)
+    times = []
+    for _ in range(rounds):
+        t0 = now()
+        for _ in range(reps):
+            control_step(*state, params, bench.R_D, bench.H)
+        times.append((now() - t0) / reps)
+    print(json.dumps({"step": float(np.median(times))}))
+    """
+)
+
+
+def baseline_tree(rev: str) -> Path:
+    """``utm/`` and the airspaces of commit ``rev``, extracted into a temporary directory."""
+    dest = Path(tempfile.mkdtemp(prefix=f"bench_step_{rev}_"))
+    archive = subprocess.run(["git", "archive", rev, "utm", "airspaces"], cwd=ROOT, check=True,
+                             capture_output=True).stdout  # fmt: skip
+    subprocess.run(["tar", "-x", "-C", str(dest)], input=archive, check=True)
+    return dest
+
+
+def baseline_step(tree: Path, n: int, layout: str, rounds: int, reps: int, clock: str) -> float:
+    """Median time (s) of one control step of ``tree``'s simulator on this file's fleet."""
+    env = dict(os.environ, PYTHONPATH=str(tree), OMP_NUM_THREADS="1")
+    out = subprocess.run(
+        [sys.executable, "-c", BASELINE_RUN, __file__, str(n), layout, str(rounds), str(reps),
+         clock], check=True, capture_output=True, text=True, env=env, cwd=tree,
+    )  # fmt: skip
+    return float(json.loads(out.stdout.strip().splitlines()[-1])["step"])
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--sizes", type=int, nargs="+", default=[1000, 10000, 20000, 100000])
@@ -217,7 +270,9 @@ def main() -> None:
     ap.add_argument("--budget", type=float, default=0.4, help="s of calls per case per round")
     ap.add_argument("--clock", choices=["wall", "cpu"], default="wall",
                     help="perf_counter (wall) or process_time (this process's CPU)")  # fmt: skip
+    ap.add_argument("--baseline", help="git revision whose step to time after each case")
     args = ap.parse_args()
+    base = baseline_tree(args.baseline) if args.baseline else None
     global now
     now = time.process_time if args.clock == "cpu" else time.perf_counter
     params = ControlParams.for_scale(R_S, R_A, V_TOP)
@@ -228,7 +283,8 @@ def main() -> None:
     head = (f"{'layout':>7} {'N':>7} {'pairs/UAV':>9} | {'step ms':>8} {'us/UAV':>6} | "
             + " ".join(f"{c[:9]:>9}" for c in cols)
             + f" | {'law+veh':>7} {'floor ms':>8} {'law/floor':>9} | {'old/new':>7}"
-            + f" | {'peak B/UAV':>10}")  # fmt: skip
+            + f" | {'peak B/UAV':>10}"
+            + (f" | {args.baseline + ' ms':>12} {'base/new':>8}" if base else ""))  # fmt: skip
     print(head)
     print("-" * len(head))
     per_uav: dict[tuple[str, int], float] = {}
@@ -237,12 +293,16 @@ def main() -> None:
             reps = max(1, int(args.budget / max(n * 1.5e-6, 1e-4)))
             r = measure(n, layout, params, args.rounds, reps)
             per_uav[(layout, n)] = r["step"] / n
+            extra = ""
+            if base is not None:
+                old = baseline_step(base, n, layout, args.rounds, reps, args.clock)
+                extra = f" | {old * 1e3:12.2f} {old / r['step']:8.2f}"
             print(f"{layout:>7} {n:7d} {r['pairs/UAV']:9.2f} | {r['step'] * 1e3:8.2f} "
                   f"{r['step'] / n * 1e6:6.2f} | "
                   + " ".join(f"{r[c] * 1e3:9.3f}" for c in cols)
                   + f" | {r['law'] * 1e3:7.2f} {r['floor'] * 1e3:8.2f} "
                   f"{r['law'] / r['floor']:9.2f} | {r['old'] / r['step']:7.2f} | "
-                  f"{r['peak B/UAV']:10.0f}", flush=True)  # fmt: skip
+                  f"{r['peak B/UAV']:10.0f}" + extra, flush=True)  # fmt: skip
     for layout in args.layouts:
         sizes = [n for n in args.sizes if (layout, n) in per_uav]
         for hi in sizes[1:]:
