@@ -43,3 +43,15 @@ def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item
             seen[module] = _is_fleet_module(module)
         if seen[module]:
             item.add_marker(pytest.mark.fleet)
+
+
+def pytest_sessionstart(session: pytest.Session) -> None:
+    """Compile the law's numba kernels once, before any test starts agent processes.
+
+    The kernels are cached on disk (``cache=True``): in a fresh checkout the first process to
+    call them compiles them (about 3 s of CPU). Doing it here keeps that out of tests that
+    start several agents at once and time them.
+    """
+    from utm.control.kernel import warm_up
+
+    warm_up()

@@ -500,3 +500,27 @@ def law_step(
             xi[i, 0], xi[i, 1], v_max[i], tubes[i, 0], tubes[i, 1], tubes[i, 2],
             tubes[i, 3], tubes[i, 4], tubes[i, 5], width[i], avoid[i, 0], avoid[i, 1], c,
         )  # fmt: skip
+
+
+def warm_up() -> None:
+    """Compile (or load from the on-disk cache) every kernel the simulator and agents call."""
+    from utm.control import ControlParams, fleet_commands
+    from utm.control.areas import active_tube, classify
+    from utm.control.barriers import V_m, V_t, dV_m, dV_t
+    from utm.report.nearest import nearest_within
+
+    p = ControlParams.for_scale(2.0, 5.0, 10.0)
+    xi = np.array([[0.0, 0.0], [3.0, 0.5], [6.0, -0.5]])
+    p1, p2 = np.array([-10.0, 0.0]), np.array([10.0, 0.0])
+    walls = (np.array([0]), np.array([[1.0, 1.0]]))
+    for period in (None, 0.05):
+        fleet_commands(xi, 10.0, p1, p2, 5.0, *walls, p, period=period,
+                       mutual=(np.array([0]), np.array([1])))  # fmt: skip
+    area = classify(xi, p1, p2, 5.0)
+    active_tube(area, p1, p2, 5.0, p)
+    for f in (V_m, dV_m):
+        f(np.array([1.0, 6.0]), p)
+    for g in (V_t, dV_t):
+        g(np.array([1.0, 4.0]), 5.0, p)
+    nearest_within(xi, None, 8.0)
+    nearest_within(xi, xi[:1], 4.0)
