@@ -43,8 +43,21 @@ from utm.control import Area, ControlParams, arrived, fleet_commands
 from utm.control.remedy import AgedPairs, gap_floor
 from utm.errors import FleetError, UTMError
 from utm.fleet import protocol as proto
-from utm.fleet.neighbours import DEFAULT_TIMEOUT_PERIODS, Heard, Inbox, NeighbourTable
-from utm.fleet.plausibility import TOO_OLD, Bounds, Rejections, check_state
+from utm.fleet.neighbours import (
+    DEFAULT_TIMEOUT_PERIODS,
+    LANDED,
+    Heard,
+    Inbox,
+    NeighbourTable,
+)
+from utm.fleet.plausibility import (
+    RATE_LIMITED,
+    TOO_OLD,
+    Bounds,
+    Rejections,
+    SenderBudget,
+    check_state,
+)
 from utm.fleet.zenoh_config import DEFAULT_ENDPOINT, DEFAULT_LEASE, Security, session_config
 from utm.sim.junction_rule import agent_wall, listen_region
 from utm.sim.link_faults import LinkFaults, entry_margin
@@ -62,6 +75,9 @@ ROUTE_TIMEOUT = 10.0
 
 HANDSHAKE_TIMEOUT = 3.0
 """Wall seconds to wait for a subscriber of our events (the manager) before going on."""
+
+GOODBYE_PERIODS = 10
+"""A landed agent sends this many ``landed`` states, a period apart (each may be lost)."""
 
 FLUSH_TIMEOUT = 0.5
 """Wall seconds to wait at exit for queued events to reach a subscriber."""
@@ -189,6 +205,7 @@ class LoopStats:
     work: list[float] = field(default_factory=list)
     latency: list[float] = field(default_factory=list)
     max_neighbours: int = 0
+    max_silent: int = 0
 
     def summary(
         self, inbox: Inbox, table: NeighbourTable, rejections: Rejections | None = None
@@ -217,6 +234,9 @@ class LoopStats:
             "states_malformed": inbox.counts.malformed,
             "states_duplicate": table.duplicates,
             "neighbours_expired": table.expired,
+            "neighbours_silent_max": self.max_silent,
+            "neighbours_landed": table.landed,
+            "neighbours_left": table.left,
             "max_neighbours": self.max_neighbours,
             "neighbours_refused": table.refused,
             "states_rejected": rejections.summary() if rejections is not None else {},
@@ -250,9 +270,14 @@ class Agent:
         seed = (config.seed * 1_000_003 + zlib.crc32(config.uav.encode())) % 2**32
         self.inbox = Inbox(config.drop_rate, config.delay, seed)
         self.table = NeighbourTable(
-            config.neighbour_timeout, config.fleet_size or 1024, period=config.period
+            config.neighbour_timeout,
+            config.fleet_size or 1024,
+            period=config.period,
+            hold_silent=True,
         )
         self.rejections = Rejections()
+        # Checked before decoding: a flood under one UAV's key costs a dict look-up each.
+        self.budget = SenderBudget.for_states(config.rate_hz, config.speedup)
         self.bounds: Bounds | None = None
         self._rejected: list[dict[str, Any]] = []  # from Zenoh threads, published by the loop
         self._rejected_lock = threading.Lock()
@@ -347,6 +372,8 @@ class Agent:
         t = self.now()
         if self.vehicle is not None and outcome != "completed":
             self.vehicle.land(t)
+        if self.vehicle is not None:
+            self._goodbye(t, repeats=2 if outcome == "signal" else GOODBYE_PERIODS)
         info = self.stats.summary(self.inbox, self.table, self.rejections)
         if outcome == "completed":
             self._flush(FLUSH_TIMEOUT)
@@ -478,8 +505,10 @@ class Agent:
     def _neighbours(self, t: float, p: Vec, xi: Vec) -> tuple[Heard, Heard]:
         """The neighbours the law must see (as ``utm sim``: xi within r_a + r_s, or within it
         once their reach is counted), and every state the table holds (for the junction rule)."""
+        self.table.listen(p, self.cfg.r_d)  # within r_d of p every cell is subscribed
         heard = self.table.heard(t)
         self.stats.max_neighbours = max(self.stats.max_neighbours, len(heard.xi))
+        self.stats.max_silent = max(self.stats.max_silent, self.table.silent)
         if not len(heard.xi):
             return heard, heard
         r = self.cfg.params.r_a + self.cfg.params.r_s + heard.reach
@@ -507,7 +536,7 @@ class Agent:
         """The route service's answer to our mission, retried until ROUTE_TIMEOUT."""
         assert self.session is not None and self.cfg.mission is not None
         request = proto.encode(replace(self.cfg.mission, uav=self.cfg.uav))
-        key = proto.route_key(self.cfg.fleet)
+        key = proto.route_key(self.cfg.fleet, self.cfg.uav)  # the only one our ACL allows
         deadline = time.time() + ROUTE_TIMEOUT
         while time.time() < deadline and not self.stop.is_set():
             # Every answer is read (the query ends once each route queryable has replied):
@@ -570,6 +599,10 @@ class Agent:
         wall = time.time()
         t_now = (wall - self.cfg.epoch) * self.cfg.speedup
         key = str(sample.key_expr)
+        sender = proto.uav_of_key(key)
+        if not self.budget.take(sender, wall):
+            self._reject(sender, RATE_LIMITED, None)
+            return
         try:
             state = proto.State.decode(sample.payload.to_bytes())
             proto.check_sender(state.uav, key)
@@ -689,6 +722,20 @@ class Agent:
         )
         self.seq += 1
         self._state_pub[1].put(proto.encode(state))
+
+    def _goodbye(self, t: float, repeats: int) -> None:
+        """Landed: say so in ``repeats`` states a period apart (area ``LANDED``), so that the
+        neighbours stop holding this UAV as a silent obstacle; several, as any may be lost."""
+        assert self.vehicle is not None
+        h = self.cfg.period
+        for n in range(repeats):
+            if n and self.stop.wait(h / self.cfg.speedup):
+                repeats = min(repeats, n + 2)  # asked to exit: one more, then go
+            at = max(t, math.floor(self.now() / h) * h)
+            p, v = self.vehicle.state(at)
+            xi = p + v / self.cfg.l
+            tube = self.route[self.leg].id if 0 <= self.leg < len(self.route) else ""
+            self._publish_state(at, p, v, xi, np.zeros(2), tube, LANDED)
 
     def _event(
         self, kind: str, t: float, *, p: Vec | None = None, info: dict[str, Any] | None = None

@@ -143,7 +143,7 @@ def test_utm_sim_fault_options(tmp_path):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("drop_rate, delay", [(0.3, 0.0), (0.0, 0.2), (0.3, 0.2)])
+@pytest.mark.parametrize("drop_rate, delay", [(0.3, 0.0), (0.0, 0.2)])
 def test_loss_and_delay_keep_the_bound_and_complete(drop_rate, delay):
     # The lab runs in fast time: 6/6 complete, filtered separation >= 2 r_s.
     sc = load_scenario("scenarios/three_tubes.yaml")

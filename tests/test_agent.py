@@ -220,7 +220,8 @@ def test_route_from_the_service_and_refusal(fleet: Fleet) -> None:
             message = f"unknown tube {request.tubes[0]!r}" if request.tubes else "?"
             query.reply_err(proto.encode(proto.ErrorReply("UnknownNameError", message)))
 
-    queryable = fleet.session.declare_queryable(proto.route_key(FLEET), on_query)
+    # agents ask on their own id: utm/<fleet>/route/<uav>
+    queryable = fleet.session.declare_queryable(proto.route_key(FLEET, "*"), on_query)
     try:
         good = fleet.start("g", "--start", "0,0", "--tubes", "t1", *EXPLICIT)
         bad = fleet.start("x", "--start", "0,0", "--tubes", "nowhere", *EXPLICIT)

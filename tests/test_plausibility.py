@@ -92,3 +92,16 @@ def test_the_neighbour_table_is_bounded() -> None:
     table.offer(state(uav="u0", seq=4, t=10.05), 10.05)  # a known sender still updates
     assert len(table) == 3
     assert table.offer(state(uav="new", t=10.5), 10.5)  # room again once the others expire
+
+
+def test_a_sender_budget_cuts_a_flood_to_the_senders_rate() -> None:
+    from utm.fleet.plausibility import SenderBudget
+
+    budget = SenderBudget.for_states(20.0, 3.0)  # 60 states a wall second: 120 allowed
+    assert budget.burst == 60.0 and budget.rate == 120.0
+    flood = sum(budget.take("uav1", 100.0 + k * 1e-4) for k in range(10_000))  # 1 s
+    assert 60 <= flood <= 60 + 120 + 1
+    # another sender is untouched by uav1's flood
+    assert all(budget.take("uav2", 101.0 + k / 60.0) for k in range(600))
+    # uav1's own rate goes through again once it stops flooding
+    assert all(budget.take("uav1", 200.0 + k / 60.0) for k in range(600))

@@ -110,9 +110,8 @@ class Fleet:
         self.router.liveliness().declare_subscriber(
             f"utm/{FLEET}/alive/*", lambda s: self.alive.append((str(s.key_expr), str(s.kind)))
         )
-        self.router.declare_queryable(
-            f"utm/{FLEET}/route", lambda q: q.reply(q.key_expr, b'{"from":"manager"}')
-        )
+        for key in (f"utm/{FLEET}/route", f"utm/{FLEET}/route/*"):
+            self.router.declare_queryable(key, lambda q: q.reply(q.key_expr, b'{"from":"manager"}'))
         self.peers = {}
         for name, listen in (("uav1", "tls/127.0.0.1:0"), ("uav2", self.uav2_endpoint)):
             conf = session_config(
@@ -142,12 +141,11 @@ def open_rogue(config: zenoh.Config) -> zenoh.Session | None:
         return None
 
 
-def route_answers(session: zenoh.Session) -> list[bytes]:
-    """Every answer to a route query (no consolidation, which would keep one per key and
-    could hide a rogue's)."""
-    replies = session.get(
-        f"utm/{FLEET}/route", timeout=2, consolidation=zenoh.ConsolidationMode.NONE
-    )
+def route_answers(session: zenoh.Session, uav: str | None = None) -> list[bytes]:
+    """Every answer to a route query, on ``route/<uav>`` or the plain ``route`` key (no
+    consolidation, which would keep one per key and could hide a rogue's)."""
+    key = f"utm/{FLEET}/route" + ("" if uav is None else f"/{uav}")
+    replies = session.get(key, timeout=2, consolidation=zenoh.ConsolidationMode.NONE)
     return [r.ok.payload.to_bytes() for r in replies if r.ok is not None]
 
 
@@ -250,12 +248,21 @@ def test_a_stolen_certificate_cannot_fake_another_agents_liveliness(fleet: Fleet
 
 def test_a_stolen_certificate_cannot_answer_route_queries(fleet: Fleet) -> None:
     with stolen(fleet, "uav1", fleet.endpoint) as rogue:
-        rogue.declare_queryable(
-            f"utm/{FLEET}/route", lambda q: q.reply(q.key_expr, b'{"from":"rogue"}')
-        )
+        for key in (f"utm/{FLEET}/route", f"utm/{FLEET}/route/*"):
+            rogue.declare_queryable(key, lambda q: q.reply(q.key_expr, b'{"from":"rogue"}'))
         time.sleep(0.5)
         for _ in range(3):
-            assert route_answers(fleet.peers["uav2"]) == [b'{"from":"manager"}']
+            assert route_answers(fleet.peers["uav2"], "uav2") == [b'{"from":"manager"}']
+
+
+def test_a_stolen_certificate_asks_for_routes_only_in_its_own_name(fleet: Fleet) -> None:
+    # The route key carries the UAV id and the ACL lets uav1's certificate query only its
+    # own: the manager reads who asks from the key, so a request cannot claim another UAV.
+    with stolen(fleet, "uav1", fleet.endpoint) as rogue:
+        assert route_answers(rogue, "uav1") == [b'{"from":"manager"}']
+        assert route_answers(rogue, "uav2") == []
+        assert route_answers(rogue) == []  # the plain key is for observers only
+        assert route_answers(rogue, "*") == []
 
 
 # -- the observer ----------------------------------------------------------------------------
@@ -281,7 +288,7 @@ def test_the_observer_watches_but_cannot_write(fleet: Fleet) -> None:
         time.sleep(0.5)
         for inbox in fleet.inbox.values():
             assert b"observer put" not in inbox.payloads()
-        assert route_answers(uav1) == [b'{"from":"manager"}']
+        assert route_answers(uav1, "uav1") == [b'{"from":"manager"}']
         assert fleet.alive == []
 
 
@@ -357,6 +364,21 @@ def test_attacks_with_a_stolen_certificate_leave_a_real_run_intact(tmp_path: Pat
                          "leg": 1, "tube": "bc", "p": [16.0, 0.0], "info": {}}  # fmt: skip
             thief.put("utm/utm/event/uav2", json.dumps(fake_done), congestion_control=block)
             thief.put("utm/utm/status", b'{"completed": 3}', congestion_control=block)
+            # A flood of PLAUSIBLE states as its own UAV (now, where uav1 is): 10,000 in
+            # about 3 s; each receiver's per-sender budget cuts them to uav1's own rate.
+            flood = json.dumps(real | {"uav": "uav1", "t": now})
+            for k in range(10_000):
+                thief.put(own, flood)
+                if k % 1000 == 999:
+                    time.sleep(0.3)
+            # Route requests: another UAV's key is closed to uav1's certificate, and on its
+            # own key a request in another's name is refused by the manager.
+            other = thief.get("utm/utm/route/uav2", payload=b'{"tubes": ["ab"]}', timeout=2)
+            assert [r for r in other] == []
+            claim = b'{"tubes": ["ab"], "uav": "uav2"}'
+            answers = list(thief.get("utm/utm/route/uav1", payload=claim, timeout=5))
+            assert len(answers) == 1 and answers[0].err is not None
+            assert b"names another UAV" in answers[0].err.payload.to_bytes()
             code = run.wait(timeout=120)
     finally:
         if run.poll() is None:
@@ -373,6 +395,7 @@ def test_attacks_with_a_stolen_certificate_leave_a_real_run_intact(tmp_path: Pat
     db.close()
     reasons = {e.detail["reason"] for e in events if e.kind == "message_rejected" and e.detail}
     assert "time stamp in the future" in reasons
+    assert "rate limit" in reasons
     assert any(r.startswith("malformed") for r in reasons)
     assert meta["manager_received"]["callback_errors"] == 0
     # uav2's completion is its own, not the thief's (sent before uav2 could have finished).
@@ -381,4 +404,6 @@ def test_attacks_with_a_stolen_certificate_leave_a_real_run_intact(tmp_path: Pat
     # The agents near the wall refused it and said so.
     rejected = [e.detail["info"] for e in events if e.kind == "rejected" and e.detail]
     assert {i["sender"] for i in rejected} == {"uav1"}
-    assert "time stamp in the future" in {i["reason"] for i in rejected}
+    assert {"time stamp in the future", "rate limit"} <= {i["reason"] for i in rejected}
+    refused = [e for e in events if e.kind == "route_refused" and e.detail]
+    assert any("names another UAV" in e.detail["message"] for e in refused)

@@ -8,8 +8,12 @@
    at frame time t_k each UAV shows its latest state with t <= t_k, brought to t_k (xi exactly,
    along the command v_c it carries, as d(xi)/dt = v_c; p along v; the shift is at most a
    period, since states arrive every period), and counts
-   as flying only if that state is at most :data:`MAX_STATE_AGE_PERIODS` control periods old,
-   so a UAV the manager did not hear (an outage, a lost agent) is a gap, never a stale ghost;
+   as flying while that state is at most :data:`MAX_STATE_AGE_PERIODS` control periods old;
+   a UAV whose states stop while the manager is up (a hung or lost agent) **stays where it was
+   last heard** (its xi held after one period: its vehicle brakes on its command time-out), so
+   flying through a silent UAV's last position counts as a violation, as the agents hold it as
+   an obstacle (docs/agents.md); it is a gap only during a manager outage (nobody was heard)
+   and after it landed (its ``landed`` states, its ``completed`` event);
 3. feed them to the simulator's own metrics accumulator, built from the scenario
    (``utm.report.trajectories.replay_metrics``: the same recovery deadlines, physical bound
    and stall window as ``utm sim``), with the exact completion times of the agents'
@@ -26,7 +30,7 @@ import json
 import math
 import sqlite3
 from collections import defaultdict
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -35,6 +39,7 @@ import numpy as np
 from utm.control import Area
 from utm.errors import FleetError
 from utm.fleet import recorder
+from utm.fleet.neighbours import LANDED
 from utm.fleet.recorder import EventRow, StateRow
 from utm.report.figures import write_figures
 from utm.report.metrics import MetricsAccumulator, write_metrics
@@ -70,7 +75,12 @@ def read_log(path: Path) -> tuple[dict[str, Any], list[StateRow], list[EventRow]
 
 
 def frames(
-    scenario: Scenario, states: list[StateRow], events: list[EventRow], *, t_end: float | None
+    scenario: Scenario,
+    states: list[StateRow],
+    events: list[EventRow],
+    *,
+    t_end: float | None,
+    blind: Sequence[tuple[float, float]] = (),
 ) -> Trajectories:
     """Time-aligned frames of a logged run (see the module docstring).
 
@@ -82,6 +92,9 @@ def frames(
         From :func:`read_log`.
     t_end : float or None
         Last frame time, s; None: the last logged state or completion.
+    blind : sequence of (from_t, to_t)
+        Scenario-time windows the log heard nobody in (manager outages): a UAV silent then is
+        a gap, not held.
     """
     names = [u.name for u in scenario.uavs]
     index = {name: i for i, name in enumerate(names)}
@@ -116,6 +129,9 @@ def frames(
         kk = np.where(has, k, 0)
         age = np.where(has, t - ts[kk], np.inf)
         shown = has & (age <= MAX_STATE_AGE_PERIODS * h + 1e-9) & (t < completed_at[i])
+        # Silent while the log listened, and not landed: held where it was last heard.
+        landed = np.array([r.area == LANDED for r in rows])[kk]
+        held = has & ~shown & (t < completed_at[i]) & ~landed & ~_within(t, blind)
         pos = np.array([(r.px, r.py) for r in rows])[kk]
         vel = np.array([(r.vx, r.vy) for r in rows])[kk]
         fil = np.array([(r.xi_x, r.xi_y) for r in rows])[kk]
@@ -124,11 +140,16 @@ def frames(
         p[shown, i] = (pos + vel * dt)[shown]
         v[shown, i] = vel[shown]
         xi[shown, i] = (fil + com * dt)[shown]
+        stop = fil + com * np.minimum(np.where(held, age, 0.0), h)[:, None]
+        xi[held, i] = stop[held]
+        p[held, i] = stop[held]  # braked: the position settles on xi
+        v[held, i] = 0.0
         legs = np.array([r.leg for r in rows])[kk]
         areas = np.array([_AREA_OF.get(r.area, -1) for r in rows])[kk]
-        leg[shown, i] = legs[shown]
-        area[shown, i] = areas[shown]
-        status[shown, i] = _FLYING
+        seen = shown | held
+        leg[seen, i] = legs[seen]
+        area[seen, i] = areas[seen]
+        status[seen, i] = _FLYING
     done = t[:, None] >= completed_at[None, :]
     status[done] = _COMPLETED
     for i, u in enumerate(scenario.uavs):
@@ -148,6 +169,14 @@ def frames(
         control_period_s=h,
         record_period_s=step,
     )
+
+
+def _within(t: np.ndarray, windows: Sequence[tuple[float, float]]) -> np.ndarray:
+    """Which times lie in any of the windows (closed)."""
+    inside = np.zeros(t.shape, dtype=bool)
+    for a, b in windows:
+        inside |= (t >= a) & (t <= b)
+    return inside
 
 
 def outages(meta: Mapping[str, Any], events: list[EventRow]) -> list[dict[str, float]]:
@@ -301,7 +330,8 @@ def write_log_report(directory: Path, *, figures: bool = True) -> dict[str, Any]
     scenario = load_scenario(scenario_path, seed=meta.get("seed"))
     t_end = run.get("t_end_s")
     states, events, out_of_time = within_run(scenario, states, events, t_end)
-    traj = frames(scenario, states, events, t_end=t_end)
+    blind = [(o["from_t_s"], o["to_t_s"]) for o in outages(meta, events)]
+    traj = frames(scenario, states, events, t_end=t_end, blind=blind)
     acc = replay_metrics(traj, scenario.airspace, scenario)
     # Exact completion times from the agents' events, not rounded to the frame period.
     for e in events:

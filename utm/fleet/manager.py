@@ -41,7 +41,14 @@ from utm.errors import FleetError, NoRouteError, ParameterError, UnknownNameErro
 from utm.fleet import protocol, recorder
 from utm.fleet.credentials import MANAGER
 from utm.fleet.monitor import STATUSES, Monitor
-from utm.fleet.plausibility import Bounds, Rejections, check_event, check_state
+from utm.fleet.plausibility import (
+    RATE_LIMITED,
+    Bounds,
+    Rejections,
+    SenderBudget,
+    check_event,
+    check_state,
+)
 from utm.fleet.protocol import ErrorReply, Event, RouteReply, RouteRequest, State, Status, TubeSpec
 from utm.fleet.recorder import EventRow, Recorder, StateRow
 from utm.fleet.zenoh_config import DEFAULT_ENDPOINT, Security, session_config
@@ -55,6 +62,9 @@ CONFLICT_CHECK_PERIOD = 0.1
 
 STATUS_PERIOD = 1.0
 """Wall seconds between status messages."""
+
+EVENTS_PER_SECOND, EVENT_BURST = 20.0, 200.0
+"""Events a UAV may send per wall second on average, and at once (it sends a few a leg)."""
 
 LATE_STATE_WALL = 2.0
 """Oldest state the manager logs, wall seconds behind now (agents allow only their neighbour
@@ -102,6 +112,18 @@ class ManagerConfig:
     connect: tuple[str, ...] = ()
 
 
+def _bound_to_key(request: RouteRequest, key: str, fleet: str) -> RouteRequest:
+    """A request on ``route/<uav>`` is that UAV's (the ACL lets only its certificate query
+    there): its ``uav`` field must agree, or is filled in; on the plain key it is as sent."""
+    plain = protocol.route_key(fleet)
+    if key == plain or not key.startswith(plain + "/"):
+        return request
+    uav = key[len(plain) + 1 :]
+    if request.uav is not None and request.uav != uav:
+        raise FleetError(f"a route request on {uav!r}'s key names another UAV, {request.uav!r}")
+    return dataclasses.replace(request, uav=uav)
+
+
 def _reason(error: FleetError) -> str:
     """A short, bounded reason for a malformed message (the first clause of the error)."""
     return "malformed: " + str(error).split(":", 2)[-1].strip()[:120]
@@ -137,6 +159,10 @@ class Manager:
         self.received = {"states": 0, "events": 0, "malformed": 0, "routes": 0, "rejected": 0,
                          "callback_errors": 0}  # fmt: skip
         self.rejections = Rejections()
+        # Per-sender budgets, checked before decoding: a flood under one key is cut to that
+        # UAV's own rate and cannot starve the callbacks of everyone else's messages.
+        self.state_budget = SenderBudget.for_states(1.0 / scenario.period, config.speedup)
+        self.event_budget = SenderBudget(EVENTS_PER_SECOND, EVENT_BURST)
         self._served: dict[str, set[str]] = {}  # tube ids served to each UAV that said its name
         self._mismatched: set[tuple[str, str]] = set()
         # weight "capacity": routes against the occupancy the states show (utm.routing.live)
@@ -228,6 +254,7 @@ class Manager:
         fleet = self.config.fleet
         self._entities = [
             session.declare_queryable(protocol.route_key(fleet), self._on_route),
+            session.declare_queryable(protocol.route_key(fleet, "*"), self._on_route),
             session.declare_subscriber(protocol.state_wildcard(fleet), self._on_state),
             session.declare_subscriber(protocol.event_wildcard(fleet), self._on_event),
             session.liveliness().declare_subscriber(
@@ -324,6 +351,9 @@ class Manager:
     def _on_state(self, sample: zenoh.Sample) -> None:
         wall = time.time()
         key = str(sample.key_expr)
+        if not self.state_budget.take(protocol.uav_of_key(key), wall):
+            self._reject(wall, key, protocol.uav_of_key(key), RATE_LIMITED)
+            return
         try:
             state = State.decode(sample.payload.to_bytes())
             protocol.check_sender(state.uav, key)
@@ -360,6 +390,9 @@ class Manager:
     def _on_event(self, sample: zenoh.Sample) -> None:
         wall = time.time()
         key = str(sample.key_expr)
+        if not self.event_budget.take(protocol.uav_of_key(key), wall):
+            self._reject(wall, key, protocol.uav_of_key(key), RATE_LIMITED)
+            return
         try:
             event = Event.decode(sample.payload.to_bytes())
             protocol.check_sender(event.uav, key)
@@ -405,6 +438,7 @@ class Manager:
         payload = query.payload
         try:
             request = RouteRequest.decode(payload.to_bytes() if payload is not None else b"")
+            request = _bound_to_key(request, str(query.key_expr), self.config.fleet)
             tubes = self.route(request)
         except (FleetError, NoRouteError, UnknownNameError, ParameterError) as error:
             reply = ErrorReply(type(error).__name__, str(error))

@@ -11,15 +11,16 @@ from __future__ import annotations
 
 import heapq
 import itertools
+import math
 import threading
 from dataclasses import dataclass
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from utm.control.remedy import reach_of
 from utm.errors import FleetError
-from utm.fleet.protocol import State
+from utm.fleet.protocol import LANDED, State
 
 DEFAULT_TIMEOUT_PERIODS = 5
 """Default neighbour time-out in control periods (docs/protocol.md, "Neighbour time-out")."""
@@ -154,9 +155,22 @@ class NeighbourTable:
         How long a neighbour holds each published command (the fleet's control period h,
         s): a state is extrapolated for at most that long; beyond, its age is its
         :attr:`Heard.reach` (inf: extrapolated for ever, reach 0).
+    hold_silent : bool
+        Keep a neighbour whose states stop (docs/agents.md, "A silent neighbour stays an
+        obstacle"): at its last state, with its reach grown to at most ``v_max (timeout - h)``
+        (a sender silent for longer is hung, braked by its vehicle's command time-out), until
+        it says it landed (a state of area :data:`LANDED`), or its last position is outside
+        the disk this UAV listens to (:meth:`listen`: it may have left it unheard). False:
+        forget it after the time-out.
     """
 
-    def __init__(self, timeout: float, max_size: int = 1024, period: float = np.inf) -> None:
+    def __init__(
+        self,
+        timeout: float,
+        max_size: int = 1024,
+        period: float = np.inf,
+        hold_silent: bool = False,
+    ) -> None:
         if not timeout > 0:
             raise FleetError(f"the neighbour time-out must be > 0 s, got {timeout}")
         if not max_size >= 1:
@@ -166,10 +180,17 @@ class NeighbourTable:
         self.timeout = float(timeout)
         self.max_size = int(max_size)
         self.period = float(period)
+        self.hold_silent = bool(hold_silent)
         self._latest: dict[str, State] = {}
+        self._silent: set[str] = set()
+        self._landed: dict[str, tuple[float, int]] = {}  # newest landed (t, seq) per sender
+        self._here: tuple[float, float] | None = None
+        self._radius = np.inf
         self.duplicates = 0
         self.expired = 0
         self.refused = 0
+        self.landed = 0
+        self.left = 0
 
     def __len__(self) -> int:
         return len(self._latest)
@@ -183,8 +204,19 @@ class NeighbourTable:
             True if kept; False for a stale, duplicate or out-of-order state, or a new
             sender while the table is full.
         """
-        if t_now - state.t > self.timeout:
+        if t_now - state.t > self.timeout and not self.hold_silent:
             return False
+        gone = self._landed.get(state.uav)
+        if gone is not None and (state.t, state.seq) <= gone:
+            return False  # older than its landing (a late message): it must not come back
+        if state.area == LANDED:
+            self._landed[state.uav] = (state.t, state.seq)
+            while len(self._landed) > self.max_size:
+                del self._landed[next(iter(self._landed))]
+            if self._latest.pop(state.uav, None) is not None:
+                self.landed += 1
+            self._silent.discard(state.uav)
+            return True
         held = self._latest.get(state.uav)
         if held is not None and (state.t, state.seq) <= (held.t, held.seq):
             self.duplicates += 1
@@ -195,15 +227,50 @@ class NeighbourTable:
                 self.refused += 1
                 return False
         self._latest[state.uav] = state
+        self._silent.discard(state.uav)
         return True
 
+    def listen(self, here: ArrayLike, radius: float) -> None:
+        """This UAV now hears every state published within ``radius`` of ``here`` (its
+        detection radius r_d around its position; inf: everything)."""
+        xy = np.asarray(here, dtype=float)
+        self._here, self._radius = (float(xy[0]), float(xy[1])), float(radius)
+
     def expire(self, t_now: float) -> int:
-        """Drop every neighbour older than the time-out at ``t_now``; how many were dropped."""
+        """Apply the time-out at ``t_now`` (see ``hold_silent``); how many were dropped.
+
+        ``expired`` counts neighbours whose states stopped for longer than the time-out
+        (held or not), ``left`` those dropped as out of earshot.
+        """
         old = [k for k, s in self._latest.items() if t_now - s.t > self.timeout]
+        gone = []
         for k in old:
+            if k not in self._silent:
+                self._silent.add(k)
+                self.expired += 1
+            if not self.hold_silent:
+                gone.append(k)
+            elif self._here is not None and np.isfinite(self._radius):
+                s = self._latest[k]
+                # Where it may be, all within what we hear? If not, it may have left unheard.
+                far = math.hypot(s.p[0] - self._here[0], s.p[1] - self._here[1])
+                if far + self._cap(s) > self._radius:
+                    gone.append(k)
+                    self.left += 1
+        for k in gone:
             del self._latest[k]
-        self.expired += len(old)
-        return len(old)
+            self._silent.discard(k)
+        return len(gone)
+
+    def _cap(self, s: State) -> float:
+        """The largest reach a held state gets: ``v_max (timeout - h)``."""
+        speed = max(s.v_max, math.hypot(*s.v_c))
+        return speed * max(self.timeout - min(self.period, self.timeout), 0.0)
+
+    @property
+    def silent(self) -> int:
+        """Neighbours held now whose states have stopped."""
+        return len(self._silent)
 
     def forget(self, uav: str) -> None:
         """Drop one sender (e.g. it announced it left the airspace)."""
@@ -229,7 +296,9 @@ class NeighbourTable:
         # A neighbour's command is at most its v_max; the larger of the two is what it can do.
         fastest = np.maximum([s.v_max for s in states], np.sqrt(np.sum(v_c**2, axis=1)))
         held = np.clip(age, 0.0, self.period)
-        reach = reach_of(age, fastest, self.period) if np.isfinite(self.period) else 0 * age
+        # A sender silent for longer than the time-out is hung and braked: reach stops growing.
+        capped = np.minimum(age, self.timeout)
+        reach = reach_of(capped, fastest, self.period) if np.isfinite(self.period) else 0 * age
         p = np.array([s.p for s in states], dtype=float).reshape(-1, 2)
         tubes, uavs = [s.tube for s in states], [s.uav for s in states]
         return Heard(xi + v_c * held[:, None], reach, age, p, tubes, uavs)

@@ -19,6 +19,11 @@ decoders in :mod:`utm.fleet.protocol` raise ``FleetError`` for them.
 
 :class:`Rejections` counts refusals by reason and says which ones to log: the first few of
 each (sender, reason), then one in :data:`LOG_EVERY`, so a flood cannot flood the log too.
+
+:class:`SenderBudget` limits how many messages per wall second each sender (the UAV id its key
+ends with, which the access rules bind to its certificate) gets decoded: a stolen key that
+floods plausible states as its own UAV is cut to that UAV's own rate, before any decoding,
+and cannot starve a receiver of the others' states.
 """
 
 from __future__ import annotations
@@ -47,8 +52,9 @@ MAX_SEQ = 2**53
 MAX_LEG = 10_000
 
 AREAS = frozenset(
-    ("tube", "extension", "left_standby", "right_standby", "left_ready", "right_ready")
-)
+    ("tube", "extension", "left_standby", "right_standby", "left_ready", "right_ready",
+     protocol.LANDED)
+)  # fmt: skip
 
 TOO_OLD = "time stamp too old"
 """The one reason that is no sign of an attack: a state delayed past the time-out."""
@@ -211,4 +217,50 @@ class Rejections:
             return dict(self.by_reason)
 
 
-__all__ = ["Bounds", "Rejections", "check_event", "check_state"]
+RATE_LIMITED = "rate limit"
+"""Rejection reason of a message beyond its sender's budget (:class:`SenderBudget`)."""
+
+
+class SenderBudget:
+    """Token buckets, one per sender, in wall time: ``rate`` messages per second on average,
+    bursts of up to ``burst``.
+
+    Parameters
+    ----------
+    rate : float
+        Messages per wall second a sender may send on average (> 0).
+    burst : float
+        Bucket size (>= 1): how many may come at once after a quiet spell.
+    max_senders : int
+        Most senders tracked (a bounded table; the least recently seen is forgotten).
+    """
+
+    def __init__(self, rate: float, burst: float, max_senders: int = 4096) -> None:
+        if not (math.isfinite(rate) and rate > 0 and math.isfinite(burst) and burst >= 1):
+            raise ValueError(f"a sender budget needs rate > 0 and burst >= 1, got {rate}, {burst}")
+        self.rate = float(rate)
+        self.burst = float(burst)
+        self.max_senders = int(max_senders)
+        self._lock = threading.Lock()
+        self._buckets: dict[str, tuple[float, float]] = {}  # sender -> (tokens, wall)
+
+    @classmethod
+    def for_states(cls, rate_hz: float, speedup: float) -> SenderBudget:
+        """The budget of one UAV's states: it publishes ``rate_hz * speedup`` a wall second;
+        twice that on average, and a second's worth at once, are allowed."""
+        per_second = rate_hz * speedup
+        return cls(2.0 * per_second, max(20.0, per_second))
+
+    def take(self, sender: str, wall: float) -> bool:
+        """Spend one message of ``sender`` at wall time ``wall``; False if over budget."""
+        with self._lock:
+            tokens, last = self._buckets.pop(sender, (self.burst, wall))
+            tokens = min(self.burst, tokens + max(wall - last, 0.0) * self.rate)
+            ok = tokens >= 1.0
+            self._buckets[sender] = (tokens - 1.0 if ok else tokens, wall)  # most recent last
+            if len(self._buckets) > self.max_senders:
+                del self._buckets[next(iter(self._buckets))]
+            return ok
+
+
+__all__ = ["RATE_LIMITED", "Bounds", "Rejections", "SenderBudget", "check_event", "check_state"]

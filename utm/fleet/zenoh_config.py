@@ -173,15 +173,22 @@ def acl_config(fleet: str, uavs: Sequence[str], routers: Sequence[str] = ()) -> 
              "key_exprs": [f"{prefix}/state/*/*/{uav}", f"{prefix}/event/{uav}"]},
             {"id": f"{own}:token", "permission": "allow", "flows": ["ingress"],
              "messages": ["liveliness_token"], "key_exprs": [f"{prefix}/alive/{uav}"]},
+            # Its route requests only under its own id (the manager reads the id from the key).
+            {"id": f"{own}:route", "permission": "allow", "flows": ["ingress"],
+             "messages": ["query"], "key_exprs": [protocol.route_key(fleet, uav)]},
         ]  # fmt: skip
         subjects.append({"id": own, "cert_common_names": [uav]})
         policies.append(
-            {"id": own, "rules": [f"{own}:put", f"{own}:token", "uav-read"], "subjects": [own]}
+            {
+                "id": own,
+                "rules": [f"{own}:put", f"{own}:token", f"{own}:route", "uav-read"],
+                "subjects": [own],
+            }
         )
     rules.append(
         {"id": "uav-read", "permission": "allow", "flows": ["ingress"],
          "messages": ["declare_subscriber", "query"],
-         "key_exprs": [f"{prefix}/state/**", f"{prefix}/route"]}
+         "key_exprs": [f"{prefix}/state/**"]}
     )  # fmt: skip
     return {
         "enabled": True,
