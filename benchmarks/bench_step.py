@@ -7,7 +7,8 @@ discrete-time remedy) and the exact vehicle step. Measured in the same run, side
 (rounds interleaved, medians over rounds):
 
 - **the step by stage**: the same calls ``fleet_commands`` makes, one at a time (neighbour
-  search, the compiled law (areas, active tubes, pair terms, tube law), remedy, vehicle);
+  search, the compiled law ``kernel`` (areas, active tubes, pair terms, tube law), remedy,
+  vehicle);
   their sum is checked to give the step's commands bit for bit;
 - **a bare-NumPy floor** written here: on the same k-d pairs, the least a law of this shape
   must do (one offset and distance per pair, one push per pair, two ``bincount`` sums, one
@@ -121,7 +122,7 @@ def staged(state: State, params: ControlParams, clock: dict[str, float]) -> tupl
     geometry, area, terms, width = law_terms(
         xi, v_max, p1, p2, r_t, a, b, none, np.zeros((0, 2)), params
     )
-    lap("law")
+    lap("kernel")
     check_period(H, v_max, width, params)
     v_c = terms.v_c * factor_of(terms.v_c, geometry, terms.e, terms.n_t, width, params, H)[:, None]
     lap("remedy")
@@ -191,7 +192,7 @@ def peak_bytes(fn: Callable[[], object]) -> int:
     return int(peak)
 
 
-STAGES = ("search", "law", "remedy", "vehicle")
+STAGES = ("search", "kernel", "remedy", "vehicle")
 
 
 def measure(n: int, layout: str, params: ControlParams, rounds: int, reps: int) -> dict[str, float]:
