@@ -6,7 +6,8 @@ departures at 10/s from 183 vertiports, r_s = 2 m, r_a = 5 m, v_max 10 m/s, h = 
 ``utm.sim.simulate`` flies it as ``utm sim`` does (remedied law, junction rule, metrics every
 step), in a fresh process per run; the real-time factor is simulated time over the wall time
 of the loop (``metrics.json``'s ``wall_s``); peak memory is the process's maximum resident
-set.
+set. The CPU time of the loop (``time.process_time``, the set-up timed alone and subtracted)
+is reported too: on a shared machine the wall clock also counts waiting for a core.
 
 Side by side in the same run (alternating, medians over rounds): the same scenario over the
 first ``--window`` simulated seconds with this tree and with the tree of ``--baseline``
@@ -38,17 +39,21 @@ CLI = "import sys; from utm.cli import main; sys.exit(main())"
 
 RUN = textwrap.dedent(
     """
-    import json, resource, sys
+    import json, resource, sys, time
     from utm.scenario import load_scenario
     from utm.sim import simulate
     sc = load_scenario(sys.argv[1])
     limit = float(sys.argv[2])
     if limit > 0:
         sc = sc.with_overrides(time_limit=limit)
+    c0 = time.process_time()
+    simulate(sc, max_steps=0)  # the set-up alone, subtracted from the CPU time below
+    c1 = time.process_time()
     r = simulate(sc)
+    cpu = time.process_time() - c1 - (c1 - c0)
     m = r.metrics
     print(json.dumps({
-        "sim_s": r.t_end, "wall_s": m["wall_s"], "completed": m["completed"],
+        "sim_s": r.t_end, "wall_s": m["wall_s"], "cpu_s": cpu, "completed": m["completed"],
         "end_reason": m["end_reason"], "max_flying": float(r.series["n_flying"].max()),
         "violations": m["separation_violations"] + m["tube_violations"]
         + m["physical_separation_violations"],
@@ -107,8 +112,8 @@ def main() -> None:
     for _ in range(args.rounds):
         rows["this tree"].append(run(ROOT, scenario, args.window))
         rows[args.baseline].append(run(base, scenario, args.window))
-    head = (f"{'utm':>10} | {'sim s':>6} {'wall s':>7} {'x RT':>6} {'max flying':>10} "
-            f"{'completed':>9} {'peak MB':>8}")  # fmt: skip
+    head = (f"{'utm':>10} | {'sim s':>6} {'wall s':>7} {'x RT':>6} {'CPU s':>7} {'x RT CPU':>8} "
+            f"{'max flying':>10} {'completed':>9} {'peak MB':>8}")  # fmt: skip
     print(head)
     print("-" * len(head))
     med: dict[str, float] = {}
@@ -118,12 +123,14 @@ def main() -> None:
         r = rs[k]
         med[name] = rt[k]
         print(f"{name:>10} | {r['sim_s']:6.0f} {r['wall_s']:7.1f} {rt[k]:6.1f} "
+              f"{r['cpu_s']:7.1f} {r['sim_s'] / r['cpu_s']:8.1f} "
               f"{r['max_flying']:10.0f} {r['completed']:9.0f} {r['peak_mb']:8.0f}")  # fmt: skip
     print(f"this tree / {args.baseline}: {med['this tree'] / med[args.baseline]:.2f}x real-time")
     if args.full:
         r = run(ROOT, scenario, 0.0)
         print(f"whole run, this tree: {r['sim_s']:.0f} s simulated in {r['wall_s']:.1f} s = "
-              f"{r['sim_s'] / r['wall_s']:.1f}x real time; end {r['end_reason']}, "
+              f"{r['sim_s'] / r['wall_s']:.1f}x real time ({r['cpu_s']:.1f} s CPU = "
+              f"{r['sim_s'] / r['cpu_s']:.1f}x); end {r['end_reason']}, "
               f"{r['completed']:.0f} completed, up to {r['max_flying']:.0f} flying, "
               f"{r['violations']:.0f} violations, peak {r['peak_mb']:.0f} MB")  # fmt: skip
 
