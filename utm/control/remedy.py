@@ -21,12 +21,13 @@ within ``reach`` rho_j of the xi_j given, and the true gap is at least ``floor``
 remedy itself guarantees since the pair's last exactly known gap). The constraint towards it
 becomes
 
-  ``h (v_c,i . u_ij + |v_c,i| min(2, 2 rho_j / (d_ij - rho_j)))_+
-  <= gamma max(d_ij - 2 r_s - rho_j, floor_j) / 2``,
+  ``h |v_c,i| cos(max(0, phi_ij - theta_ij))_+ <= gamma max(d_ij - 2 r_s - rho_j, floor_j) / 2``,
 
-which implies the exact-state constraint on the true pair whatever the neighbour did unseen:
-the true gap is at least the right-hand bracket and the true direction differs from u_ij by at
-most ``2 rho_j / d_true``. With rho = 0 and floor <= the gap it is the constraint above.
+phi_ij the angle between v_c,i and u_ij and ``theta_ij = arcsin(rho_j / d_ij)`` (pi if
+rho_j >= d_ij), which implies the exact-state constraint on the true pair whatever the
+neighbour did unseen: the true gap is at least the right-hand bracket, and the true direction
+lies within theta_ij of u_ij, so the left side is the largest true approach. With rho = 0 and
+floor <= the gap it is the constraint above.
 """
 
 from __future__ import annotations
@@ -223,7 +224,10 @@ def _aged(
 ) -> tuple[Array, Array]:
     """The one-way pairs' ``step`` and ``limit`` for neighbours known only within their
     reach (module docstring): the gap is the larger of its two lower bounds, and the approach
-    grows by ``h |v_c,i|`` times the most the true direction can differ from the seen one."""
+    is the largest ``h v_c,i . u`` over every direction u to a point within reach of the one
+    seen: those lie within ``theta = arcsin(rho / d)`` of it (pi if rho >= d), so it is
+    ``h |v_c,i| cos(max(0, phi - theta))``, phi the angle between the command and the
+    direction seen. A fresh state (rho = 0) keeps the exact constraint's step bit for bit."""
     first = 2 * pairs.n_mutual
     n = step.size - first
     reach = np.asarray(aged.reach, dtype=float)
@@ -239,9 +243,13 @@ def _aged(
     owner = pairs.owner[first:]
     d = pairs.d[pairs.n_mutual :]
     speed = np.sqrt(np.sum(v_c[owner] ** 2, axis=-1))
-    # |u - u_seen| <= 2 |error| / d_true and d_true >= max(2 r_s, d - reach) for a safe pair.
-    near = np.maximum(2.0 * params.r_s, d - reach)
-    step[first:] += period * speed * np.minimum(2.0, 2.0 * reach / near)
+    seen = step[first:]
+    cos_phi = np.divide(seen, period * speed, out=np.ones_like(seen), where=speed > 0)
+    phi = np.arccos(np.clip(cos_phi, -1.0, 1.0))
+    ratio = np.divide(reach, d, out=np.full_like(reach, np.inf), where=d > 0)
+    theta = np.where(ratio < 1.0, np.arcsin(np.minimum(ratio, 1.0)), np.pi)
+    cone = period * speed * np.cos(np.maximum(phi - theta, 0.0))
+    step[first:] = np.where(reach > 0, np.maximum(cone, seen), seen)
     gap = d - 2.0 * params.r_s
     limit[first:] = 0.5 * params.margin_share * np.maximum(gap - reach, floor)
     return step, limit
