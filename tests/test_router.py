@@ -184,8 +184,9 @@ def test_utm_credentials_writes_router_certificates(tmp_path: Path) -> None:
 
 
 def test_run_with_routers_survives_a_dead_router_and_a_manager_restart(tmp_path: Path) -> None:
-    """Two routers apart: router-0 killed for good, then the manager killed and restarted
-    (both before the first UAV completes, at about 24 s: an agent finishing while the manager is
+    """Two routers apart: router-1 killed and restarted 2 s later, then router-0 killed for
+    good (its clients move to the restarted router-1), then the manager killed and restarted
+    (all before the first UAV completes, at about 24 s: an agent finishing while the manager is
     down cannot log its completion); the agents fail over and keep hearing each other, the fleet
     ends as it would unharmed."""
     scenario = write_scenario(tmp_path)
@@ -194,7 +195,8 @@ def test_run_with_routers_survives_a_dead_router_and_a_manager_restart(tmp_path:
     code, text = _run(
         ["run", str(scenario), "--out", str(out), "--speedup", "5", "--no-figures",
          "--listen", f"tls/127.0.0.1:{port}", "--routers", "2",
-         "--fault", "kill-router:0@8", "--fault", "kill-manager@12:3"]
+         "--fault", "kill-router:1@5:2", "--fault", "kill-router:0@10",
+         "--fault", "kill-manager@14:3"]
     )  # fmt: skip
     assert code == 0, text
     assert wait_no_descendants() == []
@@ -206,7 +208,9 @@ def test_run_with_routers_survives_a_dead_router_and_a_manager_restart(tmp_path:
     assert run["routers"] == [f"tls/127.0.0.1:{port}", f"tls/127.0.0.1:{port + 1}"]
     assert run["router_exit_codes"] == {"router-0": -9, "router-1": 0}
     kinds = [f["kind"] for f in run["faults"]]
-    assert kinds == ["kill-router", "kill-manager", "manager-restarted"]
+    assert kinds == [
+        "kill-router", "router-restarted", "kill-router", "kill-manager", "manager-restarted"
+    ]  # fmt: skip
     with sqlite3.connect(out / "fleet.sqlite") as db:
         rows = db.execute("select kind, uav from events where kind like 'agent_%'").fetchall()
     # The manager was a client of one router or the other: if of router-0, it saw every agent
