@@ -140,6 +140,9 @@ def validate(path: Path, source: Path, code: str = _CHILD) -> dict[str, float | 
         "seconds": round(seconds, 2),
         "cpu_seconds": round(usage.ru_utime + usage.ru_stime, 2),
         "peak_mb": round(int(peaks[-1]) / 1024, 1),
+        # The kernel's figure, as a check (it can only be higher: the fork starts the child
+        # at this small process's size).
+        "peak_mb_rusage": round(usage.ru_maxrss / 1024, 1),
         "warnings": sum(": warning: " in line for line in lines),
     }
 
