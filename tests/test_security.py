@@ -339,7 +339,14 @@ def test_attacks_with_a_stolen_certificate_leave_a_real_run_intact(tmp_path: Pat
             assert run.poll() is None, run.stderr.read() if run.stderr else ""
             thief.declare_queryable("utm/utm/route", lambda q: q.reply(q.key_expr, b"{}"))
             thief.liveliness().declare_token("utm/utm/alive/uav3")
-            now = max(json.loads(p)["t"] for p in seen.payloads())
+
+            def uav1_flies() -> bool:
+                return any(json.loads(p)["uav"] == "uav1" for p in seen.payloads())
+
+            assert wait_until(lambda: uav1_flies() or run.poll() is not None, 60)
+            heard = [json.loads(p) for p in seen.payloads()]  # real states only, so far
+            now = max(s["t"] for s in heard)
+            own_latest = max((s for s in heard if s["uav"] == "uav1"), key=lambda s: s["t"])
             real = json.loads(seen.payloads()[-1])
             own = "utm/utm/state/0/0/uav1"
             wall = [  # five plausible-looking states across the tube, far in the future
@@ -357,6 +364,7 @@ def test_attacks_with_a_stolen_certificate_leave_a_real_run_intact(tmp_path: Pat
             for _ in range(300):  # a flood of 1,500 phantom states
                 for payload in wall:
                     thief.put(own, payload)
+            time.sleep(1.0)  # the flood spent uav1's budget: let it refill, so these are read
             for payload in crashers:
                 thief.put(own, payload, congestion_control=block)
             thief.put("utm/utm/state/0/0/uav2", wall[0], congestion_control=block)
@@ -364,9 +372,9 @@ def test_attacks_with_a_stolen_certificate_leave_a_real_run_intact(tmp_path: Pat
                          "leg": 1, "tube": "bc", "p": [16.0, 0.0], "info": {}}  # fmt: skip
             thief.put("utm/utm/event/uav2", json.dumps(fake_done), congestion_control=block)
             thief.put("utm/utm/status", b'{"completed": 3}', congestion_control=block)
-            # A flood of PLAUSIBLE states as its own UAV (now, where uav1 is): 10,000 in
-            # about 3 s; each receiver's per-sender budget cuts them to uav1's own rate.
-            flood = json.dumps(real | {"uav": "uav1", "t": now})
+            # A flood of PLAUSIBLE states as its own UAV (uav1's latest, as it was): 10,000
+            # in about 3 s; each receiver's per-sender budget cuts them to uav1's own rate.
+            flood = json.dumps(own_latest)
             for k in range(10_000):
                 thief.put(own, flood)
                 if k % 1000 == 999:
