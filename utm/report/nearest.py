@@ -24,6 +24,19 @@ FloatArray = NDArray[np.float64]
 _CELL_MARGIN = 1.0 + 1e-9
 
 
+@njit(cache=True)
+def _first_at_least(keys: NDArray[np.int64], want: int) -> int:
+    """Index of the first of the sorted ``keys`` that is >= ``want`` (binary search)."""
+    lo, hi = 0, keys.size
+    while lo < hi:
+        mid = (lo + hi) // 2
+        if keys[mid] < want:
+            lo = mid + 1
+        else:
+            hi = mid
+    return lo
+
+
 @njit(cache=True, error_model="numpy")
 def _nearest_within(ref: FloatArray, query: FloatArray, bound: float, same: bool) -> FloatArray:
     n, q = ref.shape[0], query.shape[0]
@@ -43,11 +56,13 @@ def _nearest_within(ref: FloatArray, query: FloatArray, bound: float, same: bool
         qx = math.floor((px - x0) / cell)
         qy = math.floor((py - y0) / cell)
         best = np.inf
-        for ix in range(max(qx - 1, 0), min(qx + 1, nx - 1) + 1):
-            for iy in range(max(qy - 1, 0), min(qy + 1, ny - 1) + 1):
-                want = ix * ny + iy
-                j = np.searchsorted(skey, want)
-                while j < n and skey[j] == want:
+        lo_y, hi_y = max(qy - 1, 0), min(qy + 1, ny - 1)
+        if lo_y <= hi_y:
+            for ix in range(max(qx - 1, 0), min(qx + 1, nx - 1) + 1):
+                # The three cells (ix, lo_y..hi_y) are consecutive keys: one search, one scan.
+                first, last = ix * ny + lo_y, ix * ny + hi_y
+                j = _first_at_least(skey, first)
+                while j < n and skey[j] <= last:
                     r = order[j]
                     j += 1
                     if same and r == k:
