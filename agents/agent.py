@@ -79,6 +79,9 @@ HANDSHAKE_TIMEOUT = 3.0
 GOODBYE_PERIODS = 10
 """A landed agent sends this many ``landed`` states, a period apart (each may be lost)."""
 
+GOODBYE_WAIT = 5.0
+"""Wall seconds a landed agent waits for a listener of its state key before saying goodbye."""
+
 FLUSH_TIMEOUT = 0.5
 """Wall seconds to wait at exit for queued events to reach a subscriber."""
 
@@ -728,6 +731,11 @@ class Agent:
         neighbours stop holding this UAV as a silent obstacle; several, as any may be lost."""
         assert self.vehicle is not None
         h = self.cfg.period
+        # A goodbye nobody hears leaves a ghost its neighbours hold for ever: after a link
+        # outage, wait (a little) for a listener of our state key first.
+        deadline = time.time() + GOODBYE_WAIT
+        while not self._state_heard() and time.time() < deadline and not self.stop.wait(0.05):
+            pass
         for n in range(repeats):
             if n and self.stop.wait(h / self.cfg.speedup):
                 repeats = min(repeats, n + 2)  # asked to exit: one more, then go
@@ -756,6 +764,13 @@ class Agent:
             )
         )
         self._flush(0.0)
+
+    def _state_heard(self) -> bool:
+        """Someone (the manager, a neighbour) subscribes to our current state key."""
+        if self._state_pub is None:
+            return False
+        status = self._state_pub[1].matching_status
+        return bool(getattr(status, "matching", status))
 
     def _matching(self) -> bool:
         if self._event_pub is None:
