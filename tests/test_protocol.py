@@ -227,7 +227,9 @@ def test_cells_within_are_exactly_the_cells_within_the_radius(
         for j in range(cy - reach, cy + reach + 1)
         if _square_distance((i, j), p, side) <= radius
     }
-    assert set(cells) == brute
+    # The cell a state is published in is always listened to, even where the division in
+    # cell_of rounds a point just across a cell's edge (y = -5e-324 gives row 0, not -1).
+    assert set(cells) == brute | {(cx, cy)}
     if side > radius:
         assert 1 <= len(cells) <= 9
 

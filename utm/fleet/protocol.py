@@ -428,7 +428,10 @@ class State:
         """:func:`encode` of this state, by msgspec: the JSON document ``json.dumps`` writes
         (a number may be spelled otherwise, 1e-9 for 1e-09, and reads back bit for bit). The
         numbers are checked first: msgspec would write a NaN as null."""
-        if not math.isfinite(_sum_of_numbers(self)):  # NaN or inf anywhere makes it so
+        # A finite sum proves every number finite; an overflowing one is checked number by number.
+        if not math.isfinite(_sum_of_numbers(self)) and not all(
+            math.isfinite(x) for x in _numbers_of(self)
+        ):
             raise FleetError("cannot encode State: a number is not finite")
         return _STATE_JSON.encode(self)
 
@@ -475,6 +478,11 @@ class State:
             tube=f.string("tube"),
             area=f.string("area"),
         )
+
+
+def _numbers_of(s: State) -> tuple[float, ...]:
+    """A state's real numbers, one by one."""
+    return (s.t, s.wall, *s.p, *s.v, *s.xi, *s.v_c, s.l, s.v_max)
 
 
 def _sum_of_numbers(s: State) -> float:
