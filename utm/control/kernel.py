@@ -20,7 +20,9 @@ triggers a compilation.
 
 from __future__ import annotations
 
+import atexit
 import functools
+import gc
 import math
 from typing import Any, Literal
 
@@ -29,6 +31,11 @@ from numba import njit
 
 from utm.control.params import ControlParams
 from utm.control.smooth import Array
+
+# At interpreter exit the last garbage collection walks every object numba made while loading
+# the kernels: about a second, and an agent must stop within one of SIGTERM. None of them
+# needs finalising, so they are frozen out of that collection (0.1 s instead of 1.5 s).
+atexit.register(gc.freeze)
 
 
 def _jit(inline: Literal["never", "always"] = "never") -> Any:
