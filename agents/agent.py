@@ -40,6 +40,7 @@ from scipy.spatial import cKDTree
 from agents.vehicle import SimulatedVehicle, Vehicle
 from utm.airspace.junctions import JunctionGeometry
 from utm.control import Area, ControlParams, arrived, fleet_commands
+from utm.control.kernel import warm_up
 from utm.control.remedy import AgedPairs, gap_floor
 from utm.errors import FleetError, UTMError
 from utm.fleet import protocol as proto
@@ -315,6 +316,8 @@ class Agent:
     def run(self) -> int:
         """Open the session, fly, close; the process exit code."""
         cfg = self.cfg
+        # Load the law's compiled kernels now, before the epoch, not in the first step.
+        warm_up(law_only=True)
         own = "tls/127.0.0.1:0" if cfg.security is not None else "tcp/127.0.0.1:0"
         conf = session_config(
             "peer" if cfg.mode == "peer" else "client",

@@ -509,8 +509,9 @@ def law_step(
         )  # fmt: skip
 
 
-def warm_up() -> None:
-    """Compile (or load from the on-disk cache) every kernel the simulator and agents call."""
+def warm_up(law_only: bool = False) -> None:
+    """Compile (or load from the on-disk cache) every kernel the simulator and agents call;
+    ``law_only``: only what ``fleet_commands`` needs (an agent)."""
     from utm.control import ControlParams, fleet_commands
     from utm.control.areas import active_tube, classify
     from utm.control.barriers import V_m, V_t, dV_m, dV_t
@@ -523,6 +524,8 @@ def warm_up() -> None:
     for period in (None, 0.05):
         fleet_commands(xi, 10.0, p1, p2, 5.0, *walls, p, period=period,
                        mutual=(np.array([0]), np.array([1])))  # fmt: skip
+    if law_only:
+        return
     area = classify(xi, p1, p2, 5.0)
     active_tube(area, p1, p2, 5.0, p)
     for f in (V_m, dV_m):
