@@ -132,7 +132,7 @@ def test_two_answers_to_a_route_request_are_both_refused(tmp_path: Path) -> None
             zenoh.open(session_config("peer", connect=[endpoint], listen=["tcp/127.0.0.1:0"]))
         )
         for session in (router, other):
-            session.declare_queryable("utm/utm/route", lambda q: q.reply(q.key_expr, reply))
+            session.declare_queryable("utm/utm/route/*", lambda q: q.reply(q.key_expr, reply))
         agent.session = stack.enter_context(
             zenoh.open(session_config("peer", connect=[endpoint], listen=["tcp/127.0.0.1:0"]))
         )
