@@ -142,8 +142,9 @@ def finish(proc: subprocess.Popen[str], timeout: float) -> tuple[int, dict, str]
 
 
 def min_filtered_separation(states: list[proto.State], a: str, b: str) -> float:
-    at_a = {s.t: s.xi for s in states if s.uav == a}
-    at_b = {s.t: s.xi for s in states if s.uav == b}
+    # A landed UAV's goodbye states (area "landed") are not flight: it has left the airspace.
+    at_a = {s.t: s.xi for s in states if s.uav == a and s.area != "landed"}
+    at_b = {s.t: s.xi for s in states if s.uav == b and s.area != "landed"}
     common = sorted(set(at_a) & set(at_b))
     assert len(common) > 50, "the two agents did not fly at the same time"
     return min(float(np.hypot(*np.subtract(at_a[t], at_b[t]))) for t in common)
