@@ -25,7 +25,7 @@ stalled UAVs from metrics.json. A network's **saturation point** is the lowest d
 a demand step adds less than half the completions per hour it adds in free flow
 (more demand buys delay, not completions), or a mission is left unfinished.
 
-Run (about 20 min on 2 shared cores; load average printed)::
+Run (7 min at load 3-5, 22 min at load 10-16 on 2 shared cores; load average printed)::
 
     OMP_NUM_THREADS=1 .venv/bin/python benchmarks/throughput_study.py
     OMP_NUM_THREADS=1 .venv/bin/python benchmarks/throughput_study.py --networks grid \\
@@ -68,7 +68,7 @@ from utm.sim import simulate  # noqa: E402
 MARGINAL = 0.5
 """Saturated where a demand step adds less than this share of the completions it would add in
 free flow."""
-GRID_RATES = (2.0, 4.0, 8.0, 12.0, 16.0)
+GRID_RATES = (2.0, 4.0, 8.0, 12.0, 16.0, 24.0)
 GALLERY_RATES = (0.5, 1.0, 2.0, 4.0)
 GALLERY = ("acute_merge", "five_arm", "plus", "t_head_on", "two_close", "u_turn", "y_merge")
 
