@@ -102,7 +102,7 @@ def test_message_loss_and_delay_are_injected_and_reported(
     assert m["delay_ms"] == run["delay_ms"] == options.get("delay_ms", 0.0)
     for key in ("min_filtered_separation_after_recovery_m",
                 "min_tube_edge_distance_after_recovery_m"):  # fmt: skip
-        assert m[key] is not None and m[key] > 0.0
+        assert m[key] is not None and m[key] > 0.0, (key, m)
     infos = [e.detail["info"] for e in _events(tmp_path) if e.kind == "completed" and e.detail]
     dropped = sum(i["states_dropped"] for i in infos)
     received = sum(i["states_received"] for i in infos)
