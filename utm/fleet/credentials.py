@@ -34,6 +34,7 @@ import os
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 from cryptography import x509
 from cryptography.hazmat.primitives import hashes, serialization
@@ -285,15 +286,12 @@ def members(directory: Path) -> tuple[str, tuple[str, ...]]:
     FleetError
         The file is missing or malformed.
     """
-    path = directory / MEMBERS_FILE
+    path, obj = _fleet_file(directory)
     try:
-        obj = json.loads(path.read_text())
         fleet, uavs = obj["fleet"], obj["uavs"]
         if not isinstance(fleet, str) or not all(isinstance(u, str) for u in uavs):
             raise TypeError("not strings")
-    except FileNotFoundError:
-        raise FleetError(f"no fleet credentials in {directory}: {path} is missing") from None
-    except (ValueError, KeyError, TypeError) as error:
+    except (KeyError, TypeError) as error:
         raise FleetError(f"{path}: malformed ({error})") from None
     return fleet, tuple(uavs)
 
@@ -306,16 +304,25 @@ def routers(directory: Path) -> tuple[str, ...]:
     FleetError
         ``fleet.json`` is missing or its ``routers`` entry is malformed.
     """
+    path, obj = _fleet_file(directory)
+    names = obj.get("routers", [])
+    if not isinstance(names, list) or not all(isinstance(n, str) for n in names):
+        raise FleetError(f"{path}: malformed (routers: not a list of strings)")
+    return tuple(names)
+
+
+def _fleet_file(directory: Path) -> tuple[Path, dict[str, Any]]:
+    """``fleet.json`` of a credentials directory, read as a JSON object, and its path."""
     path = directory / MEMBERS_FILE
     try:
-        names = json.loads(path.read_text()).get("routers", [])
-        if not isinstance(names, list) or not all(isinstance(n, str) for n in names):
-            raise TypeError("routers: not a list of strings")
+        obj = json.loads(path.read_text())
     except FileNotFoundError:
         raise FleetError(f"no fleet credentials in {directory}: {path} is missing") from None
-    except (ValueError, AttributeError, TypeError) as error:
+    except ValueError as error:
         raise FleetError(f"{path}: malformed ({error})") from None
-    return tuple(names)
+    if not isinstance(obj, dict):
+        raise FleetError(f"{path}: malformed (not a JSON object)")
+    return path, obj
 
 
 def common_name(certificate: Path) -> str:
