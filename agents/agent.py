@@ -41,7 +41,7 @@ from agents.vehicle import SimulatedVehicle, Vehicle
 from utm.airspace.junctions import JunctionGeometry
 from utm.control import Area, ControlParams, arrived, fleet_commands
 from utm.control.kernel import warm_up
-from utm.control.remedy import AgedPairs, gap_floor
+from utm.control.remedy import AgedPairs, floor_from
 from utm.errors import FleetError, UTMError
 from utm.fleet import protocol as proto
 from utm.fleet.neighbours import (
@@ -525,16 +525,14 @@ class Agent:
 
     def _aged(self, t: float, xi: Vec, near: Heard) -> AgedPairs:
         """What the remedy may assume of aged neighbours: their reach, and the gap floor from
-        our own xi at the step each one's state was last exact (``remedy.gap_floor``)."""
+        our own xi at the step each one's state was last exact (``remedy.floor_from``)."""
         h = self.cfg.period
         steps = np.rint(near.age / h).astype(int)  # states are stamped on the step grid
         k_now = round(t / h)
-        gap_then = np.zeros(len(steps))
-        for row, n in enumerate(steps):
-            own = xi if n <= 1 else self._own_xi.get(k_now - n + 1)
-            if own is not None:
-                gap_then[row] = np.linalg.norm(own - near.xi[row]) - 2.0 * self.cfg.params.r_s
-        return AgedPairs(near.reach, gap_floor(gap_then, np.maximum(steps - 1, 0), self.cfg.params))
+        unknown = np.full(2, np.nan)
+        own = [xi if n <= 1 else self._own_xi.get(k_now - n + 1, unknown) for n in steps]
+        floor = floor_from(own, near.xi, np.maximum(steps - 1, 0), self.cfg.params)
+        return AgedPairs(near.reach, floor)
 
     # -- Zenoh -----------------------------------------------------------------------------
 

@@ -112,6 +112,20 @@ def gap_floor(gap_then: ArrayLike, unseen_steps: ArrayLike, params: ControlParam
     return np.maximum(np.asarray(gap_then, dtype=float), 0.0) * shrink
 
 
+def floor_from(
+    own_then: ArrayLike, xi_j: ArrayLike, unseen_steps: ArrayLike, params: ControlParams
+) -> Array:
+    """:func:`gap_floor` of each pair from our own xi at the step its neighbour's state was last
+    exact (``own_then``, (E, 2), NaN rows where we no longer know it: no bound) and that
+    neighbour's xi then (``xi_j``: its state moved on by its held command), m. The agents
+    (``agents.agent``) and ``utm sim`` with link faults (``utm.sim.link_faults``) both call it.
+    """
+    own = np.asarray(own_then, dtype=float).reshape(-1, 2)
+    gap_then = np.linalg.norm(own - np.asarray(xi_j, dtype=float).reshape(-1, 2), axis=1)
+    gap_then -= 2.0 * params.r_s
+    return gap_floor(np.where(np.isfinite(gap_then), gap_then, 0.0), unseen_steps, params)
+
+
 def reach_of(age: ArrayLike, v_max: ArrayLike, period: float) -> Array:
     """How far (m) a neighbour's filtered position may be from its last state moved on by its
     held command for ``min(age, h)``: it may have flown ``age - h`` s on commands we have not

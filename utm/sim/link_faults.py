@@ -17,7 +17,7 @@
 - the law sees j at ``xi_m + v_c,m h`` with reach ``v_max,j (min(age, T) - h)`` (T the
   neighbour time-out, 5 periods plus D as the agents' default: a sender silent for longer is
   taken to be hung and braked by its command time-out) and the gap floor of
-  ``utm.control.remedy.gap_floor`` from i's own xi at step m + 1 (``NeighbourTable.heard``).
+  ``utm.control.remedy.floor_from`` from i's own xi at step m + 1 (``NeighbourTable.heard``).
 
 Metrics are measured on the true states, as for every run.
 """
@@ -32,7 +32,7 @@ from numpy.typing import NDArray
 from scipy.spatial import cKDTree
 
 from utm.control import ControlParams, fleet_commands
-from utm.control.remedy import AgedPairs, gap_floor, reach_of
+from utm.control.remedy import AgedPairs, floor_from, reach_of
 from utm.control.vehicle import step as vehicle_step
 from utm.errors import ParameterError
 from utm.fleet.neighbours import DEFAULT_TIMEOUT_PERIODS
@@ -233,8 +233,7 @@ class AgedLinks:
             (then == k)[:, None], xi[owner], self._xi[then % self._step.size, rows[owner]]
         )
         known = (then == k) | (self._step[then % self._step.size] == then)
-        gap_then = np.where(known, np.linalg.norm(own - centre, axis=1) - 2.0 * params.r_s, 0.0)
-        floor = gap_floor(gap_then, ages[first] - 1, params)
+        floor = floor_from(np.where(known[:, None], own, np.nan), centre, ages[first] - 1, params)
         if math.isfinite(r_d):
             seen = self._p[slot, sender] - p[owner]
             keep &= np.sum(seen**2, axis=1) <= r_d * r_d
