@@ -24,19 +24,6 @@ FloatArray = NDArray[np.float64]
 _CELL_MARGIN = 1.0 + 1e-9
 
 
-@njit(cache=True)
-def _first_at_least(keys: NDArray[np.int64], want: int) -> int:
-    """Index of the first of the sorted ``keys`` that is >= ``want`` (binary search)."""
-    lo, hi = 0, keys.size
-    while lo < hi:
-        mid = (lo + hi) // 2
-        if keys[mid] < want:
-            lo = mid + 1
-        else:
-            hi = mid
-    return lo
-
-
 @njit(cache=True, error_model="numpy")
 def _nearest_within(ref: FloatArray, query: FloatArray, bound: float, same: bool) -> FloatArray:
     n, q = ref.shape[0], query.shape[0]
@@ -49,19 +36,35 @@ def _nearest_within(ref: FloatArray, query: FloatArray, bound: float, same: bool
     cy = np.floor((ref[:, 1] - y0) / cell).astype(np.int64)
     nx, ny = cx.max() + 1, cy.max() + 1
     key = cx * ny + cy
-    order = np.argsort(key, kind="mergesort")
+    # Any order within a cell will do: the minimum does not depend on the visiting order.
+    order = np.argsort(key)
     skey = key[order]
+    qx = np.empty(q, np.int64)
+    qy = np.empty(q, np.int64)
     for k in range(q):
+        qx[k] = math.floor((query[k, 0] - x0) / cell)
+        qy[k] = math.floor((query[k, 1] - y0) / cell)
+    # Visit the queries in cell order (rows clamped to -1..ny, so no two columns tie): then
+    # the first key of each of the three columns around a query never decreases, and one
+    # forward pointer per column replaces a binary search per query.
+    visit = order if same else np.argsort(qx * (ny + 2) + np.minimum(np.maximum(qy, -1), ny))
+    start = np.zeros(3, np.int64)
+    for m in range(q):
+        k = visit[m]
         px, py = query[k, 0], query[k, 1]
-        qx = math.floor((px - x0) / cell)
-        qy = math.floor((py - y0) / cell)
+        lo_y, hi_y = max(qy[k] - 1, 0), min(qy[k] + 1, ny - 1)
         best = np.inf
-        lo_y, hi_y = max(qy - 1, 0), min(qy + 1, ny - 1)
         if lo_y <= hi_y:
-            for ix in range(max(qx - 1, 0), min(qx + 1, nx - 1) + 1):
-                # The three cells (ix, lo_y..hi_y) are consecutive keys: one search, one scan.
+            for c in range(3):
+                ix = qx[k] - 1 + c
+                if ix < 0 or ix > nx - 1:
+                    continue
+                # The three cells (ix, lo_y..hi_y) are consecutive keys: one scan.
                 first, last = ix * ny + lo_y, ix * ny + hi_y
-                j = _first_at_least(skey, first)
+                j = start[c]
+                while j < n and skey[j] < first:
+                    j += 1
+                start[c] = j
                 while j < n and skey[j] <= last:
                     r = order[j]
                     j += 1
