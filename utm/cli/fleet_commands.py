@@ -6,6 +6,7 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable
+from enum import StrEnum
 from pathlib import Path
 from typing import Annotated, Any
 
@@ -22,7 +23,13 @@ from utm.fleet.manager import ManagerConfig
 from utm.fleet.manager import serve as serve_manager
 from utm.fleet.router import DEFAULT_ROUTER, RouterConfig
 from utm.fleet.router import serve as serve_router
-from utm.fleet.runner import MAX_ROUTERS, Progress, RunOptions, parse_faults, run_fleet
+from utm.fleet.runner import (
+    MAX_ROUTERS,
+    Progress,
+    RunOptions,
+    parse_faults,
+    run_fleet,
+)
 from utm.fleet.zenoh_config import DEFAULT_ENDPOINT, is_loopback, split_endpoint
 from utm.scenario import load_scenario
 from utm.shipped import shipped_file
@@ -325,6 +332,13 @@ def make_credentials(
     )
 
 
+class Partition(StrEnum):
+    """How ``utm run --uavs-per-process`` gives UAVs to hosts (``runner.partition``)."""
+
+    consecutive = "index"
+    region = "region"
+
+
 @app.command()
 @report_errors
 def run(
@@ -391,6 +405,22 @@ def run(
             "manager is the router and the agents its peers.",
         ),
     ] = 0,
+    uavs_per_process: Annotated[
+        int,
+        typer.Option(
+            min=1,
+            help="Fly up to K UAVs in each process (a host, agents/host.py: one vectorised "
+            "loop, each UAV still on the protocol with its own keys, the host's certificate "
+            "speaking only for its UAVs). 1: one agent process per UAV.",
+        ),
+    ] = 1,
+    partition: Annotated[
+        Partition,
+        typer.Option(
+            help="With --uavs-per-process K > 1, how UAVs are given to hosts: index (K "
+            "consecutive ones) or region (by where they start: hosts of nearby UAVs).",
+        ),
+    ] = Partition.consecutive,
 ) -> None:
     """Fly a scenario as one process per UAV over Zenoh, with the manager; write the report.
 
@@ -411,6 +441,8 @@ def run(
         figures=figures,
         junction_rule=junction_rule,
         routers=routers,
+        uavs_per_process=uavs_per_process,
+        partition=partition.value,
     )
     _run(options)
 

@@ -9,7 +9,9 @@ certificate's common name (CN) is the identity the access-control rules are writ
 - one per UAV, CN = the UAV id: may speak only as that UAV;
 - ``observer``: read-only (subscribe, get), for dashboards, tests and ``utm run`` itself;
 - one per Zenoh router run apart from the manager (``utm router``), named in ``fleet.json``:
-  trusted like the manager, since it forwards everyone's messages.
+  trusted like the manager, since it forwards everyone's messages;
+- one per host (``agents/host.py``, ``utm run --uavs-per-process K``), a process that flies
+  several UAVs, named in ``fleet.json`` with its UAVs: may speak only as those UAVs.
 
 Layout of a credentials directory (``DIR/credentials`` of a run)::
 
@@ -225,6 +227,7 @@ def create_fleet(
     *,
     keep_ca_key: bool = False,
     routers: Mapping[str, Sequence[str]] | None = None,
+    uav_hosts: Mapping[str, Sequence[str]] | None = None,
 ) -> dict[str, Identity]:
     """Create a fleet's credentials: a new CA, the manager, the observer and every UAV.
 
@@ -244,6 +247,9 @@ def create_fleet(
     routers : mapping of str to sequence of str, optional
         Routers run apart from the manager (``utm router``): name -> the hosts or addresses
         it listens on (its certificate must name them).
+    uav_hosts : mapping of str to sequence of str, optional
+        Host processes that fly several UAVs each: host name -> its UAV ids (each UAV in
+        at most one host). A host's certificate may speak only as its UAVs.
 
     Returns
     -------
@@ -262,6 +268,7 @@ def create_fleet(
     for uav in uavs:
         if uav in RESERVED or uav in routers:
             raise FleetError(f"a UAV may not be named {uav!r}: that identity is reserved")
+    groups = _checked_hosts(uav_hosts or {}, uavs, routers)
     try:
         create_ca(directory, fleet)
         made = {MANAGER: issue(directory, MANAGER, hosts), OBSERVER: issue(directory, OBSERVER)}
@@ -269,7 +276,11 @@ def create_fleet(
             made[name] = issue(directory, name, router_hosts)
         for uav in uavs:
             made[uav] = issue(directory, uav)
-        members = {"fleet": fleet, "uavs": list(uavs), "routers": list(routers)}
+        for name in groups:
+            made[name] = issue(directory, name)
+        members: dict[str, Any] = {"fleet": fleet, "uavs": list(uavs), "routers": list(routers)}
+        if groups:
+            members["hosts"] = {name: list(group) for name, group in groups.items()}
         _write(directory / MEMBERS_FILE, (json.dumps(members) + "\n").encode(), private=False)
         if not keep_ca_key:
             (directory / f"{CA_NAME}.key").unlink()
@@ -311,6 +322,49 @@ def routers(directory: Path) -> tuple[str, ...]:
     return tuple(names)
 
 
+def _checked_hosts(
+    uav_hosts: Mapping[str, Sequence[str]], uavs: Sequence[str], routers: Iterable[str]
+) -> dict[str, tuple[str, ...]]:
+    """``uav_hosts`` as tuples, or FleetError if a host name is taken or malformed, or a UAV
+    is unknown or in two hosts."""
+    known, taken = set(uavs), {*RESERVED, *routers, *uavs}
+    owner: dict[str, str] = {}
+    groups: dict[str, tuple[str, ...]] = {}
+    for name, group in uav_hosts.items():
+        protocol.check_name(name, "host name")
+        if name in taken:
+            raise FleetError(f"a host may not be named {name!r}: that identity is taken")
+        if not group:
+            raise FleetError(f"host {name!r} has no UAVs")
+        for uav in group:
+            if uav not in known:
+                raise FleetError(f"host {name!r}: no UAV {uav!r} in the fleet")
+            if uav in owner:
+                raise FleetError(f"UAV {uav!r} is in two hosts, {owner[uav]!r} and {name!r}")
+            owner[uav] = name
+        groups[name] = tuple(group)
+    return groups
+
+
+def hosts(directory: Path) -> dict[str, tuple[str, ...]]:
+    """The fleet's hosts in a credentials directory: host name -> its UAV ids (none in
+    directories made without hosts).
+
+    Raises
+    ------
+    FleetError
+        ``fleet.json`` is missing or its ``hosts`` entry is malformed.
+    """
+    path, obj = _fleet_file(directory)
+    groups = obj.get("hosts", {})
+    ok = isinstance(groups, dict) and all(
+        isinstance(g, list) and all(isinstance(u, str) for u in g) for g in groups.values()
+    )
+    if not ok:
+        raise FleetError(f"{path}: malformed (hosts: not an object of lists of UAV ids)")
+    return {str(name): tuple(group) for name, group in groups.items()}
+
+
 def _fleet_file(directory: Path) -> tuple[Path, dict[str, Any]]:
     """``fleet.json`` of a credentials directory, read as a JSON object, and its path."""
     path = directory / MEMBERS_FILE
@@ -340,6 +394,7 @@ __all__ = [
     "common_name",
     "create_ca",
     "create_fleet",
+    "hosts",
     "identity",
     "issue",
     "load_identity",

@@ -170,6 +170,12 @@ class RunOptions:
         0: the manager is the fleet's router and agents are its peers (the default). N > 0:
         N routers of their own (``utm router``), linked as a mesh, listening on ``listen``'s
         port and the N - 1 next ones; the manager and every agent are their clients.
+    uavs_per_process : int
+        1: one agent process per UAV (``agents.agent``). K > 1: hosts (``agents.host``),
+        each flying up to K UAVs, with a certificate of its own that speaks only for them.
+    partition : {"index", "region"}
+        How UAVs are given to hosts: ``index``, K consecutive ones of the scenario;
+        ``region``, by where they start (:func:`partition`).
     """
 
     scenario: Path
@@ -186,6 +192,55 @@ class RunOptions:
     secure: bool = True
     junction_rule: bool = True
     routers: int = 0
+    uavs_per_process: int = 1
+    partition: str = "index"
+
+
+PARTITIONS = ("index", "region")
+
+
+def partition(scenario: Scenario, k: int, how: str = "index") -> list[list[int]]:
+    """The UAV indices of each host, ``k`` UAVs a host (the last may have fewer).
+
+    ``index``: consecutive indices. ``region``: by start, in strips of the airspace (a
+    snake over ceil(sqrt(hosts)) columns of equal width, by x, then y), so that a host's UAVs
+    start near each other and UAVs that share a start share a host (a boundary that would
+    part them moves on), as the simulator orders departures from one start.
+
+    Raises
+    ------
+    FleetError
+        ``k`` < 1 or an unknown ``how``.
+    """
+    if k < 1:
+        raise FleetError(f"--uavs-per-process must be >= 1, got {k}")
+    n = scenario.n_uav
+    if how == "index":
+        return [list(range(i, min(i + k, n))) for i in range(0, n, k)]
+    if how != "region":
+        raise FleetError(f"unknown partition {how!r} (use {' or '.join(PARTITIONS)})")
+    starts = scenario.starts()
+    columns = max(1, math.ceil(math.sqrt(math.ceil(n / k))))
+    x0, x1 = float(starts[:, 0].min()), float(starts[:, 0].max())
+    width = (x1 - x0) / columns or 1.0
+    col = [min(columns - 1, int((x - x0) / width)) for x in starts[:, 0]]
+    order = sorted(
+        range(n),
+        key=lambda i: (col[i], starts[i, 1] * (1 if col[i] % 2 == 0 else -1), starts[i, 0], i),
+    )
+    groups: list[list[int]] = [[]]
+    for pos, i in enumerate(order):
+        group = groups[-1]
+        same = pos > 0 and tuple(starts[order[pos - 1]]) == tuple(starts[i])
+        if len(group) >= k and not same:
+            groups.append(group := [])
+        group.append(i)
+    return groups
+
+
+def host_name(index: int) -> str:
+    """The name (certificate CN) of host ``index`` of a run."""
+    return f"host-{index}"
 
 
 @dataclass
@@ -316,6 +371,15 @@ class FleetRun:
                     f"fault {fault.kind}: no UAV {fault.uav!r} in the scenario "
                     f"(names {names[0]}..{names[-1]}, or indices 0..{len(names) - 1})"
                 )
+        if options.uavs_per_process < 1:
+            raise FleetError(f"--uavs-per-process must be >= 1, got {options.uavs_per_process}")
+        self.groups: dict[str, list[int]] = {}
+        if options.uavs_per_process > 1:
+            parts = partition(self.scenario, options.uavs_per_process, options.partition)
+            self.groups = {host_name(i): g for i, g in enumerate(parts)}
+            taken = set(names) & set(self.groups)
+            if taken:
+                raise FleetError(f"UAVs named like hosts ({', '.join(sorted(taken))}): rename them")
         self.out = options.out
         self.logs = self.out / "logs"
         self.credentials = self.out / CREDENTIALS_DIR if options.secure else None
@@ -384,7 +448,10 @@ class FleetRun:
             routers: dict[str, list[str]] = {
                 router_name(i): [] for i in range(self.options.routers)
             }
-            credentials.create_fleet(self.credentials, self.options.fleet, names, routers=routers)
+            uav_hosts = {host: [names[i] for i in group] for host, group in self.groups.items()}
+            credentials.create_fleet(
+                self.credentials, self.options.fleet, names, routers=routers, uav_hosts=uav_hosts
+            )
 
     def _manager_args(self, generation: int, standby: bool) -> list[str]:
         o = self.options
@@ -489,7 +556,8 @@ class FleetRun:
                 raise FleetError(f"the manager did not start within {MANAGER_READY_TIMEOUT} s")
             time.sleep(0.01)
         self.process_start_s = time.monotonic() - began
-        self.epoch = time.time() + startup_margin(self.scenario.n_uav, self.process_start_s)
+        processes_n = len(self.groups) or self.scenario.n_uav
+        self.epoch = time.time() + startup_margin(processes_n, self.process_start_s)
         self._go_file(child.generation).write_text(repr(self.epoch))
         self.manager = child
         self._wait_ready(child, "start")
@@ -512,21 +580,40 @@ class FleetRun:
             common += ["--credentials", str(self.credentials)]
         if not o.junction_rule:
             common.append("--no-junction-rule")
+        if self.groups:
+            self._start_hosts(common)
+            return
         for i, uav in enumerate(self.scenario.uavs):
-            args = [uav.name, "--index", str(i), "--seed", str(i), *common]
-            if self.router_endpoints:
-                # Each agent starts at another router and fails over to the next ones.
-                n = len(self.router_endpoints)
-                args += ["--mode", "client"]
-                for j in range(n):
-                    args += ["--connect", self.router_endpoints[(i + j) % n]]
-            else:
-                args += ["--connect", o.listen]
+            # Each agent starts at another router and fails over to the next ones.
+            args = [uav.name, "--index", str(i), "--seed", str(i), *common, *self._connect_args(i)]
             self.agents[uav.name] = processes.spawn(
                 f"agent {uav.name}", "agents.agent", args, log=self.logs / f"{uav.name}.log"
             )
         if time.time() > self.epoch:
             self._note(f"agents started {time.time() - self.epoch:.1f} s after the epoch")
+
+    def _connect_args(self, i: int) -> list[str]:
+        """Process ``i``'s endpoints: every router from its own on, as a client; else the
+        manager's, as a peer."""
+        if not self.router_endpoints:
+            return ["--connect", self.options.listen]
+        n = len(self.router_endpoints)
+        args = ["--mode", "client"]
+        for j in range(n):
+            args += ["--connect", self.router_endpoints[(i + j) % n]]
+        return args
+
+    def _start_hosts(self, common: list[str]) -> None:
+        for i, (name, group) in enumerate(self.groups.items()):
+            args = [
+                name, "--indices", ",".join(map(str, group)), "--seed", str(i),
+                "--print-stats", *common, *self._connect_args(i),
+            ]  # fmt: skip
+            self.agents[name] = processes.spawn(
+                f"host {name}", "agents.host", args, log=self.logs / f"{name}.log"
+            )
+        if time.time() > self.epoch:
+            self._note(f"hosts started {time.time() - self.epoch:.1f} s after the epoch")
 
     def _supervise(self) -> None:
         o = self.options
@@ -580,11 +667,16 @@ class FleetRun:
         if fault.kind == "kill-agent":
             assert fault.uav is not None
             name = fault.uav
-            if name not in self.agents:
-                name = self.scenario.uavs[int(name)].name
+            names = [u.name for u in self.scenario.uavs]
+            if name not in names:
+                name = names[int(name)]
             record["uav"] = name
-            processes.kill(self.agents[name])
-            self._note(f"fault: killed agent {name} at t = {record['t_s']:.2f} s")
+            process = name
+            if self.groups:  # the host flying that UAV, with all its UAVs
+                process = next(h for h, g in self.groups.items() if name in (names[i] for i in g))
+                record["host"] = process
+            processes.kill(self.agents[process])
+            self._note(f"fault: killed {process} at t = {record['t_s']:.2f} s")
             return None
         if self.manager is not None:
             processes.kill(self.manager)
@@ -652,8 +744,17 @@ class FleetRun:
                 for name, code in codes.items()
                 if name.startswith("agent ")
             },
-            "agents_exited_by_themselves": {
-                name: e for name, e in self.exited.items() if e["code"] == 0
+            "agents_exited_by_themselves": self._exited_by_themselves(),
+            "uavs_per_process": o.uavs_per_process,
+            "partition": o.partition if self.groups else None,
+            "hosts": {
+                host: [self.scenario.uavs[i].name for i in group]
+                for host, group in self.groups.items()
+            },
+            "host_exit_codes": {
+                name.removeprefix("host "): code
+                for name, code in codes.items()
+                if name.startswith("host ")
             },
             "manager_exit_codes": {k: v for k, v in codes.items() if k.startswith("manager")},
             "router_exit_codes": {k: v for k, v in codes.items() if k.startswith("router")},
@@ -663,6 +764,14 @@ class FleetRun:
             (self.out / RUN_FILE).write_text(json.dumps(document, indent=2) + "\n")
         except OSError as error:
             raise FleetError(f"cannot write {self.out / RUN_FILE}: {error}") from error
+
+    def _exited_by_themselves(self) -> dict[str, dict[str, Any]]:
+        """UAV name -> how its process exited 0 by itself (a host's for each of its UAVs)."""
+        done = {name: e for name, e in self.exited.items() if e["code"] == 0}
+        if not self.groups:
+            return done
+        names = [u.name for u in self.scenario.uavs]
+        return {names[i]: done[h] for h, g in self.groups.items() if h in done for i in g}
 
     # ------------------------------------------------------------------ helpers
     def _children(self) -> list[Child]:

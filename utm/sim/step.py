@@ -8,6 +8,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from utm.control import ControlParams, fleet_commands
+from utm.control.remedy import AgedPairs
 from utm.control.vehicle import step as vehicle_step
 from utm.sim.neighbours import mutual_pairs
 
@@ -17,6 +18,10 @@ Law = Literal["remedied", "printed"]
 """``remedied``: the law with the discrete-time remedy for the control period (SPEC section 6);
 ``printed``: the paper's law as printed, which is safe only in continuous time."""
 LAWS: tuple[Law, ...] = ("remedied", "printed")
+
+HeardPairs = tuple[NDArray[np.intp], FloatArray, AgedPairs]
+"""``(pair_i, xi_j, aged)``: one-way neighbour pairs from states heard in messages (a host or
+an agent, ``utm.fleet.pilot.heard_pairs``), instead of the mutual pairs among the M rows."""
 
 
 def commands(
@@ -31,6 +36,7 @@ def commands(
     r_d: float,
     period: float | None,
     walls: tuple[NDArray[np.intp], FloatArray] | None = None,
+    heard: HeardPairs | None = None,
 ) -> tuple[FloatArray, NDArray[np.int_]]:
     """Velocity commands of M flying UAVs, each in the frame of its current leg.
 
@@ -52,6 +58,11 @@ def commands(
     walls : (pair_i, xi_j), optional
         Extra neighbour pairs: the junction rule's wall points (``utm.sim.junction_rule``),
         each a virtual UAV on a stop line that holds its row's UAV before it.
+    heard : (pair_i, xi_j, aged), optional
+        The neighbours as heard from messages (:data:`HeardPairs`): a process flying M UAVs
+        of a fleet (``agents/host.py``) knows its neighbours only from their states, its own
+        UAVs' among them, so the pairs among the M rows are not searched. None (``utm sim``):
+        the M rows are the whole fleet, every state exact.
 
     Returns
     -------
@@ -59,6 +70,15 @@ def commands(
     area : (M,) int
     """
     xi = p + v / l[:, None]
+    if heard is not None:
+        owner, near, aged = heard
+        if walls is not None:  # fixed points, known exactly
+            owner = np.concatenate([owner, walls[0]])
+            near = np.concatenate([near, walls[1]])
+            aged = AgedPairs.concat(aged, AgedPairs.exact(walls[0].size))
+        return fleet_commands(
+            xi, v_max, p_t1, p_t2, r_t, owner, near, params, period=period, aged=aged
+        )
     a, b = mutual_pairs(xi, p, params.r_a + params.r_s, r_d)
     pair_i, xi_j = walls if walls is not None else (np.zeros(0, np.intp), np.zeros((0, 2)))
     return fleet_commands(

@@ -1,0 +1,859 @@
+"""Several UAVs in one process: ``python -m agents.host NAME --scenario S --indices I,J,...``.
+
+A host flies a partition of a scenario's fleet (``utm run --uavs-per-process K``) as one
+vectorised control loop, where one agent process (``agents/agent.py``) flies one UAV. On the
+wire nothing changes: each UAV holds its own liveliness token, asks the route service on its
+own key, publishes its own state every period on the key of its cell and its own events
+(docs/protocol.md). A host hears its neighbours **only through Zenoh**, its own UAVs among
+them: it subscribes (any origin) to the cells its UAVs need and keeps one neighbour table of
+what it heard, so UAV i of a host sees UAV j of the same host exactly as a one-UAV agent
+would, from j's last published state; no UAV reads another's state from memory.
+
+Each step, for the M UAVs flying (docs/agents.md for the agent's same rules):
+
+1. arrivals: ``utm.control.arrived`` on the current leg (``utm.sim.legs.Legs``, the
+   simulator's leg frames), one leg per step; after the last the UAV has completed;
+2. departures: due UAVs whose starts are clear of every heard neighbour
+   (``utm.sim.departures.clear_to_enter``, with the entry margin of ``utm.sim.link_faults``);
+3. neighbours heard (``utm.fleet.pilot.heard_pairs``, ``aged_pairs``) and the junction rule
+   (``utm.sim.junction_rule.junction_walls`` on the states heard);
+4. commands: ``utm.sim.step.commands(..., heard=...)``, the simulator's step, with the
+   discrete-time remedy; the vehicles are simulated exactly (``utm.control.vehicle.step``,
+   with the agents' command time-out of one period on a skipped step);
+5. every flying UAV's state is published.
+
+Exit codes: 0 every UAV completed (or stopped on request); 1 could not fly or time limit
+passed; 2 wrong usage.
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import faulthandler
+import json
+import math
+import signal
+import sys
+import threading
+import time
+import zlib
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import zenoh
+from numpy.typing import NDArray
+from scipy.spatial import cKDTree
+
+from agents.agent import (
+    FLUSH_TIMEOUT,
+    GOODBYE_PERIODS,
+    HANDSHAKE_TIMEOUT,
+    PLAIN_ENDPOINT,
+    ROUTE_TIMEOUT,
+    LoopStats,
+    check_route_against,
+)
+from utm.control import Area, arrived
+from utm.control.kernel import warm_up
+from utm.control.vehicle import step as vehicle_step
+from utm.errors import FleetError, UTMError
+from utm.fleet import protocol as proto
+from utm.fleet.neighbours import DEFAULT_TIMEOUT_PERIODS, LANDED, Heard, Inbox, NeighbourTable
+from utm.fleet.pilot import OwnHistory, aged_pairs, heard_pairs
+from utm.fleet.plausibility import (
+    RATE_LIMITED,
+    TOO_OLD,
+    Bounds,
+    Rejections,
+    SenderBudget,
+    check_state,
+)
+from utm.fleet.processes import StopSignals
+from utm.fleet.zenoh_config import DEFAULT_ENDPOINT, DEFAULT_LEASE, Security, session_config
+from utm.scenario import Scenario, load_scenario
+from utm.sim.departures import clear_to_enter
+from utm.sim.junction_rule import JunctionRule, junction_walls, listen_region
+from utm.sim.legs import Legs
+from utm.sim.link_faults import LinkFaults, entry_margin
+from utm.sim.step import commands
+
+FloatArray = NDArray[np.float64]
+
+WAITING, FLYING, LANDING, DONE = 0, 1, 2, 3
+"""Where each UAV of a host is: not departed, flying, saying goodbye (``landed`` states),
+gone (its token undeclared)."""
+
+
+SUBSCRIBE_AHEAD = 2.0
+"""Scenario s before its departure at which a waiting UAV's cells are subscribed (its start
+must be heard clear when it is due)."""
+
+
+@dataclass(frozen=True)
+class HostConfig:
+    """What a host needs, from its command line.
+
+    Attributes
+    ----------
+    name : str
+        The host's name (its certificate's CN with security).
+    fleet : str
+    scenario : Path
+    indices : tuple of int
+        0-based indices of its UAVs in the scenario.
+    connect : tuple of str
+    mode : str
+        ``peer`` or ``client``.
+    epoch, speedup : float
+        Unix time of scenario t = 0, and K.
+    drop_rate, delay : float
+        Injected loss (per state the host receives) and delay (scenario s).
+    seed : int
+    time_limit : float or None
+        Scenario s (default: the scenario's).
+    lease : float
+    security : Security or None
+    junction_rule : bool
+    local_route : bool
+        Take the routes' geometry from the scenario instead of asking the route service.
+    print_stats : bool
+        Print the loop statistics as one JSON line at exit.
+    """
+
+    name: str
+    fleet: str
+    scenario: Path
+    indices: tuple[int, ...]
+    connect: tuple[str, ...]
+    mode: str = "peer"
+    epoch: float = 0.0
+    speedup: float = 1.0
+    drop_rate: float = 0.0
+    delay: float = 0.0
+    seed: int = 0
+    time_limit: float | None = None
+    lease: float = DEFAULT_LEASE
+    security: Security | None = None
+    junction_rule: bool = True
+    local_route: bool = False
+    print_stats: bool = False
+
+
+class Host:
+    """A host's UAVs, its neighbour table and its Zenoh entities; :meth:`run` is its life."""
+
+    def __init__(self, config: HostConfig, scenario: Scenario, stop: threading.Event) -> None:
+        self.cfg = config
+        self.scenario = scenario
+        self.stop = stop
+        n = scenario.n_uav
+        bad = [i for i in config.indices if not 0 <= i < n]
+        if bad or not config.indices or len(set(config.indices)) != len(config.indices):
+            raise FleetError(
+                f"host {config.name}: --indices must be distinct UAV indices in 0..{n - 1}, "
+                f"got {','.join(map(str, config.indices))}"
+            )
+        self.rows = np.asarray(config.indices, dtype=np.intp)
+        self.uavs = [scenario.uavs[i] for i in config.indices]
+        self.names = [u.name for u in self.uavs]
+        for name in self.names:
+            proto.check_name(name, "UAV id")
+        self.own = {name: k for k, name in enumerate(self.names)}
+        m = len(self.uavs)
+        self.h = scenario.period
+        self.params = scenario.params
+        self.r_d = scenario.r_d
+        self.cell_side = (
+            scenario.r_d
+            if math.isfinite(scenario.r_d)
+            else 4.0 * (self.params.r_a + self.params.r_s)
+        )
+        self.time_limit = (
+            config.time_limit if config.time_limit is not None else (scenario.time_limit)
+        )
+        self.timeout = DEFAULT_TIMEOUT_PERIODS * self.h + config.delay
+        self.legs = Legs.of(scenario)
+        self.n_legs = self.legs.n_legs[self.rows]
+        self.starts = scenario.starts()[self.rows]
+        self.v0 = np.array([u.velocity for u in self.uavs], dtype=float).reshape(m, 2)
+        self.l = np.array([u.l for u in self.uavs], dtype=float)
+        self.v_max = np.array([u.v_max for u in self.uavs], dtype=float)
+        self.departure = np.array([u.departure for u in self.uavs], dtype=float)
+        self.p = self.starts.copy()
+        self.v = self.v0.copy()
+        self.v_c = np.zeros((m, 2))
+        self.leg = np.zeros(m, dtype=np.int64)
+        self.phase = np.full(m, WAITING, dtype=np.int8)
+        self.goodbyes = np.zeros(m, dtype=np.int64)
+        self.seq = np.zeros(m, dtype=np.int64)
+        fastest = max(u.v_max for u in scenario.uavs)
+        faults = LinkFaults(config.drop_rate, config.delay)
+        self.margin = entry_margin(faults, self.h, fastest)
+        self.rule: JunctionRule | None = None
+        if config.junction_rule:
+            rule = JunctionRule.for_scenario(scenario)
+            self.rule = rule if rule.active else None
+        self._core_tree: cKDTree | None = None
+        if self.rule is not None:
+            self._core_tree = self.rule.core_tree
+        self.tube_ids = [list(u.route) for u in self.uavs]
+        seed = (config.seed * 1_000_003 + zlib.crc32(config.name.encode())) % 2**32
+        self.inbox = Inbox(config.drop_rate, config.delay, seed)
+        self.table = NeighbourTable(self.timeout, max(n, 1), period=self.h, hold_silent=True)
+        self.rejections = Rejections()
+        self.budget = SenderBudget.for_states(1.0 / self.h, config.speedup)
+        uavs = scenario.uavs
+        self.bounds = Bounds.of_tubes(
+            [proto.TubeSpec.from_tube(t) for t in scenario.airspace.tubes.values()],
+            [u.start for u in uavs],
+            margin=max(2.0 * (self.params.r_a + self.params.r_s),
+                       self.r_d if math.isfinite(self.r_d) else 0.0),
+            v_max=fastest,
+            timeout=self.timeout,
+            period=self.h,
+        )  # fmt: skip
+        self.history = OwnHistory(m, 2 + math.ceil(self.timeout / self.h))
+        self.stats = LoopStats()
+        self.session: zenoh.Session | None = None
+        self._tokens: list[Any] = []
+        self._event_pubs: list[zenoh.Publisher] = []
+        self._state_pubs: dict[int, tuple[tuple[int, int], zenoh.Publisher]] = {}
+        self._subs: dict[tuple[int, int] | None, zenoh.Subscriber] = {}
+        self._pending: dict[int, list[proto.Event]] = {}
+        self._rejected: list[dict[str, Any]] = []
+        self._rejected_lock = threading.Lock()
+        self._cells_of: dict[tuple[tuple[int, int], int], frozenset[tuple[int, int]]] = {}
+        self._region_cells: dict[str, frozenset[tuple[int, int]]] = {}
+        self._tube_codes: dict[str, tuple[int, int]] = {}
+        self.left = 0  # silent neighbours forgotten as out of earshot (``_heard``)
+
+    # -- clock -----------------------------------------------------------------------------
+
+    def now(self) -> float:
+        """Scenario time now, s."""
+        return (time.time() - self.cfg.epoch) * self.cfg.speedup
+
+    # -- life ------------------------------------------------------------------------------
+
+    def run(self) -> int:
+        """Open the session, fly every UAV, close; the exit code."""
+        cfg = self.cfg
+        warm_up(law_only=True)
+        own = "tls/127.0.0.1:0" if cfg.security is not None else "tcp/127.0.0.1:0"
+        conf = session_config(
+            "peer" if cfg.mode == "peer" else "client",
+            listen=[own] if cfg.mode == "peer" else [],
+            connect=cfg.connect,
+            lease=cfg.lease,
+            security=cfg.security,
+        )
+        try:
+            session = zenoh.open(conf)
+        except zenoh.ZError as error:
+            raise FleetError(
+                f"cannot open a Zenoh session to {', '.join(cfg.connect)}: {error}"
+            ) from error
+        self.session = session
+        try:
+            for name in self.names:
+                self._tokens.append(
+                    session.liveliness().declare_token(proto.alive_key(cfg.fleet, name))
+                )
+                self._event_pubs.append(
+                    session.declare_publisher(
+                        proto.event_key(cfg.fleet, name),
+                        encoding=proto.ENCODING,
+                        congestion_control=zenoh.CongestionControl.BLOCK,
+                    )
+                )
+            self._wait_matching(0, HANDSHAKE_TIMEOUT)
+            return self._fly()
+        finally:
+            for sub in self._subs.values():
+                sub.undeclare()
+            self._subs.clear()
+            for token in self._tokens:
+                if token is not None:
+                    token.undeclare()
+            session.close()
+
+    def _fly(self) -> int:
+        try:
+            self._routes()
+        except UTMError as error:
+            for k in range(len(self.names)):
+                self._event(k, "failed", self.now(), info={"message": str(error)})
+            self._flush(FLUSH_TIMEOUT)
+            raise
+        if self.stop.is_set():
+            return 0
+        for k, u in enumerate(self.uavs):
+            info = {"route": list(u.route), "departure": u.departure, "host": self.cfg.name}
+            self._event(k, "ready", self.now(), info=info)
+        self._flush(0.0)
+        self._subscribe()
+        outcome = self._loop()
+        t = self.now()
+        info = self._summary()
+        left = np.flatnonzero((self.phase == WAITING) | (self.phase == FLYING))
+        for k in map(int, np.flatnonzero(self.phase == FLYING)):  # it lands where it is
+            xi = self.p[k] + self.v[k] / self.l[k]
+            self._publish(k, t, self.p[k], self.v[k], xi, np.zeros(2), LANDED)
+        for row in left:
+            self._event(int(row), "stopped", t, info={**info, "reason": outcome})
+        self._flush(FLUSH_TIMEOUT if outcome != "signal" else 0.2)
+        if self.cfg.print_stats:
+            print(json.dumps({"host": self.cfg.name, "uavs": len(self.names), **info}), flush=True)
+        return 1 if outcome == "time_limit" else 0
+
+    def _routes(self) -> None:
+        """Each UAV's route: asked of the route service on its own key (all at once), checked
+        against the scenario's airspace and its own route; or the scenario's (local)."""
+        airspace = self.scenario.airspace
+        specs = tuple(proto.TubeSpec.from_tube(t) for t in airspace.tubes.values())
+        if self.cfg.local_route:
+            return
+        assert self.session is not None
+        pending = dict(enumerate(self.uavs))
+        deadline = time.time() + ROUTE_TIMEOUT
+        while pending and time.time() < deadline and not self.stop.is_set():
+            asked = []
+            for k, u in pending.items():
+                request = proto.encode(proto.RouteRequest(tubes=tuple(u.route), uav=u.name))
+                replies = self.session.get(
+                    proto.route_key(self.cfg.fleet, u.name),
+                    payload=request,
+                    encoding=proto.ENCODING,
+                    timeout=2,
+                    consolidation=zenoh.ConsolidationMode.NONE,
+                )
+                asked.append((k, u, replies))
+            for k, u, replies in asked:
+                answers = list(replies)
+                if len(answers) > 1:
+                    raise FleetError(f"{len(answers)} answers to one route request of {u.name}")
+                if not answers:
+                    continue
+                reply = answers[0]
+                if reply.ok is None:
+                    assert reply.err is not None
+                    raise FleetError(
+                        f"the route service refused {u.name}'s mission: "
+                        f"{reply.err.payload.to_string()}"
+                    )
+                route = proto.RouteReply.decode(reply.ok.payload.to_bytes()).tubes
+                if tuple(t.id for t in route) != tuple(u.route):
+                    raise FleetError(f"the route service served {u.name} another route")
+                check_route_against(route, specs)
+                del pending[k]
+            if pending:
+                self.stop.wait(0.2)
+        if pending and not self.stop.is_set():
+            raise FleetError(
+                f"no route service answered for {len(pending)} UAVs within {ROUTE_TIMEOUT:.0f} s"
+            )
+
+    def _loop(self) -> str:
+        """The fixed-rate loop; ``completed``, ``signal`` or ``time_limit``."""
+        cfg = self.cfg
+        h_wall = self.h / cfg.speedup
+        k = max(0, math.ceil(self.now() / self.h))
+        last = k - 1
+        while not self.stop.is_set():
+            due = cfg.epoch + k * h_wall
+            if self.stop.wait(max(0.0, due - time.time())):
+                break
+            begin = time.time()
+            t = k * self.h
+            if t > self.time_limit:
+                return "time_limit"
+            self._advance(k - last)
+            last = k
+            self._step(k, t)
+            end = time.time()
+            self.stats.steps += 1
+            self.stats.lateness.append(begin - due)
+            self.stats.work.append(end - begin)
+            if end > due + h_wall:
+                self.stats.missed += 1
+            if np.all(self.phase == DONE):
+                return "completed"
+            k += 1
+            behind = math.floor((time.time() - cfg.epoch) / h_wall)
+            if behind > k:  # more than a whole period late: run the latest due step now
+                self.stats.skipped += behind - k
+                k = behind
+        return "signal"
+
+    def _advance(self, n: int) -> None:
+        """The vehicles over n periods: the held command for one (then, on skipped steps,
+        zero: the command time-out of ``agents.vehicle.SimulatedVehicle``)."""
+        air = np.flatnonzero((self.phase == FLYING) | (self.phase == LANDING))
+        if n <= 0 or air.size == 0:
+            return
+        p, v = vehicle_step(self.p[air], self.v[air], self.v_c[air], self.l[air], self.h)
+        if n > 1:
+            p, v = vehicle_step(p, v, np.zeros_like(v), self.l[air], (n - 1) * self.h)
+            self.v_c[air] = 0.0
+        self.p[air], self.v[air] = p, v
+
+    # -- one step --------------------------------------------------------------------------
+
+    def _step(self, k: int, t: float) -> None:
+        for state, _ in self.inbox.take(t):
+            self.table.offer(state, t)
+        with self._rejected_lock:
+            rejected, self._rejected = self._rejected, []
+        for info in rejected:
+            self._event(0, "rejected", t, info=info)
+        self._goodbye(t)
+        self._arrivals(t)
+        heard = self._heard(t)
+        self._departures(t, heard.xi, heard.reach)
+        rows = np.flatnonzero(self.phase == FLYING)
+        self.stats.max_neighbours = max(self.stats.max_neighbours, len(heard.xi))
+        self.stats.max_silent = max(self.stats.max_silent, self.table.silent)
+        if rows.size:
+            self._command(k, t, rows, heard)
+        self._subscribe()
+        self._flush(0.0)
+
+    def _heard(self, t: float) -> Heard:
+        """The table's neighbours, less the silent ones that may have left earshot of every
+        UAV of this host (an agent forgets those, ``NeighbourTable.listen``): the disk such a
+        neighbour may be in is not wholly within r_d of any of our UAVs in the air."""
+        heard = self.table.heard(t)
+        silent = np.flatnonzero(heard.age > self.timeout)
+        if silent.size == 0 or not math.isfinite(self.r_d):
+            return heard
+        air = (self.phase == FLYING) | (self.phase == LANDING)
+        soon = (self.phase == WAITING) & (self.departure <= t + SUBSCRIBE_AHEAD)
+        ears = self.p[air | soon]
+        if len(ears):
+            far = np.linalg.norm(heard.p[silent, None, :] - ears[None, :, :], axis=2)
+            inside = np.any(far + heard.reach[silent, None] <= self.r_d, axis=1)
+        else:
+            inside = np.zeros(silent.size, dtype=bool)
+        gone = silent[~inside]
+        if gone.size == 0:
+            return heard
+        for row in gone:
+            self.table.forget(heard.uavs[int(row)])
+        self.left += int(gone.size)
+        keep = np.ones(len(heard.uavs), dtype=bool)
+        keep[gone] = False
+        return heard.where(keep)
+
+    def _arrivals(self, t: float) -> None:
+        rows = np.flatnonzero(self.phase == FLYING)
+        if rows.size == 0:
+            return
+        p1, p2, r_t, _ = self.legs.current(self.rows[rows], self.leg[rows])
+        done = rows[arrived(self.p[rows], p1, p2, r_t, self.params.eps_0)]
+        for k in map(int, done):
+            self._event(k, "arrived", t, p=self.p[k])
+            self.leg[k] += 1
+            if self.leg[k] >= self.n_legs[k]:
+                self.leg[k] = self.n_legs[k] - 1
+                self.phase[k] = LANDING
+                self.v_c[k] = 0.0
+                self._event(k, "completed", t, p=self.p[k], info=self._summary())
+            else:
+                self._event(k, "leg", t, p=self.p[k])
+
+    def _departures(self, t: float, xi_heard: FloatArray, reach: FloatArray) -> None:
+        due = np.flatnonzero((self.phase == WAITING) & (self.departure <= t + 1e-9))
+        if due.size == 0:
+            return
+        # In the air at t = 0 (as utm sim and the agents): no clear-start check.
+        now = due[self.departure[due] <= 0.0]
+        later = due[self.departure[due] > 0.0]
+        go = list(now)
+        if later.size:
+            # The sim's rule (2 r_s clear, the first listed of a shared start goes), with the
+            # entry margin of a fleet whose states arrive a period late; aged neighbours may
+            # be anywhere within their reach.
+            r_enter = self.params.r_s + 0.5 * (self.margin + float(np.max(reach, initial=0.0)))
+            ok = clear_to_enter(self.starts[later], xi_heard, r_enter)
+            go += list(later[ok])
+        for k in go:
+            self.phase[k] = FLYING
+            self.p[k] = self.starts[k]
+            self.v[k] = self.v0[k]
+            self._event(int(k), "departed", t)
+
+    def _command(self, k: int, t: float, rows: NDArray[np.intp], heard: Heard) -> None:
+        p, v, l = self.p[rows], self.v[rows], self.l[rows]  # noqa: E741
+        xi = p + v / l[:, None]
+        self_row = np.array([self.own.get(u, -1) for u in heard.uavs], dtype=np.intp).reshape(-1)
+        # heard_pairs works on the flying rows: map own indices to positions in ``rows``.
+        pos = np.full(len(self.names), -1, dtype=np.intp)
+        pos[rows] = np.arange(rows.size)
+        self_pos = np.where(self_row >= 0, pos[np.maximum(self_row, 0)], -1)
+        r_avoid = self.params.r_a + self.params.r_s
+        owner, j = heard_pairs(xi, p, heard.xi, heard.reach, heard.p, self_pos, r_avoid, self.r_d)
+        aged = aged_pairs(
+            k, self.h, xi[owner], rows[owner], heard.xi[j], heard.age[j], heard.reach[j],
+            self.history, self.params,
+        )  # fmt: skip
+        walls = self._walls(t, rows, xi, heard, self_row)
+        p1, p2, r_t, limit = self.legs.current(self.rows[rows], self.leg[rows])
+        v_max = np.minimum(self.v_max[rows], limit)
+        v_c, area = commands(
+            p, v, l, v_max, p1, p2, r_t, self.params, self.r_d, self.h, walls,
+            heard=(owner, heard.xi[j], aged),
+        )  # fmt: skip
+        self.history.keep(k, rows, xi)
+        self.v_c[rows] = v_c
+        for n, row in enumerate(rows):
+            self._publish(int(row), t, p[n], v[n], xi[n], v_c[n], Area(int(area[n])).label)
+
+    def _walls(
+        self,
+        t: float,
+        rows: NDArray[np.intp],
+        xi: FloatArray,
+        heard: Heard,
+        self_row: NDArray[np.intp],
+    ) -> tuple[NDArray[np.intp], FloatArray] | None:
+        """The junction rule's wall points of the flying ``rows``, decided on the states
+        heard, as each agent decides on what it hears: one ``junction_walls`` on every state
+        heard (the host's own UAVs' as heard back), each own UAV reading its own row; a UAV
+        not heard back on its current tube yet (it departed or changed legs a step ago) is
+        appended as it is now, where its last state does not say it."""
+        if self.rule is None:
+            return None
+        g = self.rule.geometry
+        current = [self.tube_ids[int(r)][int(self.leg[r])] for r in rows]
+        own_at = {int(r): q for q, r in enumerate(self_row) if r >= 0}
+        xs = [heard.xi]
+        tubes = list(heard.tubes)
+        where = np.empty(rows.size, dtype=np.intp)
+        extra: list[FloatArray] = []
+        for n, r in enumerate(rows):
+            q = own_at.get(int(r))
+            if q is not None and tubes[q] == current[n]:
+                where[n] = q
+            else:
+                if q is not None:
+                    tubes[q] = ""  # its stale row stands for nobody
+                where[n] = len(tubes)
+                tubes.append(current[n])
+                extra.append(xi[n])
+        if extra:
+            xs.append(np.asarray(extra))
+        xi_all = np.vstack(xs) if len(xs) > 1 else heard.xi
+        codes = [self._codes(name) for name in tubes]
+        arm = np.array([c[0] for c in codes], dtype=np.intp).reshape(-1)
+        interior = np.array([c[1] for c in codes], dtype=np.intp).reshape(-1)
+        w = junction_walls(g, t, xi_all.reshape(-1, 2), arm, interior, self._core_tree)
+        hold = w.hold[where]
+        n_hold = np.flatnonzero(hold).astype(np.intp)
+        return n_hold, w.point[where[n_hold]]
+
+    def _codes(self, tube: str) -> tuple[int, int]:
+        """(arm, interior cluster) of a tube id, -1 for none (cached)."""
+        code = self._tube_codes.get(tube)
+        if code is None:
+            assert self.rule is not None
+            g = self.rule.geometry
+            code = (g.arm_of_tube.get(tube, -1), g.interior_of_tube.get(tube, -1))
+            if len(self._tube_codes) < 100_000:
+                self._tube_codes[tube] = code
+        return code
+
+    # -- Zenoh -----------------------------------------------------------------------------
+
+    def _on_state(self, sample: zenoh.Sample) -> None:
+        """Zenoh callback thread: the agent's checks, then the inbox."""
+        wall = time.time()
+        t_now = (wall - self.cfg.epoch) * self.cfg.speedup
+        key = str(sample.key_expr)
+        sender = proto.uav_of_key(key)
+        if not self.budget.take(sender, wall):
+            self._reject(sender, RATE_LIMITED, None)
+            return
+        try:
+            state = proto.State.decode(sample.payload.to_bytes())
+            proto.check_sender(state.uav, key)
+        except FleetError:
+            self.inbox.malformed()
+            self._reject(sender, "malformed", None)
+            return
+        reason = check_state(state, t_now, self.bounds)
+        if reason is not None:
+            self._reject(state.uav, reason, state.t)
+            return
+        if state.uav not in self.own and len(self.stats.latency) < 1_000_000:
+            self.stats.latency.append(wall - state.wall)  # others' only: ours come back at once
+        self.inbox.put(state, t_now, wall)
+
+    def _reject(self, sender: str, reason: str, t: float | None) -> None:
+        n = self.rejections.add(sender, reason)
+        if n is not None and reason != TOO_OLD:
+            info = {"reason": reason, "sender": sender[: proto.MAX_NAME], "count": n, "t_msg": t}
+            with self._rejected_lock:
+                if len(self._rejected) < 100:
+                    self._rejected.append(info)
+
+    def _wanted_cells(self) -> set[tuple[int, int] | None]:
+        """The cells within r_d of every UAV in the air or about to depart, and the junction
+        rule's listen regions of their current tubes."""
+        if not math.isfinite(self.r_d):
+            return {None}
+        wanted: set[tuple[int, int] | None] = set()
+        soon = self.departure <= self.now() + SUBSCRIBE_AHEAD
+        # Landing UAVs too: their goodbyes must come back, or the host would hold them.
+        air = (self.phase == FLYING) | (self.phase == LANDING)
+        live = np.flatnonzero(air | ((self.phase == WAITING) & soon))
+        side = self.cell_side
+        for k in live:
+            cell = proto.cell_of(self.p[k], side)
+            tube = self.tube_ids[int(k)][int(self.leg[k])]
+            wanted |= self._cells_near(cell)
+            wanted |= self._region(tube)
+        return wanted
+
+    def _cells_near(self, cell: tuple[int, int]) -> frozenset[tuple[int, int]]:
+        """Every cell within r_d of any point of ``cell`` (cached per cell)."""
+        key = (cell, 0)
+        got = self._cells_of.get(key)
+        if got is None:
+            side = self.cell_side
+            centre = ((cell[0] + 0.5) * side, (cell[1] + 0.5) * side)
+            got = frozenset(proto.cells_within(centre, self.r_d + side / math.sqrt(2), side))
+            self._cells_of[key] = got
+        return got
+
+    def _region(self, tube: str) -> frozenset[tuple[int, int]]:
+        got = self._region_cells.get(tube)
+        if got is None:
+            got = frozenset()
+            if self.rule is not None:
+                region = listen_region(self.rule.geometry, tube)
+                if region is not None:
+                    got = frozenset(proto.cells_within(region[0], region[1], self.cell_side))
+            self._region_cells[tube] = got
+        return got
+
+    def _subscribe(self) -> None:
+        """Subscribe to the wanted cells (new ones first), drop the others. Any origin: the
+        host hears its own UAVs' states back like anyone else's."""
+        assert self.session is not None
+        wanted = self._wanted_cells()
+        have = set(self._subs)
+        if wanted == have:
+            return
+        fleet = self.cfg.fleet
+        for cell in wanted - have:
+            key = (
+                proto.state_wildcard(fleet) if cell is None else proto.cell_key(fleet, cell) + "/*"
+            )
+            self._subs[cell] = self.session.declare_subscriber(key, self._on_state)
+        for cell in have - wanted:
+            self._subs.pop(cell).undeclare()
+
+    def _publish(
+        self, k: int, t: float, p: FloatArray, v: FloatArray, xi: FloatArray, v_c: FloatArray,
+        area: str,
+    ) -> None:  # fmt: skip
+        assert self.session is not None
+        cell = proto.cell_of(p, self.cell_side)
+        held = self._state_pubs.get(k)
+        if held is None or held[0] != cell:
+            if held is not None:
+                held[1].undeclare()
+            pub = self.session.declare_publisher(
+                proto.state_key(self.cfg.fleet, cell, self.names[k]),
+                encoding=proto.ENCODING,
+                express=True,
+            )
+            held = (cell, pub)
+            self._state_pubs[k] = held
+        u = self.uavs[k]
+        state = proto.State(
+            uav=u.name,
+            seq=int(self.seq[k]),
+            t=t,
+            wall=time.time(),
+            p=(float(p[0]), float(p[1])),
+            v=(float(v[0]), float(v[1])),
+            xi=(float(xi[0]), float(xi[1])),
+            v_c=(float(v_c[0]), float(v_c[1])),
+            l=u.l,
+            v_max=u.v_max,
+            leg=int(self.leg[k]),
+            tube=self.tube_ids[k][int(self.leg[k])],
+            area=area,
+        )
+        self.seq[k] += 1
+        held[1].put(proto.encode(state))
+
+    def _goodbye(self, t: float) -> None:
+        """Landed UAVs say so in ``GOODBYE_PERIODS`` states a period apart (area
+        ``landed``), then their token goes."""
+        for k in map(int, np.flatnonzero(self.phase == LANDING)):
+            xi = self.p[k] + self.v[k] / self.l[k]
+            self._publish(k, t, self.p[k], self.v[k], xi, np.zeros(2), LANDED)
+            self.goodbyes[k] += 1
+            if self.goodbyes[k] >= GOODBYE_PERIODS:
+                self.phase[k] = DONE
+                token = self._tokens[k]
+                if token is not None:
+                    token.undeclare()
+                    self._tokens[k] = None
+                held = self._state_pubs.pop(k, None)
+                if held is not None:
+                    held[1].undeclare()
+
+    def _event(
+        self,
+        k: int,
+        kind: str,
+        t: float,
+        *,
+        p: FloatArray | None = None,
+        info: dict[str, Any] | None = None,
+    ) -> None:
+        where = self.p[k] if p is None else p
+        started = self.phase[k] != WAITING
+        tube = self.tube_ids[k][int(self.leg[k])] if started else None
+        self._pending.setdefault(k, []).append(
+            proto.Event(
+                uav=self.names[k],
+                kind=kind,
+                t=t,
+                wall=time.time(),
+                leg=int(self.leg[k]) if started else -1,
+                tube=tube,
+                p=(float(where[0]), float(where[1])),
+                info=info or {},
+            )
+        )
+
+    def _matching(self, k: int) -> bool:
+        status = self._event_pubs[k].matching_status
+        return bool(getattr(status, "matching", status))
+
+    def _wait_matching(self, k: int, timeout: float) -> bool:
+        deadline = time.time() + timeout
+        while not self._matching(k):
+            if time.time() >= deadline or self.stop.wait(0.01):
+                return False
+        return True
+
+    def _flush(self, timeout: float) -> None:
+        """Send queued events (BLOCK) of the UAVs whose event key someone listens to (waiting
+        up to ``timeout`` s in all for listeners)."""
+        deadline = time.time() + timeout
+        for k in list(self._pending):
+            if not self._wait_matching(k, max(0.0, deadline - time.time())):
+                continue
+            for event in self._pending.pop(k):
+                self._event_pubs[k].put(proto.encode(event))
+
+    def _summary(self) -> dict[str, Any]:
+        info = self.stats.summary(self.inbox, self.table, self.rejections)
+        info["neighbours_left"] = self.left
+        info["host"] = self.cfg.name
+        info["host_uavs"] = len(self.names)
+        return info
+
+
+# -- command line ---------------------------------------------------------------------------
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The host's argument parser (``python -m agents.host --help``)."""
+    ap = argparse.ArgumentParser(
+        prog="python -m agents.host",
+        description="Fly several UAVs of a scenario in one process, each on the fleet protocol.",
+    )
+    ap.add_argument("name", help="host name (its certificate's CN; letters, digits, _ . -)")
+    ap.add_argument("--scenario", type=Path, required=True, help="scenario YAML")
+    ap.add_argument(
+        "--indices", required=True, help="0-based indices of its UAVs in the scenario: I,J,..."
+    )
+    ap.add_argument("--fleet", default="utm", help="fleet name (utm)")
+    ap.add_argument("--connect", action="append", metavar="ENDPOINT", help="repeatable")
+    ap.add_argument("--mode", choices=("peer", "client"), default="peer")
+    ap.add_argument("--credentials", type=Path, metavar="DIR", help="mutual TLS as host NAME")
+    ap.add_argument("--epoch", type=float, help="Unix time of scenario t = 0 (default: now)")
+    ap.add_argument("--speedup", type=float, default=1.0)
+    ap.add_argument("--drop-rate", type=float, default=0.0)
+    ap.add_argument("--delay-ms", type=float, default=0.0)
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--time-limit", type=float)
+    ap.add_argument("--lease", type=float, default=DEFAULT_LEASE)
+    ap.add_argument("--no-junction-rule", action="store_true")
+    ap.add_argument("--local-route", action="store_true", help="do not ask the route service")
+    ap.add_argument("--exit-with-parent", type=int, metavar="PID")
+    ap.add_argument("--print-stats", action="store_true", help="print loop statistics at exit")
+    return ap
+
+
+def config_from_args(args: argparse.Namespace) -> HostConfig:
+    """The :class:`HostConfig` of a parsed command line (FleetError on bad values)."""
+    try:
+        indices = tuple(int(x) for x in args.indices.split(",") if x.strip())
+    except ValueError:
+        raise FleetError(f"--indices: expected I,J,... (integers), got {args.indices!r}") from None
+    proto.check_name(args.name, "host name")
+    proto.check_name(args.fleet, "fleet name")
+    if not (args.speedup > 0 and math.isfinite(args.speedup)):
+        raise FleetError(f"--speedup must be a finite number > 0, got {args.speedup}")
+    if not 0.0 <= args.drop_rate <= 1.0:
+        raise FleetError(f"--drop-rate must be in [0, 1], got {args.drop_rate}")
+    if not (args.delay_ms >= 0 and math.isfinite(args.delay_ms)):
+        raise FleetError(f"--delay-ms must be a finite number >= 0, got {args.delay_ms}")
+    default = DEFAULT_ENDPOINT if args.credentials is not None else PLAIN_ENDPOINT
+    return HostConfig(
+        name=args.name,
+        fleet=args.fleet,
+        scenario=args.scenario,
+        indices=indices,
+        connect=tuple(args.connect or [default]),
+        mode=args.mode,
+        epoch=time.time() if args.epoch is None else args.epoch,
+        speedup=args.speedup,
+        drop_rate=args.drop_rate,
+        delay=args.delay_ms / 1e3,
+        seed=args.seed,
+        time_limit=args.time_limit,
+        lease=args.lease,
+        security=(
+            None
+            if args.credentials is None
+            else Security.load(args.credentials, args.name, args.fleet)
+        ),
+        junction_rule=not args.no_junction_rule,
+        local_route=args.local_route,
+        print_stats=bool(args.print_stats),
+    )
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run one host; the process exit code (see the module docstring)."""
+    args = build_parser().parse_args(argv)
+    signals = StopSignals(args.exit_with_parent)
+    stop = signals.as_event(poll=0.02)
+    with contextlib.suppress(ValueError, OSError):
+        faulthandler.register(signal.SIGUSR1, all_threads=True)
+    try:
+        config = config_from_args(args)
+        host = Host(config, load_scenario(config.scenario), stop)
+        return host.run()
+    except UTMError as error:
+        print(f"host {args.name}: {error}", file=sys.stderr)
+        return 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
+
+
+__all__ = ["Host", "HostConfig", "main"]

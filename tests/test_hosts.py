@@ -1,0 +1,215 @@
+"""Hosts: several UAVs per process (``utm run --uavs-per-process K``, ``agents/host.py``).
+
+Real processes and Zenoh sessions on 127.0.0.1 with the fleet's mutual TLS and rules: a fleet
+of hosts ends as ``utm sim`` does, a host hears its own UAVs back through Zenoh, and a host's
+certificate speaks only for its own UAVs.
+"""
+
+from __future__ import annotations
+
+import json
+import sqlite3
+import threading
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+import zenoh
+from typer.testing import CliRunner
+
+from tests.fleet_support import free_port, wait_no_descendants, write_scenario
+from utm.cli import app
+from utm.errors import FleetError
+from utm.fleet import credentials, processes
+from utm.fleet.pilot import heard_pairs
+from utm.fleet.runner import partition
+from utm.fleet.zenoh_config import Security, acl_config, session_config
+from utm.scenario import load_scenario
+from utm.sim import simulate
+
+pytestmark = pytest.mark.fleet
+
+FLEET = "f"
+runner = CliRunner()
+
+
+def _run(args: list[str]) -> tuple[int, str]:
+    result = runner.invoke(app, args, env={"COLUMNS": "250"})
+    return result.exit_code, " ".join(result.output.split())
+
+
+def _stats(log: Path) -> dict[str, object]:
+    """The statistics line a host prints at exit (``--print-stats``)."""
+    lines = [line for line in log.read_text().splitlines() if line.startswith('{"host"')]
+    assert lines, log.read_text()
+    stats: dict[str, object] = json.loads(lines[-1])
+    return stats
+
+
+def test_a_fleet_of_hosts_ends_as_the_simulator_does(tmp_path: Path) -> None:
+    scenario = write_scenario(tmp_path, uavs=(0, 1, 2, 3))
+    out = tmp_path / "out"
+    code, text = _run(
+        ["run", str(scenario), "--out", str(out), "--speedup", "5", "--uavs-per-process", "3",
+         "--no-figures", "--listen", f"tls/127.0.0.1:{free_port()}"]
+    )  # fmt: skip
+    assert code == 0, text
+    assert wait_no_descendants() == []
+    sim = simulate(load_scenario(scenario)).metrics
+    metrics = json.loads((out / "metrics.json").read_text())
+    assert sim["all_completed"] and metrics["all_completed"], text
+    assert metrics["completed"] == sim["completed"] == 4
+    assert metrics["separation_violations"] == 0 and metrics["tube_violations"] == 0
+    assert metrics["n_lost"] == 0 and metrics["failed_uavs"] == []
+    run = json.loads((out / "run.json").read_text())
+    # Index partition: uav1..uav3 (the overtaking three) in one process, uav4 in another.
+    assert run["hosts"] == {"host-0": ["uav1", "uav2", "uav3"], "host-1": ["uav4"]}
+    assert run["host_exit_codes"] == {"host-0": 0, "host-1": 0}
+    assert sorted(p.name for p in (out / "logs").iterdir()) == [
+        "host-0.log", "host-1.log", "manager.log",
+    ]  # fmt: skip
+    # uav3 overtakes the slow uav2 of its own host: it can only have avoided it by hearing
+    # uav2's states back from Zenoh. host-0 received far more states than uav4 published.
+    db = sqlite3.connect(out / "fleet.sqlite")
+    try:
+        (uav4_states,) = db.execute("select count(*) from states where uav = 'uav4'").fetchone()
+        served = {
+            json.loads(d)["request"]["uav"]
+            for (d,) in db.execute("select detail from events where kind = 'route_served'")
+        }
+    finally:
+        db.close()
+    received = _stats(out / "logs" / "host-0.log")["states_received"]
+    assert isinstance(received, int) and received > 2 * uav4_states
+    times = metrics["completion_times_s"]
+    assert times[2] < times[1]  # uav3 passed uav2
+    # Each UAV asked the route service on its own key.
+    assert served == {"uav1", "uav2", "uav3", "uav4"}
+
+
+def test_partitions(tmp_path: Path) -> None:
+    scenario = load_scenario(write_scenario(tmp_path, uavs=(0, 1, 2, 3)))
+    assert partition(scenario, 3) == [[0, 1, 2], [3]]
+    assert partition(scenario, 1) == [[0], [1], [2], [3]]
+    groups = partition(scenario, 2, "region")
+    assert sorted(i for g in groups for i in g) == [0, 1, 2, 3]
+    assert all(len(g) <= 2 for g in groups)
+    with pytest.raises(FleetError, match="partition"):
+        partition(scenario, 2, "random")
+    with pytest.raises(FleetError, match=">= 1"):
+        partition(scenario, 0)
+
+
+def test_region_partition_keeps_a_shared_start_in_one_host(tmp_path: Path) -> None:
+    directory = tmp_path
+    (directory / "line.yaml").write_text(
+        "name: line\nnodes:\n  - {id: a, x: 0, y: 0}\n  - {id: b, x: 40, y: 0}\n"
+        "tubes:\n  - {id: ab, from: a, to: b, half_width: 1.5}\n"
+    )
+    uavs = "\n".join(
+        f"  - {{start: [{x}, 0], v_max: 1.0, route: [ab], departure: {i}}}"
+        for i, x in enumerate([0, 0, 0, 10, 20, 30])
+    )
+    (directory / "s.yaml").write_text(
+        "name: s\nairspace: line.yaml\nperiod: 0.05\ntime_limit: 100\n"
+        "control: {r_s: 0.3, r_a: 0.6}\n"
+        f"vehicle: {{l: 5}}\nuavs:\n{uavs}\n"
+    )
+    groups = partition(load_scenario(directory / "s.yaml"), 2, "region")
+    # The three UAVs at x = 0 stay together (the boundary after two moves on).
+    assert any({0, 1, 2} <= set(g) for g in groups), groups
+
+
+def test_heard_pairs_match_a_brute_force() -> None:
+    rng = np.random.default_rng(3)
+    xi, p = rng.uniform(0, 20, (7, 2)), rng.uniform(0, 20, (7, 2))
+    xi_h, p_h = rng.uniform(0, 20, (30, 2)), rng.uniform(0, 20, (30, 2))
+    reach = rng.uniform(0, 2, 30) * (rng.uniform(size=30) < 0.3)
+    self_row = np.full(30, -1, dtype=np.intp)
+    self_row[[0, 5, 9]] = [0, 3, 6]
+    xi_h[[0, 5, 9]] = xi[[0, 3, 6]]  # own states heard back: never one's own neighbour
+    owner, j = heard_pairs(xi, p, xi_h, reach, p_h, self_row, 4.0, 9.0)
+    want = {
+        (i, k)
+        for i in range(7)
+        for k in range(30)
+        if np.linalg.norm(xi_h[k] - xi[i]) <= 4.0 + reach[k]
+        and np.linalg.norm(p_h[k] - p[i]) <= 9.0
+        and self_row[k] != i
+    }
+    assert set(zip(owner.tolist(), j.tolist(), strict=True)) == want
+    assert (0, 0) not in want and (3, 5) not in want
+
+
+def test_host_rules_and_credentials(tmp_path: Path) -> None:
+    acl = acl_config(FLEET, ["uav1", "uav2", "uav3"], (), [("host-0", ["uav1", "uav2"])])
+    rule = next(r for r in acl["rules"] if r["id"] == "uav:host-0:put")
+    assert sorted(rule["key_exprs"]) == sorted(
+        [f"utm/{FLEET}/state/*/*/uav1", f"utm/{FLEET}/event/uav1",
+         f"utm/{FLEET}/state/*/*/uav2", f"utm/{FLEET}/event/uav2"]
+    )  # fmt: skip
+    with pytest.raises(FleetError, match="two hosts"):
+        credentials.create_fleet(
+            tmp_path / "a", FLEET, ["uav1"], uav_hosts={"h1": ["uav1"], "h2": ["uav1"]}
+        )
+    with pytest.raises(FleetError, match="taken"):
+        credentials.create_fleet(tmp_path / "b", FLEET, ["uav1"], uav_hosts={"uav1": ["uav1"]})
+    with pytest.raises(FleetError, match="no UAV"):
+        credentials.create_fleet(tmp_path / "c", FLEET, ["uav1"], uav_hosts={"h": ["uav9"]})
+
+
+def test_a_host_cannot_put_another_hosts_uav_state(tmp_path: Path) -> None:
+    directory = tmp_path / "credentials"
+    credentials.create_fleet(
+        directory, FLEET, ["uav1", "uav2", "uav3"], routers={"router-0": []},
+        uav_hosts={"host-0": ["uav1", "uav2"], "host-1": ["uav3"]},
+    )  # fmt: skip
+    assert credentials.hosts(directory) == {"host-0": ("uav1", "uav2"), "host-1": ("uav3",)}
+    endpoint = f"tls/127.0.0.1:{free_port()}"
+    args = ["--name", "router-0", "--listen", endpoint, "--fleet", FLEET,
+            "--credentials", str(directory)]  # fmt: skip
+    router = processes.spawn(
+        "router-0", "utm.fleet.router", args, log=tmp_path / "router.log", ready=True
+    )
+    sessions: list[zenoh.Session] = []
+    try:
+        processes.wait_ready(router, 20.0)
+
+        def client(name: str) -> zenoh.Session:
+            security = Security.load(directory, name, FLEET)
+            session = zenoh.open(session_config("client", connect=[endpoint], security=security))
+            sessions.append(session)
+            return session
+
+        host0, watcher = client("host-0"), client("observer")
+        got: list[str] = []
+        lock = threading.Lock()
+
+        def on_sample(sample: zenoh.Sample) -> None:
+            with lock:
+                got.append(str(sample.key_expr))
+
+        watcher.declare_subscriber(f"utm/{FLEET}/**", on_sample)
+        own = [f"utm/{FLEET}/state/0/0/uav1", f"utm/{FLEET}/state/0/0/uav2"]
+        forged = [f"utm/{FLEET}/state/0/0/uav3", f"utm/{FLEET}/event/uav3",
+                  f"utm/{FLEET}/status", f"utm/{FLEET}/state/0/0/host-0"]  # fmt: skip
+        deadline = time.monotonic() + 10.0
+        while own[0] not in got and time.monotonic() < deadline:
+            host0.put(own[0], b"probe")  # until the subscription has reached the router
+            time.sleep(0.05)
+        for key in forged:
+            host0.put(key, b"forged")
+        host0.put(own[1], b"last")
+        deadline = time.monotonic() + 5.0
+        while own[1] not in got and time.monotonic() < deadline:
+            time.sleep(0.02)
+        time.sleep(0.3)
+        with lock:
+            seen = set(got)
+        assert seen == set(own), seen  # both of its own UAVs, nothing else
+    finally:
+        for session in sessions:
+            session.close()
+        processes.stop([router], grace=3.0)
+    assert wait_no_descendants() == []
