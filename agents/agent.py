@@ -83,6 +83,13 @@ GOODBYE_PERIODS = 10
 GOODBYE_WAIT = 5.0
 """Wall seconds a landed agent waits for a listener of its state key before saying goodbye."""
 
+LOST_SLACK = 1.0
+"""Wall seconds, beyond two leases, within which a neighbour's alive token may go after its
+last state for it to count as hung where it was last heard (NeighbourTable.lost_within)."""
+
+LAST_TIMEOUT = 2.0
+"""Wall seconds a last-state query to the manager waits for its answer (asynchronously)."""
+
 FLUSH_TIMEOUT = 0.5
 """Wall seconds to wait at exit for queued events to reach a subscriber."""
 
@@ -241,6 +248,8 @@ class LoopStats:
             "neighbours_silent_max": self.max_silent,
             "neighbours_landed": table.landed,
             "neighbours_left": table.left,
+            "neighbours_reinstated": table.reinstated,
+            "neighbours_from_manager": table.from_manager,
             "max_neighbours": self.max_neighbours,
             "neighbours_refused": table.refused,
             "states_rejected": rejections.summary() if rejections is not None else {},
@@ -278,7 +287,15 @@ class Agent:
             config.fleet_size or 1024,
             period=config.period,
             hold_silent=True,
+            # A hung agent's alive token goes a lease after its last state (wall s), and we
+            # hear of it a little later: scenario s (docs/protocol.md).
+            lost_within=(2.0 * config.lease + LOST_SLACK) * config.speedup,
         )
+        # Liveliness changes and the manager's last states, from Zenoh threads to the loop.
+        self._tokens: list[tuple[str, str, bool]] = []
+        self._last: list[proto.State] = []
+        self._heard_lock = threading.Lock()
+        self._done_token: zenoh.LivelinessToken | None = None
         self.rejections = Rejections()
         # Checked before decoding: a flood under one UAV's key costs a dict look-up each.
         self.budget = SenderBudget.for_states(config.rate_hz, config.speedup)
@@ -291,7 +308,7 @@ class Agent:
         self.vehicle: Vehicle | None = None
         self.seq = 0
         self.session: zenoh.Session | None = None
-        self._subs: dict[tuple[int, int] | None, zenoh.Subscriber] = {}
+        self._subs: dict[tuple[int, int] | str | None, zenoh.Subscriber] = {}
         self._state_pub: tuple[tuple[int, int], zenoh.Publisher] | None = None
         self._event_pub: zenoh.Publisher | None = None
         self._pending: list[proto.Event] = []
@@ -336,6 +353,11 @@ class Agent:
         token = None
         try:
             token = session.liveliness().declare_token(proto.alive_key(cfg.fleet, cfg.uav))
+            # Who is alive and who has landed for good (history: those already there).
+            for key in (proto.alive_wildcard(cfg.fleet), proto.done_wildcard(cfg.fleet)):
+                self._subs[key] = session.liveliness().declare_subscriber(
+                    key, self._on_token, history=True
+                )
             self._event_pub = session.declare_publisher(
                 proto.event_key(cfg.fleet, cfg.uav),
                 encoding=proto.ENCODING,
@@ -347,6 +369,8 @@ class Agent:
             for sub in self._subs.values():
                 sub.undeclare()
             self._subs.clear()
+            if self._done_token is not None:
+                self._done_token.undeclare()
             if token is not None:
                 token.undeclare()
             session.close()
@@ -622,7 +646,65 @@ class Agent:
             self.stats.latency.append(wall - state.wall)
         self.inbox.put(state, t_now, wall)
 
+    def _on_token(self, sample: zenoh.Sample) -> None:
+        """Zenoh callback thread: an ``alive`` or ``done`` token of another UAV came or went."""
+        try:
+            kind, uav = proto.token_of_key(self.cfg.fleet, str(sample.key_expr))
+        except FleetError:
+            return
+        if uav == self.cfg.uav:
+            return
+        with self._heard_lock:
+            if len(self._tokens) < 100_000:  # bounded even if the loop is stalled
+                self._tokens.append((kind, uav, sample.kind == zenoh.SampleKind.PUT))
+
+    def _ask_last(self, p: Vec, radius: float | None) -> None:
+        """Ask the manager (only it may answer, by the ACL) for the last states of the UAVs
+        in the air within ``radius`` of ``p``; the answer comes to :meth:`_on_last`. No
+        manager, no answer: we hold what we heard ourselves (docs/protocol.md, "Last states")."""
+        assert self.session is not None
+        request = proto.LastRequest((float(p[0]), float(p[1])), radius)
+        try:
+            self.session.get(
+                proto.last_key(self.cfg.fleet, self.cfg.uav),
+                self._on_last,
+                payload=proto.encode(request),
+                encoding=proto.ENCODING,
+                timeout=LAST_TIMEOUT,
+                consolidation=zenoh.ConsolidationMode.NONE,
+            )
+        except zenoh.ZError:
+            return  # the session is closing
+
+    def _on_last(self, reply: zenoh.Reply) -> None:
+        """Zenoh callback thread: the manager's last states, checked like any state (but for
+        their age: they are old on purpose)."""
+        if reply.ok is None:
+            return
+        try:
+            states = proto.LastReply.decode(reply.ok.payload.to_bytes()).states
+        except FleetError:
+            self._reject("manager", "malformed", None)
+            return
+        t_now = self.now()
+        fine = [
+            s
+            for s in states
+            if s.uav != self.cfg.uav
+            and self.bounds is not None
+            and check_state(s, min(s.t, t_now), self.bounds) is None
+        ]
+        with self._heard_lock:
+            self._last.extend(fine[: proto.MAX_LAST_STATES])
+
     def _ingest(self, t: float) -> None:
+        with self._heard_lock:
+            tokens, self._tokens = self._tokens, []
+            last, self._last = self._last, []
+        for kind, uav, present in tokens:
+            self.table.token(kind, uav, present, t)
+        for state in last:
+            self.table.offer_last(state, t)
         for state, _ in self.inbox.take(t):
             self.table.offer(state, t)
         with self._rejected_lock:
@@ -671,9 +753,14 @@ class Agent:
                 wanted |= set(proto.cells_within(centre, radius, cfg.cell_side))
         else:
             wanted = {None}
-        if wanted == set(self._subs):
+        cells = {c for c in self._subs if not isinstance(c, str)}  # str: liveliness keys
+        if wanted == cells:
             return
-        for cell in wanted - set(self._subs):
+        if wanted - cells:  # new cells: who hung there before we listened? (asynchronous)
+            # Every point of a cell within r_d of p is within r_d + its diagonal.
+            reach = cfg.r_d + math.sqrt(2.0) * cfg.cell_side
+            self._ask_last(p, reach if math.isfinite(cfg.r_d) else None)
+        for cell in wanted - cells:
             key = (
                 proto.state_wildcard(cfg.fleet)
                 if cell is None
@@ -683,7 +770,7 @@ class Agent:
             self._subs[cell] = self.session.declare_subscriber(
                 key, self._on_state, allowed_origin=zenoh.Locality.REMOTE
             )
-        for cell in set(self._subs) - wanted:
+        for cell in cells - wanted:
             self._subs.pop(cell).undeclare()
 
     def _listen_region(self) -> tuple[np.ndarray, float] | None:
@@ -730,8 +817,12 @@ class Agent:
     def _goodbye(self, t: float, repeats: int) -> None:
         """Landed: say so in ``repeats`` states a period apart (area ``LANDED``), so that the
         neighbours stop holding this UAV as a silent obstacle; several, as any may be lost."""
-        assert self.vehicle is not None
+        assert self.vehicle is not None and self.session is not None
         h = self.cfg.period
+        if self._done_token is None:  # landed for good: neighbours that miss the goodbye know
+            self._done_token = self.session.liveliness().declare_token(
+                proto.done_key(self.cfg.fleet, self.cfg.uav)
+            )
         # A goodbye nobody hears leaves a ghost its neighbours hold for ever: after a link
         # outage, wait (a little) for a listener of our state key first.
         deadline = time.time() + GOODBYE_WAIT

@@ -246,6 +246,55 @@ def test_a_stolen_certificate_cannot_fake_another_agents_liveliness(fleet: Fleet
     assert not any(k.endswith("/uav2") for k, _ in fleet.alive)
 
 
+def test_a_stolen_certificate_cannot_fake_another_agents_landing(fleet: Fleet) -> None:
+    # done/<uav>: "landed for good", after which its neighbours stop holding it. A forged one
+    # would make them forget a hung UAV that is still there.
+    done: list[str] = []
+    fleet.router.liveliness().declare_subscriber(
+        f"utm/{FLEET}/done/*", lambda s: done.append(str(s.key_expr))
+    )
+    with stolen(fleet, "uav1", fleet.endpoint) as rogue:
+        watched: list[str] = []  # an agent may watch everyone's tokens
+        rogue.liveliness().declare_subscriber(
+            f"utm/{FLEET}/done/*", lambda s: watched.append(str(s.key_expr))
+        )
+        rogue.liveliness().declare_token(f"utm/{FLEET}/done/uav1")
+        assert wait_until(lambda: f"utm/{FLEET}/done/uav1" in done, 3.0)
+        rogue.liveliness().declare_token(f"utm/{FLEET}/done/uav2")
+        time.sleep(0.5)
+        assert f"utm/{FLEET}/done/uav2" not in done
+        fleet.peers["uav2"].liveliness().declare_token(f"utm/{FLEET}/done/uav2")
+        assert wait_until(lambda: f"utm/{FLEET}/done/uav2" in watched, 3.0)
+
+
+def last_answers(session: zenoh.Session, uav: str) -> list[bytes]:
+    """Every answer to a last-state query on ``last/<uav>`` (no consolidation)."""
+    replies = session.get(
+        f"utm/{FLEET}/last/{uav}",
+        payload=b'{"centre":[0,0],"radius":null}',
+        timeout=2,
+        consolidation=zenoh.ConsolidationMode.NONE,
+        allowed_destination=zenoh.Locality.REMOTE,  # not the asker's own queryable
+    )
+    return [r.ok.payload.to_bytes() for r in replies if r.ok is not None]
+
+
+def test_only_the_manager_answers_last_state_queries(fleet: Fleet) -> None:
+    # A forged answer could add phantom obstacles (or, had it been believed, hide one): the
+    # ACL lets only the manager answer, and each UAV ask only in its own name.
+    fleet.router.declare_queryable(
+        f"utm/{FLEET}/last/*", lambda q: q.reply(q.key_expr, b'{"states":[]}')
+    )
+    with stolen(fleet, "uav1", fleet.endpoint) as rogue:
+        fake = b'{"states":[],"from":"rogue"}'
+        rogue.declare_queryable(f"utm/{FLEET}/last/*", lambda q: q.reply(q.key_expr, fake))
+        time.sleep(0.5)
+        for _ in range(3):
+            assert last_answers(fleet.peers["uav2"], "uav2") == [b'{"states":[]}']
+        assert last_answers(rogue, "uav1") == [b'{"states":[]}']
+        assert last_answers(rogue, "uav2") == []
+
+
 def test_a_stolen_certificate_cannot_answer_route_queries(fleet: Fleet) -> None:
     with stolen(fleet, "uav1", fleet.endpoint) as rogue:
         for key in (f"utm/{FLEET}/route", f"utm/{FLEET}/route/*"):

@@ -3,21 +3,26 @@ report holds it too, and only a landing (or leaving earshot) lets it go."""
 
 from __future__ import annotations
 
+import json
 import os
 import signal
+import sqlite3
 import threading
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 from tests.fleet_support import free_port, wait_no_descendants
+from utm.errors import FleetError
 from utm.fleet import recorder
 from utm.fleet.logreport import frames
+from utm.fleet.monitor import Monitor
 from utm.fleet.neighbours import LANDED, NeighbourTable
 from utm.fleet.processes import descendants
-from utm.fleet.protocol import State
+from utm.fleet.protocol import MAX_LAST_STATES, LastReply, LastRequest, State, encode
 from utm.fleet.recorder import StateRow
 from utm.fleet.runner import RunOptions, run_fleet
 from utm.scenario import load_scenario
@@ -66,6 +71,90 @@ def test_a_silent_neighbour_is_let_go_once_it_may_have_left_earshot() -> None:
     assert sorted(table.heard(2.0).uavs) == ["edge", "near"]
 
 
+def _table_with_tokens() -> NeighbourTable:
+    return NeighbourTable(timeout=5 * H, period=H, hold_silent=True, lost_within=3.0)
+
+
+def test_a_neighbour_whose_session_ended_unannounced_is_held_even_out_of_earshot() -> None:
+    table = _table_with_tokens()
+    table.token("alive", "edge", True, 1.0)
+    table.offer(_state("edge", 1.0, 0, p=(9.9, 0.0)), 1.0)
+    table.listen((0.0, 0.0), 10.0)
+    table.token("alive", "edge", False, 1.1)  # hung beyond the lease, or dead
+    assert table.heard(2.0).uavs == ["edge"] and table.left == 0
+
+
+def test_a_neighbour_let_go_is_held_again_if_its_session_ends_soon_after() -> None:
+    table = _table_with_tokens()
+    for uav in ("soon", "late"):
+        table.token("alive", uav, True, 0.0)
+        table.offer(_state(uav, 1.0, 0, p=(9.9, 0.0)), 1.0)
+    table.listen((0.0, 0.0), 10.0)
+    assert table.heard(2.0).uavs == [] and table.left == 2  # alive, may have left earshot
+    table.token("alive", "soon", False, 3.5)  # within lost_within of its last state: hung there
+    table.token("alive", "late", False, 4.5)  # it flew on for 3.5 s unheard: not hung there
+    assert table.heard(4.5).uavs == ["soon"] and table.reinstated == 1
+    # its states resume (SIGCONT): it is a neighbour like any other
+    table.token("alive", "soon", True, 5.0)
+    assert table.offer(_state("soon", 5.0, 1, p=(9.9, 0.0)), 5.0)
+    assert table.heard(5.0).uavs == ["soon"] and table.silent == 0
+
+
+def test_a_done_token_lets_a_neighbour_go_for_good() -> None:
+    table = _table_with_tokens()
+    table.token("alive", "a", True, 0.0)
+    table.offer(_state("a", 1.0, 0, p=(9.9, 0.0)), 1.0)
+    table.listen((0.0, 0.0), 10.0)
+    assert table.heard(2.0).uavs == []
+    table.token("done", "a", True, 2.5)  # it landed where we did not hear its goodbye
+    table.token("alive", "a", False, 2.6)
+    assert table.heard(3.0).uavs == [] and table.reinstated == 0
+    assert not table.offer(_state("a", 1.5, 1), 3.0)  # a late state does not bring it back
+    table.offer(_state("b", 3.0, 0), 3.0)
+    table.token("done", "b", True, 3.1)  # a held one goes too
+    assert table.heard(3.1).uavs == []
+
+
+def test_the_managers_last_states_add_only_uavs_never_heard() -> None:
+    table = _table_with_tokens()
+    table.offer(_state("known", 9.0, 5, p=(1.0, 0.0)), 9.0)
+    assert table.offer_last(_state("hung", 1.0, 0, p=(2.0, 0.0)), 10.0)
+    assert not table.offer_last(_state("known", 1.0, 0, p=(5.0, 0.0)), 10.0)
+    heard = table.heard(10.0)
+    assert sorted(heard.uavs) == ["hung", "known"] and table.from_manager == 1
+    # held at its last position, reach capped (hung, braked)
+    np.testing.assert_allclose(heard.reach[heard.uavs.index("hung")], [0.2])
+    table.offer(_state("gone", 9.0, 3, area=LANDED), 9.0)
+    assert not table.offer_last(_state("gone", 8.0, 2), 10.0)
+
+
+def test_last_state_requests_and_replies_round_trip_and_refuse_bad_input() -> None:
+    request = LastRequest((1.5, -2.0), 0.64)
+    assert LastRequest.decode(encode(request)) == request
+    assert LastRequest.decode(b'{"centre":[0,0],"radius":null}').radius is None
+    for bad in (b'{"centre":[0,0],"radius":-1}', b'{"centre":[1e999,0],"radius":1}', b"[]"):
+        with pytest.raises(FleetError):
+            LastRequest.decode(bad)
+    reply = LastReply((_state("a", 1.0, 0), _state("b", 2.0, 1)))
+    assert LastReply.decode(encode(reply)) == reply
+    too_many = {"states": [_state("a", 1.0, k).to_dict() for k in range(MAX_LAST_STATES + 1)]}
+    for bad in (json.dumps(too_many).encode(), b'{"states":[{"uav":"a"}]}', b'{"states":3}'):
+        with pytest.raises(FleetError):
+            LastReply.decode(bad)
+
+
+def test_the_monitor_answers_with_uavs_in_the_air_however_old() -> None:
+    sc = load_scenario(shipped_file("scenarios", "three_tubes.yaml"))
+    monitor = Monitor(sc.params.r_s, sc.airspace.tubes)
+    monitor.appeared("uav1", 0.0)
+    monitor.state(_row(1.0, 0.1))
+    monitor.vanished("uav1", 2.0)  # lost: its UAV is where it was last heard
+    assert [r.uav for r in monitor.in_air()] == ["uav1"]
+    assert monitor.in_air()[0].to_state() == _row(1.0, 0.1).to_state()
+    monitor.state(replace(_row(1.05, 0.1, LANDED), uav="uav2"))
+    assert [r.uav for r in monitor.in_air()] == ["uav1"]  # landed: not in the air
+
+
 def _row(t: float, px: float, area: str = "tube") -> StateRow:
     return StateRow(
         uav="uav1", seq=round(t / H), t=t, sent_wall=0.0, recv_wall=0.0, px=px, py=0.0,
@@ -105,16 +194,40 @@ def _agent_pid(uav: str) -> int | None:
     return None
 
 
+def _someone_behind(log: Path, uav: str, within: float) -> bool:
+    """Whether, in the log a run is writing, another UAV's latest filtered position is less
+    than ``within`` behind ``uav``'s (on its way: their offset against its velocity)."""
+    if not log.exists():
+        return False
+    db = sqlite3.connect(f"file:{log}?mode=ro", uri=True, timeout=1.0)
+    try:
+        rows = db.execute(
+            "SELECT uav, xi_x, xi_y, vx, vy FROM states WHERE id IN "
+            "(SELECT MAX(id) FROM states GROUP BY uav) AND area != 'landed'"
+        ).fetchall()
+    except sqlite3.Error:
+        return False
+    finally:
+        db.close()
+    latest = {r[0]: np.array(r[1:], dtype=float) for r in rows}
+    if uav not in latest:
+        return False
+    xi, v = latest[uav][:2], latest[uav][2:]
+    for other, row in latest.items():
+        offset = row[:2] - xi
+        if other != uav and np.hypot(*offset) < within and float(offset @ v) < 0.0:
+            return True
+    return False
+
+
 @pytest.mark.slow
-@pytest.mark.xfail(
-    reason="known gap (issue 12 not resolved): a UAV that lets a hung neighbour go while it is "
-    "out of earshot (r_d) never hears it again and may fly through it (measured: 0.22 m)",
-    strict=False,
-)
 def test_a_hung_agent_is_flown_around_not_through(root: Path, tmp_path: Path) -> None:
-    """The issue's fault: SIGSTOP one agent 10 s in a real utm run. Its neighbours hold it
-    where it was last heard (before: dropped after 0.25 s, flown through at 5 mm, and the
-    report said 0 violations); the report holds it too, so flying through would count."""
+    """The issue's fault: SIGSTOP one agent 10 s in a real utm run, when another UAV comes
+    up behind it. Its neighbours hold it where it was last heard (before: dropped after
+    0.25 s, flown through at 5 mm, and the report said 0 violations): while its alive token
+    lives, and after it went (a lease later) since no done token came; one that never heard
+    it learns of it from the manager's last states. The report holds it too, so flying
+    through would count."""
     shipped = root / "scenarios" / "three_tubes.yaml"
     path = tmp_path / "three_tubes_one_lap.yaml"
     path.write_text(
@@ -122,21 +235,21 @@ def test_a_hung_agent_is_flown_around_not_through(root: Path, tmp_path: Path) ->
         .replace("laps: 2", "laps: 1")
         .replace("../airspaces/", f"{root / 'airspaces'}/")
     )
+    log = tmp_path / "run" / "fleet.sqlite"
     stopped: dict[str, float] = {}
 
     def hang() -> None:
-        deadline = time.monotonic() + 60.0
+        deadline = time.monotonic() + 120.0
         while time.monotonic() < deadline and "at" not in stopped:
             time.sleep(0.2)
             pid = _agent_pid("uav1")  # the slow UAV: the others come up behind it
-            if pid is not None and time.monotonic() - started > 15.0:
+            if pid is not None and _someone_behind(log, "uav1", 1.0):
                 os.kill(pid, signal.SIGSTOP)
                 stopped["at"] = time.time()
                 time.sleep(10.0)
                 os.kill(pid, signal.SIGCONT)
                 stopped["for"] = time.time() - stopped["at"]
 
-    started = time.monotonic()
     worker = threading.Thread(target=hang, daemon=True)
     worker.start()
     options = RunOptions(path, tmp_path / "run", speedup=3.0,
@@ -147,10 +260,12 @@ def test_a_hung_agent_is_flown_around_not_through(root: Path, tmp_path: Path) ->
     assert stopped.get("for", 0.0) >= 10.0, "the agent was not stopped"
     assert m["all_completed"], m["completion_times_s"]
     assert m["separation_violations"] == 0 and m["physical_separation_violations"] == 0
-    db = recorder.connect(tmp_path / "run" / "fleet.sqlite", readonly=True)
+    db = recorder.connect(log, readonly=True)
     try:
-        infos = {e.uav: e.detail["info"] for e in recorder.read_events(db, "completed")}
+        infos = {e.uav: (e.detail or {})["info"] for e in recorder.read_events(db, "completed")}
+        lost = [e.uav for e in recorder.read_events(db, "agent_lost")]
     finally:
         db.close()
+    assert lost == ["uav1"]  # its lease ran out while it was stopped: held all the same
     # The others did hold it silent for a while (their own count, in the log).
     assert max(info["neighbours_silent_max"] for uav, info in infos.items() if uav != "uav1") >= 1

@@ -49,7 +49,17 @@ from utm.fleet.plausibility import (
     check_event,
     check_state,
 )
-from utm.fleet.protocol import ErrorReply, Event, RouteReply, RouteRequest, State, Status, TubeSpec
+from utm.fleet.protocol import (
+    ErrorReply,
+    Event,
+    LastReply,
+    LastRequest,
+    RouteReply,
+    RouteRequest,
+    State,
+    Status,
+    TubeSpec,
+)
 from utm.fleet.recorder import EventRow, Recorder, StateRow
 from utm.fleet.zenoh_config import DEFAULT_ENDPOINT, Security, session_config
 from utm.routing import CapacityModel, Mission
@@ -156,13 +166,14 @@ class Manager:
         self.monitor = Monitor(scenario.params.r_s, scenario.airspace.tubes)
         self._lock = threading.Lock()
         self.recorder = Recorder(config.log, listen=config.listen)
-        self.received = {"states": 0, "events": 0, "malformed": 0, "routes": 0, "rejected": 0,
-                         "callback_errors": 0}  # fmt: skip
+        self.received = {"states": 0, "events": 0, "malformed": 0, "routes": 0, "last": 0,
+                         "rejected": 0, "callback_errors": 0}  # fmt: skip
         self.rejections = Rejections()
         # Per-sender budgets, checked before decoding: a flood under one key is cut to that
         # UAV's own rate and cannot starve the callbacks of everyone else's messages.
         self.state_budget = SenderBudget.for_states(1.0 / scenario.period, config.speedup)
         self.event_budget = SenderBudget(EVENTS_PER_SECOND, EVENT_BURST)
+        self.last_budget = SenderBudget(EVENTS_PER_SECOND, EVENT_BURST)
         self._served: dict[str, set[str]] = {}  # tube ids served to each UAV that said its name
         self._mismatched: set[tuple[str, str]] = set()
         # weight "capacity": routes against the occupancy the states show (utm.routing.live)
@@ -255,6 +266,7 @@ class Manager:
         self._entities = [
             session.declare_queryable(protocol.route_key(fleet), self._on_route),
             session.declare_queryable(protocol.route_key(fleet, "*"), self._on_route),
+            session.declare_queryable(protocol.last_key(fleet), self._on_last),
             session.declare_subscriber(protocol.state_wildcard(fleet), self._on_state),
             session.declare_subscriber(protocol.event_wildcard(fleet), self._on_event),
             session.liveliness().declare_subscriber(
@@ -456,6 +468,39 @@ class Manager:
             self._served.setdefault(request.uav, set()).update(t.id for t in tubes)
         detail = {"request": request.to_dict(), "tubes": [t.id for t in tubes]}
         self.recorder.event(EventRow(wall, "route_served", self.scenario_time(wall), None, detail))
+
+    @_guarded
+    def _on_last(self, query: zenoh.Query) -> None:
+        """A UAV asks for the last states near it (``last/<uav>``: the ACL lets only that
+        UAV's certificate ask there): those of :meth:`Monitor.in_air`, nearest first."""
+        wall = time.time()
+        key = str(query.key_expr)
+        asker = protocol.uav_of_key(key)
+        if not self.last_budget.take(asker, wall):
+            self._reject(wall, key, asker, RATE_LIMITED)
+            return
+        payload = query.payload
+        try:
+            request = LastRequest.decode(payload.to_bytes() if payload is not None else b"")
+        except FleetError as error:
+            self._reject(wall, key, asker, _reason(error))
+            reply = ErrorReply(type(error).__name__, str(error))
+            query.reply_err(protocol.encode(reply), encoding=zenoh.Encoding(protocol.ENCODING))
+            return
+        self.received["last"] += 1
+        with self._lock:
+            rows = self.monitor.in_air()
+        cx, cy = request.centre
+        far = [math.hypot(r.px - cx, r.py - cy) for r in rows]
+        near = sorted(
+            (d, k) for k, d in enumerate(far) if request.radius is None or d <= request.radius
+        )
+        states = tuple(rows[k].to_state() for _, k in near[: protocol.MAX_LAST_STATES])
+        query.reply(
+            query.key_expr,
+            protocol.encode(LastReply(states)),
+            encoding=zenoh.Encoding(protocol.ENCODING),
+        )
 
     def route(self, request: RouteRequest) -> list[Any]:
         """The tubes of a route request on the scenario's airspace.

@@ -30,7 +30,7 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from utm.airspace import Tube
-from utm.fleet.protocol import Event
+from utm.fleet.protocol import LANDED, Event
 from utm.fleet.recorder import EventRow, StateRow
 
 WAITING, FLYING, COMPLETED, STOPPED, LOST, FAILED = (
@@ -269,6 +269,16 @@ class Monitor:
             if tr.last is not None
             and tr.status not in _FINAL
             and tr.last.t >= now - self.stale_after
+        ]
+
+    def in_air(self) -> list[StateRow]:
+        """The last state of each UAV that may still be in the air: not completed, stopped or
+        failed, and not landed, however old (a hung or lost agent's UAV is where it was
+        last heard; docs/protocol.md, "Last states")."""
+        return [
+            tr.last
+            for tr in self._tracks.values()
+            if tr.last is not None and tr.status not in _FINAL and tr.last.area != LANDED
         ]
 
     def finished(self) -> set[str]:

@@ -156,12 +156,18 @@ class NeighbourTable:
         s): a state is extrapolated for at most that long; beyond, its age is its
         :attr:`Heard.reach` (inf: extrapolated for ever, reach 0).
     hold_silent : bool
-        Keep a neighbour whose states stop (docs/agents.md, "A silent neighbour stays an
+        Keep a neighbour whose states stop (docs/protocol.md, "A silent neighbour stays an
         obstacle"): at its last state, with its reach grown to at most ``v_max (timeout - h)``
         (a sender silent for longer is hung, braked by its vehicle's command time-out), until
-        it says it landed (a state of area :data:`LANDED`), or its last position is outside
-        the disk this UAV listens to (:meth:`listen`: it may have left it unheard). False:
-        forget it after the time-out.
+        it says it landed (a state of area :data:`LANDED`, or its ``done`` token:
+        :meth:`token`), or, while its ``alive`` token lives, its last position is outside the
+        disk this UAV listens to (:meth:`listen`: it may have left it unheard). A neighbour
+        whose ``alive`` token has gone without a landing (hung beyond the lease, or dead) is
+        held wherever it is. False: forget it after the time-out.
+    lost_within : float
+        A neighbour let go as out of earshot whose ``alive`` token goes within this long of
+        its last state (scenario s: the lease and the time to hear of it) may have hung there
+        unheard: it is held again (``reinstated``). 0: never.
     """
 
     def __init__(
@@ -170,6 +176,7 @@ class NeighbourTable:
         max_size: int = 1024,
         period: float = np.inf,
         hold_silent: bool = False,
+        lost_within: float = 0.0,
     ) -> None:
         if not timeout > 0:
             raise FleetError(f"the neighbour time-out must be > 0 s, got {timeout}")
@@ -181,7 +188,10 @@ class NeighbourTable:
         self.max_size = int(max_size)
         self.period = float(period)
         self.hold_silent = bool(hold_silent)
+        self.lost_within = float(lost_within)
         self._latest: dict[str, State] = {}
+        self._released: dict[str, State] = {}  # let go as out of earshot, while alive
+        self._alive: dict[str, bool] = {}  # its alive token, as last heard of (absent: unknown)
         self._silent: set[str] = set()
         self._landed: dict[str, tuple[float, int]] = {}  # newest landed (t, seq) per sender
         self._here: tuple[float, float] | None = None
@@ -191,6 +201,8 @@ class NeighbourTable:
         self.refused = 0
         self.landed = 0
         self.left = 0
+        self.reinstated = 0
+        self.from_manager = 0
 
     def __len__(self) -> int:
         return len(self._latest)
@@ -210,13 +222,9 @@ class NeighbourTable:
         if gone is not None and (state.t, state.seq) <= gone:
             return False  # older than its landing (a late message): it must not come back
         if state.area == LANDED:
-            self._landed[state.uav] = (state.t, state.seq)
-            while len(self._landed) > self.max_size:
-                del self._landed[next(iter(self._landed))]
-            if self._latest.pop(state.uav, None) is not None:
-                self.landed += 1
-            self._silent.discard(state.uav)
+            self._gone(state.uav, (state.t, state.seq))
             return True
+        self._released.pop(state.uav, None)
         held = self._latest.get(state.uav)
         if held is not None and (state.t, state.seq) <= (held.t, held.seq):
             self.duplicates += 1
@@ -228,6 +236,55 @@ class NeighbourTable:
                 return False
         self._latest[state.uav] = state
         self._silent.discard(state.uav)
+        return True
+
+    def _gone(self, uav: str, last: tuple[float, int]) -> None:
+        """``uav`` landed (``last``: its landing's (t, seq); nothing older is taken again)."""
+        self._landed[uav] = last
+        while len(self._landed) > self.max_size:
+            del self._landed[next(iter(self._landed))]
+        if self._latest.pop(uav, None) is not None:
+            self.landed += 1
+        self._released.pop(uav, None)
+        self._silent.discard(uav)
+
+    def token(self, kind: str, uav: str, present: bool, t_now: float) -> None:
+        """A liveliness token of ``uav`` appeared (``present``) or went, at ``t_now``.
+
+        ``done`` appearing: it landed for good (as a landing state, which may be lost or out
+        of earshot). ``alive`` going without that: its session ended unannounced (hung beyond
+        the lease, or dead), its vehicle is where it was last heard, braked: a neighbour let
+        go as out of earshot shortly before (``lost_within``) is held again.
+        """
+        if kind == "done":
+            if present:
+                self._gone(uav, (math.inf, 0))
+            return
+        self._alive.pop(uav, None)
+        self._alive[uav] = present
+        while len(self._alive) > self.max_size:
+            del self._alive[next(iter(self._alive))]
+        if present:
+            return
+        s = self._released.pop(uav, None)
+        if s is None or uav in self._latest or t_now - s.t > self.lost_within:
+            return
+        if len(self._latest) < self.max_size:
+            self._latest[uav] = s
+            self.reinstated += 1
+
+    def offer_last(self, state: State, t_now: float) -> bool:
+        """Keep ``state``, a last state the manager keeps of a UAV in the air (docs/protocol.md,
+        "Last states"), unless this table knows that sender already (held, let go, landed):
+        it only adds UAVs never heard, such as one hung before we listened to its cell."""
+        uav = state.uav
+        if uav in self._latest or uav in self._released or uav in self._landed:
+            return False
+        if len(self._latest) >= self.max_size:
+            self.refused += 1
+            return False
+        self._latest[uav] = state
+        self.from_manager += 1
         return True
 
     def listen(self, here: ArrayLike, radius: float) -> None:
@@ -250,17 +307,29 @@ class NeighbourTable:
                 self.expired += 1
             if not self.hold_silent:
                 gone.append(k)
-            elif self._here is not None and np.isfinite(self._radius):
+            elif self._here is not None and np.isfinite(self._radius) and self._alive.get(k, True):
                 s = self._latest[k]
-                # Where it may be, all within what we hear? If not, it may have left unheard.
+                # Where it may be, all within what we hear? If not, it may have left unheard
+                # (alive: a session that ended unannounced keeps it here, see token()).
                 far = math.hypot(s.p[0] - self._here[0], s.p[1] - self._here[1])
                 if far + self._cap(s) > self._radius:
                     gone.append(k)
                     self.left += 1
+                    self._release(s, t_now)
         for k in gone:
             del self._latest[k]
             self._silent.discard(k)
         return len(gone)
+
+    def _release(self, s: State, t_now: float) -> None:
+        """Remember a neighbour let go as out of earshot for ``lost_within`` (see token())."""
+        if self.lost_within <= 0.0:
+            return
+        for k in [k for k, old in self._released.items() if t_now - old.t > self.lost_within]:
+            del self._released[k]
+        self._released[s.uav] = s
+        while len(self._released) > self.max_size:
+            del self._released[next(iter(self._released))]
 
     def _cap(self, s: State) -> float:
         """The largest reach a held state gets: ``v_max (timeout - h)``."""
@@ -275,6 +344,7 @@ class NeighbourTable:
     def forget(self, uav: str) -> None:
         """Drop one sender (e.g. it announced it left the airspace)."""
         self._latest.pop(uav, None)
+        self._released.pop(uav, None)
 
     def states(self, t_now: float) -> list[State]:
         """The fresh neighbours at ``t_now`` (expired ones dropped first)."""

@@ -8,6 +8,9 @@ key                                        payload                              
 ========================================  ==========================================  ==========
 ``utm/<fleet>/state/<cx>/<cy>/<uav>``      :class:`State`, each control period          DROP
 ``utm/<fleet>/alive/<uav>``                liveliness token, no payload                 --
+``utm/<fleet>/done/<uav>``                 liveliness token, declared on landing        --
+``utm/<fleet>/last/<uav>``                 queryable (manager): :class:`LastRequest`
+                                           in, :class:`LastReply` out                  --
 ``utm/<fleet>/route``                      queryable: :class:`RouteRequest` in,
                                            :class:`RouteReply` or :class:`ErrorReply` out  --
 ``utm/<fleet>/event/<uav>``                :class:`Event`                               BLOCK
@@ -152,6 +155,36 @@ def uav_of_alive_key(fleet: str, key: str) -> str:
     if not uav or not _NAME.match(uav):
         raise FleetError(f"{key!r} is not a liveliness key of fleet {fleet!r}")
     return uav
+
+
+def done_key(fleet: str, uav: str) -> str:
+    """``utm/<fleet>/done/<uav>``: a liveliness token an agent declares as it lands, before
+    its ``alive`` token goes with its session: its neighbours then know it left for good
+    (docs/protocol.md, "A silent neighbour stays an obstacle")."""
+    return f"{fleet_prefix(fleet)}/done/{check_name(uav, 'UAV id')}"
+
+
+def done_wildcard(fleet: str) -> str:
+    """``utm/<fleet>/done/*``: every agent's ``done`` token."""
+    return f"{fleet_prefix(fleet)}/done/*"
+
+
+def token_of_key(fleet: str, key: str) -> tuple[str, str]:
+    """``(kind, uav)`` of a liveliness key of ``fleet``, kind ``alive`` or ``done``;
+    FleetError if ``key`` is neither."""
+    head = fleet_prefix(fleet) + "/"
+    kind, _, uav = key[len(head) :].partition("/") if key.startswith(head) else ("", "", "")
+    if kind not in ("alive", "done") or not _NAME.match(uav):
+        raise FleetError(f"{key!r} is not a liveliness key of fleet {fleet!r}")
+    return kind, uav
+
+
+def last_key(fleet: str, uav: str | None = None) -> str:
+    """``utm/<fleet>/last/<uav>``: where UAV ``uav`` asks the manager for the last states
+    near it (:class:`LastRequest`, :class:`LastReply`); its certificate may query only its
+    own, and only the manager may answer (docs/protocol.md, "Last states").
+    ``uav=None``: ``utm/<fleet>/last/*``, the manager's queryable."""
+    return f"{fleet_prefix(fleet)}/last/{'*' if uav is None else check_name(uav, 'UAV id')}"
 
 
 LANDED = "landed"
@@ -654,6 +687,59 @@ class RouteReply:
         if not isinstance(tubes, list) or not tubes:
             raise FleetError("malformed route reply: 'tubes' must be a non-empty list")
         return cls(tubes=tuple(TubeSpec.from_dict(t) for t in tubes))
+
+
+MAX_LAST_STATES = 128
+"""Most states in one :class:`LastReply` (the nearest first): well within MAX_PAYLOAD."""
+
+
+@dataclass(frozen=True, slots=True)
+class LastRequest:
+    """A UAV's question to the manager: the last state of every UAV in the air (not landed,
+    not finished) whose last published position lies within ``radius`` of ``centre``
+    (None: anywhere)."""
+
+    centre: Vec2
+    radius: float | None
+
+    def __post_init__(self) -> None:
+        if not all(math.isfinite(c) for c in self.centre):
+            raise FleetError("a last-state request's centre must be finite")
+        if self.radius is not None and not (math.isfinite(self.radius) and self.radius >= 0):
+            raise FleetError(f"a last-state request's radius must be >= 0, got {self.radius}")
+
+    def to_dict(self) -> dict[str, Any]:
+        """The JSON object (docs/protocol.md, "Last states")."""
+        return {"centre": list(self.centre), "radius": self.radius}
+
+    @classmethod
+    def decode(cls, data: bytes | str) -> LastRequest:
+        """Parse a last-state request; FleetError if malformed."""
+        f = _Fields(_load(data, "last-state request"), "last-state request")
+        return cls(centre=f.vec2("centre"), radius=f.number("radius", optional=True))
+
+
+@dataclass(frozen=True, slots=True)
+class LastReply:
+    """The manager's answer to a :class:`LastRequest`: states as their senders published
+    them (at most :data:`MAX_LAST_STATES`)."""
+
+    states: tuple[State, ...]
+
+    def to_dict(self) -> dict[str, Any]:
+        """The JSON object ``{"states": [State, ...]}``."""
+        return {"states": [s.to_dict() for s in self.states]}
+
+    @classmethod
+    def decode(cls, data: bytes | str) -> LastReply:
+        """Parse a last-state reply; FleetError if malformed or too long."""
+        states = _load(data, "last-state reply").get("states")
+        if not isinstance(states, list) or len(states) > MAX_LAST_STATES:
+            raise FleetError(
+                f"malformed last-state reply: 'states' must be a list of at most "
+                f"{MAX_LAST_STATES} states"
+            )
+        return cls(tuple(State.decode_checked(json.dumps(s)) for s in states))
 
 
 @dataclass(frozen=True, slots=True)

@@ -162,6 +162,24 @@ class StateRow:
             area=state.area,
         )
 
+    def to_state(self) -> State:
+        """The state message this row was received as."""
+        return State(
+            uav=self.uav,
+            seq=self.seq,
+            t=self.t,
+            wall=self.sent_wall,
+            p=(self.px, self.py),
+            v=(self.vx, self.vy),
+            xi=(self.xi_x, self.xi_y),
+            v_c=(self.vc_x, self.vc_y),
+            l=self.l,
+            v_max=self.v_max,
+            leg=self.leg,
+            tube=self.tube,
+            area=self.area,
+        )
+
 
 @dataclass(frozen=True, slots=True)
 class EventRow:

@@ -64,12 +64,15 @@ class Security:
         Every UAV id of the fleet: each gets its own rules.
     routers : tuple of str
         The names of the fleet's routers run apart from the manager (``utm router``).
+    hosts : tuple of (str, tuple of str)
+        The fleet's hosts (processes flying several UAVs) and the UAV ids of each.
     """
 
     identity: credentials.Identity
     fleet: str
     uavs: tuple[str, ...]
     routers: tuple[str, ...] = ()
+    hosts: tuple[tuple[str, tuple[str, ...]], ...] = ()
 
     @classmethod
     def load(cls, directory: Path, name: str, fleet: str | None = None) -> Security:
@@ -90,6 +93,7 @@ class Security:
             members_fleet,
             uavs,
             credentials.routers(directory),
+            tuple(credentials.hosts(directory).items()),
         )
 
 
@@ -122,18 +126,27 @@ def is_loopback(host: str) -> bool:
         return False
 
 
-def acl_config(fleet: str, uavs: Sequence[str], routers: Sequence[str] = ()) -> dict[str, Any]:
+def acl_config(
+    fleet: str,
+    uavs: Sequence[str],
+    routers: Sequence[str] = (),
+    hosts: Sequence[tuple[str, Sequence[str]]] = (),
+) -> dict[str, Any]:
     """The fleet's access-control rules (Zenoh ``access_control``), by certificate name.
 
     Everything is denied unless a rule allows it. On what a session *receives* (ingress):
 
     - a UAV (CN = its id) may put its own state (``state/*/*/<uav>``) and events
-      (``event/<uav>``), hold its own liveliness token, subscribe to states and ask for routes;
+      (``event/<uav>``), hold its own liveliness tokens (``alive/<uav>``, ``done/<uav>``),
+      subscribe to states and to everyone's tokens, and ask for its route and the last
+      states near it (``route/<uav>``, ``last/<uav>``), which only the manager may answer;
     - the manager may send anything of the fleet: it answers routes, puts the status, and its
       router forwards what it received, which it has checked on its own ingress;
     - so may the routers run apart from the manager (``routers``): they forward what their
       clients sent, which they checked on their own ingress;
-    - the observer may only subscribe and query.
+    - the observer may only subscribe and query;
+    - a host (a process flying several UAVs, ``hosts``: name and UAV ids) may do what each of
+      its UAVs may, for its UAVs only.
 
     What a session sends (egress) within the fleet's keys is allowed to every member.
     """
@@ -151,7 +164,7 @@ def acl_config(fleet: str, uavs: Sequence[str], routers: Sequence[str] = ()) -> 
         protocol.check_name(router, "router name")
         if router in credentials.RESERVED or router in uavs:
             raise FleetError(f"a router may not be named {router!r}: that identity is taken")
-    members = [credentials.MANAGER, credentials.OBSERVER, *routers, *uavs]
+    members = [credentials.MANAGER, credentials.OBSERVER, *routers, *uavs, *(h for h, _ in hosts)]
     subjects: list[dict[str, Any]] = [
         {"id": "members", "cert_common_names": members},
         {"id": "manager", "cert_common_names": [credentials.MANAGER, *routers]},
@@ -162,26 +175,38 @@ def acl_config(fleet: str, uavs: Sequence[str], routers: Sequence[str] = ()) -> 
         {"id": "manager", "rules": ["manager"], "subjects": ["manager"]},
         {"id": "observer", "rules": ["observer"], "subjects": ["observer"]},
     ]
-    for uav in uavs:
-        protocol.check_name(uav, "UAV id")
-        if uav in credentials.RESERVED:
-            raise FleetError(f"a UAV may not be named {uav!r}: that identity is reserved")
-        own = f"uav:{uav}"
+    speakers = [(uav, [uav]) for uav in uavs]
+    for host, group in hosts:
+        protocol.check_name(host, "host name")
+        if host in credentials.RESERVED or host in uavs or host in routers:
+            raise FleetError(f"a host may not be named {host!r}: that identity is taken")
+        speakers.append((host, list(group)))
+    for name, group in speakers:
+        protocol.check_name(name, "UAV id")
+        if name in credentials.RESERVED:
+            raise FleetError(f"a UAV may not be named {name!r}: that identity is reserved")
+        own = f"uav:{name}"
         rules += [
             {"id": f"{own}:put", "permission": "allow", "flows": ["ingress"],
              "messages": ["put"],
-             "key_exprs": [f"{prefix}/state/*/*/{uav}", f"{prefix}/event/{uav}"]},
+             "key_exprs": [k for u in group
+                           for k in (f"{prefix}/state/*/*/{u}", f"{prefix}/event/{u}")]},
             {"id": f"{own}:token", "permission": "allow", "flows": ["ingress"],
-             "messages": ["liveliness_token"], "key_exprs": [f"{prefix}/alive/{uav}"]},
-            # Its route requests only under its own id (the manager reads the id from the key).
+             "messages": ["liveliness_token"],
+             "key_exprs": [k for u in group
+                           for k in (protocol.alive_key(fleet, u), protocol.done_key(fleet, u))]},
+            # Its route and last-state requests only under its own id (the manager reads the
+            # id from the key); only the manager may answer them (no "reply" here).
             {"id": f"{own}:route", "permission": "allow", "flows": ["ingress"],
-             "messages": ["query"], "key_exprs": [protocol.route_key(fleet, uav)]},
+             "messages": ["query"],
+             "key_exprs": [k for u in group
+                           for k in (protocol.route_key(fleet, u), protocol.last_key(fleet, u))]},
         ]  # fmt: skip
-        subjects.append({"id": own, "cert_common_names": [uav]})
+        subjects.append({"id": own, "cert_common_names": [name]})
         policies.append(
             {
                 "id": own,
-                "rules": [f"{own}:put", f"{own}:token", f"{own}:route", "uav-read"],
+                "rules": [f"{own}:put", f"{own}:token", f"{own}:route", "uav-read", "uav-tokens"],
                 "subjects": [own],
             }
         )
@@ -189,6 +214,12 @@ def acl_config(fleet: str, uavs: Sequence[str], routers: Sequence[str] = ()) -> 
         {"id": "uav-read", "permission": "allow", "flows": ["ingress"],
          "messages": ["declare_subscriber", "query"],
          "key_exprs": [f"{prefix}/state/**"]}
+    )  # fmt: skip
+    # Who is alive and who has landed for good (a silent neighbour is held by these).
+    rules.append(
+        {"id": "uav-tokens", "permission": "allow", "flows": ["ingress"],
+         "messages": ["declare_liveliness_subscriber", "liveliness_query"],
+         "key_exprs": [protocol.alive_wildcard(fleet), protocol.done_wildcard(fleet)]}
     )  # fmt: skip
     return {
         "enabled": True,
@@ -306,7 +337,9 @@ def session_config(
         }
         # Every session enforces the rules on what it receives: peers link to each other
         # directly, so checking at the router alone would not do.
-        document["access_control"] = acl_config(security.fleet, security.uavs, security.routers)
+        document["access_control"] = acl_config(
+            security.fleet, security.uavs, security.routers, security.hosts
+        )
     try:
         return zenoh.Config.from_json5(json.dumps(document))
     except zenoh.ZError as error:
