@@ -122,6 +122,9 @@ class HostConfig:
         Take the routes' geometry from the scenario instead of asking the route service.
     print_stats : bool
         Print the loop statistics as one JSON line at exit.
+    cell_side : float or None
+        Side of the fleet's state cells, m (docs/protocol.md, "Cells"; one number for the
+        whole fleet); None: r_d, as the agents' default.
     """
 
     name: str
@@ -141,6 +144,7 @@ class HostConfig:
     junction_rule: bool = True
     local_route: bool = False
     print_stats: bool = False
+    cell_side: float | None = None
 
 
 class Host:
@@ -167,7 +171,7 @@ class Host:
         self.h = scenario.period
         self.params = scenario.params
         self.r_d = scenario.r_d
-        self.cell_side = (
+        self.cell_side = config.cell_side or (
             scenario.r_d
             if math.isfinite(scenario.r_d)
             else 4.0 * (self.params.r_a + self.params.r_s)
@@ -653,7 +657,11 @@ class Host:
             key = (
                 proto.state_wildcard(fleet) if cell is None else proto.cell_key(fleet, cell) + "/*"
             )
-            self._subs[cell] = self.session.declare_subscriber(key, self._on_state)
+            # Direct (not indirect): no Python thread per subscriber, the callback runs on
+            # Zenoh's own receive thread (a host declares a few cells every step).
+            self._subs[cell] = self.session.declare_subscriber(
+                key, zenoh.handlers.Callback(self._on_state, indirect=False)
+            )
         for cell in have - wanted:
             self._subs.pop(cell).undeclare()
 
@@ -789,6 +797,7 @@ def build_parser() -> argparse.ArgumentParser:
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--time-limit", type=float)
     ap.add_argument("--lease", type=float, default=DEFAULT_LEASE)
+    ap.add_argument("--cell-size", type=float, help="state cell side, m (default: r_d)")
     ap.add_argument("--no-junction-rule", action="store_true")
     ap.add_argument("--local-route", action="store_true", help="do not ask the route service")
     ap.add_argument("--exit-with-parent", type=int, metavar="PID")
@@ -808,6 +817,8 @@ def config_from_args(args: argparse.Namespace) -> HostConfig:
         raise FleetError(f"--speedup must be a finite number > 0, got {args.speedup}")
     if not 0.0 <= args.drop_rate <= 1.0:
         raise FleetError(f"--drop-rate must be in [0, 1], got {args.drop_rate}")
+    if args.cell_size is not None and not (args.cell_size > 0 and math.isfinite(args.cell_size)):
+        raise FleetError(f"--cell-size must be a finite number > 0, got {args.cell_size}")
     if not (args.delay_ms >= 0 and math.isfinite(args.delay_ms)):
         raise FleetError(f"--delay-ms must be a finite number >= 0, got {args.delay_ms}")
     default = DEFAULT_ENDPOINT if args.credentials is not None else PLAIN_ENDPOINT
@@ -833,6 +844,7 @@ def config_from_args(args: argparse.Namespace) -> HostConfig:
         junction_rule=not args.no_junction_rule,
         local_route=args.local_route,
         print_stats=bool(args.print_stats),
+        cell_side=args.cell_size,
     )
 
 
@@ -853,6 +865,15 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
+    import os as _os
+
+    if _os.environ.get("UTM_HOST_PROFILE"):
+        import cProfile
+
+        prof = cProfile.Profile()
+        code = prof.runcall(main)
+        prof.dump_stats(_os.environ["UTM_HOST_PROFILE"] + f"/{_os.getpid()}.prof")
+        sys.exit(code)
     sys.exit(main())
 
 

@@ -421,6 +421,15 @@ def run(
             "consecutive ones) or region (by where they start: hosts of nearby UAVs).",
         ),
     ] = Partition.consecutive,
+    cell_size: Annotated[
+        float | None,
+        typer.Option(
+            min=0.01,
+            help="Side of the state cells every agent or host publishes and subscribes on, m "
+            "(default: the scenario's r_d). Larger cells: fewer subscriptions declared as UAVs "
+            "move (what costs a host most), more states heard.",
+        ),
+    ] = None,
 ) -> None:
     """Fly a scenario as one process per UAV over Zenoh, with the manager; write the report.
 
@@ -443,6 +452,7 @@ def run(
         routers=routers,
         uavs_per_process=uavs_per_process,
         partition=partition.value,
+        cell_size=cell_size,
     )
     _run(options)
 

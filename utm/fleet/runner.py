@@ -176,6 +176,9 @@ class RunOptions:
     partition : {"index", "region"}
         How UAVs are given to hosts: ``index``, K consecutive ones of the scenario;
         ``region``, by where they start (:func:`partition`).
+    cell_size : float or None
+        Side of the fleet's state cells, m, given to every agent or host (None: r_d). Larger
+        cells mean fewer subscriptions to declare as UAVs move, and more states heard.
     """
 
     scenario: Path
@@ -194,6 +197,7 @@ class RunOptions:
     routers: int = 0
     uavs_per_process: int = 1
     partition: str = "index"
+    cell_size: float | None = None
 
 
 PARTITIONS = ("index", "region")
@@ -371,6 +375,10 @@ class FleetRun:
                     f"fault {fault.kind}: no UAV {fault.uav!r} in the scenario "
                     f"(names {names[0]}..{names[-1]}, or indices 0..{len(names) - 1})"
                 )
+        if options.cell_size is not None and not (
+            options.cell_size > 0 and math.isfinite(options.cell_size)
+        ):
+            raise FleetError(f"--cell-size must be a finite number > 0, got {options.cell_size}")
         if options.uavs_per_process < 1:
             raise FleetError(f"--uavs-per-process must be >= 1, got {options.uavs_per_process}")
         self.groups: dict[str, list[int]] = {}
@@ -580,6 +588,8 @@ class FleetRun:
             common += ["--credentials", str(self.credentials)]
         if not o.junction_rule:
             common.append("--no-junction-rule")
+        if o.cell_size is not None:
+            common += ["--cell-size", repr(o.cell_size)]
         if self.groups:
             self._start_hosts(common)
             return
@@ -747,6 +757,7 @@ class FleetRun:
             "agents_exited_by_themselves": self._exited_by_themselves(),
             "uavs_per_process": o.uavs_per_process,
             "partition": o.partition if self.groups else None,
+            "cell_size_m": o.cell_size,
             "hosts": {
                 host: [self.scenario.uavs[i].name for i in group]
                 for host, group in self.groups.items()
