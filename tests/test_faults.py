@@ -4,6 +4,7 @@ message loss and delay. Real processes on 127.0.0.1; small scenarios at a high s
 from __future__ import annotations
 
 import json
+import threading
 from pathlib import Path
 
 import pytest
@@ -11,6 +12,7 @@ import pytest
 from tests.fleet_support import free_port, wait_no_descendants, write_scenario
 from utm.fleet import recorder
 from utm.fleet.logreport import LOG_FILE
+from utm.fleet.manager import wait_for_go
 from utm.fleet.runner import Fault, RunOptions, RunResult, run_fleet
 
 
@@ -111,3 +113,24 @@ def test_message_loss_and_delay_are_injected_and_reported(
         assert 0.05 < dropped / received < 0.15
     else:
         assert dropped == 0
+
+
+def test_a_manager_waits_for_the_epoch_in_its_go_file(tmp_path: Path) -> None:
+    # The runner creates the go file, then writes the epoch into it: a manager that read it
+    # in between took its own start as the epoch and refused every state as too old.
+    go = tmp_path / ".manager-1.go"
+    stop = threading.Event()
+    go.touch()
+    later = threading.Timer(0.2, lambda: go.write_text("1765929300.5"))
+    later.start()
+    try:
+        assert wait_for_go(go, stop, need_epoch=True) == "1765929300.5"
+    finally:
+        later.cancel()
+    # A standby given its epoch on the command line goes on an empty (touched) file.
+    assert wait_for_go(go, stop, need_epoch=False) == "1765929300.5"
+    empty = tmp_path / ".manager-2.go"
+    empty.touch()
+    assert wait_for_go(empty, stop, need_epoch=False) == ""
+    stop.set()
+    assert wait_for_go(tmp_path / "never.go", stop, need_epoch=True) is None

@@ -579,10 +579,9 @@ def serve(
     if standby_file is not None:
         waiting = standby_file.with_name(standby_file.name + ".waiting")
         waiting.write_text(f"{os.getpid()}\n")
-        while not standby_file.exists():
-            if stop.wait(0.01):
-                return None
-        text = standby_file.read_text().strip()
+        text = wait_for_go(standby_file, stop, need_epoch=config.epoch is None)
+        if text is None:
+            return None
         if text:
             try:
                 config = dataclasses.replace(config, epoch=float(text))
@@ -599,6 +598,23 @@ def serve(
         raise
     manager.close()
     return manager
+
+
+def wait_for_go(path: Path, stop: threading.Event, *, need_epoch: bool) -> str | None:
+    """The text of the go file ``path`` once it exists (None if ``stop`` is set first).
+
+    With ``need_epoch`` (a manager started before the run's epoch was known) it waits until
+    the file holds its number: the file exists a moment before its text is written, and a
+    manager that read it then took its own start as the epoch, so that every agent's state
+    looked seconds old and was refused (a flaky run of tests/test_faults.py had no states).
+    """
+    while True:
+        if path.exists():
+            text = path.read_text().strip()
+            if text or not need_epoch:
+                return text
+        if stop.wait(0.01):
+            return None
 
 
 def _watch_parent(stop: threading.Event, parent: int) -> None:
