@@ -143,6 +143,10 @@ class TrajectoryRecorder:
     final frame. ``cap`` is ``max_frames``, or fewer when N UAVs' frames would exceed
     ``max_bytes``.
 
+    Frames are written into arrays allocated once for ``cap`` + 2 frames (the operating system
+    backs only the pages written, so an unused cap costs no memory) and :meth:`arrays` returns
+    views of them: no per-frame arrays to make and none to stack at the end.
+
     Parameters
     ----------
     every : int
@@ -164,14 +168,13 @@ class TrajectoryRecorder:
         self.cap: int | None = None
         """Frame cap, set at the first frame (it depends on N)."""
         self._offers = 0
-        self._frames: dict[str, list[NDArray[Any]]] = {
-            k: [] for k in ("t", "p", "v", "xi", "leg", "area", "status")
-        }
+        self._n = 0
+        self._frames: dict[str, NDArray[Any]] = {}
 
     @property
     def n_frames(self) -> int:
         """Frames held now."""
-        return len(self._frames["t"])
+        return self._n
 
     def tick(self) -> bool:
         """Count one step; True if its frame is to be kept (every ``every``-th, from the first)."""
@@ -193,23 +196,38 @@ class TrajectoryRecorder:
 
         A second frame at the time of the last one kept replaces it (the final state).
         """
-        f = self._frames
-        if f["t"] and float(f["t"][-1]) == float(t):
-            for v_list in f.values():
-                v_list.pop()
         if self.cap is None:
-            per_frame = len(status) * FRAME_BYTES_PER_UAV + 8
-            cap = min(self.max_frames, self.max_bytes // per_frame)
-            self.cap = max(2, cap - cap % 2)
-        flying = (status == 1)[:, None]
-        f["t"].append(np.asarray(t, dtype=np.float64))
+            self._allocate(len(status))
+        f = self._frames
+        if self._n and float(f["t"][self._n - 1]) == float(t):
+            self._n -= 1
+        k = self._n
+        grounded = np.asarray(status) != 1
+        # x * 1.0 is x and x * nan is nan: one pass that also casts to float32
+        blank = np.where(grounded, np.nan, 1.0)[:, None]
+        f["t"][k] = t
         for name, arr in (("p", p), ("v", v), ("xi", xi)):
-            f[name].append(np.where(flying, arr, np.nan).astype(np.float32))
-        f["leg"].append(np.asarray(leg, dtype=np.int16).copy())
-        f["area"].append(np.where(status == 1, area, -1).astype(np.int8))
-        f["status"].append(np.asarray(status, dtype=np.int8).copy())
-        if self.n_frames > self.cap:
+            np.multiply(arr, blank, out=f[name][k], casting="same_kind")
+        f["leg"][k] = leg
+        np.copyto(f["area"][k], area, casting="unsafe")
+        np.copyto(f["area"][k], -1, where=grounded)
+        f["status"][k] = status
+        self._n += 1
+        if self._n > self.cap:  # type: ignore[operator]
             self._decimate()
+
+    def _allocate(self, n_uav: int) -> None:
+        per_frame = n_uav * FRAME_BYTES_PER_UAV + 8
+        cap = min(self.max_frames, self.max_bytes // per_frame)
+        self.cap = max(2, cap - cap % 2)
+        rows = self.cap + 2  # the cap, the frame that triggers a halving, the final frame
+        self._frames = {
+            "t": np.empty(rows, np.float64),
+            **{k: np.empty((rows, n_uav, 2), np.float32) for k in ("p", "v", "xi")},
+            "leg": np.empty((rows, n_uav), np.int16),
+            "area": np.empty((rows, n_uav), np.int8),
+            "status": np.empty((rows, n_uav), np.int8),
+        }
 
     def _decimate(self) -> None:
         """Drop every other frame and double the interval.
@@ -217,13 +235,17 @@ class TrajectoryRecorder:
         Called at cap + 1 frames: with cap even, the newest frame has an even index and is
         kept, and the frames left are those at multiples of the new ``every``.
         """
-        for name, frames in self._frames.items():
-            self._frames[name] = frames[::2]
+        kept = (self._n + 1) // 2
+        for arr in self._frames.values():
+            arr[:kept] = arr[: self._n : 2].copy()
+        self._n = kept
         self.every *= 2
 
     def arrays(self) -> dict[str, NDArray[Any]]:
-        """The kept frames stacked: ``t`` (T,), ``p`` (T, N, 2), ..."""
-        return {k: np.stack(v) if v else np.empty(0) for k, v in self._frames.items()}
+        """The kept frames: ``t`` (T,), ``p`` (T, N, 2), ... (views of the recorder's arrays)."""
+        if not self._frames:
+            return {k: np.empty(0) for k in ("t", "p", "v", "xi", "leg", "area", "status")}
+        return {k: arr[: self._n] for k, arr in self._frames.items()}
 
 
 def leg_frames(
