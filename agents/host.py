@@ -83,6 +83,9 @@ from utm.sim.step import commands
 
 FloatArray = NDArray[np.float64]
 
+FAR = np.array([1e12, 1e12])
+"""Where a row the junction rule must not count is put (no tube, no core disk near it)."""
+
 WAITING, FLYING, LANDING, DONE = 0, 1, 2, 3
 """Where each UAV of a host is: not departed, flying, saying goodbye (``landed`` states),
 gone (its token undeclared)."""
@@ -125,6 +128,10 @@ class HostConfig:
     cell_side : float or None
         Side of the fleet's state cells, m (docs/protocol.md, "Cells"; one number for the
         whole fleet); None: r_d, as the agents' default.
+    batch : bool
+        Publish the states of its UAVs in one cell as one message (``StateBatch`` on
+        ``batch/<cx>/<cy>/<host>``; default) and hear others' batches; False: one State per
+        UAV on its own key, as agents do (a fleet mixing hosts and agents).
     """
 
     name: str
@@ -145,6 +152,7 @@ class HostConfig:
     local_route: bool = False
     print_stats: bool = False
     cell_side: float | None = None
+    batch: bool = True
 
 
 class Host:
@@ -210,6 +218,12 @@ class Host:
         self.table = NeighbourTable(self.timeout, max(n, 1), period=self.h, hold_silent=True)
         self.rejections = Rejections()
         self.budget = SenderBudget.for_states(1.0 / self.h, config.speedup)
+        # The fleet's hosts (from its credentials): a batch holds only its host's UAVs.
+        self.groups = dict(config.security.hosts) if config.security is not None else None
+        largest = max([len(g) for g in (self.groups or {}).values()] or [n, 1])
+        per_second = largest / self.h * config.speedup
+        self.batch_budget = SenderBudget(2.0 * per_second, max(20.0, per_second))
+        self._outbox: dict[tuple[int, int], list[proto.State]] = {}
         uavs = scenario.uavs
         self.bounds = Bounds.of_tubes(
             [proto.TubeSpec.from_tube(t) for t in scenario.airspace.tubes.values()],
@@ -224,6 +238,7 @@ class Host:
         self.stats = LoopStats()
         self.session: zenoh.Session | None = None
         self._tokens: list[Any] = []
+        self._done: dict[int, Any] = {}  # done/<uav> tokens of UAVs that landed
         self._event_pubs: list[zenoh.Publisher] = []
         self._state_pubs: dict[int, tuple[tuple[int, int], zenoh.Publisher]] = {}
         self._subs: dict[tuple[int, int] | None, zenoh.Subscriber] = {}
@@ -280,7 +295,7 @@ class Host:
             for sub in self._subs.values():
                 sub.undeclare()
             self._subs.clear()
-            for token in self._tokens:
+            for token in [*self._done.values(), *self._tokens]:
                 if token is not None:
                     token.undeclare()
             session.close()
@@ -305,8 +320,10 @@ class Host:
         info = self._summary()
         left = np.flatnonzero((self.phase == WAITING) | (self.phase == FLYING))
         for k in map(int, np.flatnonzero(self.phase == FLYING)):  # it lands where it is
+            self._declare_done(k)
             xi = self.p[k] + self.v[k] / self.l[k]
             self._publish(k, t, self.p[k], self.v[k], xi, np.zeros(2), LANDED)
+        self._send()
         for row in left:
             self._event(int(row), "stopped", t, info={**info, "reason": outcome})
         self._flush(FLUSH_TIMEOUT if outcome != "signal" else 0.2)
@@ -423,6 +440,7 @@ class Host:
         self.stats.max_silent = max(self.stats.max_silent, self.table.silent)
         if rows.size:
             self._command(k, t, rows, heard)
+        self._send()
         self._subscribe()
         self._flush(0.0)
 
@@ -534,7 +552,7 @@ class Host:
         g = self.rule.geometry
         current = [self.tube_ids[int(r)][int(self.leg[r])] for r in rows]
         own_at = {int(r): q for q, r in enumerate(self_row) if r >= 0}
-        xs = [heard.xi]
+        xs = [heard.xi.copy()]
         tubes = list(heard.tubes)
         where = np.empty(rows.size, dtype=np.intp)
         extra: list[FloatArray] = []
@@ -543,8 +561,9 @@ class Host:
             if q is not None and tubes[q] == current[n]:
                 where[n] = q
             else:
-                if q is not None:
-                    tubes[q] = ""  # its stale row stands for nobody
+                if q is not None:  # its stale row stands for nobody: off every tube and core
+                    tubes[q] = ""
+                    xs[0][q] = FAR
                 where[n] = len(tubes)
                 tubes.append(current[n])
                 extra.append(xi[n])
@@ -588,6 +607,32 @@ class Host:
             self.inbox.malformed()
             self._reject(sender, "malformed", None)
             return
+        self._take(state, wall, t_now)
+
+    def _on_batch(self, sample: zenoh.Sample) -> None:
+        """Zenoh callback thread: a host's batch (its budget before decoding), then each
+        state as if it came alone (its UAV's budget and the agent's checks)."""
+        wall = time.time()
+        t_now = (wall - self.cfg.epoch) * self.cfg.speedup
+        key = str(sample.key_expr)
+        host = proto.uav_of_key(key)
+        if not self.batch_budget.take(host, wall):
+            self._reject(host, RATE_LIMITED, None)
+            return
+        try:
+            batch = proto.StateBatch.decode(sample.payload.to_bytes())
+            proto.check_batch_sender(batch, key, self.groups)
+        except FleetError:
+            self.inbox.malformed()
+            self._reject(host, "malformed", None)
+            return
+        for state in batch.states:
+            if self.budget.take(state.uav, wall):
+                self._take(state, wall, t_now)
+            else:
+                self._reject(state.uav, RATE_LIMITED, None)
+
+    def _take(self, state: proto.State, wall: float, t_now: float) -> None:
         reason = check_state(state, t_now, self.bounds)
         if reason is not None:
             self._reject(state.uav, reason, state.t)
@@ -654,13 +699,23 @@ class Host:
             return
         fleet = self.cfg.fleet
         for cell in wanted - have:
-            key = (
-                proto.state_wildcard(fleet) if cell is None else proto.cell_key(fleet, cell) + "/*"
-            )
+            if self.cfg.batch:
+                key = (
+                    proto.batch_wildcard(fleet)
+                    if cell is None
+                    else proto.batch_cell_key(fleet, cell) + "/*"
+                )
+            else:
+                key = (
+                    proto.state_wildcard(fleet)
+                    if cell is None
+                    else proto.cell_key(fleet, cell) + "/*"
+                )
+            callback = self._on_batch if self.cfg.batch else self._on_state
             # Direct (not indirect): no Python thread per subscriber, the callback runs on
             # Zenoh's own receive thread (a host declares a few cells every step).
             self._subs[cell] = self.session.declare_subscriber(
-                key, zenoh.handlers.Callback(self._on_state, indirect=False)
+                key, zenoh.handlers.Callback(callback, indirect=False)
             )
         for cell in have - wanted:
             self._subs.pop(cell).undeclare()
@@ -671,6 +726,9 @@ class Host:
     ) -> None:  # fmt: skip
         assert self.session is not None
         cell = proto.cell_of(p, self.cell_side)
+        if self.cfg.batch:
+            self._outbox.setdefault(cell, []).append(self._state(k, t, p, v, xi, v_c, area))
+            return
         held = self._state_pubs.get(k)
         if held is None or held[0] != cell:
             if held is not None:
@@ -682,6 +740,13 @@ class Host:
             )
             held = (cell, pub)
             self._state_pubs[k] = held
+        held[1].put(proto.encode(self._state(k, t, p, v, xi, v_c, area)))
+
+    def _state(
+        self, k: int, t: float, p: FloatArray, v: FloatArray, xi: FloatArray, v_c: FloatArray,
+        area: str,
+    ) -> proto.State:  # fmt: skip
+        """UAV k's state now (its sequence number counted)."""
         u = self.uavs[k]
         state = proto.State(
             uav=u.name,
@@ -699,12 +764,23 @@ class Host:
             area=area,
         )
         self.seq[k] += 1
-        held[1].put(proto.encode(state))
+        return state
+
+    def _send(self) -> None:
+        """Publish this step's batches, one per cell (DROP, express: as a single state)."""
+        assert self.session is not None
+        for cell, states in self._outbox.items():
+            key = proto.batch_key(self.cfg.fleet, cell, self.cfg.name)
+            for i in range(0, len(states), proto.MAX_BATCH):
+                batch = proto.StateBatch(self.cfg.name, tuple(states[i : i + proto.MAX_BATCH]))
+                self.session.put(key, batch.encode(), encoding=proto.ENCODING, express=True)
+        self._outbox.clear()
 
     def _goodbye(self, t: float) -> None:
         """Landed UAVs say so in ``GOODBYE_PERIODS`` states a period apart (area
         ``landed``), then their token goes."""
         for k in map(int, np.flatnonzero(self.phase == LANDING)):
+            self._declare_done(k)
             xi = self.p[k] + self.v[k] / self.l[k]
             self._publish(k, t, self.p[k], self.v[k], xi, np.zeros(2), LANDED)
             self.goodbyes[k] += 1
@@ -717,6 +793,13 @@ class Host:
                 held = self._state_pubs.pop(k, None)
                 if held is not None:
                     held[1].undeclare()
+
+    def _declare_done(self, k: int) -> None:
+        """UAV k landed for good: its ``done`` token, declared before its ``alive`` token
+        goes, tells neighbours that miss its goodbye states not to hold it (as an agent)."""
+        if k not in self._done and self.session is not None:
+            key = proto.done_key(self.cfg.fleet, self.names[k])
+            self._done[k] = self.session.liveliness().declare_token(key)
 
     def _event(
         self,
@@ -798,6 +881,11 @@ def build_parser() -> argparse.ArgumentParser:
     ap.add_argument("--time-limit", type=float)
     ap.add_argument("--lease", type=float, default=DEFAULT_LEASE)
     ap.add_argument("--cell-size", type=float, help="state cell side, m (default: r_d)")
+    ap.add_argument(
+        "--single-states",
+        action="store_true",
+        help="one state message per UAV on its own key (as agents), not a batch per cell",
+    )
     ap.add_argument("--no-junction-rule", action="store_true")
     ap.add_argument("--local-route", action="store_true", help="do not ask the route service")
     ap.add_argument("--exit-with-parent", type=int, metavar="PID")
@@ -845,6 +933,7 @@ def config_from_args(args: argparse.Namespace) -> HostConfig:
         local_route=args.local_route,
         print_stats=bool(args.print_stats),
         cell_side=args.cell_size,
+        batch=not args.single_states,
     )
 
 

@@ -22,6 +22,7 @@ from tests.fleet_support import free_port, wait_no_descendants, write_scenario
 from utm.cli import app
 from utm.errors import FleetError
 from utm.fleet import credentials, processes
+from utm.fleet import protocol as proto
 from utm.fleet.pilot import heard_pairs
 from utm.fleet.runner import partition
 from utm.fleet.zenoh_config import Security, acl_config, session_config
@@ -82,6 +83,11 @@ def test_a_fleet_of_hosts_ends_as_the_simulator_does(tmp_path: Path) -> None:
         db.close()
     received = _stats(out / "logs" / "host-0.log")["states_received"]
     assert isinstance(received, int) and received > 2 * uav4_states
+    # ...and each host heard the other's UAVs (uav4 starts 1.6 m behind uav3, r_d = 3 m).
+    for log in ("host-0.log", "host-1.log"):
+        stats = _stats(out / "logs" / log)
+        assert stats["latency_p50_ms"] is not None, stats  # states from another process
+        assert isinstance(stats["max_neighbours"], int) and stats["max_neighbours"] >= 2
     times = metrics["completion_times_s"]
     assert times[2] < times[1]  # uav3 passed uav2
     # Each UAV asked the route service on its own key.
@@ -142,12 +148,35 @@ def test_heard_pairs_match_a_brute_force() -> None:
     assert (0, 0) not in want and (3, 5) not in want
 
 
+def _state(uav: str) -> proto.State:
+    return proto.State(uav=uav, seq=1, t=1.0, wall=2.0, p=(1.0, 2.0), v=(0.0, 0.0),
+                       xi=(1.0, 2.0), v_c=(0.0, 0.0), l=5.0, v_max=1.0, leg=0, tube="t",
+                       area="tube")  # fmt: skip
+
+
+def test_a_batch_holds_only_its_hosts_uavs() -> None:
+    batch = proto.StateBatch("host-0", (_state("uav1"), _state("uav2")))
+    assert proto.StateBatch.decode(batch.encode()) == batch
+    key = proto.batch_key(FLEET, (0, 0), "host-0")
+    members = {"host-0": ("uav1", "uav2"), "host-1": ("uav3",)}
+    proto.check_batch_sender(batch, key, members)
+    with pytest.raises(FleetError, match="uav3"):
+        proto.check_batch_sender(proto.StateBatch("host-0", (_state("uav3"),)), key, members)
+    with pytest.raises(FleetError, match="claims"):
+        proto.check_batch_sender(batch, proto.batch_key(FLEET, (0, 0), "host-1"), members)
+    with pytest.raises(FleetError, match="malformed batch"):
+        proto.StateBatch.decode(b'{"host": "host-0", "states": [{"uav": 1}]}')
+    with pytest.raises(FleetError, match="malformed batch"):
+        proto.StateBatch.decode(batch.encode().replace(b'"t":1.0', b'"t":1e400'))
+
+
 def test_host_rules_and_credentials(tmp_path: Path) -> None:
     acl = acl_config(FLEET, ["uav1", "uav2", "uav3"], (), [("host-0", ["uav1", "uav2"])])
     rule = next(r for r in acl["rules"] if r["id"] == "uav:host-0:put")
     assert sorted(rule["key_exprs"]) == sorted(
         [f"utm/{FLEET}/state/*/*/uav1", f"utm/{FLEET}/event/uav1",
-         f"utm/{FLEET}/state/*/*/uav2", f"utm/{FLEET}/event/uav2"]
+         f"utm/{FLEET}/state/*/*/uav2", f"utm/{FLEET}/event/uav2",
+         f"utm/{FLEET}/batch/*/*/host-0"]
     )  # fmt: skip
     with pytest.raises(FleetError, match="two hosts"):
         credentials.create_fleet(
@@ -191,18 +220,24 @@ def test_a_host_cannot_put_another_hosts_uav_state(tmp_path: Path) -> None:
                 got.append(str(sample.key_expr))
 
         watcher.declare_subscriber(f"utm/{FLEET}/**", on_sample)
-        own = [f"utm/{FLEET}/state/0/0/uav1", f"utm/{FLEET}/state/0/0/uav2"]
+        own = [
+            f"utm/{FLEET}/state/0/0/uav1",
+            f"utm/{FLEET}/state/0/0/uav2",
+            f"utm/{FLEET}/batch/0/0/host-0",
+        ]
         forged = [f"utm/{FLEET}/state/0/0/uav3", f"utm/{FLEET}/event/uav3",
-                  f"utm/{FLEET}/status", f"utm/{FLEET}/state/0/0/host-0"]  # fmt: skip
+                  f"utm/{FLEET}/status", f"utm/{FLEET}/state/0/0/host-0",
+                  f"utm/{FLEET}/batch/0/0/host-1"]  # fmt: skip
         deadline = time.monotonic() + 10.0
         while own[0] not in got and time.monotonic() < deadline:
             host0.put(own[0], b"probe")  # until the subscription has reached the router
             time.sleep(0.05)
         for key in forged:
             host0.put(key, b"forged")
-        host0.put(own[1], b"last")
+        host0.put(own[1], b"own")
+        host0.put(own[2], b"last")
         deadline = time.monotonic() + 5.0
-        while own[1] not in got and time.monotonic() < deadline:
+        while own[2] not in got and time.monotonic() < deadline:
             time.sleep(0.02)
         time.sleep(0.3)
         with lock:

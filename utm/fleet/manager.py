@@ -38,8 +38,8 @@ from typing import Any
 import zenoh
 
 from utm.errors import FleetError, NoRouteError, ParameterError, UnknownNameError, UTMError
-from utm.fleet import protocol, recorder
-from utm.fleet.credentials import MANAGER
+from utm.fleet import credentials, protocol, recorder
+from utm.fleet.credentials import MANAGER, MEMBERS_FILE
 from utm.fleet.monitor import STATUSES, Monitor
 from utm.fleet.plausibility import (
     RATE_LIMITED,
@@ -172,6 +172,14 @@ class Manager:
         # Per-sender budgets, checked before decoding: a flood under one key is cut to that
         # UAV's own rate and cannot starve the callbacks of everyone else's messages.
         self.state_budget = SenderBudget.for_states(1.0 / scenario.period, config.speedup)
+        # Hosts (several UAVs a process) and their UAVs, from the fleet's credentials; a host
+        # sends at most one batch per UAV a period. None: a plain fleet, nothing to check.
+        self.hosts: dict[str, tuple[str, ...]] | None = None
+        if config.credentials is not None and (config.credentials / MEMBERS_FILE).is_file():
+            self.hosts = credentials.hosts(config.credentials)
+        largest = max([len(g) for g in (self.hosts or {}).values()] or [scenario.n_uav, 1])
+        per_second = largest / scenario.period * config.speedup
+        self.batch_budget = SenderBudget(2.0 * per_second, max(20.0, per_second))
         self.event_budget = SenderBudget(EVENTS_PER_SECOND, EVENT_BURST)
         self.last_budget = SenderBudget(EVENTS_PER_SECOND, EVENT_BURST)
         self._served: dict[str, set[str]] = {}  # tube ids served to each UAV that said its name
@@ -268,6 +276,7 @@ class Manager:
             session.declare_queryable(protocol.route_key(fleet, "*"), self._on_route),
             session.declare_queryable(protocol.last_key(fleet), self._on_last),
             session.declare_subscriber(protocol.state_wildcard(fleet), self._on_state),
+            session.declare_subscriber(protocol.batch_wildcard(fleet), self._on_batch),
             session.declare_subscriber(protocol.event_wildcard(fleet), self._on_event),
             session.liveliness().declare_subscriber(
                 protocol.alive_wildcard(fleet), self._on_alive, history=True
@@ -373,6 +382,10 @@ class Manager:
             self.received["malformed"] += 1
             self._reject(wall, key, protocol.uav_of_key(key), _reason(error))
             return
+        self._take_state(wall, key, state)
+
+    def _take_state(self, wall: float, key: str, state: State) -> None:
+        """A decoded state, alone or from a batch: plausibility, route check, monitor, log."""
         reason = check_state(state, self.scenario_time(wall), self.bounds)
         if reason is not None:
             self._reject(wall, key, state.uav, reason)
@@ -384,6 +397,29 @@ class Manager:
             events = self.monitor.state(row)
         self.recorder.state(row)
         self._log_events(events)
+
+    @_guarded
+    def _on_batch(self, sample: zenoh.Sample) -> None:
+        """A host's batch of states (docs/protocol.md, "Batches"): its host's budget before
+        decoding, then each state as if it came alone (its UAV's budget and checks)."""
+        wall = time.time()
+        key = str(sample.key_expr)
+        host = protocol.uav_of_key(key)
+        if not self.batch_budget.take(host, wall):
+            self._reject(wall, key, host, RATE_LIMITED)
+            return
+        try:
+            batch = protocol.StateBatch.decode(sample.payload.to_bytes())
+            protocol.check_batch_sender(batch, key, self.hosts)
+        except FleetError as error:
+            self.received["malformed"] += 1
+            self._reject(wall, key, host, _reason(error))
+            return
+        for state in batch.states:
+            if not self.state_budget.take(state.uav, wall):
+                self._reject(wall, key, state.uav, RATE_LIMITED)
+                continue
+            self._take_state(wall, key, state)
 
     def _check_flown_route(self, wall: float, state: State) -> None:
         """Log ``route_mismatch`` (once per UAV and tube) when a UAV flies a tube that is not

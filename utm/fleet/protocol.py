@@ -892,3 +892,97 @@ _STATUS_COUNTS = (
     "conflicts_total",
     "nonconforming",
 )
+
+
+# -- batches of states (hosts) ----------------------------------------------------------------
+
+MAX_BATCH = 200
+"""Most states in one :class:`StateBatch` (200 states are about 50 KB: under MAX_PAYLOAD)."""
+
+
+def batch_key(fleet: str, cell: tuple[int, int], host: str) -> str:
+    """``utm/<fleet>/batch/<cx>/<cy>/<host>``: where host ``host`` (a process flying several
+    UAVs) publishes the states of its UAVs in ``cell``, one :class:`StateBatch` a period. The
+    host's name ends the key, so the access-control rules bind it to the host's certificate,
+    which may put only batches under its own name (docs/protocol.md, "Batches")."""
+    return f"{batch_cell_key(fleet, cell)}/{check_name(host, 'host name')}"
+
+
+def batch_cell_key(fleet: str, cell: tuple[int, int]) -> str:
+    """``utm/<fleet>/batch/<cx>/<cy>``: the batches of one cell are ``batch_cell_key(...)/*``."""
+    return f"{fleet_prefix(fleet)}/batch/{int(cell[0])}/{int(cell[1])}"
+
+
+def batch_wildcard(fleet: str) -> str:
+    """``utm/<fleet>/batch/**``: every batch of the fleet (the manager, observers)."""
+    return f"{fleet_prefix(fleet)}/batch/**"
+
+
+@dataclass(frozen=True, slots=True)
+class StateBatch:
+    """The states of several UAVs of one host in one cell, in one message.
+
+    Each state is a :class:`State` as a UAV publishes it alone, and is read as one: a
+    receiver checks each (plausibility, rate per UAV) and keeps it per sender. ``host`` must
+    be the last chunk of the key, and every state's ``uav`` one of that host's UAVs
+    (``fleet.json``'s ``hosts``; :func:`check_batch_sender`).
+    """
+
+    host: str
+    states: tuple[State, ...]
+
+    def to_dict(self) -> dict[str, Any]:
+        """The JSON object (docs/protocol.md, "Batches")."""
+        return {"host": self.host, "states": [s.to_dict() for s in self.states]}
+
+    def encode(self) -> bytes:
+        """UTF-8 JSON, by msgspec (every number checked finite first)."""
+        if len(self.states) > MAX_BATCH:
+            raise FleetError(f"cannot encode a batch of {len(self.states)} states (> {MAX_BATCH})")
+        for s in self.states:
+            if not math.isfinite(_sum_of_numbers(s)) and not all(
+                math.isfinite(x) for x in _numbers_of(s)
+            ):
+                raise FleetError(f"cannot encode the state of {s.uav}: a number is not finite")
+        return _STATE_JSON.encode(self)
+
+    @classmethod
+    def decode(cls, data: bytes | str) -> StateBatch:
+        """Parse a batch; FleetError if it or any of its states is malformed (the whole batch
+        is dropped: a well-behaved host never sends a bad state)."""
+        if len(data) > MAX_PAYLOAD:
+            raise FleetError(f"malformed batch: larger than {MAX_PAYLOAD} bytes")
+        try:
+            b = _BATCH_WIRE.decode(data)
+        except msgspec.DecodeError as error:  # ValidationError too
+            raise FleetError(f"malformed batch: {error}") from None
+        if len(b.states) > MAX_BATCH or len(b.host) > MAX_NAME:
+            raise FleetError("malformed batch: too many states or too long a host name")
+        for w in b.states:
+            if not (
+                math.isfinite(_sum_of_numbers(w))
+                and -MAX_INT < w.seq < MAX_INT
+                and -MAX_INT < w.leg < MAX_INT
+                and len(w.uav) + len(w.tube) + len(w.area) <= MAX_TEXT
+            ):
+                raise FleetError(f"malformed batch: the state of {w.uav[:64]!r} is out of range")
+        return StateBatch(b.host, tuple(b.states))
+
+
+_BATCH_WIRE = msgspec.json.Decoder(StateBatch)
+
+
+def check_batch_sender(batch: StateBatch, key: str, members: Mapping[str, Any] | None) -> None:
+    """FleetError unless ``batch.host`` is the host of its key and, when the fleet's hosts are
+    known (``members``: host name -> its UAV ids), every state is of one of its UAVs."""
+    owner = uav_of_key(key)
+    if batch.host != owner:
+        raise FleetError(f"batch on {key!r} claims to be from {batch.host[:64]!r}, not {owner!r}")
+    if members is None:
+        return
+    group = members.get(owner)
+    if group is None:
+        raise FleetError(f"batch on {key!r}: {owner!r} is not a host of this fleet")
+    for s in batch.states:
+        if s.uav not in group:
+            raise FleetError(f"batch of host {owner!r} holds a state of {s.uav[:64]!r}")

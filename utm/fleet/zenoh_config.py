@@ -146,7 +146,8 @@ def acl_config(
       clients sent, which they checked on their own ingress;
     - the observer may only subscribe and query;
     - a host (a process flying several UAVs, ``hosts``: name and UAV ids) may do what each of
-      its UAVs may, for its UAVs only.
+      its UAVs may, for its UAVs only, and put batches of their states under its own name
+      (``batch/*/*/<host>``; receivers check that each state is of one of its UAVs).
 
     What a session sends (egress) within the fleet's keys is allowed to every member.
     """
@@ -190,7 +191,9 @@ def acl_config(
             {"id": f"{own}:put", "permission": "allow", "flows": ["ingress"],
              "messages": ["put"],
              "key_exprs": [k for u in group
-                           for k in (f"{prefix}/state/*/*/{u}", f"{prefix}/event/{u}")]},
+                           for k in (f"{prefix}/state/*/*/{u}", f"{prefix}/event/{u}")]
+                          # a host's batches of its UAVs' states, under its own name
+                          + ([f"{prefix}/batch/*/*/{name}"] if name not in uavs else [])},
             {"id": f"{own}:token", "permission": "allow", "flows": ["ingress"],
              "messages": ["liveliness_token"],
              "key_exprs": [k for u in group
@@ -213,7 +216,7 @@ def acl_config(
     rules.append(
         {"id": "uav-read", "permission": "allow", "flows": ["ingress"],
          "messages": ["declare_subscriber", "query"],
-         "key_exprs": [f"{prefix}/state/**"]}
+         "key_exprs": [f"{prefix}/state/**", f"{prefix}/batch/**"]}
     )  # fmt: skip
     # Who is alive and who has landed for good (a silent neighbour is held by these).
     rules.append(
