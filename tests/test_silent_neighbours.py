@@ -194,23 +194,25 @@ def _agent_pid(uav: str) -> int | None:
     return None
 
 
-def _someone_behind(log: Path, uav: str, within: float) -> bool:
-    """Whether, in the log a run is writing, another UAV's latest filtered position is less
-    than ``within`` behind ``uav``'s (on its way: their offset against its velocity)."""
+def _someone_behind(log: Path, uav: str, within: float, after: float) -> bool:
+    """Whether, in the log a run is writing, ``uav`` has flown for ``after`` s (scenario
+    time) and another UAV's latest filtered position is less than ``within`` behind its (on
+    its way: their offset against its velocity)."""
     if not log.exists():
         return False
     db = sqlite3.connect(f"file:{log}?mode=ro", uri=True, timeout=1.0)
     try:
         rows = db.execute(
-            "SELECT uav, xi_x, xi_y, vx, vy FROM states WHERE id IN "
+            "SELECT uav, xi_x, xi_y, vx, vy, t FROM states WHERE id IN "
             "(SELECT MAX(id) FROM states GROUP BY uav) AND area != 'landed'"
         ).fetchall()
     except sqlite3.Error:
         return False
     finally:
         db.close()
-    latest = {r[0]: np.array(r[1:], dtype=float) for r in rows}
-    if uav not in latest:
+    latest = {r[0]: np.array(r[1:5], dtype=float) for r in rows}
+    t = {r[0]: float(r[5]) for r in rows}
+    if uav not in latest or t[uav] < after:
         return False
     xi, v = latest[uav][:2], latest[uav][2:]
     for other, row in latest.items():
@@ -243,7 +245,7 @@ def test_a_hung_agent_is_flown_around_not_through(root: Path, tmp_path: Path) ->
         while time.monotonic() < deadline and "at" not in stopped:
             time.sleep(0.2)
             pid = _agent_pid("uav1")  # the slow UAV: the others come up behind it
-            if pid is not None and _someone_behind(log, "uav1", 1.0):
+            if pid is not None and _someone_behind(log, "uav1", 1.0, after=10.0):
                 os.kill(pid, signal.SIGSTOP)
                 stopped["at"] = time.time()
                 time.sleep(10.0)
