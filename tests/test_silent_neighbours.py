@@ -7,6 +7,7 @@ import json
 import os
 import signal
 import sqlite3
+import subprocess
 import threading
 import time
 from dataclasses import replace
@@ -14,17 +15,30 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import zenoh
 
 from tests.fleet_support import free_port, wait_no_descendants
+from tests.test_manager import FLEET, _ask, _stop, manager  # noqa: F401 (manager: a fixture)
+from tests.test_manager import _state as _manager_state
 from utm.errors import FleetError
 from utm.fleet import recorder
 from utm.fleet.logreport import frames
 from utm.fleet.monitor import Monitor
 from utm.fleet.neighbours import LANDED, NeighbourTable
 from utm.fleet.processes import descendants
-from utm.fleet.protocol import MAX_LAST_STATES, LastReply, LastRequest, State, encode
+from utm.fleet.protocol import (
+    MAX_LAST_STATES,
+    LastReply,
+    LastRequest,
+    RouteRequest,
+    State,
+    encode,
+    last_key,
+    state_key,
+)
 from utm.fleet.recorder import StateRow
 from utm.fleet.runner import RunOptions, run_fleet
+from utm.fleet.zenoh_config import session_config
 from utm.scenario import load_scenario
 from utm.shipped import shipped_file
 
@@ -271,3 +285,41 @@ def test_a_hung_agent_is_flown_around_not_through(root: Path, tmp_path: Path) ->
     assert lost == ["uav1"]  # its lease ran out while it was stopped: held all the same
     # The others did hold it silent for a while (their own count, in the log).
     assert max(info["neighbours_silent_max"] for uav, info in infos.items() if uav != "uav1") >= 1
+
+
+def _last(session: zenoh.Session, uav: str, request: bytes) -> list[zenoh.Reply]:
+    """The answers to a last-state query, retried while the queryable is not known yet."""
+    deadline = time.monotonic() + 5
+    while True:
+        replies = list(session.get(last_key(FLEET, uav), payload=request, timeout=2))
+        if replies or time.monotonic() > deadline:
+            return replies
+        time.sleep(0.05)
+
+
+def test_the_manager_answers_with_the_last_states_of_uavs_in_the_air(
+    manager: tuple[subprocess.Popen[str], int, Path],  # noqa: F811 (the imported fixture)
+) -> None:
+    proc, port, _log = manager
+    endpoint = f"tcp/127.0.0.1:{port}"
+    block = zenoh.CongestionControl.BLOCK
+    with zenoh.open(session_config("peer", connect=[endpoint], listen=["tcp/127.0.0.1:0"])) as s:
+        assert _ask(s, RouteRequest(tubes=("ab",), uav="uav1")).ok is not None  # routes exist
+        for seq, (uav, x) in enumerate((("uav1", 1.0), ("uav3", 9.0), ("uav4", 1.5))):
+            s.put(state_key(FLEET, (0, 0), uav), _manager_state(uav, seq, x, 0.0),
+                  congestion_control=block)  # fmt: skip
+        landed = replace(State.decode(_manager_state("uav4", 9, 1.5, 0.0)), area=LANDED)
+        s.put(state_key(FLEET, (0, 0), "uav4"), encode(landed), congestion_control=block)
+        time.sleep(0.5)
+        near = _last(s, "uav2", encode(LastRequest((0.0, 0.0), 3.0)))
+        assert len(near) == 1 and near[0].ok is not None
+        # uav1 is near and flying; uav3 is too far; uav4 has landed
+        assert [st.uav for st in LastReply.decode(near[0].ok.payload.to_bytes()).states] == ["uav1"]
+        everywhere = _last(s, "uav2", b'{"centre":[10,0],"radius":null}')
+        assert everywhere[0].ok is not None
+        states = LastReply.decode(everywhere[0].ok.payload.to_bytes()).states
+        assert [st.uav for st in states] == ["uav3", "uav1"]  # nearest first
+        assert states[0].p == (9.0, 0.0) and states[0].seq == 1
+        bad = _last(s, "uav2", b'{"centre":"here"}')
+        assert bad and bad[0].err is not None
+    assert _stop(proc) == 0
