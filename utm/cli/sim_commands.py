@@ -13,6 +13,7 @@ from utm.cli.airspace_commands import print_junction_warnings
 from utm.cli.app import app, err, out, report_errors
 from utm.cli.fleet_commands import _delay, _fraction
 from utm.cli.options import SEED_MIN, RoutingChoice, output_directory
+from utm.routing.inflight import ReroutePolicy
 from utm.routing.replan import replan_capacity
 from utm.scenario import Scenario, load_scenario
 from utm.sim import simulate
@@ -74,6 +75,14 @@ def sim(
             "departure, each against the tube occupancy booked by those before it."
         ),
     ] = RoutingChoice.shortest,
+    reroute: Annotated[
+        bool,
+        typer.Option(
+            help="Re-route origin/destination missions in flight: at each junction a mission "
+            "whose next tubes are expected saturated takes a faster way if one is clearly "
+            "faster (README, 'Re-routing in flight'); each re-route is listed in metrics.json."
+        ),
+    ] = False,
     drop_rate: Annotated[
         float,
         typer.Option(
@@ -111,8 +120,9 @@ def sim(
 
         links = LinkFaults(drop_rate, delay_ms / 1e3, sc.seed)
         result = simulate(
-            sc, law=law.value, progress=progress, junctions=junction_rule, links=links
-        )
+            sc, law=law.value, progress=progress, junctions=junction_rule, links=links,
+            reroute=ReroutePolicy() if reroute else None,
+        )  # fmt: skip
     write_report(result, out_dir, figures=figures)
     _summary(result.metrics, out_dir, junction_rule)
     if result.end_reason == "interrupted":
@@ -170,6 +180,14 @@ def _summary(m: dict[str, Any], out_dir: Path, junction_rule: bool = True) -> No
         f"[{style}]violations: separation {sv}, tube {tv}, physical separation {pv}; "
         f"unrecovered {unrecovered}, stalled {stalled}, not completed {missing}[/{style}]"
     )
+    rerouting = m.get("rerouting")
+    if rerouting is not None:
+        out.print(
+            f"in-flight re-routing: {rerouting['reroutes']} re-routes of "
+            f"{rerouting['uavs_rerouted']} missions ({rerouting['saturated']} of "
+            f"{rerouting['junction_decisions']} junction looks saw the tubes ahead saturated)",
+            highlight=False,
+        )
     faults = m.get("link_faults")
     if faults is not None:
         out.print(

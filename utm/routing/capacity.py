@@ -129,6 +129,21 @@ class Bookings:
         for k, tube in enumerate(planned.tubes):
             self.book(tube.id, planned.times[k], planned.times[k + 1])
 
+    def unbook(self, tube_id: str, t_in: float, t_out: float) -> None:
+        """Take back one booking made with exactly these arguments (a mission re-routed).
+
+        Raises
+        ------
+        KeyError
+            No such booking.
+        """
+        windows = self._windows.get(tube_id)
+        try:
+            windows.remove((t_in, t_out))  # type: ignore[union-attr]
+        except (AttributeError, ValueError):
+            raise KeyError(f"no booking of tube {tube_id!r} from {t_in} to {t_out}") from None
+        self._arrays.pop(tube_id, None)
+
     def count(self, tube_id: str) -> int:
         """Number of bookings of the tube."""
         return len(self._windows.get(tube_id, ()))

@@ -28,17 +28,27 @@ def model_of(
     )
 
 
-def book_flown(router: CapacityRouter, uavs: Iterable[UAVSpec]) -> None:
+def book_flown(router: CapacityRouter, uavs: Iterable[UAVSpec]) -> list[list[float]]:
     """Book the routes ``uavs`` fly as they are, in order of departure, each tube over the
-    window the router expects (free time plus the congestion booked before it)."""
+    window the router expects (free time plus the congestion booked before it).
+
+    Returns each UAV's expected times at the nodes of its route (in the order ``uavs`` were
+    given; ``len(route) + 1`` values, the first its departure).
+    """
     airspace = router.airspace
-    for uav in sorted(uavs, key=lambda u: u.departure):
+    listed = list(uavs)
+    times: list[list[float]] = [[] for _ in listed]
+    for k in sorted(range(len(listed)), key=lambda i: listed[i].departure):
+        uav = listed[k]
         t = uav.departure
+        times[k].append(t)
         for tube_id in uav.route:
             tube = airspace.tube(tube_id)
             t_out = t + router.tube_time(tube, t, uav.v_max)
             router.bookings.book(tube_id, t, t_out)
             t = t_out
+            times[k].append(t)
+    return times
 
 
 def replan_capacity(scenario: Scenario, model: CapacityModel | None = None) -> Scenario:

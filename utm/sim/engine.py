@@ -33,6 +33,7 @@ from numpy.typing import NDArray
 from utm.control import arrived
 from utm.report.metrics import MetricsAccumulator
 from utm.report.trajectories import Trajectories, TrajectoryRecorder, UAVRecord
+from utm.routing.inflight import InFlightRerouter, ReroutePolicy
 from utm.scenario import Scenario
 from utm.sim.departures import clear_to_enter
 from utm.sim.fleet import FleetState, Status
@@ -94,6 +95,7 @@ def simulate(
     max_steps: int | None = None,
     junctions: bool = True,
     links: LinkFaults | None = None,
+    reroute: ReroutePolicy | None = None,
 ) -> SimResult:
     """Fly every UAV of ``scenario`` until all complete, gridlock, the time limit or Ctrl-C.
 
@@ -114,6 +116,10 @@ def simulate(
     links : LinkFaults, optional
         Lose and delay the neighbour states each UAV sees, as ``utm run --drop-rate
         --delay-ms`` does to its agents (``utm.sim.link_faults``); None: perfect links.
+    reroute : ReroutePolicy, optional
+        Re-route origin/destination missions in flight at their junctions when the tubes
+        ahead saturate (``utm.routing.inflight``, ``utm sim --reroute``); None: routes are
+        flown as given. The result's scenario then has the routes flown.
 
     Returns
     -------
@@ -139,6 +145,7 @@ def simulate(
     rule = JunctionRule.for_scenario(scenario) if junctions else None
     if rule is not None and not rule.active:
         rule = None
+    rerouter = None if reroute is None else InFlightRerouter(scenario, legs, rule, reroute)
     aged, r_enter = None, params.r_s
     if links is not None and links.active:
         aged = AgedLinks(links, n, h, state.v_max)
@@ -169,6 +176,7 @@ def simulate(
 
     def step(k: int) -> EndReason | None:
         """Control step k (from t = k h to (k + 1) h); a reason if the run ends after it."""
+        nonlocal rule
         t = k * h
         _depart(state, t, departure, starts, v0, r_enter)
         if k == 0:
@@ -202,6 +210,8 @@ def simulate(
             if done.any():
                 switched = rows[done]
                 state.leg[switched] += 1
+                if rerouter is not None:  # may change the routes from these legs on
+                    rule = rerouter.at_junctions(t, switched, state)
                 finished = switched[state.leg[switched] >= legs.n_legs[switched]]
                 state.status[finished] = Status.COMPLETED
                 state.area[finished] = -1
@@ -252,6 +262,9 @@ def simulate(
             "states_lost": aged.lost,
             "neighbour_timeout_s": aged.timeout,
         }
+    if rerouter is not None:
+        metrics["rerouting"] = rerouter.summary()
+        scenario = rerouter.flown(scenario)
     return SimResult(
         scenario=scenario,
         metrics=metrics,

@@ -2,17 +2,22 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
 
+from utm.airspace.model import Tube
 from utm.scenario import Scenario
 
 
-@dataclass(frozen=True)
+@dataclass
 class Legs:
     """The legs of N routes, padded to the longest route (L legs).
+
+    A route may be changed in flight (:meth:`set_route`, in-flight re-routing): the arrays
+    then grow in place when the new route is longer than L.
 
     Attributes
     ----------
@@ -37,19 +42,44 @@ class Legs:
         """The legs of every UAV of ``scenario``."""
         n = scenario.n_uav
         width = max(len(u.route) for u in scenario.uavs)
-        p_t1 = np.zeros((n, width, 2))
-        p_t2 = np.zeros((n, width, 2))
-        r_t = np.zeros((n, width))
-        limit = np.full((n, width), np.inf)
+        legs = cls(
+            np.zeros((n, width, 2)),
+            np.zeros((n, width, 2)),
+            np.zeros((n, width)),
+            np.full((n, width), np.inf),
+            np.zeros(n, dtype=np.int64),
+        )
         for i, u in enumerate(scenario.uavs):
-            tubes = [scenario.airspace.tube(t) for t in u.route]
-            tubes += [tubes[-1]] * (width - len(tubes))
-            p_t1[i] = [t.start for t in tubes]
-            p_t2[i] = [t.end for t in tubes]
-            r_t[i] = [t.half_width for t in tubes]
-            limit[i] = [np.inf if t.max_speed is None else t.max_speed for t in tubes]
-        n_legs = np.array([len(u.route) for u in scenario.uavs], dtype=np.int64)
-        return cls(p_t1, p_t2, r_t, limit, n_legs)
+            legs._fill(i, [scenario.airspace.tube(t) for t in u.route])
+        return legs
+
+    @property
+    def width(self) -> int:
+        """L, the padded number of legs."""
+        return int(self.r_t.shape[1])
+
+    def set_route(self, i: int, tubes: Sequence[Tube]) -> None:
+        """Give UAV ``i`` the route ``tubes`` (its whole route: the legs already flown first)."""
+        if len(tubes) > self.width:
+            self._grow(len(tubes))
+        self._fill(i, list(tubes))
+
+    def _fill(self, i: int, tubes: list[Tube]) -> None:
+        padded = tubes + [tubes[-1]] * (self.width - len(tubes))
+        self.p_t1[i] = [t.start for t in padded]
+        self.p_t2[i] = [t.end for t in padded]
+        self.r_t[i] = [t.half_width for t in padded]
+        self.speed_limit[i] = [np.inf if t.max_speed is None else t.max_speed for t in padded]
+        self.n_legs[i] = len(tubes)
+
+    def _grow(self, width: int) -> None:
+        """Pad every route to ``width`` legs by repeating its last leg."""
+        extra = width - self.width
+        last = self.width - 1
+        for name in ("p_t1", "p_t2", "r_t", "speed_limit"):
+            a = getattr(self, name)
+            tail = np.repeat(a[:, last : last + 1], extra, axis=1)
+            setattr(self, name, np.concatenate([a, tail], axis=1))
 
     def current(
         self, rows: NDArray[np.intp], leg: NDArray[np.int64]
