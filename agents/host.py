@@ -91,6 +91,10 @@ WAITING, FLYING, LANDING, DONE = 0, 1, 2, 3
 gone (its token undeclared)."""
 
 
+PUBLISHER_IDLE_STEPS = 40
+"""A batch publisher of a cell none of the host's UAVs has been in for this many steps is
+undeclared."""
+
 SUBSCRIBE_AHEAD = 2.0
 """Scenario s before its departure at which a waiting UAV's cells are subscribed (its start
 must be heard clear when it is due)."""
@@ -224,6 +228,8 @@ class Host:
         per_second = largest / self.h * config.speedup
         self.batch_budget = SenderBudget(2.0 * per_second, max(20.0, per_second))
         self._outbox: dict[tuple[int, int], list[proto.State]] = {}
+        self._batch_pubs: dict[tuple[int, int], list[Any]] = {}  # cell -> [publisher, last]
+        self._sends = 0
         uavs = scenario.uavs
         self.bounds = Bounds.of_tubes(
             [proto.TubeSpec.from_tube(t) for t in scenario.airspace.tubes.values()],
@@ -767,14 +773,29 @@ class Host:
         return state
 
     def _send(self) -> None:
-        """Publish this step's batches, one per cell (DROP, express: as a single state)."""
+        """Publish this step's batches, one per cell (DROP, express: as a single state), on
+        publishers declared per cell and kept while used (a ``Session.put`` costs a host
+        about 1 ms, a declared publisher's a quarter of that)."""
         assert self.session is not None
+        self._sends += 1
         for cell, states in self._outbox.items():
-            key = proto.batch_key(self.cfg.fleet, cell, self.cfg.name)
+            held = self._batch_pubs.get(cell)
+            if held is None:
+                pub = self.session.declare_publisher(
+                    proto.batch_key(self.cfg.fleet, cell, self.cfg.name),
+                    encoding=proto.ENCODING,
+                    express=True,
+                )
+                held = self._batch_pubs[cell] = [pub, self._sends]
+            held[1] = self._sends
             for i in range(0, len(states), proto.MAX_BATCH):
                 batch = proto.StateBatch(self.cfg.name, tuple(states[i : i + proto.MAX_BATCH]))
-                self.session.put(key, batch.encode(), encoding=proto.ENCODING, express=True)
+                held[0].put(batch.encode())
         self._outbox.clear()
+        if self._sends % PUBLISHER_IDLE_STEPS == 0:  # cells left a while ago
+            for cell in [c for c, (_, last) in self._batch_pubs.items()
+                         if self._sends - last >= PUBLISHER_IDLE_STEPS]:  # fmt: skip
+                self._batch_pubs.pop(cell)[0].undeclare()
 
     def _goodbye(self, t: float) -> None:
         """Landed UAVs say so in ``GOODBYE_PERIODS`` states a period apart (area
