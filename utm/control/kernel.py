@@ -534,3 +534,10 @@ def warm_up(law_only: bool = False) -> None:
         g(np.array([1.0, 4.0]), 5.0, p)
     nearest_within(xi, None, 8.0)
     nearest_within(xi, xi[:1], 4.0)
+    from utm.report.metrics import MetricsAccumulator
+
+    m = len(xi)
+    MetricsAccumulator(m, 2.0, control_period_s=0.05).update(
+        0.0, xi, xi, np.ones(m, bool), np.tile(p1, (m, 1)), np.tile(p2, (m, 1)),
+        np.full(m, 5.0), np.zeros(m, np.int64),
+    )  # fmt: skip

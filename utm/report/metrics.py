@@ -54,8 +54,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.spatial import cKDTree
 
-from utm.control.geometry import to_tube_frame
 from utm.errors import UTMError
+from utm.report.leg_windows import leg_windows
 from utm.report.nearest import nearest_within
 
 if TYPE_CHECKING:
@@ -120,29 +120,6 @@ def default_recovery_deadlines(scenario: Scenario) -> FloatArray:
 def default_stall_window(scenario: Scenario) -> float:
     """Default stall window of ``scenario``, s (:func:`stall_window`)."""
     return stall_window(scenario.params.r_a, [u.v_max for u in scenario.uavs])
-
-
-def distance_to_go(
-    frame: FloatArray, p_t1: FloatArray, p_t2: FloatArray, r_t: FloatArray
-) -> FloatArray:
-    """Length of the law's way from (x, y) (leg frame) to the end of the leg, m.
-
-    ``(L - x) + max(0, |y| - r_t)``, plus ``2 x`` for a UAV beside the band at x > 0 (a
-    standby area): the law sends it back to the ready area (x <= 0) before it enters the
-    band, so flying back is progress.
-
-    Parameters
-    ----------
-    frame : (M, 2) float
-        (x, y) of xi in the leg frame (``to_tube_frame``).
-    p_t1, p_t2 : (M, 2) float
-    r_t : (M,) float
-    """
-    axis = np.asarray(p_t2, dtype=float) - np.asarray(p_t1, dtype=float)
-    length = np.sqrt(axis[:, 0] * axis[:, 0] + axis[:, 1] * axis[:, 1])  # np.linalg.norm
-    x, outside = frame[:, 0], np.abs(frame[:, 1]) - r_t
-    back = np.where(outside > 0, 2.0 * np.maximum(x, 0.0), 0.0)
-    return (length - x) + np.maximum(0.0, outside) + back
 
 
 def kd_tree(points: FloatArray) -> cKDTree:
@@ -438,11 +415,9 @@ class MetricsAccumulator:
         self._entry_t[rows[entering]] = t
         new_leg = leg != self._last_leg[rows]
         self._last_leg[rows] = leg
-        frame = to_tube_frame(xi, p_t1, p_t2)  # (x, y) of xi in the leg frame, SPEC section 4
         sep, sep_after, counted = self._separation(t, rows, xi, xi_tree)
         phys, phys_after = self._physical(t, rows, p, counted)
-        edge, edge_after = self._tube(t, rows, np.abs(frame[:, 1]), r_t, new_leg)
-        self._progress(t, rows, frame, p_t1, p_t2, r_t, new_leg)
+        edge, edge_after = self._legs(t, rows, xi, p_t1, p_t2, r_t, new_leg)
         mins = dict(zip(_MIN_KEYS, (sep, sep_after, phys, edge, edge_after), strict=True))
         for k, v in mins.items():
             setattr(self, k, min(getattr(self, k), v))
@@ -531,65 +506,33 @@ class MetricsAccumulator:
         self._phys_in_violation = violating
         return _nearest_minima(nn, p, None, bound, counted)
 
-    def _tube(
+    def _legs(
         self,
         t: float,
         rows: NDArray[np.intp],
-        e: FloatArray,
-        r_t: FloatArray,
-        new_leg: BoolArray,
-    ) -> tuple[float, float]:
-        """Tube keeping from |y| = ``e``: minima, per-leg windows, episodes."""
-        for arr, fresh in (
-            (self._tube_open_t, np.nan),
-            (self._tube_closed, False),
-            (self._tube_in_violation, False),
-        ):
-            arr[rows[new_leg]] = fresh
-        in_band = e <= r_t
-        edge = r_t - e
-        safe = edge >= self.r_s
-        opening = in_band & np.isnan(self._tube_open_t[rows])
-        self._tube_open_t[rows[opening]] = t
-        open_t = self._tube_open_t[rows]
-        closed_before = self._tube_closed[rows]
-        late = t - open_t >= self.recovery_deadline_s[rows] - 1e-9  # False while not open
-        by_deadline = ~closed_before & ~safe & late
-        recovered = ~closed_before & safe
-        took = np.fmax(self._tube_recovery_s[rows[recovered]], t - open_t[recovered])
-        self._tube_recovery_s[rows[recovered]] = took
-        onsets = closed_before & ~safe & ~self._tube_in_violation[rows]
-        n_new = int(onsets.sum() + by_deadline.sum())
-        if n_new:
-            self.tube_violations += n_new
-            self._note_violation(t)
-        self._tube_unrecovered[rows[by_deadline]] = True
-        closed = closed_before | by_deadline | recovered
-        self._tube_closed[rows] = closed
-        self._tube_in_violation[rows] = closed & ~safe
-        return _min(edge[in_band]), _min(edge[closed])
-
-    def _progress(
-        self,
-        t: float,
-        rows: NDArray[np.intp],
-        frame: FloatArray,
+        xi: FloatArray,
         p_t1: FloatArray,
         p_t2: FloatArray,
         r_t: FloatArray,
         new_leg: BoolArray,
-    ) -> None:
-        """Distance-to-go on the leg (:func:`distance_to_go`); stalls."""
-        to_go = distance_to_go(frame, p_t1, p_t2, r_t)
-        best = np.where(new_leg, np.inf, self._best_to_go[rows])
-        moved = new_leg | (to_go <= best - PROGRESS_STEP_RS * self.r_s)
-        self._best_to_go[rows[moved]] = to_go[moved]
-        self._progress_t[rows[moved]] = t
-        idle = t - self._progress_t[rows]
-        self._idle_max_s[rows] = np.maximum(self._idle_max_s[rows], idle)
+    ) -> tuple[float, float]:
+        """Tube windows and progress in one compiled pass (``utm.report.leg_windows``), the
+        same bit for bit as :meth:`_tube` and :meth:`_progress` on the leg frame of ``xi``."""
         self._stalled[:] = False
-        if self.stall_window_s is not None:
-            self._stalled[rows] = idle >= self.stall_window_s - 1e-9
+        window = np.inf if self.stall_window_s is None else float(self.stall_window_s)
+        edge, edge_after, n_new = leg_windows(
+            t, rows, np.ascontiguousarray(xi, dtype=float),
+            np.ascontiguousarray(p_t1, dtype=float), np.ascontiguousarray(p_t2, dtype=float),
+            np.ascontiguousarray(r_t, dtype=float), np.ascontiguousarray(new_leg, dtype=bool),
+            self.r_s, PROGRESS_STEP_RS, window, self.recovery_deadline_s,
+            self._tube_open_t, self._tube_closed, self._tube_in_violation,
+            self._tube_recovery_s, self._tube_unrecovered,
+            self._best_to_go, self._progress_t, self._idle_max_s, self._stalled,
+        )  # fmt: skip
+        if n_new:
+            self.tube_violations += int(n_new)
+            self._note_violation(t)
+        return float(edge), float(edge_after)
 
     def _note_violation(self, t: float) -> None:
         if self.first_violation_t is None:
