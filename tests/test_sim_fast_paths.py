@@ -93,3 +93,16 @@ def test_grid_nearest_is_the_trees_bit_for_bit(seed: int) -> None:
             d2, _ = tree.query(ref, k=2)
             want = np.where(d2[:, 1] < bound, d2[:, 1], np.inf)
             np.testing.assert_array_equal(nearest_within(ref, None, bound), want)
+
+
+@pytest.mark.parametrize("seed", range(10))
+def test_first_of_each_start_is_numpys_unique(seed: int) -> None:
+    from utm.sim.departures import _first_of_each
+
+    rng = np.random.default_rng(seed)
+    spots = rng.uniform(-100, 100, (int(rng.integers(1, 30)), 2))
+    spots[0] = [0.0, 5.0]
+    spots[-1] = [-0.0, 5.0]  # equal to the first as numbers
+    points = spots[rng.integers(0, len(spots), int(rng.integers(1, 400)))]
+    _, want = np.unique(points, axis=0, return_index=True)
+    np.testing.assert_array_equal(_first_of_each(points), np.sort(want))

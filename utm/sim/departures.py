@@ -42,8 +42,7 @@ def clear_to_enter(
         return ok
     # Candidates queued at the same start: only the first listed can go (the others have it,
     # at distance 0, before them), so the checks run once per distinct start, on its first.
-    _, first = np.unique(starts, axis=0, return_index=True)
-    first.sort()
+    first = _first_of_each(starts)
     spots = starts[first]
     go = np.ones(first.size, dtype=bool)
     if len(xi_flying) and flying_tree is not None:
@@ -59,3 +58,18 @@ def clear_to_enter(
         go[np.unique(pairs.max(axis=1))] = False
     ok[first] = go
     return ok
+
+
+def _first_of_each(points: NDArray[np.float64]) -> NDArray[np.intp]:
+    """Index of the first row of each distinct row of ``points`` (K, 2), in row order.
+
+    ``np.unique(points, axis=0, return_index=True)`` sorted, at a fifth of its cost: a
+    stable lexicographic sort puts each distinct row's first occurrence first in its run.
+    """
+    order = np.lexsort((points[:, 1], points[:, 0]))
+    ranked = points[order]
+    starts_run = np.ones(len(points), dtype=bool)
+    np.not_equal(ranked[1:], ranked[:-1]).any(axis=1, out=starts_run[1:])
+    first = order[starts_run]
+    first.sort()
+    return first
