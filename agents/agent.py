@@ -1003,6 +1003,13 @@ def build_parser() -> argparse.ArgumentParser:
     exp.add_argument("--origin", help="route from this node (with --destination), via the service")
     exp.add_argument("--destination", help="route to this node")
     exp.add_argument(
+        "--weight",
+        choices=("length", "time", "capacity"),
+        default="length",
+        help="route weight asked of the service with --origin/--destination: length (default), "
+        "time, or capacity (against the occupancy the manager hears, utm.routing.live)",
+    )
+    exp.add_argument(
         "--route-json", help="the route itself: a route reply JSON object (docs/protocol.md)"
     )
     exp.add_argument("--departure", type=float, default=0.0, help="departure time, s (0)")
@@ -1165,7 +1172,9 @@ def _from_explicit(args: argparse.Namespace, epoch: float, connect: tuple[str, .
     else:
         if not (args.origin and args.destination):
             raise FleetError("--origin and --destination go together")
-        mission = proto.RouteRequest(origin=args.origin, destination=args.destination)
+        mission = proto.RouteRequest(
+            origin=args.origin, destination=args.destination, weight=args.weight
+        )
     params = ControlParams.for_scale(
         r_s=args.r_s, r_a=args.r_a, v_max=args.scale_v_max or args.v_max
     )
