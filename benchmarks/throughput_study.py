@@ -12,9 +12,13 @@ Networks (each built with the code behind the CLI commands printed at the start)
   vehicle), missions drawn uniformly over the streams with Poisson departures at RATE.
 
 Each demand level is flown by ``utm.sim.simulate`` as ``utm sim`` does (remedied law, junction
-rule) twice, side by side: with the file's shortest paths and with ``utm sim --routing
-capacity`` (``utm.routing.replan.replan_capacity``). Where capacity-aware routing plans the
-very same routes (a gallery junction has one way per stream), the run is flown once and says so.
+rule) once per routing (``--routings``), side by side: ``shortest`` (the file's shortest
+paths), ``capacity`` (``utm sim --routing capacity``, ``utm.routing.replan.replan_capacity``),
+``reroute`` (``utm sim --routing capacity --reroute``: also re-routed in flight,
+``utm.routing.inflight``), ``reroute-delay`` (the same with the observed delays,
+``ReroutePolicy(observed_delay=True)``) and ``shortest-reroute`` (``utm sim --reroute``). The
+gallery flies shortest and capacity only. Where capacity-aware routing plans the very same
+routes (a gallery junction has one way per stream), the run is flown once and says so.
 
 Per run: missions completed; **completions per hour** = completed / (last completion - first
 departure); the **free-flow** rate, the same with every mission arriving at departure + its
@@ -30,6 +34,8 @@ Run (7 min at load 3-5, 22 min at load 10-16 on 2 shared cores; load average pri
     OMP_NUM_THREADS=1 .venv/bin/python benchmarks/throughput_study.py
     OMP_NUM_THREADS=1 .venv/bin/python benchmarks/throughput_study.py --networks grid \\
         --rates 2 8 --window 60          # a quick look
+    OMP_NUM_THREADS=1 .venv/bin/python benchmarks/throughput_study.py --networks grid \\
+        --rates 24 --routings shortest capacity reroute reroute-delay shortest-reroute
 
 Writes ``--out`` (default docs/figures/throughput/): ``throughput.json`` (every run),
 ``throughput.md`` (the tables) and ``throughput.png`` (completions per hour and mean delay
@@ -61,6 +67,7 @@ from utm.generate import city_airspace, grid_airspace  # noqa: E402
 from utm.generate.demand import DemandParams, demand_document  # noqa: E402
 from utm.generate.output import write_generated_airspace  # noqa: E402
 from utm.routing import route  # noqa: E402
+from utm.routing.inflight import ReroutePolicy  # noqa: E402
 from utm.routing.replan import replan_capacity  # noqa: E402
 from utm.scenario import Scenario, load_scenario  # noqa: E402
 from utm.sim import simulate  # noqa: E402
@@ -71,6 +78,21 @@ free flow."""
 GRID_RATES = (2.0, 4.0, 8.0, 12.0, 16.0, 24.0)
 GALLERY_RATES = (0.5, 1.0, 2.0, 4.0)
 GALLERY = ("acute_merge", "five_arm", "plus", "t_head_on", "two_close", "u_turn", "y_merge")
+ROUTINGS: dict[str, tuple[bool, ReroutePolicy | None]] = {
+    # name: (capacity-aware plan before departure, in-flight re-routing policy)
+    "shortest": (False, None),
+    "capacity": (True, None),
+    "reroute": (True, ReroutePolicy()),  # utm sim --routing capacity --reroute
+    "reroute-delay": (True, ReroutePolicy(observed_delay=True)),
+    "shortest-reroute": (False, ReroutePolicy()),  # utm sim --reroute
+}
+LABELS = {
+    "shortest": "shortest paths",
+    "capacity": "capacity-aware",
+    "reroute": "capacity-aware + re-routing in flight",
+    "reroute-delay": "... + observed delays",
+    "shortest-reroute": "shortest + re-routing in flight",
+}
 
 
 @dataclass(frozen=True)
@@ -163,9 +185,10 @@ def free_flight(sc: Scenario) -> np.ndarray:
     return np.asarray(out, dtype=float)
 
 
-def fly(sc: Scenario, free: np.ndarray) -> dict[str, Any]:
+def fly(sc: Scenario, free: np.ndarray, reroute: ReroutePolicy | None = None) -> dict[str, Any]:
     started = time.perf_counter()
-    m = simulate(sc).metrics
+    m = simulate(sc, reroute=reroute).metrics
+    rerouting = m.get("rerouting")
     wall = time.perf_counter() - started
     done = np.array([math.nan if c is None else c for c in m["completion_times_s"]], dtype=float)
     dep = np.array([u.departure for u in sc.uavs], dtype=float)
@@ -192,6 +215,8 @@ def fly(sc: Scenario, free: np.ndarray) -> dict[str, Any]:
         "stalled": len(m["stalled_uavs"])
         if isinstance(m["stalled_uavs"], list)
         else m["stalled_uavs"],
+        "reroutes": 0 if rerouting is None else rerouting["reroutes"],
+        "uavs_rerouted": 0 if rerouting is None else rerouting["uavs_rerouted"],
         "wall_s": wall,
     }
 
@@ -202,7 +227,7 @@ def run_level(
     sc = load_scenario(path)
     free = free_flight(sc)
     rows: list[dict[str, Any]] = []
-    planned = replan_capacity(sc) if "capacity" in routings else None
+    planned = replan_capacity(sc) if any(ROUTINGS[r][0] for r in routings) else None
     changed = (
         0
         if planned is None
@@ -218,19 +243,20 @@ def run_level(
             "routing": routing,
             "routes_changed": changed,
         }
-        if routing == "capacity" and changed == 0:
+        if routing == "capacity" and changed == 0 and rows and rows[0]["routing"] == "shortest":
             rows.append({**base, **rows[0], **base, "same_routes_as": "shortest"})
             continue
-        flown = sc if routing == "shortest" else planned
+        capacity, reroute = ROUTINGS[routing]
+        flown = planned if capacity else sc
         assert flown is not None
-        row = {**base, **fly(flown, free)}
+        row = {**base, **fly(flown, free, reroute)}
         rows.append(row)
         print(
             f"  {network:12s} {rate:5g}/s n={sc.n_uav:5d} {routing:8s} "
             f"{row['completed']}/{sc.n_uav} {row['completions_per_h']:7.0f}/h "
             f"(free {row['free_flow_per_h']:6.0f}/h) trip {_s(row['mean_trip_s'])} s "
             f"delay mean {_s(row['mean_delay_s'])} p95 {_s(row['p95_delay_s'])} s "
-            f"{row['end_reason']} "
+            f"{row['end_reason']} re-routes {row['reroutes']} "
             f"viol {row['separation_violations']}/{row['tube_violations']}/"
             f"{row['physical_separation_violations']} changed {changed} "
             f"wall {row['wall_s']:.0f} s load {load_average()}",
@@ -264,8 +290,8 @@ def saturation(rows: list[dict[str, Any]], network: str, routing: str) -> float 
 def tables(rows: list[dict[str, Any]]) -> str:
     lines = [
         "| network | demand /h | missions | routing | completed | completions /h | free-flow /h "
-        "| mean trip s | mean delay s | p95 delay s | violations | routes changed |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|",
+        "| mean trip s | mean delay s | p95 delay s | violations | routes changed | re-routes |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         same = " (same routes)" if r.get("same_routes_as") else ""
@@ -277,20 +303,21 @@ def tables(rows: list[dict[str, Any]]) -> str:
             f"{r['completed']} ({r['end_reason']}) | {r['completions_per_h']:,.0f} | "
             f"{r['free_flow_per_h']:,.0f} | "
             f"{_s(r['mean_trip_s'])} | {_s(r['mean_delay_s'])} | {_s(r['p95_delay_s'])} | {viol} | "
-            f"{r['routes_changed']} |"
+            f"{r['routes_changed']} | {r.get('reroutes', 0)} |"
         )
+    routings = list(dict.fromkeys(r["routing"] for r in rows))
     lines += [
         "",
-        "| network | saturation point, shortest (demand /h) | capacity-aware |",
-        "|---|---|---|",
+        "| network | " + " | ".join(f"saturation point, {x} (demand /h)" for x in routings) + " |",
+        "|---|" + "---|" * len(routings),
     ]
     for net in dict.fromkeys(r["network"] for r in rows):
         cells = []
-        for routing in ("shortest", "capacity"):
+        for routing in routings:
             s = saturation(rows, net, routing)
             top = max(r["demand_per_h"] for r in rows if r["network"] == net)
             cells.append(f"{s:,.0f}" if s is not None else f"> {top:,.0f}")
-        lines.append(f"| {net} | {cells[0]} | {cells[1]} |")
+        lines.append(f"| {net} | " + " | ".join(cells) + " |")
     return "\n".join(lines)
 
 
@@ -305,10 +332,9 @@ def figure(rows: list[dict[str, Any]], path: Path) -> None:
     ncols = len(generated) + (1 if gallery else 0)
     fig, axes = plt.subplots(2, ncols, figsize=(5.2 * ncols, 8), squeeze=False)
     for c, net in enumerate(generated):
-        for routing, marker, colour, label in (
-            ("shortest", "o", "C0", "shortest paths"),
-            ("capacity", "s", "C1", "capacity-aware"),
-        ):
+        present = dict.fromkeys(r["routing"] for r in rows if r["network"] == net)
+        for k, routing in enumerate(present):
+            marker, colour, label = "osD^v"[k % 5], f"C{k}", LABELS.get(routing, routing)
             rs = sorted(
                 (r for r in rows if r["network"] == net and r["routing"] == routing),
                 key=lambda r: r["rate_per_s"],
@@ -370,6 +396,14 @@ def main(argv: Sequence[str] | None = None) -> int:
         "--window", type=float, default=90.0, help="departure window, s (missions = rate x window)"
     )
     ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument(
+        "--routings",
+        nargs="+",
+        default=["shortest", "capacity"],
+        choices=list(ROUTINGS),
+        help="shortest, capacity (utm sim --routing capacity), reroute (... --reroute), "
+        "reroute-delay (re-routing with observed delays), shortest-reroute (utm sim --reroute)",
+    )
     ap.add_argument("--out", type=Path, default=ROOT / "docs" / "figures" / "throughput")
     ap.add_argument(
         "--replot", action="store_true", help="redraw tables and figure from --out's JSON"
@@ -395,7 +429,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             for rate in net.rates:
                 n = max(2, round(rate * args.window))
                 path = generated_scenario(net, work, rate, n, args.seed)
-                rows += run_level(net.name, path, rate, args.seed, ("shortest", "capacity"))
+                rows += run_level(net.name, path, rate, args.seed, args.routings)
         if "gallery" in args.networks:
             print(
                 "gallery: the streams of scenarios/junctions/*.yaml, Poisson departures", flush=True

@@ -360,8 +360,8 @@ def test_manager_route_service_weighs_the_occupancy_it_hears(tmp_path: Path) -> 
     db = recorder.connect(log, readonly=True)
     served = [e for e in recorder.read_events(db) if e.kind == "route_served"]
     db.close()
-    assert [e.detail["tubes"] for e in served][-2:] == [["AS", "SB"], ["AN", "NB"]]
-    assert served[0].detail["tubes"] == ["AN", "NB"]
+    assert [(e.detail or {})["tubes"] for e in served][-2:] == [["AS", "SB"], ["AN", "NB"]]
+    assert (served[0].detail or {})["tubes"] == ["AN", "NB"]
 
 
 def test_agent_asks_the_route_service_for_the_weight_it_is_given() -> None:
