@@ -173,3 +173,17 @@ def _helper_tubes(
         return origin + vals[..., k, None] * u + vals[..., k + 1, None] * n
 
     return world(0), world(2), world(4), vals[..., 6]
+
+
+def arrived(
+    p: ArrayLike, p_t1: ArrayLike, p_t2: ArrayLike, r_t: ArrayLike, eps_0: float
+) -> NDArray[np.bool_]:
+    """Assumption 4 (``utm.control.law.arrived``) as written in NumPy before the kernel."""
+    p_a = np.asarray(p, dtype=float)
+    m = p_a.shape[0]
+    p1 = np.broadcast_to(np.asarray(p_t1, dtype=float), (m, 2))
+    p2 = np.broadcast_to(np.asarray(p_t2, dtype=float), (m, 2))
+    q = to_tube_frame(p_a, p1, p2)
+    _, _, length = tube_axes(p1, p2)
+    r = np.broadcast_to(np.asarray(r_t, dtype=float), (m,))
+    return np.asarray((np.abs(q[:, 1]) <= r) & (q[:, 0] - length >= -eps_0))

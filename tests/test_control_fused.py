@@ -20,6 +20,7 @@ from utm.control.law import mutual_pairs, neighbour_pairs
 from utm.control.smooth import sat
 from utm.control.tube import scatter_min
 
+from . import reference_law
 from .reference_law import V_m, V_t, active_tube, classify, dV_m, dV_t
 
 _HUGE = 1.0e150
@@ -172,3 +173,25 @@ def test_kernel_barriers_and_areas_match_numpy_bit_for_bit(seed: int) -> None:
     ):
         np.testing.assert_array_equal(got, want)
     assert kernel.constants(params) is kernel.constants(params)  # cached, read-only
+
+
+@pytest.mark.parametrize("seed", range(10))
+def test_arrival_matches_reference(seed: int) -> None:
+    """Assumption 4 compiled against its NumPy form, with ties on the band's edge and the
+    finishing line (axis-aligned tubes, exact frames) and tubes of length 0."""
+    from utm.control import arrived
+
+    rng = np.random.default_rng(seed)
+    m = 300
+    p1 = rng.uniform(-50, 50, (m, 2))
+    p2 = p1 + rng.normal(0, 20, (m, 2)) * (rng.random((m, 1)) > 0.05)
+    p = p2 + rng.normal(0, 3, (m, 2))
+    r_t = rng.choice([1.0, 2.0, 4.0], m)
+    tie = rng.random(m) < 0.4
+    p1[tie], p2[tie] = [0.0, 0.0], [10.0, 0.0]
+    p[tie] = np.c_[10.0 - rng.choice([0.0, 0.5, 1.0], int(tie.sum())),
+                   rng.choice([-1.0, 1.0], int(tie.sum())) * r_t[tie]]  # fmt: skip
+    for eps_0 in (0.0, 0.5, 1.0):
+        got, want = arrived(p, p1, p2, r_t, eps_0), reference_law.arrived(p, p1, p2, r_t, eps_0)
+        np.testing.assert_array_equal(got, want)
+    assert arrived(p[:1], p1[0], p2[0], 2.0, 0.5).shape == (1,)  # one tube for all rows

@@ -509,12 +509,30 @@ def law_step(
         )  # fmt: skip
 
 
+@_jit()
+def arrived_rows(p: Array, p1: Array, p2: Array, r_t: Array, eps_0: float) -> Array:
+    """Assumption 4 per row (``utm.control.law.arrived``): ``|y| <= r_t`` and ``x - L >=
+    -eps_0`` for p in its tube's frame, the frame computed as ``to_tube_frame`` does."""
+    m = p.shape[0]
+    out = np.zeros(m, np.bool_)
+    for i in range(m):
+        dx, dy = p2[i, 0] - p1[i, 0], p2[i, 1] - p1[i, 1]
+        length = math.sqrt(dx * dx + dy * dy)
+        ux, uy = (dx / length, dy / length) if length > 0 else (0.0, 0.0)
+        rx, ry = p[i, 0] - p1[i, 0], p[i, 1] - p1[i, 1]
+        x = rx * ux + ry * uy
+        y = rx * -uy + ry * ux
+        out[i] = abs(y) <= r_t[i] and x - length >= -eps_0
+    return out
+
+
 def warm_up(law_only: bool = False) -> None:
     """Compile (or load from the on-disk cache) every kernel the simulator and agents call;
     ``law_only``: only what ``fleet_commands`` needs (an agent)."""
     from utm.control import ControlParams, fleet_commands
     from utm.control.areas import active_tube, classify
     from utm.control.barriers import V_m, V_t, dV_m, dV_t
+    from utm.control.law import arrived
     from utm.report.nearest import nearest_within
 
     p = ControlParams.for_scale(2.0, 5.0, 10.0)
@@ -524,6 +542,7 @@ def warm_up(law_only: bool = False) -> None:
     for period in (None, 0.05):
         fleet_commands(xi, 10.0, p1, p2, 5.0, *walls, p, period=period,
                        mutual=(np.array([0]), np.array([1])))  # fmt: skip
+    arrived(xi, p1, p2, 5.0, 0.1)
     if law_only:
         return
     area = classify(xi, p1, p2, 5.0)

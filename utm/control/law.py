@@ -8,7 +8,8 @@ from scipy.spatial import cKDTree
 
 from utm.control.areas import AREA_LABELS
 from utm.control.barriers import V_m, V_t, line_potential
-from utm.control.geometry import norm, remove_along, to_tube_frame, tube_axes
+from utm.control.geometry import norm, remove_along, tube_axes
+from utm.control.kernel import arrived_rows
 from utm.control.params import ControlParams
 from utm.control.remedy import AgedPairs, check_period, factor_of
 from utm.control.smooth import Array
@@ -252,13 +253,12 @@ def arrived(
     True where ``|y| <= r_t`` in the tube frame and the along-axis offset from the finishing
     line ``(p - p_t2) . u`` is ``>= -eps_0``.
     """
-    p_a = np.asarray(p, dtype=float)
+    p_a = np.ascontiguousarray(p, dtype=float)
     m = p_a.shape[0]
     p1, p2 = _rows("p_t1", p_t1, m), _rows("p_t2", p_t2, m)
-    q = to_tube_frame(p_a, p1, p2)
-    _, _, length = tube_axes(p1, p2)
     r = np.broadcast_to(np.asarray(r_t, dtype=float), (m,))
-    return np.asarray((np.abs(q[:, 1]) <= r) & (q[:, 0] - length >= -eps_0))
+    c = np.ascontiguousarray
+    return np.asarray(arrived_rows(p_a, c(p1), c(p2), c(r), float(eps_0)))
 
 
 def lyapunov(
