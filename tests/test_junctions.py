@@ -108,7 +108,12 @@ def test_agent_wall_is_the_simulators_decision() -> None:
     tubes = [sc.uavs[i].route[min(st.leg[i], len(sc.uavs[i].route) - 1)] for i in rows]
     for k in range(len(rows)):
         others = [j for j in range(len(rows)) if j != k]
-        p = agent_wall(rule.geometry, t, xi[k], tubes[k], xi[others], [tubes[j] for j in others])
+        route = sc.uavs[rows[k]].route
+        ahead = route[min(st.leg[rows[k]], len(route) - 1) + 1 :]
+        p = agent_wall(
+            rule.geometry, t, xi[k], tubes[k], xi[others], [tubes[j] for j in others],
+            ahead=ahead,
+        )  # fmt: skip
         assert (p is not None) == bool(w.hold[k])
         if p is not None:
             assert p == pytest.approx(w.point[k])

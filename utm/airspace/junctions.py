@@ -16,6 +16,7 @@ uses it is ``utm.sim.junction_rule``.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -37,6 +38,9 @@ BATCH_CAP = 4
 
 MIN_ANGLE_DEG = 10.0
 """Two tubes at a node closer in direction than this run together: a warning."""
+
+UNLIMITED = np.iinfo(np.int32).max
+"""The room of an exit no queue can stand on, and the batch cap where none applies."""
 
 _SAMPLES = 17  # points across a band's cross-section when measuring band separations
 _FAR = 1.0e4  # m: separation distances are capped here (tubes that never part)
@@ -99,6 +103,12 @@ class JunctionGeometry:
         Start point of each arm tube.
     arm_last : (K,) bool
         The arm tube holding the far end of its arm's claim region (its first tube).
+    exit_of_tube : dict
+        Tube id to exit index (E) for every tube of every cluster's exit chains: a tube
+        leaving a cluster node and the pass-through tubes after it (see ``_exits``).
+    exit_capacity : (E,) int
+        How many UAVs each exit has room for between its cluster's core and where a queue
+        on it stands ("don't block the box", docs/junctions.md).
     """
 
     r_s: float
@@ -125,6 +135,25 @@ class JunctionGeometry:
     arm_path: NDArray[np.int_] = field(default_factory=lambda: np.zeros(0, dtype=np.int_))
     arm_start: NDArray[np.float64] = field(default_factory=lambda: np.zeros((0, 2)))
     arm_last: NDArray[np.bool_] = field(default_factory=lambda: np.zeros(0, dtype=bool))
+    exit_of_tube: dict[str, int] = field(default_factory=dict)
+    exit_capacity: NDArray[np.int_] = field(default_factory=lambda: np.zeros(0, dtype=np.int_))
+
+    def exit_after(self, tube: str, ahead: Sequence[str]) -> int:
+        """The exit a UAV on arm tube ``tube`` takes out of the cluster it approaches, its
+        route going on with ``ahead`` (the tubes after ``tube``); -1: none (not on an arm, or
+        the route ends inside the cluster)."""
+        k = self.arm_of_tube.get(tube)
+        if k is None:
+            return -1
+        path, cluster = int(self.arm_path[k]), int(self.arm_cluster[k])
+        for name in ahead:
+            j = self.arm_of_tube.get(name)
+            if j is not None and int(self.arm_path[j]) == path:
+                continue  # further along the same arm
+            if self.interior_of_tube.get(name) == cluster:
+                continue
+            return self.exit_of_tube.get(name, -1)
+        return -1
 
     @property
     def n_paths(self) -> int:
@@ -488,10 +517,15 @@ def _compile(
                 for t in ins[node]:
                     ch = chain(t)
                     other = cluster_of.get(ch.far)
-                    if other is not None and other != c and short(ch):
+                    if (
+                        other is not None
+                        and other != c
+                        and short(ch)
+                        and len(members) + len(clusters[other]) <= MAX_CLUSTER_NODES
+                    ):
                         for m in clusters[other]:
                             cluster_of[m] = c
-                        clusters[c] = clusters[c] + clusters[other]
+                        members = clusters[c] = clusters[c] + clusters[other]
                         clusters[other] = []
                         merged = True
     clusters = [m for m in clusters if m]
@@ -518,7 +552,7 @@ def _compile(
                     # lanes with waypoints): a U-turn back where the UAV came from.
                     if net.dot(t_in, t_out) < 0.0 and exit_end(t_out) != chain(t_in).far:
                         back = True
-        cap.append(BATCH_CAP if back else np.iinfo(np.int32).max)
+        cap.append(BATCH_CAP if back else UNLIMITED)
         for node in members:
             for t_arm in sorted(ins[node], key=lambda t: t.id):
                 key = t_arm.id
@@ -574,6 +608,9 @@ def _compile(
             )
         turn.append(turn_factor * 2.0 * longest / v_ref)
 
+    exit_of_tube, exit_capacity = _exits(
+        net, clusters, cluster_of, interior, pass_through, radius, r_a, gap
+    )
     arms = [airspace.tube(t) for t in arm_tubes]
     q_nodes = [n for m in clusters for n in m]
     paths = np.array(arm_path, dtype=np.int_)
@@ -606,7 +643,53 @@ def _compile(
         arm_path=paths,
         arm_start=np.array([t.start for t in arms], dtype=float).reshape(-1, 2),
         arm_last=np.array(arm_last, dtype=bool),
+        exit_of_tube=exit_of_tube,
+        exit_capacity=np.array(exit_capacity, dtype=np.int_),
     )
+
+
+def _exits(
+    net: _Network,
+    clusters: list[list[str]],
+    cluster_of: dict[str, int],
+    interior: dict[str, int],
+    pass_through: set[str],
+    radius: dict[str, float],
+    r_a: float,
+    gap: float,
+) -> tuple[dict[str, int], list[int]]:
+    """The exit chains of every cluster and how many UAVs each has room for.
+
+    An **exit** is a tube leaving a cluster node (not interior) and the tubes after it
+    through pass-through nodes, up to the next node that is not one. Only the cluster's own
+    batches enter it, so the UAVs on it are the cluster's to count. Its room: the length
+    from the cluster node's core to where a queue on it stands (the next cluster's stop line,
+    or the chain's end), one UAV per ``gap`` = r_a + r_s, at least one; unlimited where the
+    chain ends at a node no tube leaves (every UAV on it lands there).
+    """
+    exit_of_tube: dict[str, int] = {}
+    capacity: list[int] = []
+    for members in clusters:
+        for node in members:
+            for first in net.outs[node]:
+                if first.id in interior or first.id in exit_of_tube:
+                    continue
+                e = len(capacity)
+                length, t, seen = 0.0, first, {node}
+                while True:
+                    exit_of_tube[t.id] = e
+                    length += net.length[t.id]
+                    nxt = t.to_node
+                    if nxt not in pass_through or nxt in seen:
+                        break
+                    seen.add(nxt)
+                    (t,) = net.outs[nxt]
+                if not net.outs[nxt]:
+                    capacity.append(UNLIMITED)  # a dead end: every UAV on it lands there
+                    continue
+                head = radius[nxt] + r_a if nxt in cluster_of else 0.0
+                capacity.append(max(1, math.floor((length - radius[node] - head) / gap)))
+    return exit_of_tube, capacity
 
 
 def junction_problems(path: str | Path, geometry: JunctionGeometry) -> list[Problem]:

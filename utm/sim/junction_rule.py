@@ -15,6 +15,7 @@ from the airspace and r_s, r_a) and the time. No identities, no messages, no cen
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -60,11 +61,16 @@ def junction_walls(
     arm: IntArray,
     interior: IntArray,
     core_tree: cKDTree | None = None,
+    on_exit: IntArray | None = None,
+    next_exit: IntArray | None = None,
 ) -> Walls:
     """Which of M UAVs hold before their stop line at time ``t``, and their wall points.
 
     A candidate goes when every occupant of its cluster is a committed UAV of its own arm
-    (fewer than the cluster's batch cap) and no arm with a candidate ranks above its arm.
+    (fewer than the cluster's batch cap), no arm with a candidate ranks above its arm, and
+    its exit has room for it ("don't block the box": the UAVs on the exit, its arm's
+    committed UAVs and its arm's candidates ahead of it, plus itself, fit in the exit's
+    ``exit_capacity``).
 
     Parameters
     ----------
@@ -80,6 +86,12 @@ def junction_walls(
         (``geometry.interior_of_tube``), -1 if none.
     core_tree : cKDTree, optional
         A tree on ``geometry.core_xy`` (built if not given).
+    on_exit : (M,) int, optional
+        Exit index of each UAV's current tube (``geometry.exit_of_tube``), -1 if none.
+    next_exit : (M,) int, optional
+        The exit each UAV's route takes out of the cluster its arm leads into
+        (``geometry.exit_after``), -1 if none or unknown (no room check for that UAV).
+        Without ``on_exit`` and ``next_exit`` nobody's room is checked.
 
     Returns
     -------
@@ -127,7 +139,10 @@ def junction_walls(
         # Once per (UAV, cluster); a UAV on one of the cluster's arms is attributed instead.
         key = np.unique(who * c_n + cq)
         who, cq = key // c_n, key % c_n
-        keep = (cl_of[who] != cq) & (interior[who] != cq)
+        # Nor a candidate of another cluster (held or about to be at that cluster's stop
+        # line, inside this core where two clusters' nodes are close): it waits for the
+        # other cluster, not for this one, and counts against this cluster's exit room.
+        keep = (cl_of[who] != cq) & (interior[who] != cq) & ~candidate[who]
         unattributed += np.bincount(cq[keep], minlength=c_n)
 
     # Candidates: the arms' priority rotates with the clock; an arm goes only if no arm with
@@ -143,11 +158,45 @@ def junction_walls(
         own = occ_arm[g.arm_path[ca]]
         free = (unattributed[cc] == 0) & (occ_cluster[cc] == own) & (own < g.cluster_cap[cc])
         go = free & (prio == best[cc])
+        if on_exit is not None and next_exit is not None and go.any():
+            go &= _room(g, on_exit, committed, next_exit[on_arm[cand]], ca, own,
+                        s[cand] - g.arm_wall[ca])  # fmt: skip
         rows = on_arm[cand][~go]
         hold[rows] = True
         stop = s[cand][~go] - g.arm_wall[ca[~go]]
         point[rows] = xi[rows] + stop[:, None] * g.arm_u[ca[~go]]
     return Walls(hold, point, committed, candidate)
+
+
+def _room(
+    g: JunctionGeometry,
+    on_exit: IntArray,
+    committed: NDArray[np.bool_],
+    exit_c: IntArray,
+    arm_c: IntArray,
+    own: IntArray,
+    to_line: FloatArray,
+) -> NDArray[np.bool_]:
+    """Per candidate: does its exit have room for it? (True where its exit is unknown.)
+
+    Counted on the exit: every UAV on it not yet committed at the next junction (those
+    leave it); ahead of the candidate: its arm's committed UAVs (whatever their exits: a
+    UAV does not say where it goes next) and its arm's candidates nearer the stop line.
+    """
+    n_e = len(g.exit_capacity)
+    on = (on_exit >= 0) & ~committed
+    queued = np.bincount(on_exit[on], minlength=n_e)
+    path = g.arm_path[arm_c]
+    order = np.lexsort((to_line, path))
+    ahead = np.empty(len(order), dtype=np.intp)
+    sorted_path = path[order]
+    first = np.searchsorted(sorted_path, sorted_path, side="left")
+    ahead[order] = np.arange(len(order)) - first
+    known = exit_c >= 0
+    e = np.where(known, exit_c, 0)
+    need = queued[e] + own + ahead + 1 if n_e else np.zeros(len(e), dtype=np.intp)
+    cap = g.exit_capacity[e] if n_e else np.zeros(len(e), dtype=np.intp)
+    return ~known | (need <= cap)
 
 
 @dataclass(frozen=True)
@@ -159,12 +208,17 @@ class JunctionRule:
     geometry : JunctionGeometry
     leg_arm, leg_interior : (N, L) int
         Arm index / interior cluster of every UAV's every leg (-1: none).
+    leg_on_exit, leg_next_exit : (N, L) int
+        Exit the leg's tube is on, and the exit the route takes out of the cluster the
+        leg's arm leads into (-1: none).
     """
 
     geometry: JunctionGeometry
     leg_arm: NDArray[np.intp]
     leg_interior: NDArray[np.intp]
     core_tree: cKDTree
+    leg_on_exit: NDArray[np.intp]
+    leg_next_exit: NDArray[np.intp]
 
     @classmethod
     def for_scenario(cls, scenario: Scenario) -> JunctionRule:
@@ -185,12 +239,17 @@ class JunctionRule:
         width = max(len(r) for r in routes)
         leg_arm = np.full((len(routes), width), -1, dtype=np.intp)
         leg_interior = np.full((len(routes), width), -1, dtype=np.intp)
+        leg_on_exit = np.full((len(routes), width), -1, dtype=np.intp)
+        leg_next_exit = np.full((len(routes), width), -1, dtype=np.intp)
         for i, route in enumerate(routes):
             for k, tube in enumerate(route):
                 leg_arm[i, k] = geometry.arm_of_tube.get(tube, -1)
                 leg_interior[i, k] = geometry.interior_of_tube.get(tube, -1)
+                leg_on_exit[i, k] = geometry.exit_of_tube.get(tube, -1)
+                if leg_arm[i, k] >= 0:
+                    leg_next_exit[i, k] = geometry.exit_after(tube, route[k + 1 :])
         tree = cKDTree(geometry.core_xy if len(geometry.core_xy) else np.zeros((0, 2)))
-        return cls(geometry, leg_arm, leg_interior, tree)
+        return cls(geometry, leg_arm, leg_interior, tree, leg_on_exit, leg_next_exit)
 
     @property
     def active(self) -> bool:
@@ -201,7 +260,14 @@ class JunctionRule:
         """:func:`junction_walls` for flying UAVs ``rows`` on legs ``leg`` (clipped)."""
         k = np.minimum(leg, self.leg_arm.shape[1] - 1)
         return junction_walls(
-            self.geometry, t, xi, self.leg_arm[rows, k], self.leg_interior[rows, k], self.core_tree
+            self.geometry,
+            t,
+            xi,
+            self.leg_arm[rows, k],
+            self.leg_interior[rows, k],
+            self.core_tree,
+            on_exit=self.leg_on_exit[rows, k],
+            next_exit=self.leg_next_exit[rows, k],
         )
 
 
@@ -213,6 +279,7 @@ def agent_wall(
     xi_heard: FloatArray,
     tubes_heard: list[str],
     core_tree: cKDTree | None = None,
+    ahead: Sequence[str] | None = None,
 ) -> FloatArray | None:
     """The junction rule for one agent: its wall point this step, or None (no hold).
 
@@ -238,6 +305,9 @@ def agent_wall(
         Their current tubes (``State.tube``), in the same order.
     core_tree : cKDTree, optional
         ``cKDTree(geometry.core_xy)``, built once (built here if not given).
+    ahead : sequence of str, optional
+        The tubes of its route after ``tube``: with them it enters a junction only when its
+        exit has room ("don't block the box"); None: no room check.
 
     Returns
     -------
@@ -251,7 +321,12 @@ def agent_wall(
     if arm[0] < 0:
         return None
     xi_all = np.vstack([np.asarray(xi, dtype=float).reshape(1, 2), np.reshape(xi_heard, (-1, 2))])
-    w = junction_walls(geometry, t, xi_all, arm, interior, core_tree)
+    on_exit = next_exit = None
+    if ahead is not None:
+        on_exit = np.array([geometry.exit_of_tube.get(n, -1) for n in names], dtype=np.intp)
+        next_exit = np.full(len(names), -1, dtype=np.intp)
+        next_exit[0] = geometry.exit_after(tube, ahead)
+    w = junction_walls(geometry, t, xi_all, arm, interior, core_tree, on_exit, next_exit)
     return w.point[0].copy() if w.hold[0] else None
 
 
