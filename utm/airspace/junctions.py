@@ -609,7 +609,7 @@ def _compile(
         turn.append(turn_factor * 2.0 * longest / v_ref)
 
     exit_of_tube, exit_capacity = _exits(
-        net, clusters, cluster_of, interior, pass_through, radius, r_a, gap
+        net, clusters, cluster_of, interior, pass_through, radius, r_s, r_a
     )
     arms = [airspace.tube(t) for t in arm_tubes]
     q_nodes = [n for m in clusters for n in m]
@@ -655,8 +655,8 @@ def _exits(
     interior: dict[str, int],
     pass_through: set[str],
     radius: dict[str, float],
+    r_s: float,
     r_a: float,
-    gap: float,
 ) -> tuple[dict[str, int], list[int]]:
     """The exit chains of every cluster and how many UAVs each has room for.
 
@@ -664,9 +664,12 @@ def _exits(
     through pass-through nodes, up to the next node that is not one. Only the cluster's own
     batches enter it, so the UAVs on it are the cluster's to count. Its room: the length
     from the cluster node's core to where a queue on it stands (the next cluster's stop line,
-    or the chain's end), one UAV per ``gap`` = r_a + r_s, at least one; unlimited where the
-    chain ends at a node no tube leaves (every UAV on it lands there).
+    or the chain's end), one UAV per ``gap`` = r_a + r_s along it, times the lanes its
+    narrowest tube has side by side, ``floor(2 (r_t - r_s) / gap) + 1`` (as the routing's
+    tube capacity, utm.routing.capacity), at least one; unlimited where the chain ends at a
+    node no tube leaves (every UAV on it lands there).
     """
+    gap = r_a + r_s
     exit_of_tube: dict[str, int] = {}
     capacity: list[int] = []
     for members in clusters:
@@ -676,9 +679,11 @@ def _exits(
                     continue
                 e = len(capacity)
                 length, t, seen = 0.0, first, {node}
+                narrowest = math.inf
                 while True:
                     exit_of_tube[t.id] = e
                     length += net.length[t.id]
+                    narrowest = min(narrowest, t.half_width)
                     nxt = t.to_node
                     if nxt not in pass_through or nxt in seen:
                         break
@@ -688,7 +693,9 @@ def _exits(
                     capacity.append(UNLIMITED)  # a dead end: every UAV on it lands there
                     continue
                 head = radius[nxt] + r_a if nxt in cluster_of else 0.0
-                capacity.append(max(1, math.floor((length - radius[node] - head) / gap)))
+                lanes = math.floor(2 * max(narrowest - r_s, 0.0) / gap) + 1
+                room = lanes * math.floor((length - radius[node] - head) / gap)
+                capacity.append(max(1, room))
     return exit_of_tube, capacity
 
 

@@ -159,7 +159,7 @@ def junction_walls(
         free = (unattributed[cc] == 0) & (occ_cluster[cc] == own) & (own < g.cluster_cap[cc])
         go = free & (prio == best[cc])
         if on_exit is not None and next_exit is not None and go.any():
-            go &= _room(g, on_exit, committed, next_exit[on_arm[cand]], ca, own,
+            go &= _room(g, on_exit, next_exit[on_arm[cand]], ca, own,
                         s[cand] - g.arm_wall[ca])  # fmt: skip
         rows = on_arm[cand][~go]
         hold[rows] = True
@@ -171,7 +171,6 @@ def junction_walls(
 def _room(
     g: JunctionGeometry,
     on_exit: IntArray,
-    committed: NDArray[np.bool_],
     exit_c: IntArray,
     arm_c: IntArray,
     own: IntArray,
@@ -179,13 +178,14 @@ def _room(
 ) -> NDArray[np.bool_]:
     """Per candidate: does its exit have room for it? (True where its exit is unknown.)
 
-    Counted on the exit: every UAV on it not yet committed at the next junction (those
-    leave it); ahead of the candidate: its arm's committed UAVs (whatever their exits: a
-    UAV does not say where it goes next) and its arm's candidates nearer the stop line.
+    Counted on the exit: every UAV on it (also those committed at the next junction: on an
+    exit shorter than that junction's stop line needs, every UAV is committed there at
+    once, and the room of 1 must still mean one at a time); ahead of the candidate: its
+    arm's committed UAVs (whatever their exits: a UAV does not say where it goes next) and
+    its arm's candidates nearer the stop line.
     """
     n_e = len(g.exit_capacity)
-    on = (on_exit >= 0) & ~committed
-    queued = np.bincount(on_exit[on], minlength=n_e)
+    queued = np.bincount(on_exit[on_exit >= 0], minlength=n_e)
     path = g.arm_path[arm_c]
     order = np.lexsort((to_line, path))
     ahead = np.empty(len(order), dtype=np.intp)
