@@ -52,6 +52,7 @@ from agents.agent import (
     FLUSH_TIMEOUT,
     GOODBYE_PERIODS,
     HANDSHAKE_TIMEOUT,
+    LOST_SLACK,
     PLAIN_ENDPOINT,
     ROUTE_TIMEOUT,
     LoopStats,
@@ -219,7 +220,17 @@ class Host:
         self.tube_ids = [list(u.route) for u in self.uavs]
         seed = (config.seed * 1_000_003 + zlib.crc32(config.name.encode())) % 2**32
         self.inbox = Inbox(config.drop_rate, config.delay, seed)
-        self.table = NeighbourTable(self.timeout, max(n, 1), period=self.h, hold_silent=True)
+        # The agents' table (hold silent neighbours; alive/done tokens), one for the host's
+        # UAVs: it listens where any of them is (listen() with their positions).
+        self.table = NeighbourTable(
+            self.timeout,
+            max(n, 1),
+            period=self.h,
+            hold_silent=True,
+            lost_within=(2.0 * config.lease + LOST_SLACK) * config.speedup,
+        )
+        self._token_news: list[tuple[str, str, bool]] = []
+        self._token_lock = threading.Lock()
         self.rejections = Rejections()
         self.budget = SenderBudget.for_states(1.0 / self.h, config.speedup)
         # The fleet's hosts (from its credentials): a batch holds only its host's UAVs.
@@ -244,6 +255,7 @@ class Host:
         self.stats = LoopStats()
         self.session: zenoh.Session | None = None
         self._tokens: list[Any] = []
+        self._subs_tokens: list[Any] = []
         self._done: dict[int, Any] = {}  # done/<uav> tokens of UAVs that landed
         self._event_pubs: list[zenoh.Publisher] = []
         self._state_pubs: dict[int, tuple[tuple[int, int], zenoh.Publisher]] = {}
@@ -254,7 +266,6 @@ class Host:
         self._cells_of: dict[tuple[tuple[int, int], int], frozenset[tuple[int, int]]] = {}
         self._region_cells: dict[str, frozenset[tuple[int, int]]] = {}
         self._tube_codes: dict[str, tuple[int, int]] = {}
-        self.left = 0  # silent neighbours forgotten as out of earshot (``_heard``)
 
     # -- clock -----------------------------------------------------------------------------
 
@@ -295,10 +306,14 @@ class Host:
                         congestion_control=zenoh.CongestionControl.BLOCK,
                     )
                 )
+            for key in (proto.alive_wildcard(cfg.fleet), proto.done_wildcard(cfg.fleet)):
+                self._subs_tokens.append(
+                    session.liveliness().declare_subscriber(key, self._on_token, history=True)
+                )
             self._wait_matching(0, HANDSHAKE_TIMEOUT)
             return self._fly()
         finally:
-            for sub in self._subs.values():
+            for sub in [*self._subs.values(), *self._subs_tokens]:
                 sub.undeclare()
             self._subs.clear()
             for token in [*self._done.values(), *self._tokens]:
@@ -368,10 +383,11 @@ class Host:
                 reply = answers[0]
                 if reply.ok is None:
                     assert reply.err is not None
-                    raise FleetError(
-                        f"the route service refused {u.name}'s mission: "
-                        f"{reply.err.payload.to_string()}"
-                    )
+                    try:  # the manager's refusal; anything else (a time-out): ask again
+                        message = proto.ErrorReply.decode(reply.err.payload.to_bytes()).message
+                    except FleetError:
+                        continue
+                    raise FleetError(f"the route service refused {u.name}'s mission: {message}")
                 route = proto.RouteReply.decode(reply.ok.payload.to_bytes()).tubes
                 if tuple(t.id for t in route) != tuple(u.route):
                     raise FleetError(f"the route service served {u.name} another route")
@@ -431,6 +447,10 @@ class Host:
     # -- one step --------------------------------------------------------------------------
 
     def _step(self, k: int, t: float) -> None:
+        with self._token_lock:
+            news, self._token_news = self._token_news, []
+        for kind, uav, present in news:
+            self.table.token(kind, uav, present, t)
         for state, _ in self.inbox.take(t):
             self.table.offer(state, t)
         with self._rejected_lock:
@@ -451,30 +471,13 @@ class Host:
         self._flush(0.0)
 
     def _heard(self, t: float) -> Heard:
-        """The table's neighbours, less the silent ones that may have left earshot of every
-        UAV of this host (an agent forgets those, ``NeighbourTable.listen``): the disk such a
-        neighbour may be in is not wholly within r_d of any of our UAVs in the air."""
-        heard = self.table.heard(t)
-        silent = np.flatnonzero(heard.age > self.timeout)
-        if silent.size == 0 or not math.isfinite(self.r_d):
-            return heard
+        """The table's neighbours now; it listens within r_d of each of our UAVs in the air
+        (or about to depart): a silent neighbour is let go once it may have left earshot of
+        all of them, as an agent lets it go once it may have left its own."""
         air = (self.phase == FLYING) | (self.phase == LANDING)
         soon = (self.phase == WAITING) & (self.departure <= t + SUBSCRIBE_AHEAD)
-        ears = self.p[air | soon]
-        if len(ears):
-            far = np.linalg.norm(heard.p[silent, None, :] - ears[None, :, :], axis=2)
-            inside = np.any(far + heard.reach[silent, None] <= self.r_d, axis=1)
-        else:
-            inside = np.zeros(silent.size, dtype=bool)
-        gone = silent[~inside]
-        if gone.size == 0:
-            return heard
-        for row in gone:
-            self.table.forget(heard.uavs[int(row)])
-        self.left += int(gone.size)
-        keep = np.ones(len(heard.uavs), dtype=bool)
-        keep[gone] = False
-        return heard.where(keep)
+        self.table.listen(self.p[air | soon], self.r_d)
+        return self.table.heard(t)
 
     def _arrivals(self, t: float) -> None:
         rows = np.flatnonzero(self.phase == FLYING)
@@ -637,6 +640,17 @@ class Host:
                 self._take(state, wall, t_now)
             else:
                 self._reject(state.uav, RATE_LIMITED, None)
+
+    def _on_token(self, sample: zenoh.Sample) -> None:
+        """Zenoh callback thread: an ``alive`` or ``done`` token came or went (our own UAVs'
+        too: they are each other's neighbours), handed to the loop."""
+        try:
+            kind, uav = proto.token_of_key(self.cfg.fleet, str(sample.key_expr))
+        except FleetError:
+            return
+        with self._token_lock:
+            if len(self._token_news) < 100_000:  # bounded even if the loop is stalled
+                self._token_news.append((kind, uav, sample.kind == zenoh.SampleKind.PUT))
 
     def _take(self, state: proto.State, wall: float, t_now: float) -> None:
         reason = check_state(state, t_now, self.bounds)
@@ -870,7 +884,6 @@ class Host:
 
     def _summary(self) -> dict[str, Any]:
         info = self.stats.summary(self.inbox, self.table, self.rejections)
-        info["neighbours_left"] = self.left
         info["host"] = self.cfg.name
         info["host_uavs"] = len(self.names)
         return info

@@ -7,8 +7,9 @@ For each fleet size N, a city scenario is generated on the shipped Voronoi city
 (``utm generate demand airspaces/cities/city_voronoi.yaml --uavs N --seed 1 --poisson N/60``:
 N missions departing over about a minute, so that about N fly at once by its end) and flown by
 ``utm run`` at speed-up 1 with hosts of K UAVs (mutual TLS and the fleet's rules, as by
-default; state cells of ``--cell-size`` m, 4 r_d by default), for ``--seconds`` of scenario time (``--time-limit``). Every wall second the CPU
-time and resident memory of every process of the run are read from /proc. Each host prints
+default; state cells of ``--cell-size`` m, 4 r_d by default), for ``--seconds`` of scenario
+time (``--time-limit``). Every wall second the CPU time and resident memory of every process
+of the run are read from /proc. Each host prints
 its loop statistics at exit (missed deadlines, latency of the states it heard from other
 processes). Reported per size:
 
@@ -182,9 +183,7 @@ def main() -> None:
     ap.add_argument("--partition", choices=("index", "region"), default="region")
     ap.add_argument("--seconds", type=float, default=90.0, help="scenario time flown per size")
     ap.add_argument("--full", type=int, nargs="*", default=[], help="sizes flown to the end")
-    ap.add_argument(
-        "--cell-size", type=float, default=44.0, help="utm run --cell-size, m (0: r_d)"
-    )
+    ap.add_argument("--cell-size", type=float, default=44.0, help="utm run --cell-size, m (0: r_d)")
     ap.add_argument("--port", type=int, default=17601, help="the manager's TLS port")
     ap.add_argument("--out", type=Path, help="keep the runs here (default: a temporary dir)")
     args = ap.parse_args()

@@ -11,6 +11,7 @@ import json
 import sqlite3
 import threading
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -23,6 +24,7 @@ from utm.cli import app
 from utm.errors import FleetError
 from utm.fleet import credentials, processes
 from utm.fleet import protocol as proto
+from utm.fleet.neighbours import NeighbourTable
 from utm.fleet.pilot import heard_pairs
 from utm.fleet.runner import partition
 from utm.fleet.zenoh_config import Security, acl_config, session_config
@@ -248,3 +250,13 @@ def test_a_host_cannot_put_another_hosts_uav_state(tmp_path: Path) -> None:
             session.close()
         processes.stop([router], grace=3.0)
     assert wait_no_descendants() == []
+
+
+def test_a_shared_table_lets_a_silent_neighbour_go_only_out_of_earshot_of_every_uav() -> None:
+    table = NeighbourTable(0.25, 16, period=0.05, hold_silent=True)
+    table.offer(replace(_state("uav9"), p=(95.0, 0.0), xi=(95.0, 0.0)), 0.0)
+    table.listen(np.array([[0.0, 0.0], [100.0, 0.0]]), 11.0)  # the host's two UAVs
+    assert table.heard(2.0).uavs == ["uav9"]  # silent, but within r_d of the second
+    table.listen(np.array([[0.0, 0.0]]), 11.0)  # that UAV is gone: nobody hears it now
+    assert table.heard(2.0).uavs == []
+    assert table.left == 1

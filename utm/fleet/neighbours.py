@@ -194,7 +194,7 @@ class NeighbourTable:
         self._alive: dict[str, bool] = {}  # its alive token, as last heard of (absent: unknown)
         self._silent: set[str] = set()
         self._landed: dict[str, tuple[float, int]] = {}  # newest landed (t, seq) per sender
-        self._here: tuple[float, float] | None = None
+        self._here: NDArray[np.float64] | None = None  # (N, 2): where it listens
         self._radius = np.inf
         self.duplicates = 0
         self.expired = 0
@@ -289,9 +289,13 @@ class NeighbourTable:
 
     def listen(self, here: ArrayLike, radius: float) -> None:
         """This UAV now hears every state published within ``radius`` of ``here`` (its
-        detection radius r_d around its position; inf: everything)."""
-        xy = np.asarray(here, dtype=float)
-        self._here, self._radius = (float(xy[0]), float(xy[1])), float(radius)
+        detection radius r_d around its position; inf: everything).
+
+        ``here`` may also be ``(N, 2)``: the positions of the N UAVs of a host sharing this
+        table; a silent neighbour is then let go once it may have left earshot of all of
+        them (none of those disks holds all of where it may be)."""
+        xy = np.asarray(here, dtype=float).reshape(-1, 2)
+        self._here, self._radius = xy, float(radius)
 
     def expire(self, t_now: float) -> int:
         """Apply the time-out at ``t_now`` (see ``hold_silent``); how many were dropped.
@@ -311,7 +315,8 @@ class NeighbourTable:
                 s = self._latest[k]
                 # Where it may be, all within what we hear? If not, it may have left unheard
                 # (alive: a session that ended unannounced keeps it here, see token()).
-                far = math.hypot(s.p[0] - self._here[0], s.p[1] - self._here[1])
+                gaps = np.hypot(s.p[0] - self._here[:, 0], s.p[1] - self._here[:, 1])
+                far = float(gaps.min()) if gaps.size else math.inf
                 if far + self._cap(s) > self._radius:
                     gone.append(k)
                     self.left += 1

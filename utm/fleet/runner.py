@@ -566,7 +566,11 @@ class FleetRun:
         self.process_start_s = time.monotonic() - began
         processes_n = len(self.groups) or self.scenario.n_uav
         self.epoch = time.time() + startup_margin(processes_n, self.process_start_s)
-        self._go_file(child.generation).write_text(repr(self.epoch))
+        # Atomically: the manager polls for the file and must never read it half-written.
+        go = self._go_file(child.generation)
+        partial = go.with_name(go.name + ".tmp")
+        partial.write_text(repr(self.epoch))
+        os.replace(partial, go)
         self.manager = child
         self._wait_ready(child, "start")
         # A hot standby (imports done, scenario loaded) replaces a dead manager at once.
