@@ -474,7 +474,8 @@ class Agent:
         xi_j, aged = near.xi, self._aged(t, xi, near)
         g = cfg.junctions
         if g is not None:
-            wall = agent_wall(g, t, xi, tube.id, heard.xi, heard.tubes, self._core_tree)
+            ahead = [u.id for u in self.route[self.leg + 1 :]]  # its exit: room there?
+            wall = agent_wall(g, t, xi, tube.id, heard.xi, heard.tubes, self._core_tree, ahead)
             if wall is not None:  # a fixed point: known exactly
                 xi_j = np.vstack([xi_j, wall[None]])
                 aged = AgedPairs.concat(aged, AgedPairs.exact(1))
