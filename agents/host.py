@@ -460,7 +460,7 @@ class Host:
         self._goodbye(t)
         self._arrivals(t)
         heard = self._heard(t)
-        self._departures(t, heard.xi, heard.reach)
+        self._departures(t, heard)
         rows = np.flatnonzero(self.phase == FLYING)
         self.stats.max_neighbours = max(self.stats.max_neighbours, len(heard.xi))
         self.stats.max_silent = max(self.stats.max_silent, self.table.silent)
@@ -496,10 +496,11 @@ class Host:
             else:
                 self._event(k, "leg", t, p=self.p[k])
 
-    def _departures(self, t: float, xi_heard: FloatArray, reach: FloatArray) -> None:
+    def _departures(self, t: float, heard: Heard) -> None:
         due = np.flatnonzero((self.phase == WAITING) & (self.departure <= t + 1e-9))
         if due.size == 0:
             return
+        xi_heard, reach = heard.xi, heard.reach
         # In the air at t = 0 (as utm sim and the agents): no clear-start check.
         now = due[self.departure[due] <= 0.0]
         later = due[self.departure[due] > 0.0]
@@ -510,6 +511,16 @@ class Host:
             # be anywhere within their reach.
             r_enter = self.params.r_s + 0.5 * (self.margin + float(np.max(reach, initial=0.0)))
             ok = clear_to_enter(self.starts[later], xi_heard, r_enter)
+            # A UAV of ours that departed near this start and is not heard back yet (a late
+            # step delays its first state) holds the start, as two due at once would.
+            heard_now = set(heard.uavs)
+            unheard = [k for k in np.flatnonzero(self.phase == FLYING)
+                       if self.names[k] not in heard_now]  # fmt: skip
+            if unheard:
+                gap = np.linalg.norm(
+                    self.starts[later][:, None, :] - self.starts[unheard][None, :, :], axis=2
+                )
+                ok &= ~np.any(gap < 2.0 * r_enter, axis=1)
             go += list(later[ok])
         for k in go:
             self.phase[k] = FLYING
