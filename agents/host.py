@@ -265,7 +265,8 @@ class Host:
         self._rejected_lock = threading.Lock()
         self._cells_of: dict[tuple[tuple[int, int], int], frozenset[tuple[int, int]]] = {}
         self._region_cells: dict[str, frozenset[tuple[int, int]]] = {}
-        self._tube_codes: dict[str, tuple[int, int]] = {}
+        self._tube_codes: dict[str, tuple[int, int, int]] = {}
+        self._exits: dict[tuple[int, int], int] = {}
 
     # -- clock -----------------------------------------------------------------------------
 
@@ -593,18 +594,40 @@ class Host:
         codes = [self._codes(name) for name in tubes]
         arm = np.array([c[0] for c in codes], dtype=np.intp).reshape(-1)
         interior = np.array([c[1] for c in codes], dtype=np.intp).reshape(-1)
-        w = junction_walls(g, t, xi_all.reshape(-1, 2), arm, interior, self._core_tree)
+        on_exit = np.array([c[2] for c in codes], dtype=np.intp).reshape(-1)
+        # Each of our UAVs knows the exit its own route takes (others' rows: unknown, -1),
+        # as an agent does (agent_wall(..., ahead=...)): don't block the box.
+        next_exit = np.full(len(tubes), -1, dtype=np.intp)
+        next_exit[where] = [self._next_exit(int(r)) for r in rows]
+        w = junction_walls(
+            g, t, xi_all.reshape(-1, 2), arm, interior, self._core_tree, on_exit, next_exit
+        )
         hold = w.hold[where]
         n_hold = np.flatnonzero(hold).astype(np.intp)
         return n_hold, w.point[where[n_hold]]
 
-    def _codes(self, tube: str) -> tuple[int, int]:
-        """(arm, interior cluster) of a tube id, -1 for none (cached)."""
+    def _next_exit(self, k: int) -> int:
+        """The exit UAV k's route takes out of the junction its current leg leads into
+        (``JunctionGeometry.exit_after``), -1 if none (cached per UAV and leg)."""
+        key = (k, int(self.leg[k]))
+        got = self._exits.get(key)
+        if got is None:
+            assert self.rule is not None
+            route, leg = self.tube_ids[k], key[1]
+            got = self._exits[key] = self.rule.geometry.exit_after(route[leg], route[leg + 1 :])
+        return got
+
+    def _codes(self, tube: str) -> tuple[int, int, int]:
+        """(arm, interior cluster, exit) of a tube id, -1 for none (cached)."""
         code = self._tube_codes.get(tube)
         if code is None:
             assert self.rule is not None
             g = self.rule.geometry
-            code = (g.arm_of_tube.get(tube, -1), g.interior_of_tube.get(tube, -1))
+            code = (
+                g.arm_of_tube.get(tube, -1),
+                g.interior_of_tube.get(tube, -1),
+                g.exit_of_tube.get(tube, -1),
+            )
             if len(self._tube_codes) < 100_000:
                 self._tube_codes[tube] = code
         return code

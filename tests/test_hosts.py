@@ -20,6 +20,7 @@ import zenoh
 from typer.testing import CliRunner
 
 from tests.fleet_support import free_port, wait_no_descendants, write_scenario
+from tests.test_agent_junction import ROOT, SMALL_T
 from utm.cli import app
 from utm.errors import FleetError
 from utm.fleet import credentials, processes
@@ -260,3 +261,22 @@ def test_a_shared_table_lets_a_silent_neighbour_go_only_out_of_earshot_of_every_
     table.listen(np.array([[0.0, 0.0]]), 11.0)  # that UAV is gone: nobody hears it now
     assert table.heard(2.0).uavs == []
     assert table.left == 1
+
+
+@pytest.mark.slow
+def test_hosts_at_a_head_on_t_complete_with_the_junction_rule(tmp_path: Path) -> None:
+    # 3 + 3 UAVs head-on at a T (the law alone gridlocks: 3 of 6), one host per side: the
+    # rule's decision is taken on the states heard, each host's own UAVs among them.
+    scenario = tmp_path / "t_small.yaml"
+    scenario.write_text(SMALL_T.format(airspace=ROOT / "airspaces/junctions/t_head_on.yaml"))
+    assert simulate(load_scenario(scenario), junctions=False).metrics["completed"] < 6
+    out = tmp_path / "out"
+    code, text = _run(
+        ["run", str(scenario), "--out", str(out), "--speedup", "2", "--uavs-per-process", "3",
+         "--no-figures", "--listen", f"tls/127.0.0.1:{free_port()}"]
+    )  # fmt: skip
+    assert code == 0, text
+    assert wait_no_descendants() == []
+    m = json.loads((out / "metrics.json").read_text())
+    assert m["junction_rule"] is True and m["completed"] == 6 and m["all_completed"], text
+    assert m["separation_violations"] == 0 and m["tube_violations"] == 0
