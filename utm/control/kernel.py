@@ -28,6 +28,7 @@ from typing import Any, Literal
 
 import numpy as np
 from numba import njit
+from numpy.typing import NDArray
 
 from utm.control.params import ControlParams
 from utm.control.smooth import Array
@@ -510,7 +511,7 @@ def law_step(
 
 
 @_jit()
-def arrived_rows(p: Array, p1: Array, p2: Array, r_t: Array, eps_0: float) -> Array:
+def arrived_rows(p: Array, p1: Array, p2: Array, r_t: Array, eps_0: float) -> NDArray[np.bool_]:
     """Assumption 4 per row (``utm.control.law.arrived``): ``|y| <= r_t`` and ``x - L >=
     -eps_0`` for p in its tube's frame, the frame computed as ``to_tube_frame`` does."""
     m = p.shape[0]
