@@ -90,7 +90,7 @@ LABELS = {
     "shortest": "shortest paths",
     "capacity": "capacity-aware",
     "reroute": "capacity-aware + re-routing in flight",
-    "reroute-delay": "... + observed delays",
+    "reroute-delay": "capacity-aware + re-routing, observed delays",
     "shortest-reroute": "shortest + re-routing in flight",
 }
 
@@ -314,8 +314,12 @@ def tables(rows: list[dict[str, Any]]) -> str:
     for net in dict.fromkeys(r["network"] for r in rows):
         cells = []
         for routing in routings:
+            flown = [r for r in rows if r["network"] == net and r["routing"] == routing]
+            if len(flown) < 2:  # one demand level says nothing of where a network saturates
+                cells.append("one level" if flown else "-")
+                continue
             s = saturation(rows, net, routing)
-            top = max(r["demand_per_h"] for r in rows if r["network"] == net)
+            top = max(r["demand_per_h"] for r in flown)
             cells.append(f"{s:,.0f}" if s is not None else f"> {top:,.0f}")
         lines.append(f"| {net} | " + " | ".join(cells) + " |")
     return "\n".join(lines)
