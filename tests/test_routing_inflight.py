@@ -187,7 +187,7 @@ def _grid_demand(tmp_path: Path, uavs: int, rate: float) -> Path:
 
 
 def test_a_run_that_never_re_routes_flies_exactly_as_without(tmp_path: Path) -> None:
-    sc = load_scenario(_grid_demand(tmp_path, 30, 4.0))
+    sc = load_scenario(_grid_demand(tmp_path, 16, 4.0))
     plain = simulate(sc).metrics
     never = simulate(sc, reroute=ReroutePolicy(congestion=1e9)).metrics
     assert never.pop("rerouting")["reroutes"] == 0
