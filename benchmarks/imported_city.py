@@ -30,8 +30,12 @@ import subprocess
 import sys
 import time
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from utm.scenario import Scenario
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -50,12 +54,9 @@ def _utm(*args: str) -> list[str]:
     return [sys.executable, "-c", "import sys; from utm.cli import main; sys.exit(main())", *args]
 
 
-def report(directory: Path) -> dict[str, float | int | str]:
+def report(directory: Path, scenario: Scenario) -> dict[str, float | int | str]:
     """The run's figures: the metrics' own accounting and the time lost against free flight."""
-    from utm.scenario import load_scenario
-
     metrics = json.loads((directory / "run" / "metrics.json").read_text())
-    scenario = load_scenario(directory / "demand.yaml")
     tubes = scenario.airspace.tubes
     lost = []
     for uav, done in zip(scenario.uavs, metrics["completion_times_s"], strict=True):
@@ -84,6 +85,39 @@ def report(directory: Path) -> dict[str, float | int | str]:
     }
 
 
+def junction_figures(directory: Path, scenario: Scenario) -> dict[str, float | int | str]:
+    """The compiled junctions (clusters, largest, arms too short for a hold) and, for a run
+    that did not complete, where its last flying UAVs are as the junction rule sees them."""
+    from utm.sim.junction_rule import JunctionRule
+
+    rule = JunctionRule.for_scenario(scenario)
+    g = rule.geometry
+    sizes = [len(c) for c in g.cluster_nodes]
+    out: dict[str, float | int | str] = {
+        "clusters": g.n_clusters,
+        "largest_cluster_nodes": max(sizes, default=0),
+        "most_arms": int(g.cluster_n_arms.max()) if g.n_clusters else 0,
+        "arms_too_short_to_hold": sum("shorter than" in w.message for w in g.warnings),
+    }
+    z = np.load(directory / "run" / "trajectories.npz")
+    flying = np.flatnonzero(z["status"][-1] == 1)
+    if flying.size == 0:
+        return out
+    xi, leg = z["xi"][-1][flying], z["leg"][-1][flying].astype(np.int64)
+    w = rule.walls(float(z["t"][-1]), flying, leg, xi)
+    k = np.minimum(leg, rule.leg_arm.shape[1] - 1)
+    interior = rule.leg_interior[flying, k] >= 0
+    on_exit = rule.leg_on_exit[flying, k] >= 0
+    out["end_holding"] = int(w.hold.sum())
+    out["end_candidates_going"] = int((w.candidate & ~w.hold).sum())
+    out["end_committed"] = int(w.committed.sum())
+    out["end_interior"] = int(interior.sum())
+    rest = ~(w.candidate | w.committed | interior)
+    out["end_queued_on_exits"] = int((rest & on_exit).sum())
+    out["end_elsewhere"] = int((rest & ~on_exit).sum())
+    return out
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--dir", type=Path, default=Path("imported_city"), help="work directory")
@@ -91,6 +125,7 @@ def main() -> None:
     ap.add_argument("--uavs", type=int, default=1000)
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--poisson", type=float, default=1.0, help="departures per second")
+    ap.add_argument("--half-width", type=float, default=8.0, help="utm import's --half-width")
     args = ap.parse_args()
     directory = args.reuse or args.dir
     if args.reuse is None:
@@ -98,7 +133,8 @@ def main() -> None:
         d = directory.resolve()
         _run([sys.executable, "-m", "tests.street_files", str(d)], ROOT)
         streets = str(d / "streets.geojson")
-        _run(_utm("import", "streets", streets, "--out", str(d / "city.yaml")), d)
+        _run(_utm("import", "streets", streets, "--out", str(d / "city.yaml"),
+                  "--half-width", str(args.half_width)), d)  # fmt: skip
         _run(
             _utm("generate", "demand", str(d / "city.yaml"), "--uavs", str(args.uavs),
                  "--seed", str(args.seed), "--poisson", str(args.poisson),
@@ -108,7 +144,11 @@ def main() -> None:
         wall, cpu = _run(_utm("sim", str(d / "demand.yaml"), "--out", str(d / "run"),
                               "--no-figures"), d)  # fmt: skip
         print(f"utm sim: {wall:.0f} s wall, {cpu:.0f} s CPU; load average {os.getloadavg()}")
-    for key, value in report(directory).items():
+    from utm.scenario import load_scenario
+
+    scenario = load_scenario(directory / "demand.yaml")  # routes 1,000 missions: minutes
+    figures = {**report(directory, scenario), **junction_figures(directory, scenario)}
+    for key, value in figures.items():
         print(f"{key}: {value:.1f}" if isinstance(value, float) else f"{key}: {value}")
 
 
