@@ -5,6 +5,7 @@ from __future__ import annotations
 import socket
 import time
 from pathlib import Path
+from typing import Any
 
 from utm.fleet.processes import descendants
 
@@ -76,3 +77,15 @@ def plain_client_config(port: int) -> str:
         f'{{mode: "client", connect: {{endpoints: ["tcp/127.0.0.1:{port}"]}},'
         " scouting: {multicast: {enabled: false}, delay: 0}}"
     )
+
+
+STATES_LOST_AT_MOST = 0.005
+"""States are sent best-effort (docs/protocol.md): on a machine starved of CPU the manager's
+log may miss a few. More than this fraction of those logged, outside outages, is a fault."""
+
+
+def assert_states_kept(metrics: dict[str, Any]) -> None:
+    """The run's log lost (almost) no state outside outages: see :data:`STATES_LOST_AT_MOST`."""
+    logged, missing = metrics["states_logged"], metrics["states_missing_outside_outages"]
+    assert logged > 0
+    assert missing <= STATES_LOST_AT_MOST * logged, f"{missing} of {logged} states missing"

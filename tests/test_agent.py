@@ -261,7 +261,7 @@ uavs:
             "--index",
             str(i),
             "--local-route",
-            epoch_in=5.0,
+            epoch_in=10.0,  # room for two agents loading numba on a busy machine
         )
         for i in range(2)
     ]

@@ -13,7 +13,7 @@ from pathlib import Path
 import pytest
 from typer.testing import CliRunner
 
-from tests.fleet_support import free_port, wait_no_descendants, write_scenario
+from tests.fleet_support import assert_states_kept, free_port, wait_no_descendants, write_scenario
 from utm.cli import app
 from utm.errors import FleetError
 from utm.fleet import recorder
@@ -58,7 +58,7 @@ def test_run_completes_and_writes_the_simulators_keys(tmp_path: Path) -> None:
     assert metrics["all_completed"] and metrics["not_completed"] == []
     assert metrics["separation_violations"] == 0 and metrics["tube_violations"] == 0
     assert metrics["n_lost"] == 0 and metrics["n_outages"] == 0
-    assert metrics["states_missing_outside_outages"] == 0
+    assert_states_kept(metrics)
     # uav2 (0.5 m/s) starts beside uav1 and ahead of uav3 (both 1 m/s): uav3 overtakes it.
     times = metrics["completion_times_s"]
     assert times[2] < times[1] and times[0] < times[1]

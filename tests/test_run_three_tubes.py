@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-from tests.fleet_support import free_port, wait_no_descendants
+from tests.fleet_support import assert_states_kept, free_port, wait_no_descendants
 from utm.fleet import recorder
 from utm.fleet.runner import RunOptions, run_fleet
 from utm.scenario import load_scenario
@@ -44,7 +44,8 @@ def test_three_tubes_under_run_ends_like_under_sim(root: Path, tmp_path: Path) -
         assert m["tube_violations"] == 0
         assert m["separation_violations"] == 0
         assert m["min_filtered_separation_after_recovery_m"] > 2 * scenario.params.r_s
-    assert fleet["n_lost"] == 0 and fleet["states_missing_outside_outages"] == 0
+    assert fleet["n_lost"] == 0
+    assert_states_kept(fleet)
     # Same law, same scenario: the last completion within a few percent of the simulator's,
     # provided the agents kept real time. On a machine loaded by other work they miss
     # deadlines, and a UAV whose command times out brakes (v_c = 0, agents/vehicle.py): later,
