@@ -6,8 +6,9 @@
 2. build :class:`~utm.report.trajectories.Trajectories` frames at the control period (the rate
    at which agents publish, and at which ``utm sim`` accumulates its metrics):
    at frame time t_k each UAV shows its latest state with t <= t_k, brought to t_k (xi exactly,
-   along the command v_c it carries, as d(xi)/dt = v_c; p along v; the shift is at most a
-   period, since states arrive every period), and counts
+   along the command v_c it carries, as d(xi)/dt = v_c, for one period at most when the
+   agent skipped steps, the next state logged being numbered right after it: its vehicle
+   brakes on the command time-out; p along v), and counts
    as flying while that state is at most :data:`MAX_STATE_AGE_PERIODS` control periods old;
    a UAV whose states stop while the manager is up (a hung or lost agent) **stays where it was
    last heard** (its xi held after one period: its vehicle brakes on its command time-out), so
@@ -137,9 +138,14 @@ def frames(
         fil = np.array([(r.xi_x, r.xi_y) for r in rows])[kk]
         com = np.array([(r.vc_x, r.vc_y) for r in rows])[kk]
         dt = np.where(shown, age, 0.0)[:, None]
+        # The next logged state numbered right after this one: the agent sent nothing in
+        # between, so it skipped steps and its vehicle held the command one period, then
+        # braked (xi stops). A hole in the numbers is states lost on the way: it flew on.
+        seq = np.array([r.seq for r in rows])
+        skipped = np.append(seq[1:] == seq[:-1] + 1, False)[kk][:, None]
         p[shown, i] = (pos + vel * dt)[shown]
         v[shown, i] = vel[shown]
-        xi[shown, i] = (fil + com * dt)[shown]
+        xi[shown, i] = (fil + com * np.where(skipped, np.minimum(dt, h), dt))[shown]
         stop = fil + com * np.minimum(np.where(held, age, 0.0), h)[:, None]
         xi[held, i] = stop[held]
         p[held, i] = stop[held]  # braked: the position settles on xi
