@@ -44,6 +44,7 @@ from utm.control.kernel import warm_up
 from utm.control.remedy import AgedPairs, floor_from
 from utm.errors import FleetError, UTMError
 from utm.fleet import protocol as proto
+from utm.fleet.last_states import ask_last, plausible_last
 from utm.fleet.neighbours import (
     DEFAULT_TIMEOUT_PERIODS,
     LANDED,
@@ -86,9 +87,6 @@ GOODBYE_WAIT = 5.0
 LOST_SLACK = 1.0
 """Wall seconds, beyond two leases, within which a neighbour's alive token may go after its
 last state for it to count as hung where it was last heard (NeighbourTable.lost_within)."""
-
-LAST_TIMEOUT = 2.0
-"""Wall seconds a last-state query to the manager waits for its answer (asynchronously)."""
 
 FLUSH_TIMEOUT = 0.5
 """Wall seconds to wait at exit for queued events to reach a subscriber."""
@@ -660,43 +658,20 @@ class Agent:
                 self._tokens.append((kind, uav, sample.kind == zenoh.SampleKind.PUT))
 
     def _ask_last(self, p: Vec, radius: float | None) -> None:
-        """Ask the manager (only it may answer, by the ACL) for the last states of the UAVs
-        in the air within ``radius`` of ``p``; the answer comes to :meth:`_on_last`. No
-        manager, no answer: we hold what we heard ourselves (docs/protocol.md, "Last states")."""
+        """Ask the manager for the last states of the UAVs in the air within ``radius`` of
+        ``p`` (``utm.fleet.last_states``); the answer comes to :meth:`_on_last`."""
         assert self.session is not None
-        request = proto.LastRequest((float(p[0]), float(p[1])), radius)
-        try:
-            self.session.get(
-                proto.last_key(self.cfg.fleet, self.cfg.uav),
-                self._on_last,
-                payload=proto.encode(request),
-                encoding=proto.ENCODING,
-                timeout=LAST_TIMEOUT,
-                consolidation=zenoh.ConsolidationMode.NONE,
-            )
-        except zenoh.ZError:
-            return  # the session is closing
+        centre = (float(p[0]), float(p[1]))
+        ask_last(self.session, self.cfg.fleet, self.cfg.uav, centre, radius, self._on_last)
 
-    def _on_last(self, reply: zenoh.Reply) -> None:
-        """Zenoh callback thread: the manager's last states, checked like any state (but for
-        their age: they are old on purpose)."""
-        if reply.ok is None:
-            return
-        try:
-            states = proto.LastReply.decode(reply.ok.payload.to_bytes()).states
-        except FleetError:
+    def _on_last(self, states: list[proto.State] | None) -> None:
+        """Zenoh callback thread: the manager's last states, checked like any state."""
+        if states is None:
             self._reject("manager", "malformed", None)
             return
-        t_now = self.now()
-        fine = [
-            s
-            for s in states
-            if s.uav != self.cfg.uav
-            and self.bounds is not None
-            and check_state(s, min(s.t, t_now), self.bounds) is None
-        ]
+        fine = plausible_last(states, {self.cfg.uav}, self.now(), self.bounds)
         with self._heard_lock:
-            self._last.extend(fine[: proto.MAX_LAST_STATES])
+            self._last.extend(fine)
 
     def _ingest(self, t: float) -> None:
         with self._heard_lock:

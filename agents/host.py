@@ -63,6 +63,7 @@ from utm.control.kernel import warm_up
 from utm.control.vehicle import step as vehicle_step
 from utm.errors import FleetError, UTMError
 from utm.fleet import protocol as proto
+from utm.fleet.last_states import ask_last, plausible_last
 from utm.fleet.neighbours import DEFAULT_TIMEOUT_PERIODS, LANDED, Heard, Inbox, NeighbourTable
 from utm.fleet.pilot import OwnHistory, aged_pairs, heard_pairs
 from utm.fleet.plausibility import (
@@ -263,6 +264,8 @@ class Host:
         self._pending: dict[int, list[proto.Event]] = {}
         self._rejected: list[dict[str, Any]] = []
         self._rejected_lock = threading.Lock()
+        self._last: list[proto.State] = []  # the manager's answers, for the loop
+        self._asks = 0
         self._cells_of: dict[tuple[tuple[int, int], int], frozenset[tuple[int, int]]] = {}
         self._region_cells: dict[str, frozenset[tuple[int, int]]] = {}
         self._tube_codes: dict[str, tuple[int, int, int]] = {}
@@ -450,8 +453,11 @@ class Host:
     def _step(self, k: int, t: float) -> None:
         with self._token_lock:
             news, self._token_news = self._token_news, []
+            last, self._last = self._last, []
         for kind, uav, present in news:
             self.table.token(kind, uav, present, t)
+        for state in last:
+            self.table.offer_last(state, t)
         for state, _ in self.inbox.take(t):
             self.table.offer(state, t)
         with self._rejected_lock:
@@ -752,6 +758,9 @@ class Host:
         if wanted == have:
             return
         fleet = self.cfg.fleet
+        fresh = [c for c in wanted - have if c is not None]
+        if fresh:  # who hung there before we listened? (asynchronous, as an agent asks)
+            self._ask_last(fresh)
         for cell in wanted - have:
             if self.cfg.batch:
                 key = (
@@ -773,6 +782,28 @@ class Host:
             )
         for cell in have - wanted:
             self._subs.pop(cell).undeclare()
+
+    def _ask_last(self, cells: list[tuple[int, int]]) -> None:
+        """Ask the manager (``utm.fleet.last_states``) for the last states of the UAVs in
+        the air in each of ``cells`` (the circle around it), in our UAVs' names in turn (the
+        manager's per-UAV answer budget, docs/protocol.md)."""
+        assert self.session is not None
+        side = self.cell_side
+        for cx, cy in cells:
+            centre = ((cx + 0.5) * side, (cy + 0.5) * side)
+            asker = self.names[self._asks % len(self.names)]
+            self._asks += 1
+            ask_last(self.session, self.cfg.fleet, asker, centre, side / math.sqrt(2.0),
+                     self._on_last)  # fmt: skip
+
+    def _on_last(self, states: list[proto.State] | None) -> None:
+        """Zenoh callback thread: the manager's last states, checked like any state."""
+        if states is None:
+            self._reject("manager", "malformed", None)
+            return
+        fine = plausible_last(states, self.own, self.now(), self.bounds)
+        with self._token_lock:
+            self._last.extend(fine)
 
     def _publish(
         self, k: int, t: float, p: FloatArray, v: FloatArray, xi: FloatArray, v_c: FloatArray,

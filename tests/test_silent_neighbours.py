@@ -22,6 +22,7 @@ from tests.test_manager import FLEET, _ask, _stop, manager  # noqa: F401 (manage
 from tests.test_manager import _state as _manager_state
 from utm.errors import FleetError
 from utm.fleet import recorder
+from utm.fleet.last_states import ask_last
 from utm.fleet.logreport import frames
 from utm.fleet.monitor import Monitor
 from utm.fleet.neighbours import LANDED, NeighbourTable
@@ -323,4 +324,10 @@ def test_the_manager_answers_with_the_last_states_of_uavs_in_the_air(
         assert states[0].p == (9.0, 0.0) and states[0].seq == 1
         bad = _last(s, "uav2", b'{"centre":"here"}')
         assert bad and bad[0].err is not None
+        # what agents and hosts call (utm.fleet.last_states): the same answer, decoded
+        answers: list[list[State] | None] = []
+        answered = threading.Event()
+        ask_last(s, FLEET, "uav2", (0.0, 0.0), 3.0, lambda st: (answers.append(st), answered.set()))
+        assert answered.wait(5.0)
+        assert answers[0] is not None and [st.uav for st in answers[0]] == ["uav1"]
     assert _stop(proc) == 0
