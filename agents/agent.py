@@ -41,7 +41,7 @@ from agents.vehicle import SimulatedVehicle, Vehicle
 from utm.airspace.junctions import JunctionGeometry
 from utm.control import Area, ControlParams, arrived, fleet_commands
 from utm.control.kernel import warm_up
-from utm.control.remedy import AgedPairs, floor_from
+from utm.control.remedy import AgedPairs
 from utm.errors import FleetError, UTMError
 from utm.fleet import protocol as proto
 from utm.fleet.last_states import ask_last, plausible_last
@@ -52,6 +52,7 @@ from utm.fleet.neighbours import (
     Inbox,
     NeighbourTable,
 )
+from utm.fleet.pilot import OwnHistory, aged_pairs, heard_pairs
 from utm.fleet.plausibility import (
     RATE_LIMITED,
     TOO_OLD,
@@ -311,9 +312,8 @@ class Agent:
         self._event_pub: zenoh.Publisher | None = None
         self._pending: list[proto.Event] = []
         self._last_p = np.asarray(config.start, dtype=float)
-        # Our filtered position at each recent step (gap floors of aged neighbours).
-        self._own_xi: dict[int, Vec] = {}
-        self._own_xi_size = 2 + math.ceil(config.neighbour_timeout / config.period)
+        # Our xi at the last steps, for the gap floors of aged neighbours.
+        self.history = OwnHistory(1, 2 + math.ceil(config.neighbour_timeout / config.period))
         g = config.junctions
         self._core_tree = cKDTree(g.core_xy) if g is not None and g.n_clusters > 0 else None
 
@@ -490,9 +490,7 @@ class Agent:
             period=cfg.period,
             aged=aged,
         )
-        self._own_xi[round(t / cfg.period)] = xi
-        while len(self._own_xi) > self._own_xi_size:
-            del self._own_xi[next(iter(self._own_xi))]
+        self.history.keep(round(t / cfg.period), np.zeros(1, dtype=np.intp), xi[None])
         self.vehicle.command(t, v_c[0])
         self._publish_state(t, p, v, xi, v_c[0], tube.id, Area(int(area[0])).label)
         return False
@@ -540,22 +538,21 @@ class Agent:
         self.stats.max_silent = max(self.stats.max_silent, self.table.silent)
         if not len(heard.xi):
             return heard, heard
-        r = self.cfg.params.r_a + self.cfg.params.r_s + heard.reach
-        keep = np.sum((heard.xi - xi) ** 2, axis=1) <= r * r
-        if math.isfinite(self.cfg.r_d):
-            keep &= np.sum((heard.p - p) ** 2, axis=1) <= self.cfg.r_d**2
+        r_avoid = self.cfg.params.r_a + self.cfg.params.r_s
+        others = np.full(len(heard.xi), -1, dtype=np.intp)  # we never hear ourselves (REMOTE)
+        _, j = heard_pairs(xi[None], p[None], heard.xi, heard.reach, heard.p, others, r_avoid,
+                           self.cfg.r_d)  # fmt: skip
+        keep = np.zeros(len(heard.xi), dtype=bool)
+        keep[j] = True
         return heard.where(keep), heard
 
     def _aged(self, t: float, xi: Vec, near: Heard) -> AgedPairs:
-        """What the remedy may assume of aged neighbours: their reach, and the gap floor from
-        our own xi at the step each one's state was last exact (``remedy.floor_from``)."""
+        """What the remedy may assume of aged neighbours (``utm.fleet.pilot.aged_pairs``, as
+        a host's: their reach, and the gap floor from our xi when each was last exact)."""
+        e = len(near.xi)
         h = self.cfg.period
-        steps = np.rint(near.age / h).astype(int)  # states are stamped on the step grid
-        k_now = round(t / h)
-        unknown = np.full(2, np.nan)
-        own = [xi if n <= 1 else self._own_xi.get(k_now - n + 1, unknown) for n in steps]
-        floor = floor_from(own, near.xi, np.maximum(steps - 1, 0), self.cfg.params)
-        return AgedPairs(near.reach, floor)
+        return aged_pairs(round(t / h), h, np.tile(xi, (e, 1)), np.zeros(e, dtype=np.intp),
+                          near.xi, near.age, near.reach, self.history, self.cfg.params)  # fmt: skip
 
     # -- Zenoh -----------------------------------------------------------------------------
 

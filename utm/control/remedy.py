@@ -117,8 +117,9 @@ def floor_from(
 ) -> Array:
     """:func:`gap_floor` of each pair from our own xi at the step its neighbour's state was last
     exact (``own_then``, (E, 2), NaN rows where we no longer know it: no bound) and that
-    neighbour's xi then (``xi_j``: its state moved on by its held command), m. The agents
-    (``agents.agent``) and ``utm sim`` with link faults (``utm.sim.link_faults``) both call it.
+    neighbour's xi then (``xi_j``: its state moved on by its held command), m. Agents and hosts
+    (``utm.fleet.pilot.aged_pairs``) and ``utm sim`` with link faults (``utm.sim.link_faults``)
+    all call it.
     """
     own = np.asarray(own_then, dtype=float).reshape(-1, 2)
     gap_then = np.linalg.norm(own - np.asarray(xi_j, dtype=float).reshape(-1, 2), axis=1)

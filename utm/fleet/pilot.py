@@ -3,10 +3,10 @@
 A process of a fleet (a host flying M UAVs, ``agents/host.py``; M = 1 is an agent) knows
 the others only from their state messages, its own UAVs' among them: it hears them back from
 Zenoh like anyone else's. :func:`heard_pairs` picks, for each of its M UAVs, the neighbours
-the law must see, as an agent does for itself (``agents/agent.py`` ``_neighbours``): xi within
-r_a + r_s once their reach is counted, position within r_d, never its own state.
-:class:`OwnHistory` and :func:`aged_pairs` give the remedy what it may assume of each aged
-neighbour (``utm.control.remedy``), as the agent's ``_aged`` does. The commands are then
+the law must see: xi within r_a + r_s once their reach is counted, position within r_d, never
+its own state. :class:`OwnHistory` and :func:`aged_pairs` give the remedy what it may assume of
+each aged neighbour (``utm.control.remedy.floor_from``). A one-UAV agent (``agents/agent.py``)
+calls the same functions with M = 1. The commands are then
 ``utm.sim.step.commands(..., heard=...)``, the simulator's own step.
 """
 
@@ -19,7 +19,7 @@ from numpy.typing import NDArray
 from scipy.spatial import cKDTree
 
 from utm.control import ControlParams
-from utm.control.remedy import AgedPairs, gap_floor
+from utm.control.remedy import AgedPairs, floor_from
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.intp]
@@ -132,8 +132,4 @@ def aged_pairs(
     """
     steps = np.rint(age / period).astype(np.int64)  # states are stamped on the step grid
     own = np.where((steps <= 1)[:, None], xi_owner, history.at(k_now - steps + 1, owner))
-    known = ~np.isnan(own[:, 0])
-    gap_then = np.where(
-        known, np.linalg.norm(np.nan_to_num(own) - xi_j, axis=1) - 2.0 * params.r_s, 0.0
-    )
-    return AgedPairs(reach, gap_floor(gap_then, np.maximum(steps - 1, 0), params))
+    return AgedPairs(reach, floor_from(own, xi_j, np.maximum(steps - 1, 0), params))
