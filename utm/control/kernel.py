@@ -11,8 +11,9 @@ no fast-math), so the commands are the same bit for bit: ``tests/test_control_fu
 holds them against that NumPy law. Scatter-sums add the directed pairs in the order
 ``a``-owned, ``b``-owned, one-way, as ``np.bincount`` did.
 
-The compiled code is cached on disk (``cache=True``, in ``__pycache__``): the first call in
-a fresh checkout compiles (a few seconds), later processes load it.
+The compiled code is cached on disk (``cache=True``, in the user's cache: ``NUMBA_CACHE_DIR``,
+set by ``utm/__init__.py``): the first call in a fresh checkout compiles (a few seconds),
+later processes load it.
 
 Constants come as one float array (:func:`constants`), so a new ``ControlParams`` never
 triggers a compilation.
