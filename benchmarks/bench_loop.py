@@ -29,6 +29,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from bench_bluesky import fleet
+from bench_city import baseline_tree
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -84,16 +85,6 @@ RUN = textwrap.dedent(
 )
 
 
-def tree_of(rev: str, work: Path) -> Path:
-    """``utm/`` of commit ``rev``, extracted into ``work``."""
-    dest = work / f"base-{rev}"
-    dest.mkdir(parents=True, exist_ok=True)
-    archive = subprocess.run(["git", "archive", rev, "utm"], cwd=ROOT, check=True,
-                             capture_output=True).stdout  # fmt: skip
-    subprocess.run(["tar", "-x", "-C", str(dest)], input=archive, check=True)
-    return dest
-
-
 def run(tree: Path, scenario: Path, steps: int) -> dict[str, float]:
     env = dict(os.environ, OMP_NUM_THREADS="1", OPENBLAS_NUM_THREADS="1", PYTHONPATH=str(tree))
     out = subprocess.run(
@@ -114,7 +105,7 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as tmp:
         work = args.work or Path(tmp)
         work.mkdir(parents=True, exist_ok=True)
-        trees = {"this tree": ROOT, args.baseline: tree_of(args.baseline, Path(tmp))}
+        trees = {"this tree": ROOT, args.baseline: baseline_tree(args.baseline, Path(tmp))}
         labels = [p[0] for p in PARTS] + ["loop"]
         print(f"utm sim loop, CPU ms per step, {args.steps} steps, medians of {args.rounds} "
               f"alternating rounds")  # fmt: skip

@@ -24,6 +24,9 @@ from pathlib import Path
 
 import numpy as np
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from bench_city import baseline_tree
+
 ROOT = Path(__file__).resolve().parent.parent
 
 RUN = textwrap.dedent(
@@ -50,16 +53,6 @@ RUN = textwrap.dedent(
 )
 
 
-def tree_of(rev: str, work: Path) -> Path:
-    """``utm/`` of commit ``rev``, extracted into ``work``."""
-    dest = work / f"base-{rev}"
-    dest.mkdir(parents=True, exist_ok=True)
-    archive = subprocess.run(["git", "archive", rev, "utm"], cwd=ROOT, check=True,
-                             capture_output=True).stdout  # fmt: skip
-    subprocess.run(["tar", "-x", "-C", str(dest)], input=archive, check=True)
-    return dest
-
-
 def run(tree: Path, n: int, frames: int) -> dict[str, float]:
     env = dict(os.environ, OMP_NUM_THREADS="1", PYTHONPATH=str(tree))
     out = subprocess.run([sys.executable, "-c", RUN, str(n), str(frames)], check=True,
@@ -75,7 +68,7 @@ def main() -> None:
     ap.add_argument("--rounds", type=int, default=3)
     args = ap.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
-        trees = {"this tree": ROOT, args.baseline: tree_of(args.baseline, Path(tmp))}
+        trees = {"this tree": ROOT, args.baseline: baseline_tree(args.baseline, Path(tmp))}
         runs: dict[str, list[dict[str, float]]] = {k: [] for k in trees}
         for _ in range(args.rounds):
             for name, tree in trees.items():

@@ -518,12 +518,10 @@ def arrived_rows(p: Array, p1: Array, p2: Array, r_t: Array, eps_0: float) -> ND
     m = p.shape[0]
     out = np.zeros(m, np.bool_)
     for i in range(m):
-        dx, dy = p2[i, 0] - p1[i, 0], p2[i, 1] - p1[i, 1]
-        length = math.sqrt(dx * dx + dy * dy)
-        ux, uy = (dx / length, dy / length) if length > 0 else (0.0, 0.0)
+        ux, uy, nx, ny, length = _axes(p1, p2, i)
         rx, ry = p[i, 0] - p1[i, 0], p[i, 1] - p1[i, 1]
         x = rx * ux + ry * uy
-        y = rx * -uy + ry * ux
+        y = rx * nx + ry * ny
         out[i] = abs(y) <= r_t[i] and x - length >= -eps_0
     return out
 

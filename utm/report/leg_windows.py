@@ -20,6 +20,8 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
+from utm.control.kernel import _axes
+
 FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]
 
@@ -65,10 +67,7 @@ def leg_windows(
     for k in range(rows.shape[0]):
         i = rows[k]
         # xi in the leg frame (utm.control.geometry.to_tube_frame)
-        dx, dy = p_t2[k, 0] - p_t1[k, 0], p_t2[k, 1] - p_t1[k, 1]
-        length = math.sqrt(dx * dx + dy * dy)
-        ux, uy = (dx / length, dy / length) if length > 0 else (0.0, 0.0)
-        nx, ny = -uy, ux
+        ux, uy, nx, ny, length = _axes(p_t1, p_t2, k)
         rx, ry = xi[k, 0] - p_t1[k, 0], xi[k, 1] - p_t1[k, 1]
         x = rx * ux + ry * uy
         e = abs(rx * nx + ry * ny)

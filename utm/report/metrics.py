@@ -517,7 +517,7 @@ class MetricsAccumulator:
         new_leg: BoolArray,
     ) -> tuple[float, float]:
         """Tube windows and progress in one compiled pass (``utm.report.leg_windows``), the
-        same bit for bit as :meth:`_tube` and :meth:`_progress` on the leg frame of ``xi``."""
+        same bit for bit as the NumPy code it replaced (tests/reference_leg_windows.py)."""
         self._stalled[:] = False
         window = np.inf if self.stall_window_s is None else float(self.stall_window_s)
         edge, edge_after, n_new = leg_windows(
