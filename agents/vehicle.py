@@ -2,7 +2,7 @@
 
 :class:`Vehicle` is the interface a real autopilot adapter implements (docs/agents.md,
 "Vehicle interface"); :class:`SimulatedVehicle` is the one shipped, which integrates the model
-of SPEC section 5 (eq. ``positionmodel_ab_con_i``) exactly with ``utm.control.vehicle.step``,
+of specification §5 (eq. ``positionmodel_ab_con_i``) exactly with ``utm.control.vehicle.step``,
 in scenario time.
 """
 
@@ -49,7 +49,7 @@ class Vehicle(Protocol):
 
 
 class SimulatedVehicle:
-    """SPEC section 5: ``dp/dt = v, dv/dt = -l (v - v_c)``, v_c held between commands.
+    """specification §5: ``dp/dt = v, dv/dt = -l (v - v_c)``, v_c held between commands.
 
     The state is advanced exactly (zero-order hold) to whatever time it is asked about. A
     command is held for at most ``hold`` s, then replaced by zero (an autopilot's off-board

@@ -1,4 +1,4 @@
-"""Discrete-time safety of the law on the paper's 40-UAV scenario (SPEC sections 6 and 7).
+"""Discrete-time safety of the law on the paper's 40-UAV scenario (specification §6, §7).
 
 Runs the general controller all-pairs (no spatial index: this is the reference loop) with the
 exact vehicle step, at h = 0.05 s with and without the remedy and at h = 0.01 s without, and

@@ -102,8 +102,9 @@ def _dV_t(e: Array, r_t: Array, p: ControlParams) -> Array:
 def classify(xi: ArrayLike, p_t1: ArrayLike, p_t2: ArrayLike, r_t: ArrayLike) -> NDArray[np.int_]:
     """Area of each filtered position ``xi`` (M, 2) with respect to its own tube.
 
-    Uses SPEC's reading of the paper's conditions: Ready is x <= 0 beside the band (the paper
-    prints "Standby"), Extension is ``(x <= 0 or x > L)`` in the band (the paper prints "and").
+    Uses this project's reading of the paper's conditions (specification §4): Ready is x <= 0
+    beside the band (the paper prints "Standby"), Extension is ``(x <= 0 or x > L)`` in the band
+    (the paper prints "and").
 
     Returns
     -------

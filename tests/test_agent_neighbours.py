@@ -59,7 +59,7 @@ def test_timeout_must_be_positive() -> None:
     age=st.floats(0.0, 0.05),
 )
 def test_predicted_xi_is_exact_within_one_step(xi, v_c, age) -> None:
-    """xi' = xi + v_c h exactly under zero-order hold (SPEC section 5)."""
+    """xi' = xi + v_c h exactly under zero-order hold (specification §5)."""
     p0, v0 = np.array([xi]), np.zeros((1, 2))
     p1, v1 = step(p0, v0, np.array([v_c]), 5.0, age) if age > 0 else (p0, v0)
     table = NeighbourTable(timeout=1.0)
@@ -113,7 +113,7 @@ def test_inbox_rejects_bad_faults(rate: float, delay: float) -> None:
 
 
 def test_simulated_vehicle_matches_the_exact_step_whatever_the_timing() -> None:
-    """Commands held over uneven intervals integrate exactly (SPEC section 5)."""
+    """Commands held over uneven intervals integrate exactly (specification §5)."""
     veh = SimulatedVehicle((0.0, 0.0), (0.1, 0.0), l=5.0, t0=0.0)
     p, v = np.array([[0.0, 0.0]]), np.array([[0.1, 0.0]])
     t = 0.0

@@ -25,7 +25,7 @@ def test_tube_geometry() -> None:
     np.testing.assert_allclose(t.direction, [0.6, 0.8])
     np.testing.assert_allclose(t.normal, [-0.8, 0.6])  # to the left of the direction
     assert t.polygon.area == pytest.approx(5.0 * 1.0)
-    # Frame: origin at start, x along the centreline, y to the left (SPEC section 4).
+    # Frame: origin at start, x along the centreline, y to the left (specification §4).
     np.testing.assert_allclose(t.frame([1.0, 1.0]), [0.0, 0.0])
     np.testing.assert_allclose(t.frame([4.0, 5.0]), [5.0, 0.0], atol=1e-12)
     np.testing.assert_allclose(t.frame([[1.0 - 0.8, 1.0 + 0.6]]), [[0.0, 1.0]], atol=1e-12)
@@ -41,7 +41,7 @@ def test_tube_is_immutable_and_hashable() -> None:
 
 
 def test_experiment1_frame_matches_the_paper_tube() -> None:
-    # Flight experiment 1 (SPEC section 7): tube (1.4, 0) -> (-1.4, 0), r_t = 0.85 m.
+    # Flight experiment 1 (specification §7): tube (1.4, 0) -> (-1.4, 0), r_t = 0.85 m.
     a = load_airspace(ROOT / "airspaces" / "experiment1.yaml")
     t = a.tube("tube")
     assert (t.start, t.end, t.half_width) == ((1.4, 0.0), (-1.4, 0.0), 0.85)
@@ -51,7 +51,7 @@ def test_experiment1_frame_matches_the_paper_tube() -> None:
 
 
 def test_single_tube_is_the_40_uav_tube() -> None:
-    # Section VI-A (SPEC section 7): p_t1 = (0, 0), p_t2 = (500, 0), r_t = 150 m.
+    # Section VI-A (specification §7): p_t1 = (0, 0), p_t2 = (500, 0), r_t = 150 m.
     t = load_airspace(ROOT / "airspaces" / "single_tube.yaml").tube("tube")
     assert (t.start, t.end, t.half_width, t.max_speed) == ((0.0, 0.0), (500.0, 0.0), 150.0, None)
 
@@ -190,7 +190,7 @@ def test_three_tubes_is_a_clockwise_loop_in_the_lab() -> None:
     assert signed_area < 0  # clockwise
     x0, y0, x1, y1 = a.bounds()
     assert x1 - x0 <= 6.0 and y1 - y0 <= 5.0  # a 6 m x 5 m motion-capture room
-    # r_t > 2 r_a for two lanes with r_a = 0.4 m (SPEC section 1).
+    # r_t > 2 r_a for two lanes with r_a = 0.4 m (specification §1).
     assert all(t.half_width > 2 * 0.4 for t in lap)
 
 

@@ -1,4 +1,4 @@
-"""sat, sigma, s, the barriers V_m, V_t and their coefficients b, c (SPEC section 2)."""
+"""sat, sigma, s, the barriers V_m, V_t and their coefficients b, c (specification §2)."""
 
 from __future__ import annotations
 
@@ -73,14 +73,14 @@ def test_s_derivative_and_gap_against_finite_differences():
 
 
 def test_worked_b_values(paper):
-    # SPEC section 2 (independent transcription of eqs. Vmij, bij)
+    # specification §2 (independent transcription of eqs. Vmij, bij)
     np.testing.assert_allclose(
         b(np.array([45.0, 40.5, 10.0]), paper), [1.11109756e-3, 9.94408921e-2, 1.0e3], rtol=1e-8
     )
 
 
 def test_worked_c_values(paper):
-    # SPEC section 2; c(131) in the conflict region is exactly k3 / ((r_t - r_s) eps_t e)
+    # specification §2; c(131) in the conflict region is exactly k3 / ((r_t - r_s) eps_t e)
     np.testing.assert_allclose(
         c(np.array([125.0, 129.0, 131.0]), 150.0, paper),
         [4.0e-4, 7.95348837e-3, 58.7199057],

@@ -1,4 +1,4 @@
-"""The tube controller and the general controller (SPEC sections 3 and 4)."""
+"""The tube controller and the general controller (specification §3, §4)."""
 
 from __future__ import annotations
 
@@ -41,7 +41,7 @@ PAPER = ControlParams(
 
 
 def test_worked_commands(paper):
-    # SPEC section 2: tube (0, 0) -> (500, 0), r_t = 150 m
+    # specification §2: tube (0, 0) -> (500, 0), r_t = 150 m
     xi = np.array([[100.0, 0.0], [100.0, 45.0], [300.0, 125.0], [480.0, -10.0]])
     v_max = np.array([10.0, 12.0, 15.0, 8.0])
     expected = [
@@ -58,7 +58,7 @@ def test_worked_commands(paper):
 
 
 def test_classification_uses_the_corrected_conditions():
-    # SPEC section 4 table, tube (0, 0) -> (500, 0), r_t = 150 m
+    # specification §4 table, tube (0, 0) -> (500, 0), r_t = 150 m
     xi = np.array(
         [
             [250.0, 0.0],  # tube

@@ -127,7 +127,7 @@ def test_a_two_uav_squeeze_does_not_push_a_uav_over_the_edge_bound() -> None:
     printed, _ = fleet_commands(xi, v_max, P1, P2, r_t, pi, xi[pj], PAPER)
     assert (xi + h * printed)[0, 1] > R_T - PAPER.r_s  # the squeeze is real without a remedy
     v_c, _ = fleet_commands(xi, v_max, P1, P2, r_t, pi, xi[pj], PAPER, period=h)
-    after = xi + h * v_c  # exact for the filtered position (SPEC section 5)
+    after = xi + h * v_c  # exact for the filtered position (specification §5)
     assert after[0, 1] <= 129.5 + PAPER.margin_share * 0.5 + 1e-9
     assert np.all(np.abs(after[:, 1]) < R_T - PAPER.r_s)
     assert np.linalg.norm(after[0] - after[1]) > 2 * PAPER.r_s

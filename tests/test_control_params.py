@@ -57,7 +57,7 @@ def test_for_scale_gives_about_one_at_the_paper_scale():
 
 
 def test_for_scale_is_small_at_laboratory_scale():
-    # flight experiments: r_s = 0.16, r_a = 0.4 m, v_m = 0.1 to 0.2 m/s; SPEC section 6:
+    # flight experiments: r_s = 0.16, r_a = 0.4 m, v_m = 0.1 to 0.2 m/s; specification §6:
     # k = 1 deadlocks there, k2 = k3 = 1e-3 works
     p = ControlParams.for_scale(r_s=0.16, r_a=0.4, v_max=0.2)
     assert p.k2 <= 1e-3 and p.k3 <= 1e-3

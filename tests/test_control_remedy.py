@@ -1,4 +1,4 @@
-"""The discrete-time safety remedy of fleet_commands(period=h) (SPEC section 6)."""
+"""The discrete-time safety remedy of fleet_commands(period=h) (specification §6)."""
 
 from __future__ import annotations
 
@@ -61,7 +61,7 @@ def test_one_step_never_creates_a_conflict(data, h):
     # docs/control-law.md: if both UAVs of a pair use at most their share, d' > 2 r_s
     xi, v_max = data
     v_c, area = commands(xi, v_max, R_T, h)
-    after = xi + h * v_c  # exact for the filtered position (SPEC section 5)
+    after = xi + h * v_c  # exact for the filtered position (specification §5)
     d0 = np.linalg.norm(xi[:, None] - xi[None], axis=-1)
     d1 = np.linalg.norm(after[:, None] - after[None], axis=-1)
     off = ~np.eye(len(xi), dtype=bool)
@@ -129,7 +129,7 @@ def test_a_crowd_in_one_tube_keeps_its_bounds_at_the_control_period(seed):
 
 
 def test_the_same_crowd_breaks_the_bounds_without_the_remedy():
-    # SPEC section 6 in miniature: the printed law at h = 0.05 s dips below both bounds
+    # specification §6 in miniature: the printed law at h = 0.05 s dips below both bounds
     worst_sep, worst_edge, _ = crowd_run(2, None)
     assert worst_sep < 2 * PAPER.r_s and worst_edge < PAPER.r_s
 

@@ -82,7 +82,7 @@ def test_constraint_values_are_the_defining_distances() -> None:
     )
     d01 = np.linalg.norm(X[0] - X[1], axis=1)
     np.testing.assert_allclose(g[M * H : M * H + H], d01**2 / prob.separation**2 - 1)
-    # xi' = xi + v_c h (SPEC section 5): the first predicted point is one step of the command.
+    # xi' = xi + v_c h (specification §5): the first predicted point is one step of the command.
     np.testing.assert_allclose(X[:, 0], prob.xi0 + prob.h * u[:, 0])
 
 

@@ -52,7 +52,7 @@ def test_every_case_states_its_expectation() -> None:
 
 
 def test_paper_scenario_is_the_papers() -> None:
-    # Section VI-A, SPEC section 7.
+    # Section VI-A, specification §7.
     sc = load_scenario(ROOT / "scenarios" / "paper_40_uavs.yaml")
     assert sc.n_uav == 40
     starts = sc.starts()

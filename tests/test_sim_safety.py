@@ -68,7 +68,7 @@ def test_random_scenarios_keep_separation_and_tube(tmp_path: Path, lab: bool) ->
 
 @pytest.mark.slow
 def test_three_tube_loop_never_deadlocks_over_20_seeds() -> None:
-    # Flight experiment 2 (SPEC section 7): two laps clockwise, 20 fair trials of the starts.
+    # Flight experiment 2 (specification §7): two laps clockwise, 20 fair trials of the starts.
     trials = [load_scenario(ROOT / "scenarios" / "three_tubes.yaml", seed=s) for s in range(20)]
     batch, slices = side_by_side(trials, 100.0)
     metrics = simulate(batch).metrics

@@ -1,4 +1,4 @@
-"""The exact zero-order-hold vehicle step (SPEC section 5, eq. positionmodel_ab_con_i)."""
+"""The exact zero-order-hold vehicle step (specification §5, eq. positionmodel_ab_con_i)."""
 
 from __future__ import annotations
 

@@ -93,7 +93,7 @@ class Tube:
         return _band(self)
 
     def frame(self, points: ArrayLike) -> NDArray[np.float64]:
-        """Tube-frame coordinates of points (SPEC section 4).
+        """Tube-frame coordinates of points (specification §4).
 
         Parameters
         ----------

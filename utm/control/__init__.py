@@ -1,4 +1,4 @@
-"""The paper's distributed control law, once, vectorised (SPEC sections 2 to 5).
+"""The paper's distributed control law, once, vectorised (specification §2-§5).
 
 ``fleet_commands`` is the one implementation (simulator with M = N, an agent with M = 1);
 ``tube_commands`` and ``general_commands`` are reference views of it for holding the law

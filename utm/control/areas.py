@@ -1,4 +1,4 @@
-"""Areas of the general problem and their helper tubes (paper Section V, SPEC section 4)."""
+"""Areas of the general problem and their helper tubes (paper Section V, specification §4)."""
 
 from __future__ import annotations
 
@@ -14,7 +14,7 @@ from utm.control.smooth import Array
 
 
 class Area(IntEnum):
-    """Area of a filtered position in the frame of its tube (Section V-A, SPEC table)."""
+    """Area of a filtered position in the frame of its tube (Section V-A, specification §4)."""
 
     TUBE = 0
     EXTENSION = 1
@@ -40,8 +40,9 @@ def _rows(a: ArrayLike, shape: tuple[int, ...]) -> Array:
 def classify(xi: ArrayLike, p_t1: ArrayLike, p_t2: ArrayLike, r_t: ArrayLike) -> NDArray[np.int_]:
     """Area of each filtered position ``xi`` (M, 2) with respect to its own tube.
 
-    Uses SPEC's reading of the paper's conditions: Ready is x <= 0 beside the band (the paper
-    prints "Standby"), Extension is ``(x <= 0 or x > L)`` in the band (the paper prints "and").
+    Uses this project's reading of the paper's conditions (specification §4): Ready is x <= 0
+    beside the band (the paper prints "Standby"), Extension is ``(x <= 0 or x > L)`` in the band
+    (the paper prints "and").
     Computed by ``kernel.classify_rows``, as in the step.
 
     Returns

@@ -4,7 +4,7 @@
 offset below r_t - r_s, ``line_potential`` is the line-integral Lyapunov function ``V_l`` of
 eq. ``Vli``. ``b`` (eq. ``bij``) and ``c`` (eq. ``ci``) are the gains the controller applies.
 
-The denominators cancel in the conflict regions (SPEC section 2): they are written here as
+The denominators cancel in the conflict regions (specification §2): they are written here as
 ``eps_m d + 2 r_s (x - s(x))`` and ``(r_t - r_s) eps_t / (e + eps_t) + e (q - s(q))``, which are
 the same functions without the loss of digits. They are computed by ``utm.control.kernel``
 (the code the law runs); these are their array views.

@@ -1,4 +1,4 @@
-"""The one implementation of the law and its two public reference views (SPEC sections 3, 4)."""
+"""The one implementation of the law and its two public reference views (specification §3, §4)."""
 
 from __future__ import annotations
 
@@ -179,7 +179,7 @@ def neighbour_pairs(
     ----------
     xi : (M, 2) float
     radius : float
-        Usually r_a + r_s (SPEC section 3, N_m,i), m.
+        Usually r_a + r_s (specification §3, N_m,i), m.
     p : (M, 2) float, optional
     r_d : float
 

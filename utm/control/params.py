@@ -25,7 +25,7 @@ HELPER_HALF_WIDTH = 1.0e4
 
 @dataclass(frozen=True, slots=True)
 class ControlParams:
-    """Parameters of the distributed law (SPEC section 1); SI units.
+    """Parameters of the distributed law (specification §1); SI units.
 
     Attributes
     ----------

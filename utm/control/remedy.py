@@ -1,6 +1,6 @@
-"""Discrete-time safety remedy for a control period h (SPEC section 6, docs/control-law.md).
+"""Discrete-time safety remedy for a control period h (specification §6, docs/control-law.md).
 
-With the command held over a period, ``xi' = xi + v_c h`` exactly (SPEC section 5). Each UAV
+With the command held over a period, ``xi' = xi + v_c h`` exactly (specification §5). Each UAV
 scales its own command down, keeping its direction, until
 
 - towards every neighbour j with ``d_ij > 2 r_s``:
@@ -130,7 +130,7 @@ def floor_from(
 def reach_of(age: ArrayLike, v_max: ArrayLike, period: float) -> Array:
     """How far (m) a neighbour's filtered position may be from its last state moved on by its
     held command for ``min(age, h)``: it may have flown ``age - h`` s on commands we have not
-    seen, at most v_max each (d(xi)/dt = v_c, |v_c| <= v_max; SPEC section 5).
+    seen, at most v_max each (d(xi)/dt = v_c, |v_c| <= v_max; specification §5).
 
     Parameters
     ----------

@@ -87,7 +87,7 @@ def ds(x: ArrayLike, eps_s: float) -> Array:
 
 
 def s_gap(x: ArrayLike, eps_s: float) -> Array:
-    """``x - s(x, eps_s)``, computed without cancellation (SPEC section 2).
+    """``x - s(x, eps_s)``, computed without cancellation (specification §2).
 
     It is exactly 0 on [0, x1] and ``x - 1`` beyond x2; on the arc it is written from the
     small quantities ``x - x2`` and ``eps_s`` so that no digits are lost when eps_s is 1e-6.

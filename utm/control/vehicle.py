@@ -1,4 +1,4 @@
-"""Vehicle model, eq. ``positionmodel_ab_con_i``, stepped exactly (SPEC section 5)."""
+"""Vehicle model, eq. ``positionmodel_ab_con_i``, stepped exactly (specification §5)."""
 
 from __future__ import annotations
 

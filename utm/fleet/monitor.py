@@ -17,7 +17,7 @@ Definitions (also in docs/fleet.md):
 - *Conflict*: two flying UAVs whose filtered positions are closer than 2 r_s. Their latest
   states are brought to a common time (the newest) first, because their messages were sent up
   to a control period apart: xi moves exactly with the command v_c a state carries
-  (d(xi)/dt = v_c, SPEC section 5).
+  (d(xi)/dt = v_c, specification §5).
 """
 
 from __future__ import annotations

@@ -360,7 +360,7 @@ class NeighbourTable:
         """The fresh neighbours at ``t_now`` (expired ones dropped first), as :class:`Heard`.
 
         A neighbour's filtered position moves at exactly its held command (d(xi)/dt = v_c,
-        SPEC section 5), so ``xi + v_c (t_now - t)`` is exact while the neighbour is still on
+        specification §5), so ``xi + v_c (t_now - t)`` is exact while the neighbour is still on
         the step it published (one period); after that (a lost or late message) it may have
         flown anywhere within ``v_max`` times the rest of the age.
         """

@@ -411,7 +411,7 @@ class State:
         Filtered position xi = p + v / l (eq. FilteredPosition), m.
     v_c : (float, float)
         The velocity command the sender holds from ``t`` until its next step, m/s. Since
-        d(xi)/dt = v_c exactly (SPEC section 5), a receiver knows the sender's filtered position
+        d(xi)/dt = v_c exactly (specification §5), a receiver knows the sender's filtered position
         at any later time of that step: ``xi + v_c (t_now - t)``.
     l : float
         Autopilot gain l of the sender, 1/s.

@@ -1,4 +1,4 @@
-"""The calculation-speed comparison of paper Section VI-A-2 (SPEC section 7), reproducible.
+"""The calculation-speed comparison of paper Section VI-A-2 (specification §7), reproducible.
 
 One trial: UAV 1 starts at rest at p_t1, the other N - 1 at random separated positions inside
 the tube, moving at ``others_velocity``; every UAV is flown by the method under test with the

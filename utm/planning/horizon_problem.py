@@ -2,7 +2,7 @@
 
 The decision variables are the velocity commands ``u`` of M "own" UAVs over a horizon of H
 control periods h. Because the filtered position integrates the command exactly under a
-zero-order hold (SPEC section 5, ``xi' = xi + v_c h``), the predicted filtered positions are
+zero-order hold (specification §5, ``xi' = xi + v_c h``), the predicted filtered positions are
 linear in ``u``::
 
     X[i, k] = xi0[i] + h * sum_{m <= k} u[i, m]          k = 0 .. H-1 (times t + h .. t + H h)

@@ -1,8 +1,8 @@
 """An optimisation-based multi-UAV planner: receding-horizon trajectory optimisation with SLSQP.
 
-This is the baseline of the calculation-speed comparison (paper Section VI-A-2, SPEC section 7):
+This is the baseline of the calculation-speed comparison (paper Section VI-A-2, specification §7):
 the paper held its law against a Bezier-curve path optimiser; ours is a receding-horizon
-optimisation over the same vehicle model (SPEC section 5). At every control step each UAV's
+optimisation over the same vehicle model (specification §5). At every control step each UAV's
 velocity commands over the next H periods are chosen to maximise progress towards the finishing
 line at the least control effort, subject to ``|v_c| <= v_max``, filtered separation
 ``>= 2 r_s`` from every other UAV over the whole horizon, and a lateral offset

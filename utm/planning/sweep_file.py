@@ -354,7 +354,7 @@ class _Reader:
                 elif r_d <= value + r_a + 2 * r_v:
                     radii["r_d"].problem(
                         f"must be > r_s + r_a + 2 r_v = {value + r_a + 2 * r_v:g} m "
-                        f"(SPEC section 1; r_s={value:g}, r_v = v_max / l = {r_v:g})"
+                        f"(specification §1; r_s={value:g}, r_v = v_max / l = {r_v:g})"
                     )
                     self.ok = False
         if period is not None and time_limit is not None and time_limit < period:

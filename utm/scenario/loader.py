@@ -302,7 +302,7 @@ class _Reader:
         if r_d is not None and r_d < needed:
             item.problem(
                 f"detection radius {r_d:g} m is below r_s + r_a + 2 r_v = {needed:g} m, so a "
-                "UAV could miss a neighbour inside its avoidance area (SPEC section 1)"
+                "UAV could miss a neighbour inside its avoidance area (specification §1)"
             )
             return None
         return r_d

@@ -5,9 +5,9 @@ Each step, for the M flying UAVs at once:
 1. departures: due UAVs whose starts are clear of every safety area enter;
 2. neighbours: pairs within r_a + r_s (filtered positions) and r_d (positions), k-d tree;
 3. commands: ``utm.control.fleet_commands`` in the frame of each UAV's current leg, with the
-   discrete-time remedy for the control period h (SPEC section 6) unless the law is run as
+   discrete-time remedy for the control period h (specification §6) unless the law is run as
    printed;
-4. vehicles: ``utm.control.vehicle.step``, the exact zero-order-hold update (SPEC section 5);
+4. vehicles: ``utm.control.vehicle.step``, the exact zero-order-hold update (specification §5);
 5. legs: on ``utm.control.arrived`` a UAV goes to its next leg; after its last it has
    completed its mission and leaves the airspace (no one's neighbour any more);
 6. metrics on the new state, every step; trajectory frames at the scenario's record rate.

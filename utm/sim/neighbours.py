@@ -12,7 +12,7 @@ from utm.control.law import neighbour_pairs as _pairs
 def neighbour_pairs(
     xi: NDArray[np.float64], p: NDArray[np.float64], r_avoid: float, r_d: float
 ) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
-    """Ordered pairs (i, j), i != j, that UAV i must avoid (SPEC section 3, N_m,i).
+    """Ordered pairs (i, j), i != j, that UAV i must avoid (specification §3, N_m,i).
 
     j is a neighbour of i when their filtered positions are within ``r_avoid`` = r_a + r_s and
     their positions within the detection radius ``r_d`` (what i can sense): the control law's

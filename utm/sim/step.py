@@ -15,7 +15,7 @@ from utm.sim.neighbours import mutual_pairs
 FloatArray = NDArray[np.float64]
 
 Law = Literal["remedied", "printed"]
-"""``remedied``: the law with the discrete-time remedy for the control period (SPEC section 6);
+"""``remedied``: the law with the discrete-time remedy for the control period (specification §6);
 ``printed``: the paper's law as printed, which is safe only in continuous time."""
 LAWS: tuple[Law, ...] = ("remedied", "printed")
 
