@@ -46,7 +46,6 @@ from typing import Any
 import numpy as np
 import zenoh
 from numpy.typing import NDArray
-from scipy.spatial import cKDTree
 
 from agents.agent import (
     FLUSH_TIMEOUT,
@@ -58,14 +57,14 @@ from agents.agent import (
     LoopStats,
     check_route_against,
 )
-from utm.control import Area, arrived
+from utm.control import Area
 from utm.control.kernel import warm_up
 from utm.control.vehicle import step as vehicle_step
 from utm.errors import FleetError, UTMError
 from utm.fleet import protocol as proto
 from utm.fleet.last_states import ask_last, plausible_last
 from utm.fleet.neighbours import DEFAULT_TIMEOUT_PERIODS, LANDED, Heard, Inbox, NeighbourTable
-from utm.fleet.pilot import OwnHistory, aged_pairs, heard_pairs
+from utm.fleet.pilot import DONE, FLYING, LANDING, WAITING, Pilot, PilotUAV, junctions_of
 from utm.fleet.plausibility import (
     RATE_LIMITED,
     TOO_OLD,
@@ -77,20 +76,10 @@ from utm.fleet.plausibility import (
 from utm.fleet.processes import StopSignals
 from utm.fleet.zenoh_config import DEFAULT_ENDPOINT, DEFAULT_LEASE, Security, session_config
 from utm.scenario import Scenario, load_scenario
-from utm.sim.departures import clear_to_enter
-from utm.sim.junction_rule import JunctionRule, junction_walls, listen_region
-from utm.sim.legs import Legs
+from utm.sim.junction_rule import listen_region
 from utm.sim.link_faults import LinkFaults, entry_margin
-from utm.sim.step import commands
 
 FloatArray = NDArray[np.float64]
-
-FAR = np.array([1e12, 1e12])
-"""Where a row the junction rule must not count is put (no tube, no core disk near it)."""
-
-WAITING, FLYING, LANDING, DONE = 0, 1, 2, 3
-"""Where each UAV of a host is: not departed, flying, saying goodbye (``landed`` states),
-gone (its token undeclared)."""
 
 
 PUBLISHER_IDLE_STEPS = 40
@@ -194,31 +183,28 @@ class Host:
             config.time_limit if config.time_limit is not None else (scenario.time_limit)
         )
         self.timeout = DEFAULT_TIMEOUT_PERIODS * self.h + config.delay
-        self.legs = Legs.of(scenario)
-        self.n_legs = self.legs.n_legs[self.rows]
-        self.starts = scenario.starts()[self.rows]
-        self.v0 = np.array([u.velocity for u in self.uavs], dtype=float).reshape(m, 2)
-        self.l = np.array([u.l for u in self.uavs], dtype=float)
-        self.v_max = np.array([u.v_max for u in self.uavs], dtype=float)
-        self.departure = np.array([u.departure for u in self.uavs], dtype=float)
-        self.p = self.starts.copy()
-        self.v = self.v0.copy()
-        self.v_c = np.zeros((m, 2))
-        self.leg = np.zeros(m, dtype=np.int64)
-        self.phase = np.full(m, WAITING, dtype=np.int8)
-        self.goodbyes = np.zeros(m, dtype=np.int64)
-        self.seq = np.zeros(m, dtype=np.int64)
         fastest = max(u.v_max for u in scenario.uavs)
         faults = LinkFaults(config.drop_rate, config.delay)
-        self.margin = entry_margin(faults, self.h, fastest)
-        self.rule: JunctionRule | None = None
-        if config.junction_rule:
-            rule = JunctionRule.for_scenario(scenario)
-            self.rule = rule if rule.active else None
-        self._core_tree: cKDTree | None = None
-        if self.rule is not None:
-            self._core_tree = self.rule.core_tree
-        self.tube_ids = [list(u.route) for u in self.uavs]
+        # The mission logic of our UAVs around the law (utm.fleet.pilot): only our own
+        # routes are resolved; the junctions are the airspace's.
+        self.pilot = Pilot(
+            [PilotUAV.of_scenario(scenario, i) for i in config.indices],
+            self.params,
+            self.r_d,
+            self.h,
+            entry_margin(faults, self.h, fastest),
+            junctions_of(scenario) if config.junction_rule else None,
+            2 + math.ceil(self.timeout / self.h),
+        )
+        # The pilot's arrays, updated in place by it (phase, leg) or read only.
+        self.phase, self.leg = self.pilot.phase, self.pilot.leg
+        self.l, self.departure = self.pilot.l, self.pilot.departure
+        self.tube_ids = self.pilot.tube_ids
+        self.p = self.pilot.starts.copy()
+        self.v = self.pilot.v0.copy()
+        self.v_c = np.zeros((m, 2))
+        self.goodbyes = np.zeros(m, dtype=np.int64)
+        self.seq = np.zeros(m, dtype=np.int64)
         seed = (config.seed * 1_000_003 + zlib.crc32(config.name.encode())) % 2**32
         self.inbox = Inbox(config.drop_rate, config.delay, seed)
         # The agents' table (hold silent neighbours; alive/done tokens), one for the host's
@@ -252,7 +238,6 @@ class Host:
             timeout=self.timeout,
             period=self.h,
         )  # fmt: skip
-        self.history = OwnHistory(m, 2 + math.ceil(self.timeout / self.h))
         self.stats = LoopStats()
         self.session: zenoh.Session | None = None
         self._tokens: list[Any] = []
@@ -268,8 +253,6 @@ class Host:
         self._asks = 0
         self._cells_of: dict[tuple[tuple[int, int], int], frozenset[tuple[int, int]]] = {}
         self._region_cells: dict[str, frozenset[tuple[int, int]]] = {}
-        self._tube_codes: dict[str, tuple[int, int, int]] = {}
-        self._exits: dict[tuple[int, int], int] = {}
 
     # -- clock -----------------------------------------------------------------------------
 
@@ -467,12 +450,17 @@ class Host:
         self._goodbye(t)
         self._arrivals(t)
         heard = self._heard(t)
-        self._departures(t, heard)
-        rows = np.flatnonzero(self.phase == FLYING)
+        for row in map(int, self.pilot.departures(t, heard)):
+            self.p[row] = self.pilot.starts[row]
+            self.v[row] = self.pilot.v0[row]
+            self._event(row, "departed", t)
         self.stats.max_neighbours = max(self.stats.max_neighbours, len(heard.xi))
         self.stats.max_silent = max(self.stats.max_silent, self.table.silent)
-        if rows.size:
-            self._command(k, t, rows, heard)
+        got = self.pilot.commands(k, t, self.p, self.v, heard)
+        self.v_c[got.rows] = got.v_c
+        for n, row in enumerate(map(int, got.rows)):
+            area = Area(int(got.area[n])).label
+            self._publish(row, t, self.p[row], self.v[row], got.xi[n], got.v_c[n], area)
         self._send()
         self._subscribe()
         self._flush(0.0)
@@ -487,156 +475,15 @@ class Host:
         return self.table.heard(t)
 
     def _arrivals(self, t: float) -> None:
-        rows = np.flatnonzero(self.phase == FLYING)
-        if rows.size == 0:
-            return
-        p1, p2, r_t, _ = self.legs.current(self.rows[rows], self.leg[rows])
-        done = rows[arrived(self.p[rows], p1, p2, r_t, self.params.eps_0)]
-        for k in map(int, done):
+        done = self.pilot.arrivals(self.p)
+        completed = set(map(int, done.completed))
+        for k in map(int, done.arrived):
             self._event(k, "arrived", t, p=self.p[k])
-            self.leg[k] += 1
-            if self.leg[k] >= self.n_legs[k]:
-                self.leg[k] = self.n_legs[k] - 1
-                self.phase[k] = LANDING
+            if k in completed:
                 self.v_c[k] = 0.0
                 self._event(k, "completed", t, p=self.p[k], info=self._summary())
             else:
                 self._event(k, "leg", t, p=self.p[k])
-
-    def _departures(self, t: float, heard: Heard) -> None:
-        due = np.flatnonzero((self.phase == WAITING) & (self.departure <= t + 1e-9))
-        if due.size == 0:
-            return
-        xi_heard, reach = heard.xi, heard.reach
-        # In the air at t = 0 (as utm sim and the agents): no clear-start check.
-        now = due[self.departure[due] <= 0.0]
-        later = due[self.departure[due] > 0.0]
-        go = list(now)
-        if later.size:
-            # The sim's rule (2 r_s clear, the first listed of a shared start goes), with the
-            # entry margin of a fleet whose states arrive a period late; aged neighbours may
-            # be anywhere within their reach.
-            r_enter = self.params.r_s + 0.5 * (self.margin + float(np.max(reach, initial=0.0)))
-            ok = clear_to_enter(self.starts[later], xi_heard, r_enter)
-            # A UAV of ours that departed near this start and is not heard back yet (a late
-            # step delays its first state) holds the start, as two due at once would.
-            heard_now = set(heard.uavs)
-            unheard = [k for k in np.flatnonzero(self.phase == FLYING)
-                       if self.names[k] not in heard_now]  # fmt: skip
-            if unheard:
-                gap = np.linalg.norm(
-                    self.starts[later][:, None, :] - self.starts[unheard][None, :, :], axis=2
-                )
-                ok &= ~np.any(gap < 2.0 * r_enter, axis=1)
-            go += list(later[ok])
-        for k in go:
-            self.phase[k] = FLYING
-            self.p[k] = self.starts[k]
-            self.v[k] = self.v0[k]
-            self._event(int(k), "departed", t)
-
-    def _command(self, k: int, t: float, rows: NDArray[np.intp], heard: Heard) -> None:
-        p, v, l = self.p[rows], self.v[rows], self.l[rows]  # noqa: E741
-        xi = p + v / l[:, None]
-        self_row = np.array([self.own.get(u, -1) for u in heard.uavs], dtype=np.intp).reshape(-1)
-        # heard_pairs works on the flying rows: map own indices to positions in ``rows``.
-        pos = np.full(len(self.names), -1, dtype=np.intp)
-        pos[rows] = np.arange(rows.size)
-        self_pos = np.where(self_row >= 0, pos[np.maximum(self_row, 0)], -1)
-        r_avoid = self.params.r_a + self.params.r_s
-        owner, j = heard_pairs(xi, p, heard.xi, heard.reach, heard.p, self_pos, r_avoid, self.r_d)
-        aged = aged_pairs(
-            k, self.h, xi[owner], rows[owner], heard.xi[j], heard.age[j], heard.reach[j],
-            self.history, self.params,
-        )  # fmt: skip
-        walls = self._walls(t, rows, xi, heard, self_row)
-        p1, p2, r_t, limit = self.legs.current(self.rows[rows], self.leg[rows])
-        v_max = np.minimum(self.v_max[rows], limit)
-        v_c, area = commands(
-            p, v, l, v_max, p1, p2, r_t, self.params, self.r_d, self.h, walls,
-            heard=(owner, heard.xi[j], aged),
-        )  # fmt: skip
-        self.history.keep(k, rows, xi)
-        self.v_c[rows] = v_c
-        for n, row in enumerate(rows):
-            self._publish(int(row), t, p[n], v[n], xi[n], v_c[n], Area(int(area[n])).label)
-
-    def _walls(
-        self,
-        t: float,
-        rows: NDArray[np.intp],
-        xi: FloatArray,
-        heard: Heard,
-        self_row: NDArray[np.intp],
-    ) -> tuple[NDArray[np.intp], FloatArray] | None:
-        """The junction rule's wall points of the flying ``rows``, decided on the states
-        heard, as each agent decides on what it hears: one ``junction_walls`` on every state
-        heard (the host's own UAVs' as heard back), each own UAV reading its own row; a UAV
-        not heard back on its current tube yet (it departed or changed legs a step ago) is
-        appended as it is now, where its last state does not say it."""
-        if self.rule is None:
-            return None
-        g = self.rule.geometry
-        current = [self.tube_ids[int(r)][int(self.leg[r])] for r in rows]
-        own_at = {int(r): q for q, r in enumerate(self_row) if r >= 0}
-        xs = [heard.xi.copy()]
-        tubes = list(heard.tubes)
-        where = np.empty(rows.size, dtype=np.intp)
-        extra: list[FloatArray] = []
-        for n, r in enumerate(rows):
-            q = own_at.get(int(r))
-            if q is not None and tubes[q] == current[n]:
-                where[n] = q
-            else:
-                if q is not None:  # its stale row stands for nobody: off every tube and core
-                    tubes[q] = ""
-                    xs[0][q] = FAR
-                where[n] = len(tubes)
-                tubes.append(current[n])
-                extra.append(xi[n])
-        if extra:
-            xs.append(np.asarray(extra))
-        xi_all = np.vstack(xs) if len(xs) > 1 else heard.xi
-        codes = [self._codes(name) for name in tubes]
-        arm = np.array([c[0] for c in codes], dtype=np.intp).reshape(-1)
-        interior = np.array([c[1] for c in codes], dtype=np.intp).reshape(-1)
-        on_exit = np.array([c[2] for c in codes], dtype=np.intp).reshape(-1)
-        # Each of our UAVs knows the exit its own route takes (others' rows: unknown, -1),
-        # as an agent does (agent_wall(..., ahead=...)): don't block the box.
-        next_exit = np.full(len(tubes), -1, dtype=np.intp)
-        next_exit[where] = [self._next_exit(int(r)) for r in rows]
-        w = junction_walls(
-            g, t, xi_all.reshape(-1, 2), arm, interior, self._core_tree, on_exit, next_exit
-        )
-        hold = w.hold[where]
-        n_hold = np.flatnonzero(hold).astype(np.intp)
-        return n_hold, w.point[where[n_hold]]
-
-    def _next_exit(self, k: int) -> int:
-        """The exit UAV k's route takes out of the junction its current leg leads into
-        (``JunctionGeometry.exit_after``), -1 if none (cached per UAV and leg)."""
-        key = (k, int(self.leg[k]))
-        got = self._exits.get(key)
-        if got is None:
-            assert self.rule is not None
-            route, leg = self.tube_ids[k], key[1]
-            got = self._exits[key] = self.rule.geometry.exit_after(route[leg], route[leg + 1 :])
-        return got
-
-    def _codes(self, tube: str) -> tuple[int, int, int]:
-        """(arm, interior cluster, exit) of a tube id, -1 for none (cached)."""
-        code = self._tube_codes.get(tube)
-        if code is None:
-            assert self.rule is not None
-            g = self.rule.geometry
-            code = (
-                g.arm_of_tube.get(tube, -1),
-                g.interior_of_tube.get(tube, -1),
-                g.exit_of_tube.get(tube, -1),
-            )
-            if len(self._tube_codes) < 100_000:
-                self._tube_codes[tube] = code
-        return code
 
     # -- Zenoh -----------------------------------------------------------------------------
 
@@ -742,8 +589,8 @@ class Host:
         got = self._region_cells.get(tube)
         if got is None:
             got = frozenset()
-            if self.rule is not None:
-                region = listen_region(self.rule.geometry, tube)
+            if self.pilot.geometry is not None:
+                region = listen_region(self.pilot.geometry, tube)
                 if region is not None:
                     got = frozenset(proto.cells_within(region[0], region[1], self.cell_side))
             self._region_cells[tube] = got

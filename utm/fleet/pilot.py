@@ -13,13 +13,25 @@ calls the same functions with M = 1. The commands are then
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 from numpy.typing import NDArray
 from scipy.spatial import cKDTree
 
-from utm.control import ControlParams
+from utm.airspace.junctions import JunctionGeometry, compile_junctions
+from utm.control import ControlParams, arrived
 from utm.control.remedy import AgedPairs, floor_from
+from utm.sim.departures import clear_to_enter
+from utm.sim.junction_rule import junction_walls
+from utm.sim.legs import Legs
+from utm.sim.step import commands
+
+if TYPE_CHECKING:
+    from utm.fleet.neighbours import Heard
+    from utm.scenario import Scenario
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.intp]
@@ -133,3 +145,369 @@ def aged_pairs(
     steps = np.rint(age / period).astype(np.int64)  # states are stamped on the step grid
     own = np.where((steps <= 1)[:, None], xi_owner, history.at(k_now - steps + 1, owner))
     return AgedPairs(reach, floor_from(own, xi_j, np.maximum(steps - 1, 0), params))
+
+
+# -- the pilot: M UAVs' mission logic around the law -----------------------------------------
+
+WAITING, FLYING, LANDING, DONE = 0, 1, 2, 3
+"""Where each of a pilot's UAVs is: not departed, flying, landed (a host then says goodbye
+in ``landed`` states), gone (its process is done with it). The pilot moves rows from
+WAITING to FLYING (:meth:`Pilot.departures`) and from FLYING to LANDING
+(:meth:`Pilot.arrivals`); the caller sets DONE."""
+
+FAR = np.array([1e12, 1e12])
+"""Where a row the junction rule must not count is put (no tube, no core disk near it)."""
+
+
+class Leg(Protocol):
+    """What the pilot reads of one leg: a ``utm.airspace.Tube`` or a route service's
+    ``utm.fleet.protocol.TubeSpec``."""
+
+    @property
+    def id(self) -> str: ...
+    @property
+    def start(self) -> tuple[float, float]: ...
+    @property
+    def end(self) -> tuple[float, float]: ...
+    @property
+    def half_width(self) -> float: ...
+    @property
+    def max_speed(self) -> float | None: ...
+
+
+@dataclass(frozen=True)
+class PilotUAV:
+    """One UAV's mission as its pilot flies it.
+
+    Attributes
+    ----------
+    name : str
+        Its id (the ``uav`` of its states: how its own states are told when heard back).
+    route : sequence of Leg
+        Its legs in order (``Tube`` from the airspace or ``TubeSpec`` from the route service).
+    start, velocity : (float, float)
+        Where it departs from (m) and its velocity there (m/s).
+    l, v_max : float
+        Autopilot gain (1/s) and maximum speed (m/s).
+    departure : float
+        Scenario time it is due, s (<= 0: in the air at t = 0, no clear-start check).
+    """
+
+    name: str
+    route: Sequence[Leg]
+    start: tuple[float, float]
+    velocity: tuple[float, float]
+    l: float  # noqa: E741 (the paper's l_i)
+    v_max: float
+    departure: float
+
+    @classmethod
+    def of_scenario(cls, scenario: Scenario, index: int) -> PilotUAV:
+        """UAV ``index`` of ``scenario``, its route's tubes taken from the airspace."""
+        u = scenario.uavs[index]
+        tubes = tuple(scenario.airspace.tube(t) for t in u.route)
+        start = (float(u.start[0]), float(u.start[1]))
+        velocity = (float(u.velocity[0]), float(u.velocity[1]))
+        return cls(u.name, tubes, start, velocity, u.l, u.v_max, u.departure)
+
+
+@dataclass(frozen=True)
+class Arrivals:
+    """What :meth:`Pilot.arrivals` did this step (own rows).
+
+    Attributes
+    ----------
+    arrived : (A,) int
+        Rows that finished their current leg (each then either changed legs or completed).
+    completed : (C,) int
+        Of those, the rows that finished their last leg (now LANDING).
+    """
+
+    arrived: IntArray
+    completed: IntArray
+
+
+@dataclass(frozen=True)
+class Commands:
+    """:meth:`Pilot.commands` of the flying rows.
+
+    Attributes
+    ----------
+    rows : (F,) int
+        The flying rows, in order.
+    v_c : (F, 2) float
+        Their velocity commands, m/s.
+    area : (F,) int
+        Their areas (``utm.control.Area``).
+    xi : (F, 2) float
+        Their filtered positions p + v / l (what their states publish).
+    """
+
+    rows: IntArray
+    v_c: FloatArray
+    area: NDArray[np.int_]
+    xi: FloatArray
+
+
+class Pilot:
+    """The mission logic of M UAVs of one process around the law, vectorised: leg switching
+    and arrival, departures, the neighbours heard (prediction of late ones included), the
+    junction rule, per-leg speed caps and the law itself (``utm.sim.step.commands``, the
+    simulator's step). A host flies M UAVs with one pilot; an agent is M = 1.
+
+    The pilot knows its neighbours only from a ``Heard`` (``utm.fleet.neighbours``: the
+    states heard from Zenoh, its own UAVs' among them when heard back); it never reads
+    another UAV's state from memory. It keeps the rows' ``phase`` and ``leg``; positions and
+    velocities are the caller's (the vehicles).
+
+    Parameters
+    ----------
+    uavs : sequence of PilotUAV
+    params : ControlParams
+    r_d : float
+        Detection radius, m (inf: no limit).
+    period : float
+        Control period h, s.
+    margin : float
+        The entry margin a start needs beyond 2 r_s (``utm.sim.link_faults.entry_margin``).
+    junctions : JunctionGeometry or None
+        The airspace's compiled junctions (``junctions_of``); None: no junction rule.
+    history_steps : int
+        Steps of own filtered positions kept for aged neighbours' gap floors (at least the
+        neighbour time-out in periods, plus 2).
+    """
+
+    def __init__(
+        self,
+        uavs: Sequence[PilotUAV],
+        params: ControlParams,
+        r_d: float,
+        period: float,
+        margin: float,
+        junctions: JunctionGeometry | None,
+        history_steps: int,
+    ) -> None:
+        if not uavs:
+            raise ValueError("a pilot needs at least one UAV")
+        m = len(uavs)
+        self.uavs = tuple(uavs)
+        self.names = [u.name for u in uavs]
+        self.own = {name: k for k, name in enumerate(self.names)}
+        self.params, self.r_d, self.h, self.margin = params, r_d, period, margin
+        self.tube_ids = [[t.id for t in u.route] for u in uavs]
+        self.legs = Legs(np.zeros((m, 1, 2)), np.zeros((m, 1, 2)), np.zeros((m, 1)),
+                         np.full((m, 1), np.inf), np.zeros(m, dtype=np.int64))  # fmt: skip
+        for k, u in enumerate(uavs):
+            self.legs.set_route(k, list(u.route))  # type: ignore[arg-type]
+        self.n_legs = self.legs.n_legs
+        self.starts = np.array([u.start for u in uavs], dtype=float).reshape(m, 2)
+        self.v0 = np.array([u.velocity for u in uavs], dtype=float).reshape(m, 2)
+        self.l = np.array([u.l for u in uavs], dtype=float)
+        self.v_max = np.array([u.v_max for u in uavs], dtype=float)
+        self.departure = np.array([u.departure for u in uavs], dtype=float)
+        self.leg = np.zeros(m, dtype=np.int64)
+        self.phase = np.full(m, WAITING, dtype=np.int8)
+        self.geometry = junctions if junctions is not None and junctions.n_clusters else None
+        self.core_tree: cKDTree | None = None
+        if self.geometry is not None:
+            core = self.geometry.core_xy
+            self.core_tree = cKDTree(core if len(core) else np.zeros((0, 2)))
+        self.history = OwnHistory(m, history_steps)
+        self._tube_codes: dict[str, tuple[int, int, int]] = {}
+        self._exits: dict[tuple[int, int], int] = {}
+
+    def tube(self, k: int) -> str:
+        """Row k's current tube id."""
+        return self.tube_ids[k][int(self.leg[k])]
+
+    # -- leg switching and arrival --------------------------------------------------------
+
+    def arrivals(self, p: FloatArray) -> Arrivals:
+        """Leg switching on Assumption 4 (``utm.control.arrived`` on the current leg, one
+        leg per step, as ``utm sim``); after its last leg a row stays on it and is LANDING.
+
+        Parameters
+        ----------
+        p : (M, 2) float
+            Every row's position now (only the flying rows' are read).
+        """
+        rows = np.flatnonzero(self.phase == FLYING)
+        if rows.size == 0:
+            return Arrivals(rows, rows)
+        p1, p2, r_t, _ = self.legs.current(rows, self.leg[rows])
+        done = rows[arrived(p[rows], p1, p2, r_t, self.params.eps_0)]
+        self.leg[done] += 1
+        last = done[self.leg[done] >= self.n_legs[done]]
+        self.leg[last] = self.n_legs[last] - 1
+        self.phase[last] = LANDING
+        return Arrivals(done, last)
+
+    # -- departures -----------------------------------------------------------------------
+
+    def departures(self, t: float, heard: Heard) -> IntArray:
+        """The WAITING rows that depart now (they become FLYING; the caller puts their
+        vehicles at ``starts`` with velocity ``v0``).
+
+        Due rows depart when their start is clear of every neighbour heard: the simulator's
+        rule (``utm.sim.departures.clear_to_enter``: 2 r_s clear, the first listed of a shared
+        start goes) with the entry margin, each aged neighbour anywhere within its reach. Due
+        at t <= 0: in the air at once, as ``utm sim``. A flying row of ours not heard back yet
+        (a late step delays its first state) holds the starts near it, as two due at once
+        would.
+        """
+        due = np.flatnonzero((self.phase == WAITING) & (self.departure <= t + 1e-9))
+        if due.size == 0:
+            return due
+        now = due[self.departure[due] <= 0.0]
+        later = due[self.departure[due] > 0.0]
+        go = now
+        if later.size:
+            r_enter = self.params.r_s + 0.5 * (
+                self.margin + float(np.max(heard.reach, initial=0.0))
+            )
+            ok = clear_to_enter(self.starts[later], heard.xi, r_enter)
+            heard_now = set(heard.uavs)
+            unheard = [k for k in np.flatnonzero(self.phase == FLYING)
+                       if self.names[k] not in heard_now]  # fmt: skip
+            if unheard:
+                gap = np.linalg.norm(
+                    self.starts[later][:, None, :] - self.starts[unheard][None, :, :], axis=2
+                )
+                ok &= ~np.any(gap < 2.0 * r_enter, axis=1)
+            go = np.concatenate([now, later[ok]])
+        self.phase[go] = FLYING
+        self.leg[go] = 0
+        return go
+
+    # -- the law's step -------------------------------------------------------------------
+
+    def commands(self, k: int, t: float, p: FloatArray, v: FloatArray, heard: Heard) -> Commands:
+        """The flying rows' commands at step k (t = k h): the neighbours the law must see
+        (:func:`heard_pairs`; never a row's own state heard back), what the remedy may assume
+        of aged ones (:func:`aged_pairs`), the junction rule's walls decided on the states
+        heard, the current leg's speed cap, then ``utm.sim.step.commands(..., heard=)``.
+
+        Parameters
+        ----------
+        k : int
+            Step number (t / h, rounded).
+        t : float
+        p, v : (M, 2) float
+            Every row's position and velocity now (only the flying rows' are read).
+        heard : Heard
+        """
+        rows = np.flatnonzero(self.phase == FLYING)
+        if rows.size == 0:
+            return Commands(rows, np.zeros((0, 2)), np.zeros(0, dtype=np.int_), np.zeros((0, 2)))
+        p, v, l = p[rows], v[rows], self.l[rows]  # noqa: E741
+        xi = p + v / l[:, None]
+        self_row = np.array([self.own.get(u, -1) for u in heard.uavs], dtype=np.intp)
+        self_row = self_row.reshape(-1)
+        # heard_pairs works on the flying rows: own indices mapped to positions in ``rows``.
+        pos = np.full(len(self.names), -1, dtype=np.intp)
+        pos[rows] = np.arange(rows.size)
+        self_pos = np.where(self_row >= 0, pos[np.maximum(self_row, 0)], -1)
+        r_avoid = self.params.r_a + self.params.r_s
+        owner, j = heard_pairs(xi, p, heard.xi, heard.reach, heard.p, self_pos, r_avoid, self.r_d)
+        aged = aged_pairs(
+            k, self.h, xi[owner], rows[owner], heard.xi[j], heard.age[j], heard.reach[j],
+            self.history, self.params,
+        )  # fmt: skip
+        walls = self._walls(t, rows, xi, heard, self_row)
+        p1, p2, r_t, limit = self.legs.current(rows, self.leg[rows])
+        v_max = np.minimum(self.v_max[rows], limit)
+        v_c, area = commands(
+            p, v, l, v_max, p1, p2, r_t, self.params, self.r_d, self.h, walls,
+            heard=(owner, heard.xi[j], aged),
+        )  # fmt: skip
+        self.history.keep(k, rows, xi)
+        return Commands(rows, v_c, area, xi)
+
+    def _walls(
+        self,
+        t: float,
+        rows: IntArray,
+        xi: FloatArray,
+        heard: Heard,
+        self_row: IntArray,
+    ) -> tuple[IntArray, FloatArray] | None:
+        """The junction rule's wall points of the flying ``rows``, decided on the states
+        heard, as each agent decides on what it hears: one ``junction_walls`` on every state
+        heard (own rows' as heard back), each own row reading its own; a row not heard back
+        on its current tube yet (it departed or changed legs a step ago, or an agent, which
+        never hears itself) is appended as it is now."""
+        g = self.geometry
+        if g is None:
+            return None
+        current = [self.tube(int(r)) for r in rows]
+        own_at = {int(r): q for q, r in enumerate(self_row) if r >= 0}
+        xs = [heard.xi.copy()]
+        tubes = list(heard.tubes)
+        where = np.empty(rows.size, dtype=np.intp)
+        extra: list[FloatArray] = []
+        for n, r in enumerate(rows):
+            q = own_at.get(int(r))
+            if q is not None and tubes[q] == current[n]:
+                where[n] = q
+            else:
+                if q is not None:  # its stale row stands for nobody: off every tube and core
+                    tubes[q] = ""
+                    xs[0][q] = FAR
+                where[n] = len(tubes)
+                tubes.append(current[n])
+                extra.append(xi[n])
+        if extra:
+            xs.append(np.asarray(extra))
+        xi_all = np.vstack(xs) if len(xs) > 1 else heard.xi
+        codes = [self._codes(name) for name in tubes]
+        arm = np.array([c[0] for c in codes], dtype=np.intp).reshape(-1)
+        interior = np.array([c[1] for c in codes], dtype=np.intp).reshape(-1)
+        on_exit = np.array([c[2] for c in codes], dtype=np.intp).reshape(-1)
+        # Each own row knows the exit its own route takes (others' rows: unknown, -1), as an
+        # agent does: don't block the box.
+        next_exit = np.full(len(tubes), -1, dtype=np.intp)
+        next_exit[where] = [self._next_exit(int(r)) for r in rows]
+        w = junction_walls(
+            g, t, xi_all.reshape(-1, 2), arm, interior, self.core_tree, on_exit, next_exit
+        )
+        hold = w.hold[where]
+        n_hold = np.flatnonzero(hold).astype(np.intp)
+        return n_hold, w.point[where[n_hold]]
+
+    def _next_exit(self, k: int) -> int:
+        """The exit row k's route takes out of the junction its current leg leads into
+        (``JunctionGeometry.exit_after``), -1 if none (cached per row and leg)."""
+        key = (k, int(self.leg[k]))
+        got = self._exits.get(key)
+        if got is None:
+            assert self.geometry is not None
+            route, leg = self.tube_ids[k], key[1]
+            got = self._exits[key] = self.geometry.exit_after(route[leg], route[leg + 1 :])
+        return got
+
+    def _codes(self, tube: str) -> tuple[int, int, int]:
+        """(arm, interior cluster, exit) of a tube id, -1 for none (cached)."""
+        code = self._tube_codes.get(tube)
+        if code is None:
+            assert self.geometry is not None
+            g = self.geometry
+            code = (
+                g.arm_of_tube.get(tube, -1),
+                g.interior_of_tube.get(tube, -1),
+                g.exit_of_tube.get(tube, -1),
+            )
+            if len(self._tube_codes) < 100_000:
+                self._tube_codes[tube] = code
+        return code
+
+
+def junctions_of(scenario: Scenario) -> JunctionGeometry:
+    """The scenario airspace's junctions compiled as ``utm sim`` compiles them
+    (``utm.sim.junction_rule.JunctionRule.for_scenario``: its r_s, r_a, h, slowest v_max)."""
+    return compile_junctions(
+        scenario.airspace,
+        scenario.params.r_s,
+        scenario.params.r_a,
+        v_ref=min(u.v_max for u in scenario.uavs),
+        period=scenario.period,
+    )
