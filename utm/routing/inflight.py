@@ -11,7 +11,8 @@ mission looks again **at each junction, as it enters its next tube**:
    it leaves it) and then the tubes that follow on its route, each for the time its plan
    expects; each waiting UAV books its plan from its departure or now, whichever is later.
    Unlike the route service, a flying UAV leaves its tube at its current speed (at least
-   ``SPEED_FLOOR`` v_max): a UAV held before a junction stays in its tube. With
+   ``SPEED_FLOOR`` v_max, ``utm.routing.decision.leave_time``): a UAV held before a junction
+   stays in its tube. With
    ``observed_delay`` each tube also carries the delay UAVs meet on it now (the latest exits'
    delay against free flight, smoothed, or the delay so far of those still on it), added to
    its time for the ``horizon_s`` ahead. The picture is rebuilt
@@ -25,6 +26,8 @@ mission looks again **at each junction, as it enters its next tube**:
    expected to be faster by at least ``gain`` of the rest's expected time and by
    ``min_gain_s``; a mission is re-routed at most ``max_reroutes`` times. The trigger and the
    margin keep a mission from flapping between two near-equal ways at every junction.
+   Steps 2 and 3 are ``utm.routing.decision.judge``, which the live route service of
+   ``utm serve`` calls too (``utm.routing.live``, README "Re-routing in flight").
 
 The mission then books whichever rest it keeps. Its route changes only from the tube it is
 entering on (the legs flown stay as they were), so the law, the junction rule and the metrics
@@ -43,74 +46,15 @@ import numpy as np
 from numpy.typing import NDArray
 
 from utm.airspace.model import Airspace, Tube
-from utm.errors import ParameterError
-from utm.routing.capacity import Bookings, CapacityModel, CapacityRouter, Mission
+from utm.routing.capacity import Bookings, CapacityModel, CapacityRouter
+from utm.routing.decision import SPEED_FLOOR, ReroutePolicy, judge, leave_time
 from utm.routing.replan import book_flown, model_of
 from utm.scenario import Scenario
-
-SPEED_FLOOR = 0.1
-"""Share of v_max below which a UAV's current speed is not believed for its exit time."""
 
 if TYPE_CHECKING:  # utm.sim imports this module (the simulator's hook)
     from utm.sim.fleet import FleetState
     from utm.sim.junction_rule import JunctionRule
     from utm.sim.legs import Legs
-
-
-@dataclass(frozen=True)
-class ReroutePolicy:
-    """When a mission in flight takes another way (module doc).
-
-    Attributes
-    ----------
-    congestion : float
-        Re-plan when one of the next ``lookahead`` tubes is expected to take this share more
-        than its free time or more. Without ``observed_delay`` that is its volume-delay penalty
-        ``alpha (occupancy / capacity) ** beta``: 0.25 is a tube booked at half its capacity
-        (``tube_capacity``) with the default alpha 1, beta 2.
-    lookahead : int
-        How many tubes ahead are watched (the one being entered first).
-    gain : float
-        Take a new route only if it is expected at least this share faster than the rest...
-    min_gain_s : float
-        ...and at least this many seconds faster.
-    max_reroutes : int
-        Re-routes allowed per mission.
-    refresh_s : float
-        The occupancy picture is rebuilt from the fleet this often (simulated s).
-    observed_delay : bool
-        Add the delays the fleet shows now to the model's forecast (module doc, 1): a tube
-        entered within ``horizon_s`` costs, on top of its volume-delay time, the delay UAVs
-        meet on it now (the latest exits' delay, smoothed, or the delay so far of those still
-        on it, whichever is larger). Off by default: measured, it made re-routed missions
-        herd onto the same detours (README, "Re-routing in flight").
-    horizon_s : float
-        How far ahead a delay seen now is expected to last (simulated s).
-    """
-
-    congestion: float = 0.25
-    lookahead: int = 2
-    gain: float = 0.1
-    min_gain_s: float = 2.0
-    max_reroutes: int = 3
-    refresh_s: float = 1.0
-    observed_delay: bool = False
-    horizon_s: float = 60.0
-
-    def __post_init__(self) -> None:
-        checks = {
-            "congestion": self.congestion > 0,
-            "lookahead": self.lookahead >= 1,
-            "gain": 0 <= self.gain < 1,
-            "min_gain_s": self.min_gain_s >= 0,
-            "max_reroutes": self.max_reroutes >= 0,
-            "refresh_s": self.refresh_s > 0,
-            "horizon_s": self.horizon_s >= 0,
-        }
-        for name, ok in checks.items():
-            value = getattr(self, name)
-            if not (ok and math.isfinite(value)):
-                raise ParameterError(f"re-route policy: {name} = {value!r} is out of range")
 
 
 @dataclass(frozen=True)
@@ -205,13 +149,11 @@ class InFlightRerouter:
                     continue
                 tube = route[k]
                 along = float(np.dot(state.p[i] - tube.start, tube.direction))
-                left = min(max(tube.length - along, 0.0), tube.length)
-                free = _speed(tube, float(self.v_max[i]))
-                v = min(free, max(float(np.hypot(*state.v[i])), SPEED_FLOOR * free))
                 if self.policy.observed_delay and not math.isnan(self.t_enter[i]):
-                    so_far = t - self.t_enter[i] - along / free  # its delay on this tube
-                    delay[tube.id] = max(delay.get(tube.id, 0.0), so_far)
-                t_next = t + left / v
+                    so_far = t - self.t_enter[i] - along / _speed(tube, float(self.v_max[i]))
+                    delay[tube.id] = max(delay.get(tube.id, 0.0), so_far)  # its delay here
+                speed = float(np.hypot(*state.v[i]))
+                t_next = leave_time(tube, along, t, float(self.v_max[i]), speed)
                 own[i].append((tube.id, t, t_next))
                 k += 1
             for tube, d in zip(route[k:], dur[k:], strict=True):
@@ -263,41 +205,21 @@ class InFlightRerouter:
         bookings = self.router.bookings
         for window in self._own[i]:
             bookings.unbook(*window)
-        v = float(self.v_max[i])
         rest = route[k:]
-        times = self._chain(rest, t, v)
-        ahead = range(min(self.policy.lookahead, len(rest)))
-        cap = self.router.capacity
-        saturation = max(
-            bookings.occupancy(rest[j].id, times[j], times[j + 1]) / cap(rest[j].id) for j in ahead
-        )
-        congestion = max(
-            (times[j + 1] - times[j]) * _speed(rest[j], v) / rest[j].length - 1.0 for j in ahead
-        )
-        if congestion >= self.policy.congestion:
-            self.saturated += 1
-            planned = self.router.route(Mission(node, destination, t, v))
-            old_s, new_s = times[-1] - t, planned.expected_time
-            better = old_s - new_s >= max(self.policy.gain * old_s, self.policy.min_gain_s)
-            if better and [x.id for x in planned.tubes] != [x.id for x in rest]:
-                self._take(i, k, planned.tubes)
-                self.events.append(
-                    Reroute(self.names[i], t, node, k, tuple(x.id for x in rest),
-                            tuple(x.id for x in planned.tubes), old_s, new_s, saturation,
-                            congestion)
-                )  # fmt: skip
-                rest, times = planned.tubes, planned.times
+        j = judge(self.router, rest, destination, t, float(self.v_max[i]), self.policy)
+        self.saturated += j.saturated
+        if j.taken:
+            self._take(i, k, j.rest)
+            self.events.append(
+                Reroute(self.names[i], t, node, k, tuple(x.id for x in rest),
+                        tuple(x.id for x in j.rest), j.old_s, j.new_s, j.saturation,
+                        j.congestion)
+            )  # fmt: skip
+        rest, times = j.rest, j.times
         self._own[i] = [(x.id, times[j], times[j + 1]) for j, x in enumerate(rest)]
         for window in self._own[i]:
             bookings.book(*window)
         self.durations[i][k:] = list(np.diff(times))
-
-    def _chain(self, tubes: list[Tube], t: float, v: float) -> list[float]:
-        """Expected times at the nodes of ``tubes`` entered at ``t`` (as ``CapacityRouter``)."""
-        times = [t]
-        for tube in tubes:
-            times.append(times[-1] + self.router.tube_time(tube, times[-1], v))
-        return times
 
     def _take(self, i: int, k: int, rest: list[Tube]) -> None:
         """UAV ``i`` flies ``rest`` from leg ``k`` on: its legs and its junction-rule rows."""
@@ -372,3 +294,6 @@ def _rebind(rule: JunctionRule, routes: list[list[Tube]], i: int) -> JunctionRul
 
 def _speed(tube: Tube, speed: float) -> float:
     return speed if tube.max_speed is None else min(speed, tube.max_speed)
+
+
+__all__ = ["SPEED_FLOOR", "InFlightRerouter", "Reroute", "ReroutePolicy", "SeenRouter"]
