@@ -60,7 +60,7 @@ MAX_INT = 2**53
 Vec2 = tuple[float, float]
 
 EventKind = Literal[
-    "ready", "departed", "arrived", "leg", "completed", "stopped", "failed", "rejected"
+    "ready", "departed", "arrived", "leg", "completed", "stopped", "failed", "rejected", "rerouted"
 ]
 EVENT_KINDS: tuple[str, ...] = (
     "ready",
@@ -71,9 +71,12 @@ EVENT_KINDS: tuple[str, ...] = (
     "stopped",
     "failed",
     "rejected",
+    "rerouted",
 )
 """Event kinds, in the order they can happen to one UAV (docs/protocol.md, "Events");
-``rejected`` (a received message the agent refused, utm.fleet.plausibility) at any time."""
+``rejected`` (a received message the agent refused, utm.fleet.plausibility) at any time;
+``rerouted`` (it took another way from the end of its current leg: ``info`` has the new
+``route``, ``old_rest``, ``new_rest`` and both expected times) in flight."""
 
 
 def check_name(name: str, what: str) -> str:
@@ -546,13 +549,19 @@ class RouteRequest:
     """A mission sent to the route service: either ``origin`` and ``destination`` node ids
     (routed by ``utm.routing.route`` with ``weight``) or an explicit ``tubes`` sequence.
     ``uav`` (optional) names the asking UAV, so that the manager can compare the route it
-    flies with the one served."""
+    flies with the one served.
+
+    ``rest`` (optional, with ``origin`` and ``destination``) makes it a **re-route**: UAV
+    ``uav`` in flight will reach node ``origin`` at the end of its current tube and then fly
+    the tubes ``rest`` to ``destination``; the service answers the rest to fly from there,
+    the same or another way (docs/protocol.md, "Re-routing in flight")."""
 
     origin: str | None = None
     destination: str | None = None
     tubes: tuple[str, ...] | None = None
     weight: str = "length"
     uav: str | None = None
+    rest: tuple[str, ...] | None = None
 
     def __post_init__(self) -> None:
         by_nodes = self.origin is not None and self.destination is not None
@@ -564,14 +573,17 @@ class RouteRequest:
             )
         if self.tubes is not None and not self.tubes:
             raise FleetError("a route request's 'tubes' must not be empty")
+        if self.rest is not None and (not by_nodes or not self.rest):
+            raise FleetError("a re-route request's 'rest' must be a non-empty list of tube ids")
 
     def to_dict(self) -> dict[str, Any]:
         """The JSON object (docs/protocol.md, "Route service")."""
         who = {} if self.uav is None else {"uav": self.uav}
         if self.tubes is not None:
             return {"tubes": list(self.tubes), **who}
+        rest = {} if self.rest is None else {"rest": list(self.rest)}
         return {"origin": self.origin, "destination": self.destination, "weight": self.weight,
-                **who}  # fmt: skip
+                **who, **rest}  # fmt: skip
 
     @classmethod
     def decode(cls, data: bytes | str) -> RouteRequest:
@@ -579,16 +591,21 @@ class RouteRequest:
         obj = _load(data, "route request")
         f = _Fields(obj, "route request")
         if "tubes" in obj:
-            tubes = obj["tubes"]
-            if not isinstance(tubes, list) or not all(isinstance(t, str) for t in tubes):
-                raise f._bad("tubes", "a list of tube ids")
-            return cls(tubes=tuple(tubes), uav=f.text("uav", optional=True))
+            return cls(tubes=_tube_ids(f, "tubes"), uav=f.text("uav", optional=True))
         return cls(
             origin=f.string("origin"),
             destination=f.string("destination"),
             weight=f.text("weight", optional=True) or "length",
             uav=f.text("uav", optional=True),
+            rest=_tube_ids(f, "rest") if obj.get("rest") is not None else None,
         )
+
+
+def _tube_ids(f: _Fields, name: str) -> tuple[str, ...]:
+    tubes = f.obj[name]
+    if not isinstance(tubes, list) or not all(isinstance(t, str) for t in tubes):
+        raise f._bad(name, "a list of tube ids")
+    return tuple(tubes)
 
 
 @dataclass(frozen=True, slots=True)
@@ -666,9 +683,13 @@ class TubeSpec:
 
 @dataclass(frozen=True, slots=True)
 class RouteReply:
-    """The route service's answer: the legs in order."""
+    """The route service's answer: the legs in order. To a re-route (``RouteRequest.rest``)
+    the legs are the rest to fly from the asked node, with ``expected_s``, their expected
+    time, and ``rest_expected_s``, that of the rest the UAV had (both s, None otherwise)."""
 
     tubes: tuple[TubeSpec, ...]
+    expected_s: float | None = None
+    rest_expected_s: float | None = None
 
     @property
     def length(self) -> float:
@@ -677,7 +698,12 @@ class RouteReply:
 
     def to_dict(self) -> dict[str, Any]:
         """The JSON object (docs/protocol.md, "Route service")."""
-        return {"tubes": [t.to_dict() for t in self.tubes], "length_m": self.length}
+        times = {
+            k: v
+            for k, v in (("expected_s", self.expected_s), ("rest_expected_s", self.rest_expected_s))
+            if v is not None
+        }
+        return {"tubes": [t.to_dict() for t in self.tubes], "length_m": self.length, **times}
 
     @classmethod
     def decode(cls, data: bytes | str) -> RouteReply:
@@ -686,7 +712,12 @@ class RouteReply:
         tubes = obj.get("tubes")
         if not isinstance(tubes, list) or not tubes:
             raise FleetError("malformed route reply: 'tubes' must be a non-empty list")
-        return cls(tubes=tuple(TubeSpec.from_dict(t) for t in tubes))
+        f = _Fields(obj, "route reply")
+        return cls(
+            tubes=tuple(TubeSpec.from_dict(t) for t in tubes),
+            expected_s=f.number("expected_s", optional=True),
+            rest_expected_s=f.number("rest_expected_s", optional=True),
+        )
 
 
 MAX_LAST_STATES = 128
