@@ -64,6 +64,7 @@ from utm.fleet.recorder import EventRow, Recorder, StateRow
 from utm.fleet.zenoh_config import DEFAULT_ENDPOINT, Security, session_config
 from utm.routing import CapacityModel, Mission
 from utm.routing import route as find_route
+from utm.routing.decision import Judgement, ReroutePolicy
 from utm.routing.live import LiveTraffic, Seen
 from utm.scenario import Scenario, load_scenario
 
@@ -188,6 +189,7 @@ class Manager:
         self.traffic = LiveTraffic(
             scenario.airspace, CapacityModel(scenario.params.r_s, scenario.params.r_a)
         )
+        self.reroute_policy = ReroutePolicy()  # re-routes in flight (RouteRequest.rest)
         uavs = scenario.uavs
         self.bounds = Bounds.of_tubes(
             [TubeSpec.from_tube(t) for t in scenario.airspace.tubes.values()],
@@ -487,7 +489,7 @@ class Manager:
         try:
             request = RouteRequest.decode(payload.to_bytes() if payload is not None else b"")
             request = _bound_to_key(request, str(query.key_expr), self.config.fleet)
-            tubes = self.route(request)
+            answer, tubes, judged = self._answer(request)
         except (FleetError, NoRouteError, UnknownNameError, ParameterError) as error:
             reply = ErrorReply(type(error).__name__, str(error))
             query.reply_err(protocol.encode(reply), encoding=zenoh.Encoding(protocol.ENCODING))
@@ -495,14 +497,17 @@ class Manager:
                 EventRow(wall, "route_refused", self.scenario_time(wall), None, reply.to_dict())
             )
             return
-        answer = RouteReply(tuple(TubeSpec.from_tube(t) for t in tubes))
         query.reply(
             query.key_expr, protocol.encode(answer), encoding=zenoh.Encoding(protocol.ENCODING)
         )
         if request.uav is not None and protocol.is_name(request.uav) and len(self._served) < 10_000:
             # A union: a request in another's name can only widen what that UAV may fly.
             self._served.setdefault(request.uav, set()).update(t.id for t in tubes)
-        detail = {"request": request.to_dict(), "tubes": [t.id for t in tubes]}
+        detail: dict[str, Any] = {"request": request.to_dict(), "tubes": [t.id for t in tubes]}
+        if judged is not None:  # a re-route: what the rule saw
+            detail.update(expected_s=judged.new_s if judged.taken else judged.old_s,
+                          rest_expected_s=judged.old_s, saturated=judged.saturated,
+                          rerouted=judged.taken, congestion=judged.congestion)  # fmt: skip
         self.recorder.event(EventRow(wall, "route_served", self.scenario_time(wall), None, detail))
 
     @_guarded
@@ -538,6 +543,50 @@ class Manager:
             encoding=zenoh.Encoding(protocol.ENCODING),
         )
 
+    def _answer(self, request: RouteRequest) -> tuple[RouteReply, list[Any], Judgement | None]:
+        """The reply to a route request, its tubes, and for a re-route the rule's judgement."""
+        if request.rest is None:
+            tubes = self.route(request)
+            return RouteReply(tuple(TubeSpec.from_tube(t) for t in tubes)), tubes, None
+        judged = self.reroute(request)
+        specs = tuple(TubeSpec.from_tube(t) for t in judged.rest)
+        expected = judged.new_s if judged.taken else judged.old_s
+        return RouteReply(specs, expected, judged.old_s), judged.rest, judged
+
+    def reroute(self, request: RouteRequest) -> Judgement:
+        """A UAV in flight asks whether to keep the rest of its route (``request.rest``,
+        from node ``origin`` to ``destination``): the rule of ``utm sim --reroute`` against
+        the occupancy now (``LiveTraffic.reroute``).
+
+        Raises
+        ------
+        FleetError
+            The request names no UAV, or its rest is not a route from ``origin`` to
+            ``destination``, or not one the service served that UAV.
+        UnknownNameError, NoRouteError, ParameterError
+            From ``utm.routing``.
+        """
+        assert request.rest is not None and request.destination is not None
+        uav = request.uav
+        if uav is None or not protocol.is_name(uav):
+            raise FleetError("a re-route request must name its UAV ('uav')")
+        rest = self.route(RouteRequest(tubes=request.rest))
+        if rest[0].from_node != request.origin or rest[-1].to_node != request.destination:
+            raise FleetError(
+                f"a re-route's rest must lead from {request.origin!r} to {request.destination!r}"
+            )
+        served = self._served.get(uav)
+        if served is not None and not served.issuperset(request.rest):
+            raise FleetError(f"a re-route's rest must be a route served to {uav!r}")
+        now = self.scenario_time(time.time())
+        with self._lock:
+            rows = self.monitor.latest_states(now)
+            finished = self.monitor.finished()
+        spec = next((u for u in self.scenario.uavs if u.name == uav), None)
+        speed = spec.v_max if spec is not None else max(u.v_max for u in self.scenario.uavs)
+        return self.traffic.reroute(uav, rest, request.destination, speed, now, _seen(rows),
+                                    self.reroute_policy, finished)  # fmt: skip
+
     def route(self, request: RouteRequest) -> list[Any]:
         """The tubes of a route request on the scenario's airspace.
 
@@ -558,6 +607,12 @@ class Manager:
         for a, b in itertools.pairwise(tubes):
             if a.to_node != b.from_node:
                 raise FleetError(f"tube {b.id!r} does not start where tube {a.id!r} ends")
+        spec = next((u for u in self.scenario.uavs if u.name == request.uav), None)
+        if spec is not None:  # its plan, so that capacity routes and re-routes see it
+            now = self.scenario_time(time.time())
+            self.traffic.remember(
+                spec.name, self.traffic.planned(tubes, max(now, spec.departure), spec.v_max)
+            )
         return tubes
 
     def _capacity_route(self, origin: str, destination: str, uav: str | None) -> list[Any]:
@@ -567,7 +622,7 @@ class Manager:
         with self._lock:
             rows = self.monitor.latest_states(now)
             finished = self.monitor.finished()
-        seen = [Seen(r.uav, r.tube, (r.px, r.py), r.v_max) for r in rows]
+        seen = _seen(rows)
         spec = next((u for u in self.scenario.uavs if u.name == uav), None)
         speed = spec.v_max if spec is not None else max(u.v_max for u in self.scenario.uavs)
         departure = max(now, spec.departure) if spec is not None else now
@@ -576,6 +631,11 @@ class Manager:
             Mission(origin, destination, departure, speed), now, seen, finished, uav=name
         )
         return list(planned.tubes)
+
+
+def _seen(rows: Sequence[StateRow]) -> list[Seen]:
+    """The traffic the route service sees in the latest states (``utm.routing.live``)."""
+    return [Seen(r.uav, r.tube, (r.px, r.py), r.v_max, math.hypot(r.vx, r.vy)) for r in rows]
 
 
 def serve(
