@@ -269,8 +269,12 @@ class CapacityRouter:
         times = [mission.departure]
         for tube in tubes:
             times.append(times[-1] + self.tube_time(tube, times[-1], mission.speed))
-        free = math.fsum(t.length / _speed(t, mission.speed) for t in tubes)
-        return PlannedRoute(tubes, times, free)
+        return PlannedRoute(tubes, times, free_time(tubes, mission.speed))
+
+
+def free_time(tubes: Iterable[Tube], speed: float) -> float:
+    """Time to fly ``tubes`` at up to ``speed`` (each tube's limit kept) with no congestion, s."""
+    return math.fsum(t.length / _speed(t, speed) for t in tubes)
 
 
 def capacity_route(

@@ -130,10 +130,12 @@ def judge(
     t: float,
     v: float,
     policy: ReroutePolicy,
+    allowed: bool = True,
 ) -> Judgement:
     """Keep ``rest`` (from its first tube's start node at ``t``, flying at up to ``v``) or
     take another way to ``destination``, against ``router``'s bookings, which must not hold
-    the mission's own (module doc).
+    the mission's own (module doc). ``allowed=False`` (the mission used up its re-routes):
+    the rest is costed and judged, but no other way is planned.
 
     Raises what ``CapacityRouter.route`` raises.
     """
@@ -148,9 +150,9 @@ def judge(
         (times[j + 1] - times[j]) * _speed(rest[j], v) / rest[j].length - 1.0 for j in ahead
     )
     old_s = new_s = times[-1] - t
-    kept = Judgement(rest, times, old_s, new_s, saturation, congestion, False, False, rest)
-    if congestion < policy.congestion:
-        return kept
+    saturated = congestion >= policy.congestion
+    if not (saturated and allowed):
+        return Judgement(rest, times, old_s, new_s, saturation, congestion, saturated, False, rest)
     planned = router.route(Mission(rest[0].from_node, destination, t, v))
     new_s = planned.expected_time
     better = old_s - new_s >= max(policy.gain * old_s, policy.min_gain_s)
