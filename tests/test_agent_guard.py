@@ -13,7 +13,9 @@ from pathlib import Path
 import pytest
 import zenoh
 
-from agents.agent import Agent, build_parser, check_route_against, config_from_args
+from agents.agent import Agent
+from agents.command_line import build_parser, config_from_args
+from agents.link import check_route_against
 from tests.fleet_support import free_port, write_scenario
 from utm.errors import FleetError
 from utm.fleet import protocol as proto
@@ -43,7 +45,7 @@ def agent_from_scenario(tmp_path: Path, *extra: str) -> Agent:
     )  # fmt: skip
     agent = Agent(config_from_args(args), threading.Event())
     agent.route = agent.cfg.airspace[:1] if agent.cfg.airspace else ()
-    agent.bounds = agent._bounds()
+    agent.link.bounds = agent._bounds()
     return agent
 
 
@@ -59,8 +61,8 @@ KEY = "utm/utm/state/0/0/uav2"
 
 def test_a_plausible_state_reaches_the_inbox(tmp_path: Path) -> None:
     agent = agent_from_scenario(tmp_path)
-    agent._on_state(Sample(KEY, state(agent)))  # type: ignore[arg-type]
-    assert agent.inbox.counts.received == 1 and agent.rejections.total == 0
+    agent.link.gate.on_state(Sample(KEY, state(agent)))  # type: ignore[arg-type]
+    assert agent.link.inbox.counts.received == 1 and agent.link.rejections.total == 0
 
 
 def test_the_phantom_wall_and_other_lies_are_rejected_and_published(tmp_path: Path) -> None:
@@ -77,19 +79,19 @@ def test_the_phantom_wall_and_other_lies_are_rejected_and_published(tmp_path: Pa
         json.dumps(json.loads(state(agent)) | {"t": 10**400}).encode(),
     ]
     for payload in lies:
-        agent._on_state(Sample(KEY, payload))  # type: ignore[arg-type]
-    assert agent.inbox.counts.received == 0
-    assert agent.rejections.total == len(lies)
-    reasons = agent.rejections.summary()
+        agent.link.gate.on_state(Sample(KEY, payload))  # type: ignore[arg-type]
+    assert agent.link.inbox.counts.received == 0
+    assert agent.link.rejections.total == len(lies)
+    reasons = agent.link.rejections.summary()
     assert reasons["time stamp in the future"] == 1
     assert reasons["position outside the airspace"] == 2
     assert reasons["speed above the fleet's v_max"] == 1
     assert reasons["malformed"] == 4
     agent._ingest(agent.now())  # the loop turns them into `rejected` events
-    rejected = [e for e in agent._pending if e.kind == "rejected"]
+    rejected = [e for e in agent.link.pending if e.kind == "rejected"]
     assert len(rejected) == len(lies)
     assert {e.info["sender"] for e in rejected} == {"uav2"}
-    stats = agent.stats.summary(agent.inbox, agent.table, agent.rejections)
+    stats = agent.summary()
     assert sum(stats["states_rejected"].values()) == len(lies)
 
 
@@ -97,10 +99,10 @@ def test_a_flood_of_rejections_publishes_few_events(tmp_path: Path) -> None:
     agent = agent_from_scenario(tmp_path)
     payload = state(agent, t=agent.now() + 1e5)
     for _ in range(10_000):
-        agent._on_state(Sample(KEY, payload))  # type: ignore[arg-type]
+        agent.link.gate.on_state(Sample(KEY, payload))  # type: ignore[arg-type]
     agent._ingest(agent.now())
-    assert agent.rejections.total == 10_000
-    assert len([e for e in agent._pending if e.kind == "rejected"]) <= 20
+    assert agent.link.rejections.total == 10_000
+    assert len([e for e in agent.link.pending if e.kind == "rejected"]) <= 20
 
 
 def test_served_routes_are_checked_against_the_airspace(tmp_path: Path) -> None:
@@ -133,9 +135,9 @@ def test_two_answers_to_a_route_request_are_both_refused(tmp_path: Path) -> None
         )
         for session in (router, other):
             session.declare_queryable("utm/utm/route/*", lambda q: q.reply(q.key_expr, reply))
-        agent.session = stack.enter_context(
+        agent.link.session = stack.enter_context(
             zenoh.open(session_config("peer", connect=[endpoint], listen=["tcp/127.0.0.1:0"]))
         )
         time.sleep(0.5)
         with pytest.raises(FleetError, match="2 answers to one route request"):
-            agent._ask_route()
+            agent.link.ask_route()

@@ -15,8 +15,9 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-import agents.agent as agent_mod
-from agents.agent import Agent, build_parser, config_from_args
+import agents.pilot_use as pilot_mod
+from agents.agent import Agent
+from agents.command_line import build_parser, config_from_args
 from agents.vehicle import Vec
 from tests.fleet_support import free_port, wait_no_descendants
 from utm.cli import app
@@ -72,14 +73,14 @@ def test_the_agents_step_appends_the_simulators_wall(
     tubes = [sc.uavs[i].route[min(st.leg[i], len(sc.uavs[i].route) - 1)] for i in rows]
 
     seen: list[np.ndarray] = []
-    real = agent_mod.fleet_commands
+    real = pilot_mod.fleet_commands
 
     def spy(*args: Any, **kwargs: Any) -> Any:
         seen.append(np.array(args[6]))
         assert len(args[5]) == len(args[6])  # pair_i covers the wall row too
         return real(*args, **kwargs)
 
-    monkeypatch.setattr(agent_mod, "fleet_commands", spy)
+    monkeypatch.setattr(pilot_mod, "fleet_commands", spy)
     extra = [] if rule_on else ["--no-junction-rule"]
     n_walls = 0
     for k, i in enumerate(rows):

@@ -365,7 +365,7 @@ def test_manager_route_service_weighs_the_occupancy_it_hears(tmp_path: Path) -> 
 
 
 def test_agent_asks_the_route_service_for_the_weight_it_is_given() -> None:
-    from agents.agent import build_parser, config_from_args
+    from agents.command_line import build_parser, config_from_args
 
     base = ["u1", "--start", "0,0", "--v-max", "10", "--r-s", "2", "--r-a", "5",
             "--origin", "A", "--destination", "B"]  # fmt: skip

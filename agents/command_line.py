@@ -1,0 +1,392 @@
+"""The agent's command line: ``python -m agents.agent UAV [options]`` (docs/agents.md).
+
+:func:`build_parser` reads the options, :func:`config_from_args` resolves them (and the
+scenario file) into an :class:`~agents.config.AgentConfig`, and :func:`main` flies the agent
+under the stop-signal watchdog: SIGTERM or SIGINT make it land, say ``stopped`` and exit 0
+within ``EXIT_DEADLINE`` s, whatever happens.
+
+Exit codes: 0 completed or stopped on request; 1 could not fly (bad input, no route, manager
+unreachable, time limit passed); 2 wrong usage.
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import faulthandler
+import json
+import math
+import os
+import signal
+import sys
+import threading
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import replace
+from pathlib import Path
+from types import FrameType
+
+from agents.agent import Agent
+from agents.config import EXIT_DEADLINE, PLAIN_ENDPOINT, AgentConfig, default_cell
+from utm.control import ControlParams
+from utm.errors import FleetError, UTMError
+from utm.fleet import protocol as proto
+from utm.fleet.neighbours import DEFAULT_TIMEOUT_PERIODS
+from utm.fleet.zenoh_config import DEFAULT_ENDPOINT, DEFAULT_LEASE, Security
+
+
+def _pair(text: str) -> tuple[float, float]:
+    try:
+        x, y = (float(v) for v in text.split(","))
+    except ValueError as error:
+        raise argparse.ArgumentTypeError(f"expected X,Y (two numbers), got {text!r}") from error
+    if not (math.isfinite(x) and math.isfinite(y)):
+        raise argparse.ArgumentTypeError(f"expected finite numbers, got {text!r}")
+    return (x, y)
+
+
+def _number(accept: Callable[[float], bool], expected: str) -> Callable[[str], float]:
+    """An argparse ``type`` reading a float that ``accept`` admits, else "expected ..."."""
+
+    def parse(text: str) -> float:
+        try:
+            value = float(text)
+        except ValueError as error:
+            raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from error
+        if not accept(value):
+            raise argparse.ArgumentTypeError(f"expected {expected}, got {text!r}")
+        return value
+
+    return parse
+
+
+_positive = _number(lambda x: x > 0 and math.isfinite(x), "a finite number > 0")
+_fraction = _number(lambda x: 0.0 <= x <= 1.0, "a probability in [0, 1]")
+_nonnegative = _number(lambda x: x >= 0 and math.isfinite(x), "a finite number >= 0")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The agent's argument parser (``python -m agents.agent --help``)."""
+    ap = argparse.ArgumentParser(
+        prog="python -m agents.agent",
+        description="Fly one UAV as a Zenoh agent with the virtual-tube control law.",
+    )
+    ap.add_argument(
+        "uav", help="UAV id (letters, digits, _ . -); with --scenario, default: its name"
+    )
+    ap.add_argument("--fleet", default="utm", help="fleet name, the key prefix utm/<fleet>/")
+    ap.add_argument(
+        "--connect",
+        action="append",
+        metavar="ENDPOINT",
+        help=f"Zenoh endpoint of the manager's router (repeatable; default {DEFAULT_ENDPOINT})",
+    )
+    ap.add_argument(
+        "--mode",
+        choices=("peer", "client"),
+        default="peer",
+        help="peer (default: keeps hearing neighbours while the manager is down) or client",
+    )
+    ap.add_argument(
+        "--credentials",
+        type=Path,
+        metavar="DIR",
+        help="the fleet's credentials directory: ca.pem, fleet.json, UAV.pem, UAV.key "
+        "(mutual TLS as this UAV; default: plain TCP on loopback)",
+    )
+    src = ap.add_argument_group("mission from a scenario file")
+    src.add_argument("--scenario", type=Path, help="scenario YAML (docs/scenario-format.md)")
+    src.add_argument("--index", type=int, help="0-based index of this UAV in the scenario")
+    src.add_argument(
+        "--local-route",
+        action="store_true",
+        help="take the route's geometry from the scenario's airspace, not the route service",
+    )
+    exp = ap.add_argument_group("explicit mission (without --scenario)")
+    exp.add_argument("--start", type=_pair, metavar="X,Y", help="start position, m")
+    exp.add_argument("--velocity", type=_pair, default=(0.0, 0.0), metavar="VX,VY", help="m/s")
+    exp.add_argument("--v-max", type=_positive, help="maximum speed v_m, m/s")
+    exp.add_argument("--l", type=_positive, default=5.0, help="autopilot gain l, 1/s (5)")
+    exp.add_argument("--r-s", type=_positive, help="safety radius r_s, m")
+    exp.add_argument("--r-a", type=_positive, help="avoidance radius r_a, m")
+    exp.add_argument("--r-d", type=_positive, help="detection radius r_d, m (default: no limit)")
+    exp.add_argument(
+        "--scale-v-max",
+        type=_positive,
+        help="the fleet's largest v_m, for the scale-aware gains (default: --v-max)",
+    )
+    exp.add_argument("--tubes", help="route as tube ids t1,t2,... asked of the route service")
+    exp.add_argument("--origin", help="route from this node (with --destination), via the service")
+    exp.add_argument("--destination", help="route to this node")
+    exp.add_argument(
+        "--weight",
+        choices=("length", "time", "capacity"),
+        default="length",
+        help="route weight asked of the service with --origin/--destination: length (default), "
+        "time, or capacity (against the occupancy the manager hears, utm.routing.live)",
+    )
+    exp.add_argument(
+        "--route-json", help="the route itself: a route reply JSON object (docs/protocol.md)"
+    )
+    exp.add_argument("--departure", type=float, default=0.0, help="departure time, s (0)")
+    run = ap.add_argument_group("clock, rate and faults")
+    run.add_argument("--epoch", type=float, help="Unix time of scenario t = 0 (default: now)")
+    run.add_argument("--speedup", type=_positive, default=1.0, help="K, scenario/wall time (1)")
+    run.add_argument(
+        "--rate-hz",
+        type=_positive,
+        help="control rate, Hz of scenario time (20, or the scenario's)",
+    )
+    run.add_argument("--cell-size", type=_positive, help="state cell side, m (default: r_d)")
+    run.add_argument(
+        "--neighbour-timeout",
+        type=_positive,
+        help=f"drop neighbour states older than this, s ({DEFAULT_TIMEOUT_PERIODS} periods "
+        "plus --delay-ms)",
+    )
+    run.add_argument("--drop-rate", type=_fraction, default=0.0, help="injected loss, 0..1")
+    run.add_argument(
+        "--delay-ms", type=_nonnegative, default=0.0, help="injected delay, ms of scenario time"
+    )
+    run.add_argument(
+        "--no-junction-rule",
+        action="store_true",
+        help="fly the law alone at junctions (as utm sim --no-junction-rule)",
+    )
+    run.add_argument("--seed", type=int, default=0, help="seed of the injected loss (0)")
+    run.add_argument("--time-limit", type=_positive, help="stop and exit 1 after this time, s")
+    run.add_argument(
+        "--lease",
+        type=_positive,
+        default=DEFAULT_LEASE,
+        help=f"Zenoh link lease, s: a hung agent is declared gone after it ({DEFAULT_LEASE:g})",
+    )
+    run.add_argument(
+        "--exit-with-parent",
+        type=int,
+        metavar="PID",
+        help="land and exit when process PID (the runner that started this agent) is no "
+        "longer its parent: a runner killed with SIGKILL leaves no agent flying",
+    )
+    run.add_argument(
+        "--print-stats", action="store_true", help="print the loop statistics as JSON at exit"
+    )
+    return ap
+
+
+def config_from_args(args: argparse.Namespace) -> AgentConfig:
+    """Resolve the parsed command line (and scenario file) into an :class:`AgentConfig`.
+
+    Raises
+    ------
+    UTMError
+        Bad scenario, unknown index or tube, inconsistent options.
+    """
+    epoch = time.time() if args.epoch is None else args.epoch
+    default = DEFAULT_ENDPOINT if args.credentials is not None else PLAIN_ENDPOINT
+    connect = tuple(args.connect or [default])
+    if args.scenario is not None:
+        cfg = _from_scenario(args, epoch, connect)
+    else:
+        cfg = _from_explicit(args, epoch, connect)
+    rate = args.rate_hz if args.rate_hz is not None else cfg.rate_hz
+    timeout = args.neighbour_timeout or DEFAULT_TIMEOUT_PERIODS / rate + args.delay_ms / 1e3
+    cell = args.cell_size or cfg.cell_side
+    cfg = replace(
+        cfg,
+        speedup=args.speedup,
+        rate_hz=rate,
+        neighbour_timeout=timeout,
+        cell_side=cell,
+        drop_rate=args.drop_rate,
+        delay=args.delay_ms / 1e3,
+        seed=args.seed,
+        time_limit=args.time_limit or cfg.time_limit,
+        lease=args.lease,
+        security=(
+            None
+            if args.credentials is None
+            else Security.load(args.credentials, cfg.uav, cfg.fleet)
+        ),
+    )
+    proto.check_name(cfg.uav, "UAV id")
+    proto.check_name(cfg.fleet, "fleet name")
+    return cfg
+
+
+def _from_scenario(args: argparse.Namespace, epoch: float, connect: tuple[str, ...]) -> AgentConfig:
+    from utm.scenario import load_scenario  # only agents started from a scenario need it
+    from utm.sim.junction_rule import JunctionRule  # compiles the scenario's junctions
+
+    if args.index is None:
+        raise FleetError("--scenario needs --index I (0-based) to pick this UAV")
+    scenario = load_scenario(args.scenario)
+    if not 0 <= args.index < scenario.n_uav:
+        raise FleetError(
+            f"{args.scenario}: --index {args.index} is out of range: the scenario has "
+            f"{scenario.n_uav} UAVs (0..{scenario.n_uav - 1})"
+        )
+    spec = scenario.uavs[args.index]
+    route = None
+    if args.local_route:
+        route = tuple(proto.TubeSpec.from_tube(scenario.airspace.tube(t)) for t in spec.route)
+    return AgentConfig(
+        uav=args.uav,
+        fleet=args.fleet,
+        connect=connect,
+        mode=args.mode,
+        start=spec.start,
+        velocity=spec.velocity,
+        v_max=spec.v_max,
+        l=spec.l,
+        params=scenario.params,
+        r_d=scenario.r_d,
+        cell_side=default_cell(scenario.r_d, scenario.params),
+        mission=proto.RouteRequest(tubes=spec.route),
+        route=route,
+        departure=spec.departure,
+        epoch=epoch,
+        rate_hz=1.0 / scenario.period,
+        time_limit=scenario.time_limit,
+        airspace=tuple(proto.TubeSpec.from_tube(t) for t in scenario.airspace.tubes.values()),
+        starts=tuple(u.start for u in scenario.uavs),
+        fleet_v_max=max(u.v_max for u in scenario.uavs),
+        fleet_size=scenario.n_uav,
+        junctions=None if args.no_junction_rule else JunctionRule.for_scenario(scenario).geometry,
+    )
+
+
+def _from_explicit(args: argparse.Namespace, epoch: float, connect: tuple[str, ...]) -> AgentConfig:
+    missing = [
+        opt
+        for opt, value in (
+            ("--start", args.start),
+            ("--v-max", args.v_max),
+            ("--r-s", args.r_s),
+            ("--r-a", args.r_a),
+        )
+        if value is None
+    ]
+    if missing:
+        raise FleetError(f"without --scenario, give {', '.join(missing)}")
+    ways = [x for x in (args.route_json, args.tubes, args.origin or args.destination) if x]
+    if len(ways) != 1:
+        raise FleetError(
+            "give the route one way: --route-json, --tubes, or --origin and --destination"
+        )
+    route = None
+    mission = None
+    if args.route_json:
+        route = proto.RouteReply.decode(args.route_json).tubes
+    elif args.tubes:
+        mission = proto.RouteRequest(tubes=tuple(t for t in args.tubes.split(",") if t))
+    else:
+        if not (args.origin and args.destination):
+            raise FleetError("--origin and --destination go together")
+        mission = proto.RouteRequest(
+            origin=args.origin, destination=args.destination, weight=args.weight
+        )
+    params = ControlParams.for_scale(
+        r_s=args.r_s, r_a=args.r_a, v_max=args.scale_v_max or args.v_max
+    )
+    r_d = args.r_d if args.r_d is not None else math.inf
+    return AgentConfig(
+        uav=args.uav,
+        fleet=args.fleet,
+        connect=connect,
+        mode=args.mode,
+        start=args.start,
+        velocity=args.velocity,
+        v_max=args.v_max,
+        l=args.l,
+        params=params,
+        r_d=r_d,
+        cell_side=default_cell(r_d, params),
+        mission=mission,
+        route=route,
+        departure=args.departure,
+        epoch=epoch,
+        fleet_v_max=args.scale_v_max,
+    )
+
+
+def _hard_exit(uav: str, running: dict[str, Agent], print_stats: bool) -> None:
+    agent = running.get("agent")
+    if print_stats and agent is not None:
+        summary = agent.summary()
+        print(json.dumps({"uav": uav, **summary, "hard_exit": True}), flush=True)
+    print(
+        f"agent {uav}: did not stop within {EXIT_DEADLINE} s of the signal; exiting",
+        file=sys.stderr,
+    )
+    sys.stderr.flush()
+    os._exit(1)
+
+
+def _watch_parent(stop: threading.Event, parent: int) -> None:
+    """Set ``stop`` once ``parent`` is no longer this process's parent (as the manager does):
+    the agent then lands and exits as on SIGTERM."""
+
+    def watch() -> None:
+        while os.getppid() == parent:
+            if stop.wait(0.25):
+                return
+        stop.set()
+
+    threading.Thread(target=watch, name="agent-parent-watch", daemon=True).start()
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run one agent; the process exit code (see the module docstring)."""
+    args = build_parser().parse_args(argv)
+    stop = threading.Event()
+    running: dict[str, Agent] = {}  # for the watchdog's last statistics
+
+    signalled: list[int] = []
+
+    def on_signal(signum: int, frame: FrameType | None) -> None:
+        if signalled:
+            return
+        signalled.append(signum)
+        # Backstop that needs no Python thread to be scheduled (a starved, overloaded host):
+        # the kernel ends the process with SIGALRM's default action.
+        signal.signal(signal.SIGALRM, signal.SIG_DFL)
+        signal.setitimer(signal.ITIMER_REAL, EXIT_DEADLINE + 0.08)
+        watchdog = threading.Timer(
+            EXIT_DEADLINE, _hard_exit, args=(args.uav, running, args.print_stats)
+        )
+        watchdog.daemon = True
+        watchdog.start()
+        # Never stop.set() here: the handler may run inside stop.wait() while that holds the
+        # event's lock, and set() would wait for it for ever (seen: 1 agent in 50). A thread
+        # sets it as soon as the lock is free.
+        threading.Thread(target=stop.set, daemon=True).start()
+
+    previous = {sig: signal.signal(sig, on_signal) for sig in (signal.SIGTERM, signal.SIGINT)}
+    # `kill -USR1 PID` prints every thread's stack to stderr, even if the process is stuck.
+    with contextlib.suppress(ValueError, OSError):  # stderr without a file descriptor
+        faulthandler.register(signal.SIGUSR1, all_threads=True)
+    if args.exit_with_parent is not None:
+        _watch_parent(stop, args.exit_with_parent)
+    try:
+        config = config_from_args(args)
+        agent = Agent(config, stop)
+        running["agent"] = agent
+        code = agent.run()
+    except UTMError as error:
+        print(f"agent {args.uav}: {error}", file=sys.stderr)
+        return 1
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0.0)
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
+    if args.print_stats:
+        print(
+            json.dumps(
+                {
+                    "uav": config.uav,
+                    **agent.summary(),
+                }
+            )
+        )
+    return code

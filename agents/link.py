@@ -1,0 +1,471 @@
+"""An agent's Zenoh side: its session, what it hears, what it says (docs/protocol.md).
+
+The pieces any fleet process needs, whether it flies one UAV or a host's many:
+
+- :func:`open_session` opens the session as docs/protocol.md "Sessions" says;
+- :class:`StateGate` is the state callback's checks (rate budget before decoding, the key's
+  sender, plausibility) in front of the :class:`~utm.fleet.neighbours.Inbox`;
+- :class:`RejectionLog` counts refused states and thins them into ``rejected`` events;
+- :class:`TokenNews` hands liveliness news from Zenoh's threads to the loop;
+- :func:`matched` tells whether a publisher has a subscriber.
+
+:class:`AgentLink` puts them together for a one-UAV agent: subscriptions by cell, its state
+and event publishers, its route query and the manager's last states.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+import threading
+import time
+import zlib
+from collections.abc import Sequence
+from dataclasses import replace
+from typing import Any
+
+import numpy as np
+import zenoh
+
+from agents.config import HANDSHAKE_TIMEOUT, ROUTE_TIMEOUT, AgentConfig
+from utm.errors import FleetError
+from utm.fleet import protocol as proto
+from utm.fleet.last_states import ask_last, plausible_last
+from utm.fleet.neighbours import Inbox
+from utm.fleet.plausibility import (
+    RATE_LIMITED,
+    TOO_OLD,
+    Bounds,
+    Rejections,
+    SenderBudget,
+    check_state,
+)
+from utm.fleet.zenoh_config import Security, session_config
+
+Vec = np.ndarray
+
+MAX_LATENCIES = 1_000_000
+"""Latency samples kept at most: a flood must not eat the memory."""
+
+
+def open_session(
+    mode: str, connect: tuple[str, ...], lease: float, security: Security | None
+) -> zenoh.Session:
+    """A fleet member's session: ``peer`` (listening on loopback, any free port) or
+    ``client``, connected to ``connect``, mutual TLS with ``security``; FleetError if Zenoh
+    cannot open it."""
+    own = "tls/127.0.0.1:0" if security is not None else "tcp/127.0.0.1:0"
+    conf = session_config(
+        "peer" if mode == "peer" else "client",
+        listen=[own] if mode == "peer" else [],
+        connect=connect,
+        lease=lease,
+        security=security,
+    )
+    try:
+        return zenoh.open(conf)
+    except zenoh.ZError as error:
+        raise FleetError(f"cannot open a Zenoh session to {', '.join(connect)}: {error}") from error
+
+
+def matched(publisher: zenoh.Publisher | None) -> bool:
+    """Someone subscribes to what ``publisher`` puts."""
+    if publisher is None:
+        return False
+    # At run time a MatchingStatus with .matching (the 1.10 stub says bool).
+    status = publisher.matching_status
+    return bool(getattr(status, "matching", status))
+
+
+class RejectionLog:
+    """Refused states: all counted (:class:`~utm.fleet.plausibility.Rejections`), a thinned
+    few kept for the loop to publish as ``rejected`` events (Zenoh threads add, the loop
+    drains)."""
+
+    def __init__(self) -> None:
+        self.rejections = Rejections()
+        self._infos: list[dict[str, Any]] = []
+        self._lock = threading.Lock()
+
+    def add(self, sender: str, reason: str, t: float | None) -> None:
+        n = self.rejections.add(sender, reason)
+        # A state that is merely late is ordinary under load (it would have expired anyway):
+        # counted, not published.
+        if n is not None and reason != TOO_OLD:
+            info = {"reason": reason, "sender": sender[: proto.MAX_NAME], "count": n, "t_msg": t}
+            with self._lock:
+                if len(self._infos) < 100:  # bounded even if the loop is stalled
+                    self._infos.append(info)
+
+    def drain(self) -> list[dict[str, Any]]:
+        """The ``info`` of each ``rejected`` event to publish, since the last call."""
+        with self._lock:
+            infos, self._infos = self._infos, []
+        return infos
+
+
+class TokenNews:
+    """``alive`` and ``done`` tokens that came or went, from Zenoh's threads to the loop.
+
+    Parameters
+    ----------
+    fleet : str
+    skip : str or None
+        A UAV whose tokens are not news (an agent's own).
+    """
+
+    def __init__(self, fleet: str, skip: str | None = None) -> None:
+        self.fleet = fleet
+        self.skip = skip
+        self._news: list[tuple[str, str, bool]] = []
+        self._lock = threading.Lock()
+
+    def on_token(self, sample: zenoh.Sample) -> None:
+        """Zenoh callback thread: a liveliness sample."""
+        try:
+            kind, uav = proto.token_of_key(self.fleet, str(sample.key_expr))
+        except FleetError:
+            return
+        if uav == self.skip:
+            return
+        with self._lock:
+            if len(self._news) < 100_000:  # bounded even if the loop is stalled
+                self._news.append((kind, uav, sample.kind == zenoh.SampleKind.PUT))
+
+    def drain(self) -> list[tuple[str, str, bool]]:
+        """``(kind, uav, present)`` of each change since the last call, in order."""
+        with self._lock:
+            news, self._news = self._news, []
+        return news
+
+
+class StateGate:
+    """The checks every received state passes, on Zenoh's callback thread, before it reaches
+    the inbox: the sender's rate budget (before decoding: a flood under one key costs a dict
+    look-up each), the key's sender, then plausibility against ``bounds``.
+
+    Parameters
+    ----------
+    epoch, speedup : float
+        The run's clock (scenario time of a state's arrival).
+    inbox : Inbox
+    budget : SenderBudget
+    log : RejectionLog
+    latency : list of float
+        Wall s from publishing to arrival of each accepted state, appended here.
+    own : collection of str
+        UAVs of this process: their states come back at once, so no latency is counted.
+    """
+
+    def __init__(
+        self,
+        epoch: float,
+        speedup: float,
+        inbox: Inbox,
+        budget: SenderBudget,
+        log: RejectionLog,
+        latency: list[float],
+        own: frozenset[str] | set[str] | dict[str, int] = frozenset(),
+    ) -> None:
+        self.epoch = epoch
+        self.speedup = speedup
+        self.inbox = inbox
+        self.budget = budget
+        self.log = log
+        self.latency = latency
+        self.own = own
+        self.bounds: Bounds | None = None  # None: not checked (no route known yet)
+
+    def on_state(self, sample: zenoh.Sample) -> None:
+        """Zenoh callback thread: one State on its own key."""
+        wall = time.time()
+        t_now = (wall - self.epoch) * self.speedup
+        key = str(sample.key_expr)
+        sender = proto.uav_of_key(key)
+        if not self.budget.take(sender, wall):
+            self.log.add(sender, RATE_LIMITED, None)
+            return
+        try:
+            state = proto.State.decode(sample.payload.to_bytes())
+            proto.check_sender(state.uav, key)
+        except FleetError:
+            self.inbox.malformed()
+            self.log.add(sender, "malformed", None)
+            return
+        self.take(state, wall, t_now)
+
+    def take(self, state: proto.State, wall: float, t_now: float) -> None:
+        """A decoded state from its rightful sender: plausible, then into the inbox."""
+        reason = None if self.bounds is None else check_state(state, t_now, self.bounds)
+        if reason is not None:
+            self.log.add(state.uav, reason, state.t)
+            return
+        if state.uav not in self.own and len(self.latency) < MAX_LATENCIES:
+            self.latency.append(wall - state.wall)
+        self.inbox.put(state, t_now, wall)
+
+
+def check_route_against(
+    route: Sequence[proto.TubeSpec], airspace: Sequence[proto.TubeSpec] | None
+) -> None:
+    """FleetError unless consecutive legs join (each starts at the node, and the point, where
+    the previous ends) and, if the airspace is known, every leg is one of its tubes with the
+    same geometry (to 1 mm): a served route cannot send a UAV where no tube is."""
+    for a, b in itertools.pairwise(route):
+        if a.to_node != b.from_node or math.dist(a.end, b.start) > 1e-3:
+            raise FleetError(f"route: tube {b.id!r} does not start where tube {a.id!r} ends")
+    if airspace is None:
+        return
+    known = {t.id: t for t in airspace}
+    for tube in route:
+        mine = known.get(tube.id)
+        if mine is None:
+            raise FleetError(f"route: tube {tube.id!r} is not in the airspace")
+        same = (
+            mine.from_node == tube.from_node
+            and mine.to_node == tube.to_node
+            and math.dist(mine.start, tube.start) <= 1e-3
+            and math.dist(mine.end, tube.end) <= 1e-3
+            and abs(mine.half_width - tube.half_width) <= 1e-3
+            and mine.max_speed == tube.max_speed
+        )
+        if not same:
+            raise FleetError(f"route: tube {tube.id!r} differs from the airspace's")
+
+
+class AgentLink:
+    """A one-UAV agent's Zenoh entities and what they heard.
+
+    Parameters
+    ----------
+    config : AgentConfig
+    stop : threading.Event
+        Set to give up waiting (route, listeners).
+    latency : list of float
+        Where the state latencies go (the loop's statistics).
+    """
+
+    def __init__(self, config: AgentConfig, stop: threading.Event, latency: list[float]) -> None:
+        self.cfg = config
+        self.stop = stop
+        seed = (config.seed * 1_000_003 + zlib.crc32(config.uav.encode())) % 2**32
+        self.inbox = Inbox(config.drop_rate, config.delay, seed)
+        self.log = RejectionLog()
+        self.tokens = TokenNews(config.fleet, skip=config.uav)
+        self.gate = StateGate(
+            config.epoch,
+            config.speedup,
+            self.inbox,
+            SenderBudget.for_states(config.rate_hz, config.speedup),
+            self.log,
+            latency,
+            own={config.uav},
+        )
+        self._last: list[proto.State] = []  # the manager's last states, for the loop
+        self._last_lock = threading.Lock()
+        self.session: zenoh.Session | None = None
+        self._alive: zenoh.LivelinessToken | None = None
+        self._done: zenoh.LivelinessToken | None = None
+        self._subs: dict[tuple[int, int] | str | None, zenoh.Subscriber] = {}
+        self._state_pub: tuple[tuple[int, int], zenoh.Publisher] | None = None
+        self._event_pub: zenoh.Publisher | None = None
+        self.pending: list[proto.Event] = []
+
+    @property
+    def rejections(self) -> Rejections:
+        return self.log.rejections
+
+    @property
+    def bounds(self) -> Bounds | None:
+        return self.gate.bounds
+
+    @bounds.setter
+    def bounds(self, bounds: Bounds | None) -> None:
+        self.gate.bounds = bounds
+
+    # -- session ---------------------------------------------------------------------------
+
+    def open(self) -> None:
+        """Open the session, declare the alive token, hear tokens, declare the event
+        publisher and wait (a little) for the manager to listen to it."""
+        cfg = self.cfg
+        session = open_session(cfg.mode, cfg.connect, cfg.lease, cfg.security)
+        self.session = session
+        self._alive = session.liveliness().declare_token(proto.alive_key(cfg.fleet, cfg.uav))
+        # Who is alive and who has landed for good (history: those already there).
+        for key in (proto.alive_wildcard(cfg.fleet), proto.done_wildcard(cfg.fleet)):
+            self._subs[key] = session.liveliness().declare_subscriber(
+                key, self.tokens.on_token, history=True
+            )
+        self._event_pub = session.declare_publisher(
+            proto.event_key(cfg.fleet, cfg.uav),
+            encoding=proto.ENCODING,
+            congestion_control=zenoh.CongestionControl.BLOCK,
+        )
+        self.wait_matching(HANDSHAKE_TIMEOUT)
+
+    def close(self) -> None:
+        """Undeclare everything and close the session (whatever was opened)."""
+        for sub in self._subs.values():
+            sub.undeclare()
+        self._subs.clear()
+        for token in (self._done, self._alive):
+            if token is not None:
+                token.undeclare()
+        self._done = self._alive = None
+        if self.session is not None:
+            self.session.close()
+
+    # -- route -----------------------------------------------------------------------------
+
+    def ask_route(self) -> tuple[proto.TubeSpec, ...]:
+        """The route service's answer to our mission, retried until ROUTE_TIMEOUT."""
+        assert self.session is not None and self.cfg.mission is not None
+        request = proto.encode(replace(self.cfg.mission, uav=self.cfg.uav))
+        key = proto.route_key(self.cfg.fleet, self.cfg.uav)  # the only one our ACL allows
+        deadline = time.time() + ROUTE_TIMEOUT
+        while time.time() < deadline and not self.stop.is_set():
+            # Every answer is read (the query ends once each route queryable has replied):
+            # the ACL lets only the manager answer, and more than one answer means someone
+            # else did, so none is believed.
+            replies = list(
+                self.session.get(
+                    key,
+                    payload=request,
+                    encoding=proto.ENCODING,
+                    timeout=2,
+                    # No consolidation: Zenoh would otherwise keep one answer per key.
+                    consolidation=zenoh.ConsolidationMode.NONE,
+                )
+            )
+            if len(replies) > 1:
+                raise FleetError(
+                    f"{len(replies)} answers to one route request on {key}: refusing them all"
+                )
+            for reply in replies:
+                if reply.ok is not None:
+                    return proto.RouteReply.decode(reply.ok.payload.to_bytes()).tubes
+                err = reply.err
+                assert err is not None  # a reply is either ok or err
+                try:
+                    message = proto.ErrorReply.decode(err.payload.to_bytes()).message
+                except FleetError:
+                    message = err.payload.to_string()
+                raise FleetError(f"the route service refused the mission: {message}")
+            self.stop.wait(0.2)
+        if self.stop.is_set():
+            return ()
+        raise FleetError(
+            f"no route service answered on {key} within {ROUTE_TIMEOUT:.0f} s "
+            f"(is the manager running at {', '.join(self.cfg.connect)}?)"
+        )
+
+    # -- hearing ---------------------------------------------------------------------------
+
+    def subscribe_around(self, p: Vec, region: tuple[Vec, float] | None) -> None:
+        """Subscribe to the cells within r_d of ``p`` and, for the junction rule, those of
+        ``region`` (the listen region of the current tube's junction), new ones first; drop
+        the others."""
+        assert self.session is not None
+        cfg = self.cfg
+        wanted: set[tuple[int, int] | None]
+        if math.isfinite(cfg.r_d):
+            wanted = set(proto.cells_within(p, cfg.r_d, cfg.cell_side))
+            if region is not None:
+                centre, radius = region
+                wanted |= set(proto.cells_within(centre, radius, cfg.cell_side))
+        else:
+            wanted = {None}
+        cells = {c for c in self._subs if not isinstance(c, str)}  # str: liveliness keys
+        if wanted == cells:
+            return
+        if wanted - cells:  # new cells: who hung there before we listened? (asynchronous)
+            # Every point of a cell within r_d of p is within r_d + its diagonal.
+            reach = cfg.r_d + math.sqrt(2.0) * cfg.cell_side
+            self._ask_last(p, reach if math.isfinite(cfg.r_d) else None)
+        for cell in wanted - cells:
+            key = (
+                proto.state_wildcard(cfg.fleet)
+                if cell is None
+                else proto.cell_key(cfg.fleet, cell) + "/*"
+            )
+            # REMOTE: our own states are not neighbours (no identity needed to tell).
+            self._subs[cell] = self.session.declare_subscriber(
+                key, self.gate.on_state, allowed_origin=zenoh.Locality.REMOTE
+            )
+        for cell in cells - wanted:
+            self._subs.pop(cell).undeclare()
+
+    def _ask_last(self, p: Vec, radius: float | None) -> None:
+        """Ask the manager for the last states of the UAVs in the air within ``radius`` of
+        ``p`` (``utm.fleet.last_states``); the answer comes to :meth:`_on_last`."""
+        assert self.session is not None
+        centre = (float(p[0]), float(p[1]))
+        ask_last(self.session, self.cfg.fleet, self.cfg.uav, centre, radius, self._on_last)
+
+    def _on_last(self, states: list[proto.State] | None) -> None:
+        """Zenoh callback thread: the manager's last states, checked like any state."""
+        if states is None:
+            self.log.add("manager", "malformed", None)
+            return
+        now = (time.time() - self.cfg.epoch) * self.cfg.speedup
+        fine = plausible_last(states, {self.cfg.uav}, now, self.gate.bounds)
+        with self._last_lock:
+            self._last.extend(fine)
+
+    def take_last(self) -> list[proto.State]:
+        """The manager's last states received since the last call."""
+        with self._last_lock:
+            last, self._last = self._last, []
+        return last
+
+    # -- saying ----------------------------------------------------------------------------
+
+    def publish_state(self, state: proto.State, p: Vec) -> None:
+        """Put our state on the key of the cell of ``p`` (DROP: a lost state is superseded
+        one period later, docs/protocol.md)."""
+        assert self.session is not None
+        cell = proto.cell_of(p, self.cfg.cell_side)
+        if self._state_pub is None or self._state_pub[0] != cell:
+            if self._state_pub is not None:
+                self._state_pub[1].undeclare()
+            pub = self.session.declare_publisher(
+                proto.state_key(self.cfg.fleet, cell, self.cfg.uav),
+                encoding=proto.ENCODING,
+                express=True,
+            )
+            self._state_pub = (cell, pub)
+        self._state_pub[1].put(proto.encode(state))
+
+    def state_heard(self) -> bool:
+        """Someone (the manager, a neighbour) subscribes to our current state key."""
+        return matched(None if self._state_pub is None else self._state_pub[1])
+
+    def declare_done(self) -> None:
+        """Landed for good: the ``done`` token, for neighbours that miss the goodbyes."""
+        if self._done is None and self.session is not None:
+            self._done = self.session.liveliness().declare_token(
+                proto.done_key(self.cfg.fleet, self.cfg.uav)
+            )
+
+    def send_event(self, event: proto.Event) -> None:
+        """Queue an event; it is sent at once if a subscriber is there, else when one is."""
+        self.pending.append(event)
+        self.flush(0.0)
+
+    def wait_matching(self, timeout: float) -> bool:
+        """Wait up to ``timeout`` wall s for a subscriber of our events."""
+        deadline = time.time() + timeout
+        while not matched(self._event_pub):
+            if time.time() >= deadline or self.stop.wait(0.01):
+                return False
+        return True
+
+    def flush(self, timeout: float) -> None:
+        """Send queued events (BLOCK) once someone listens: events survive a manager outage."""
+        if not self.pending or not self.wait_matching(timeout):
+            return
+        assert self._event_pub is not None
+        for event in self.pending:
+            self._event_pub.put(proto.encode(event))
+        self.pending.clear()

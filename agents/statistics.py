@@ -1,0 +1,70 @@
+"""The control loop's statistics: deadlines, jitter, work, latency, what the table held.
+
+An agent (and a host, ``agents/host.py``) reports them in the ``info`` of its ``completed`` or
+``stopped`` event; the manager's log report sums them over the fleet (``utm.fleet.logreport``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from utm.fleet.neighbours import Inbox, NeighbourTable
+from utm.fleet.plausibility import Rejections
+
+
+@dataclass
+class LoopStats:
+    """Timing of the control loop, in wall time.
+
+    A step misses its deadline when its work ends after the next step is due, or when it is
+    skipped because the loop fell more than a period behind.
+    """
+
+    steps: int = 0
+    missed: int = 0
+    skipped: int = 0
+    lateness: list[float] = field(default_factory=list)
+    work: list[float] = field(default_factory=list)
+    latency: list[float] = field(default_factory=list)
+    max_neighbours: int = 0
+    max_silent: int = 0
+
+    def summary(
+        self, inbox: Inbox, table: NeighbourTable, rejections: Rejections | None = None
+    ) -> dict[str, Any]:
+        """The statistics as a JSON-ready dict (the ``info`` of a completed/stopped event)."""
+
+        def ms(values: list[float], q: float) -> float | None:
+            values = list(values)  # the latency list grows on Zenoh's threads
+            return round(float(np.quantile(values, q)) * 1e3, 4) if values else None
+
+        due = self.steps + self.skipped
+        return {
+            "steps": self.steps,
+            "missed_deadlines": self.missed + self.skipped,
+            "skipped_steps": self.skipped,
+            "missed_fraction": (self.missed + self.skipped) / due if due else 0.0,
+            "jitter_p50_ms": ms(self.lateness, 0.5),
+            "jitter_p99_ms": ms(self.lateness, 0.99),
+            "jitter_max_ms": ms(self.lateness, 1.0),
+            "work_p50_ms": ms(self.work, 0.5),
+            "work_p99_ms": ms(self.work, 0.99),
+            "latency_p50_ms": ms(self.latency, 0.5),
+            "latency_p99_ms": ms(self.latency, 0.99),
+            "states_received": inbox.counts.received,
+            "states_dropped": inbox.counts.dropped,
+            "states_malformed": inbox.counts.malformed,
+            "states_duplicate": table.duplicates,
+            "neighbours_expired": table.expired,
+            "neighbours_silent_max": self.max_silent,
+            "neighbours_landed": table.landed,
+            "neighbours_left": table.left,
+            "neighbours_reinstated": table.reinstated,
+            "neighbours_from_manager": table.from_manager,
+            "max_neighbours": self.max_neighbours,
+            "neighbours_refused": table.refused,
+            "states_rejected": rejections.summary() if rejections is not None else {},
+        }
