@@ -284,6 +284,7 @@ def fleet_metrics(
         "drop_rate": (run or {}).get("drop_rate", 0.0),
         "delay_ms": (run or {}).get("delay_ms", 0.0),
         **state_gaps(scenario, states, spans),
+        **loop_metrics(names, events),
     }
     if run:
         fleet["faults"] = run.get("faults", [])
@@ -296,6 +297,52 @@ def fleet_metrics(
         )
         fleet["run_wall_s"] = run.get("wall_s")
     return fleet
+
+
+def loop_metrics(names: list[str], events: list[EventRow]) -> dict[str, Any]:
+    """The fleet's control loops, summed over its processes (docs/fleet.md, "The report").
+
+    Each process reports its loop statistics (``agents.statistics.LoopStats``) in the
+    ``info`` of its UAVs' ``completed`` and ``stopped`` events; a host (``agents/host.py``)
+    names itself there (``host``) and reports for all its UAVs at once, its counts growing
+    from one report to the next. So the latest report of each process (most steps due) is
+    its own, and the fleet-wide fraction is the misses over the steps due of all of them: a
+    host of 50 UAVs weighs as one loop, as it runs one. A process killed before it could
+    report (SIGKILL) is missing: its UAVs are listed.
+    """
+    latest: dict[str, tuple[int, int]] = {}  # process -> (steps due, missed)
+    reported: set[str] = set()
+    for e in events:
+        info = (e.detail or {}).get("info") if e.kind in ("completed", "stopped") else None
+        if not isinstance(info, Mapping) or e.uav is None:
+            continue
+        counts = [_count(info.get(k)) for k in ("steps", "skipped_steps", "missed_deadlines")]
+        steps, skipped, missed = counts
+        if steps is None or skipped is None or missed is None:  # an older agent's, or garbled
+            continue
+        host = info.get("host")
+        process = f"host:{host}" if isinstance(host, str) else e.uav
+        due = steps + skipped
+        if due >= latest.get(process, (-1, 0))[0]:
+            latest[process] = (due, min(missed, due))
+        reported.add(e.uav)
+    due_all = sum(d for d, _ in latest.values())
+    missed_all = sum(m for _, m in latest.values())
+    return {
+        "deadline_miss_fraction": missed_all / due_all if due_all else None,
+        "deadline_miss_fraction_worst": max((m / d for d, m in latest.values() if d), default=None),
+        "deadline_misses": missed_all,
+        "deadline_steps_due": due_all,
+        "loop_processes_reported": len(latest),
+        "loop_unreported_uavs": sorted(set(names) - reported),
+    }
+
+
+def _count(value: object) -> int | None:
+    """A count as a report gives it, or None if it is not one."""
+    if isinstance(value, int) and not isinstance(value, bool) and value >= 0:
+        return value
+    return None
 
 
 def _ready_vs_departure(
