@@ -584,8 +584,10 @@ class Manager:
             finished = self.monitor.finished()
         spec = next((u for u in self.scenario.uavs if u.name == uav), None)
         speed = spec.v_max if spec is not None else max(u.v_max for u in self.scenario.uavs)
+        # When it reaches the node: as it says (not in the past), else from its latest state.
+        at = None if request.at is None else max(now, request.at)
         return self.traffic.reroute(uav, rest, request.destination, speed, now, _seen(rows),
-                                    self.reroute_policy, finished)  # fmt: skip
+                                    self.reroute_policy, finished, at)  # fmt: skip
 
     def route(self, request: RouteRequest) -> list[Any]:
         """The tubes of a route request on the scenario's airspace.

@@ -554,7 +554,8 @@ class RouteRequest:
     ``rest`` (optional, with ``origin`` and ``destination``) makes it a **re-route**: UAV
     ``uav`` in flight will reach node ``origin`` at the end of its current tube and then fly
     the tubes ``rest`` to ``destination``; the service answers the rest to fly from there,
-    the same or another way (docs/protocol.md, "Re-routing in flight")."""
+    the same or another way (docs/protocol.md, "Re-routing in flight"). ``at`` (optional)
+    is the scenario time, s, at which it expects to reach ``origin``."""
 
     origin: str | None = None
     destination: str | None = None
@@ -562,6 +563,7 @@ class RouteRequest:
     weight: str = "length"
     uav: str | None = None
     rest: tuple[str, ...] | None = None
+    at: float | None = None
 
     def __post_init__(self) -> None:
         by_nodes = self.origin is not None and self.destination is not None
@@ -581,7 +583,9 @@ class RouteRequest:
         who = {} if self.uav is None else {"uav": self.uav}
         if self.tubes is not None:
             return {"tubes": list(self.tubes), **who}
-        rest = {} if self.rest is None else {"rest": list(self.rest)}
+        rest: dict[str, Any] = {} if self.rest is None else {"rest": list(self.rest)}
+        if self.at is not None:
+            rest["at"] = self.at
         return {"origin": self.origin, "destination": self.destination, "weight": self.weight,
                 **who, **rest}  # fmt: skip
 
@@ -598,6 +602,7 @@ class RouteRequest:
             weight=f.text("weight", optional=True) or "length",
             uav=f.text("uav", optional=True),
             rest=_tube_ids(f, "rest") if obj.get("rest") is not None else None,
+            at=f.number("at", optional=True),
         )
 
 

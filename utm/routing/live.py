@@ -151,20 +151,22 @@ class LiveTraffic:
         seen: Iterable[Seen],
         policy: ReroutePolicy,
         finished: Iterable[str] = (),
+        at: float | None = None,
     ) -> Judgement:
         """UAV ``uav`` asks whether to keep ``rest`` (its route from the end of its current
         tube to ``destination``) or take another way (module doc); remembers what it is to
-        fly as its plan. The rest is entered when the UAV's latest state in ``seen`` says it
-        leaves its tube (now if it was not heard).
+        fly as its plan. The rest is entered at ``at`` (s), else when the UAV's latest state
+        in ``seen`` says it leaves its tube (at its free speed: it asks as it enters the
+        tube), else now.
 
         Raises what ``CapacityRouter.route`` raises.
         """
         seen = list(seen)
-        t = now
+        t = now if at is None else at
         for s in seen:
             tube = self.airspace.tubes.get(s.tube)
-            if s.uav == uav and tube is not None and s.v_max > 0:
-                t = leave_time(tube, float(tube.frame(s.p)[0]), now, s.v_max, s.speed)
+            if at is None and s.uav == uav and tube is not None and s.v_max > 0:
+                t = leave_time(tube, float(tube.frame(s.p)[0]), now, s.v_max, None)
         bookings = self.bookings(now, seen, finished, without=uav)
         router = CapacityRouter(self.airspace, self.model, bookings)
         allowed = self.reroutes.get(uav, 0) < policy.max_reroutes
