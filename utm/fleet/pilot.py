@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
@@ -319,6 +319,20 @@ class Pilot:
     def tube(self, k: int) -> str:
         """Row k's current tube id."""
         return self.tube_ids[k][int(self.leg[k])]
+
+    def reroute(self, k: int, rest: Sequence[Leg]) -> None:
+        """Row k flies ``rest`` after its current leg (re-routing in flight): the legs up to
+        the current one stay, the ones after it are replaced."""
+        if not rest:
+            raise ValueError("a re-route needs at least one leg after the current one")
+        leg = int(self.leg[k])
+        route = [*list(self.uavs[k].route)[: leg + 1], *rest]
+        self.uavs = (*self.uavs[:k], replace(self.uavs[k], route=tuple(route)), *self.uavs[k + 1 :])
+        self.tube_ids[k] = [t.id for t in route]
+        self.legs.set_route(k, route)  # type: ignore[arg-type]
+        self.n_legs = self.legs.n_legs
+        for key in [key for key in self._exits if key[0] == k]:
+            del self._exits[key]
 
     # -- leg switching and arrival --------------------------------------------------------
 
