@@ -86,6 +86,9 @@ PUBLISHER_IDLE_STEPS = 40
 """A batch publisher of a cell none of the host's UAVs has been in for this many steps is
 undeclared."""
 
+ROUTE_SECONDS_PER_UAV = 0.02
+"""Extra time a host gives the route service per UAV, s, on top of an agent's time-out."""
+
 SUBSCRIBE_AHEAD = 2.0
 """Scenario s before its departure at which a waiting UAV's cells are subscribed (its start
 must be heard clear when it is due)."""
@@ -221,11 +224,27 @@ class Host:
         self.rejections = Rejections()
         self.budget = SenderBudget.for_states(1.0 / self.h, config.speedup)
         # The fleet's hosts (from its credentials): a batch holds only its host's UAVs.
-        self.groups = dict(config.security.hosts) if config.security is not None else None
+        self.groups = (
+            {h: frozenset(g) for h, g in config.security.hosts}
+            if config.security is not None
+            else None
+        )
         largest = max([len(g) for g in (self.groups or {}).values()] or [n, 1])
         per_second = largest / self.h * config.speedup
         self.batch_budget = SenderBudget(2.0 * per_second, max(20.0, per_second))
-        self._outbox: dict[tuple[int, int], list[proto.State]] = {}
+        self._outbox: list[NDArray[Any]] = []  # this step's states, as records
+        self._uav_bytes = np.array(
+            [name.encode() for name in self.names], dtype=f"S{proto.MAX_NAME}"
+        )
+        width = max(len(r) for r in self.tube_ids)
+        self._tube_bytes = np.array(
+            [[t.encode() for t in r] + [r[-1].encode()] * (width - len(r)) for r in self.tube_ids],
+            dtype=f"S{proto.MAX_NAME}",
+        )
+        # The fine cells our UAVs listen to (codes, see _cell_codes), read by the callbacks:
+        # a batch cell's states outside them are dropped before any per-state work.
+        self._listening: NDArray[np.int64] | None = None
+        self._asked: set[tuple[int, int]] = set()  # fine cells whose last states were asked
         self._batch_pubs: dict[tuple[int, int], list[Any]] = {}  # cell -> [publisher, last]
         self._sends = 0
         uavs = scenario.uavs
@@ -348,7 +367,9 @@ class Host:
             return
         assert self.session is not None
         pending = dict(enumerate(self.uavs))
-        deadline = time.time() + ROUTE_TIMEOUT
+        # A host asks for all its UAVs at once: the route service answers them one by one.
+        wait = max(2.0, ROUTE_SECONDS_PER_UAV * len(pending))
+        deadline = time.time() + ROUTE_TIMEOUT + ROUTE_SECONDS_PER_UAV * len(pending)
         while pending and time.time() < deadline and not self.stop.is_set():
             asked = []
             for k, u in pending.items():
@@ -357,7 +378,7 @@ class Host:
                     proto.route_key(self.cfg.fleet, u.name),
                     payload=request,
                     encoding=proto.ENCODING,
-                    timeout=2,
+                    timeout=wait,
                     consolidation=zenoh.ConsolidationMode.NONE,
                 )
                 asked.append((k, u, replies))
@@ -384,7 +405,8 @@ class Host:
                 self.stop.wait(0.2)
         if pending and not self.stop.is_set():
             raise FleetError(
-                f"no route service answered for {len(pending)} UAVs within {ROUTE_TIMEOUT:.0f} s"
+                f"no route service answered for {len(pending)} UAVs within "
+                f"{ROUTE_TIMEOUT + ROUTE_SECONDS_PER_UAV * len(self.uavs):.0f} s"
             )
 
     def _loop(self) -> str:
@@ -458,9 +480,8 @@ class Host:
         self.stats.max_silent = max(self.stats.max_silent, self.table.silent)
         got = self.pilot.commands(k, t, self.p, self.v, heard)
         self.v_c[got.rows] = got.v_c
-        for n, row in enumerate(map(int, got.rows)):
-            area = Area(int(got.area[n])).label
-            self._publish(row, t, self.p[row], self.v[row], got.xi[n], got.v_c[n], area)
+        rows = got.rows
+        self._publish_rows(rows, t, self.p[rows], self.v[rows], got.xi, got.v_c, got.area)
         self._send()
         self._subscribe()
         self._flush(0.0)
@@ -506,8 +527,9 @@ class Host:
         self._take(state, wall, t_now)
 
     def _on_batch(self, sample: zenoh.Sample) -> None:
-        """Zenoh callback thread: a host's batch (its budget before decoding), then each
-        state as if it came alone (its UAV's budget and the agent's checks)."""
+        """Zenoh callback thread: a host's batch (its budget before decoding; every state one
+        of its UAVs), then the states in the cells we listen to, each as if it came alone
+        (its UAV's budget and the agent's checks)."""
         wall = time.time()
         t_now = (wall - self.cfg.epoch) * self.cfg.speedup
         key = str(sample.key_expr)
@@ -516,13 +538,18 @@ class Host:
             self._reject(host, RATE_LIMITED, None)
             return
         try:
-            batch = proto.StateBatch.decode(sample.payload.to_bytes())
+            batch = proto.StateRecords.decode(sample.payload.to_bytes())
             proto.check_batch_sender(batch, key, self.groups)
         except FleetError:
             self.inbox.malformed()
             self._reject(host, "malformed", None)
             return
-        for state in batch.states:
+        listening = self._listening
+        rows = None
+        if listening is not None:
+            codes = _cell_codes(np.floor(batch.rec["p"] / self.cell_side).astype(np.int64))
+            rows = np.flatnonzero(np.isin(codes, listening))
+        for state in batch.states(rows):
             if self.budget.take(state.uav, wall):
                 self._take(state, wall, t_now)
             else:
@@ -600,14 +627,23 @@ class Host:
         """Subscribe to the wanted cells (new ones first), drop the others. Any origin: the
         host hears its own UAVs' states back like anyone else's."""
         assert self.session is not None
-        wanted = self._wanted_cells()
+        fine = self._wanted_cells()
+        cells = [c for c in fine if c is not None]
+        if len(cells) == len(fine):  # a batch's states outside these are not for us
+            self._listening = np.sort(_cell_codes(np.array(cells, dtype=np.int64).reshape(-1, 2)))
+        fresh = [c for c in cells if c not in self._asked]
+        self._asked = set(cells)
+        if fresh:  # who hung there before we listened? (asynchronous, as an agent asks)
+            self._ask_last(fresh)
+        wanted: set[tuple[int, int] | None] = (
+            {(c[0] // proto.BATCH_CELLS, c[1] // proto.BATCH_CELLS) for c in cells}
+            if self.cfg.batch and len(cells) == len(fine)
+            else fine
+        )
         have = set(self._subs)
         if wanted == have:
             return
         fleet = self.cfg.fleet
-        fresh = [c for c in wanted - have if c is not None]
-        if fresh:  # who hung there before we listened? (asynchronous, as an agent asks)
-            self._ask_last(fresh)
         for cell in wanted - have:
             if self.cfg.batch:
                 key = (
@@ -656,11 +692,79 @@ class Host:
         self, k: int, t: float, p: FloatArray, v: FloatArray, xi: FloatArray, v_c: FloatArray,
         area: str,
     ) -> None:  # fmt: skip
-        assert self.session is not None
-        cell = proto.cell_of(p, self.cell_side)
-        if self.cfg.batch:
-            self._outbox.setdefault(cell, []).append(self._state(k, t, p, v, xi, v_c, area))
+        """UAV k's state now (one row of :meth:`_publish_rows`)."""
+        code = np.array([AREA_CODES[area]], dtype=np.intp)
+        one = np.array([k], dtype=np.intp)
+        self._publish_rows(one, t, p[None], v[None], xi[None], v_c[None], code)
+
+    def _publish_rows(
+        self, rows: NDArray[np.intp], t: float, p: FloatArray, v: FloatArray, xi: FloatArray,
+        v_c: FloatArray, area: NDArray[np.intp],
+    ) -> None:  # fmt: skip
+        """The states of own ``rows`` now, as records (``protocol.RECORD``; their sequence
+        numbers counted), sent by :meth:`_send`."""
+        if rows.size == 0:
             return
+        rec = np.zeros(rows.size, proto.RECORD)
+        rec["uav"] = self._uav_bytes[rows]
+        rec["seq"] = self.seq[rows]
+        self.seq[rows] += 1
+        rec["t"] = t
+        rec["wall"] = time.time()
+        rec["p"], rec["v"], rec["xi"], rec["v_c"] = p, v, xi, v_c
+        rec["l"] = self.l[rows]
+        rec["v_max"] = self.pilot.v_max[rows]
+        rec["leg"] = self.leg[rows]
+        rec["tube"] = self._tube_bytes[rows, self.leg[rows]]
+        rec["area"] = AREA_BYTES[area]
+        self._outbox.append(rec)
+
+    def _send(self) -> None:
+        """Publish this step's states: one batch per batch cell (``protocol.BATCH_CELLS``
+        state cells a side; DROP, express: as a single state), on publishers declared per
+        cell and kept while used (a ``Session.put`` costs a host about 1 ms, a declared
+        publisher's a quarter of that); or, with ``--single-states``, one JSON state per UAV
+        on its own key."""
+        assert self.session is not None
+        self._sends += 1
+        if not self._outbox:
+            return
+        rec = np.concatenate(self._outbox) if len(self._outbox) > 1 else self._outbox[0]
+        self._outbox = []
+        fine = np.floor(rec["p"] / self.cell_side).astype(np.int64)
+        if not self.cfg.batch:
+            for n, state in enumerate(proto.StateRecords(self.cfg.name, rec).states()):
+                self._put_single(self.own[state.uav], (int(fine[n, 0]), int(fine[n, 1])), state)
+            return
+        coarse = np.floor_divide(fine, proto.BATCH_CELLS)
+        cells, which = np.unique(coarse, axis=0, return_inverse=True)
+        which = which.reshape(-1)
+        order = np.argsort(which, kind="stable")
+        bounds = np.searchsorted(which[order], np.arange(len(cells) + 1))
+        for c in range(len(cells)):
+            cell = (int(cells[c, 0]), int(cells[c, 1]))
+            held = self._batch_pubs.get(cell)
+            if held is None:
+                pub = self.session.declare_publisher(
+                    proto.batch_key(self.cfg.fleet, cell, self.cfg.name),
+                    encoding=proto.BATCH_ENCODING,
+                    express=True,
+                )
+                held = self._batch_pubs[cell] = [pub, self._sends]
+            held[1] = self._sends
+            part = rec[order[bounds[c] : bounds[c + 1]]]
+            for i in range(0, len(part), proto.MAX_BATCH):
+                held[0].put(
+                    proto.StateRecords(self.cfg.name, part[i : i + proto.MAX_BATCH]).encode()
+                )
+        if self._sends % PUBLISHER_IDLE_STEPS == 0:  # cells left a while ago
+            for cell in [c for c, (_, last) in self._batch_pubs.items()
+                         if self._sends - last >= PUBLISHER_IDLE_STEPS]:  # fmt: skip
+                self._batch_pubs.pop(cell)[0].undeclare()
+
+    def _put_single(self, k: int, cell: tuple[int, int], state: proto.State) -> None:
+        """UAV k's state alone on its own key (JSON, as an agent's)."""
+        assert self.session is not None
         held = self._state_pubs.get(k)
         if held is None or held[0] != cell:
             if held is not None:
@@ -672,56 +776,7 @@ class Host:
             )
             held = (cell, pub)
             self._state_pubs[k] = held
-        held[1].put(proto.encode(self._state(k, t, p, v, xi, v_c, area)))
-
-    def _state(
-        self, k: int, t: float, p: FloatArray, v: FloatArray, xi: FloatArray, v_c: FloatArray,
-        area: str,
-    ) -> proto.State:  # fmt: skip
-        """UAV k's state now (its sequence number counted)."""
-        u = self.uavs[k]
-        state = proto.State(
-            uav=u.name,
-            seq=int(self.seq[k]),
-            t=t,
-            wall=time.time(),
-            p=(float(p[0]), float(p[1])),
-            v=(float(v[0]), float(v[1])),
-            xi=(float(xi[0]), float(xi[1])),
-            v_c=(float(v_c[0]), float(v_c[1])),
-            l=u.l,
-            v_max=u.v_max,
-            leg=int(self.leg[k]),
-            tube=self.tube_ids[k][int(self.leg[k])],
-            area=area,
-        )
-        self.seq[k] += 1
-        return state
-
-    def _send(self) -> None:
-        """Publish this step's batches, one per cell (DROP, express: as a single state), on
-        publishers declared per cell and kept while used (a ``Session.put`` costs a host
-        about 1 ms, a declared publisher's a quarter of that)."""
-        assert self.session is not None
-        self._sends += 1
-        for cell, states in self._outbox.items():
-            held = self._batch_pubs.get(cell)
-            if held is None:
-                pub = self.session.declare_publisher(
-                    proto.batch_key(self.cfg.fleet, cell, self.cfg.name),
-                    encoding=proto.ENCODING,
-                    express=True,
-                )
-                held = self._batch_pubs[cell] = [pub, self._sends]
-            held[1] = self._sends
-            for i in range(0, len(states), proto.MAX_BATCH):
-                batch = proto.StateBatch(self.cfg.name, tuple(states[i : i + proto.MAX_BATCH]))
-                held[0].put(batch.encode())
-        self._outbox.clear()
-        if self._sends % PUBLISHER_IDLE_STEPS == 0:  # cells left a while ago
-            for cell in [c for c, (_, last) in self._batch_pubs.items()
-                         if self._sends - last >= PUBLISHER_IDLE_STEPS]:  # fmt: skip
-                self._batch_pubs.pop(cell)[0].undeclare()
+        held[1].put(proto.encode(state))
 
     def _goodbye(self, t: float) -> None:
         """Landed UAVs say so in ``GOODBYE_PERIODS`` states a period apart (area
@@ -799,6 +854,18 @@ class Host:
         info["host"] = self.cfg.name
         info["host_uavs"] = len(self.names)
         return info
+
+
+def _cell_codes(cells: NDArray[np.int64]) -> NDArray[np.int64]:
+    """One integer per cell ``(cx, cy)`` (|cx|, |cy| < 2**31), for ``numpy.isin``."""
+    return cells[:, 0] * (1 << 32) + cells[:, 1]
+
+
+_AREAS = [Area(i).label for i in range(len(Area))] + [LANDED]
+AREA_CODES = {label: i for i, label in enumerate(_AREAS)}
+"""Area label -> code: ``Area``'s, then ``landed``."""
+AREA_BYTES = np.array([label.encode() for label in _AREAS], dtype="S16")
+"""Code -> the label as a record holds it."""
 
 
 # -- command line ---------------------------------------------------------------------------

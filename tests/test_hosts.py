@@ -8,9 +8,12 @@ certificate speaks only for its own UAVs.
 from __future__ import annotations
 
 import json
+import math
 import sqlite3
+import struct
 import threading
 import time
+from collections.abc import Callable
 from dataclasses import replace
 from pathlib import Path
 
@@ -169,8 +172,35 @@ def test_a_batch_holds_only_its_hosts_uavs() -> None:
         proto.check_batch_sender(batch, proto.batch_key(FLEET, (0, 0), "host-1"), members)
     with pytest.raises(FleetError, match="malformed batch"):
         proto.StateBatch.decode(b'{"host": "host-0", "states": [{"uav": 1}]}')
+    records = proto.StateRecords.decode(batch.encode())
+    assert records.uavs == ["uav1", "uav2"] and records.states([1]) == [_state("uav2")]
+    proto.check_batch_sender(records, key, members)  # the receivers' fast path: same rule
+
+
+def _corrupt(data: bytes, record: int, field: str, value: bytes) -> bytes:
+    """``data`` with ``field`` of record ``record`` overwritten by ``value``."""
+    at = len(data) - (2 - record) * proto.RECORD.itemsize + proto.RECORD.fields[field][1]
+    return data[:at] + value + data[at + len(value) :]
+
+
+@pytest.mark.parametrize(
+    "damage",
+    [
+        lambda d: d[:-1],  # not a whole number of records
+        lambda d: b"UTMB\x02" + d[5:],  # another version
+        lambda d: b'{"host": "host-0", "states": []}',  # JSON: batches are binary
+        lambda d: _corrupt(d, 1, "t", struct.pack("<d", math.inf)),
+        lambda d: _corrupt(d, 0, "p", struct.pack("<d", math.nan)),
+        lambda d: _corrupt(d, 1, "uav", b"uav/2"),  # not a key chunk
+        lambda d: _corrupt(d, 0, "tube", b"\xff"),  # not ASCII
+        lambda d: _corrupt(d, 0, "seq", struct.pack("<q", 2**60)),
+        lambda d: d + d[-proto.RECORD.itemsize :] * proto.MAX_BATCH,  # too many states
+    ],
+)
+def test_a_damaged_batch_is_refused_whole(damage: Callable[[bytes], bytes]) -> None:
+    data = proto.StateBatch("host-0", (_state("uav1"), _state("uav2"))).encode()
     with pytest.raises(FleetError, match="malformed batch"):
-        proto.StateBatch.decode(batch.encode().replace(b'"t":1.0', b'"t":1e400'))
+        proto.StateRecords.decode(damage(data))
 
 
 def test_host_rules_and_credentials(tmp_path: Path) -> None:

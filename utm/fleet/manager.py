@@ -178,6 +178,9 @@ class Manager:
         self.hosts: dict[str, tuple[str, ...]] | None = None
         if config.credentials is not None and (config.credentials / MEMBERS_FILE).is_file():
             self.hosts = credentials.hosts(config.credentials)
+        self._host_sets = (
+            None if self.hosts is None else {h: frozenset(g) for h, g in self.hosts.items()}
+        )
         largest = max([len(g) for g in (self.hosts or {}).values()] or [scenario.n_uav, 1])
         per_second = largest / scenario.period * config.speedup
         self.batch_budget = SenderBudget(2.0 * per_second, max(20.0, per_second))
@@ -411,13 +414,13 @@ class Manager:
             self._reject(wall, key, host, RATE_LIMITED)
             return
         try:
-            batch = protocol.StateBatch.decode(sample.payload.to_bytes())
-            protocol.check_batch_sender(batch, key, self.hosts)
+            batch = protocol.StateRecords.decode(sample.payload.to_bytes())
+            protocol.check_batch_sender(batch, key, self._host_sets)
         except FleetError as error:
             self.received["malformed"] += 1
             self._reject(wall, key, host, _reason(error))
             return
-        for state in batch.states:
+        for state in batch.states():
             if not self.state_budget.take(state.uav, wall):
                 self._reject(wall, key, state.uav, RATE_LIMITED)
                 continue
@@ -644,8 +647,8 @@ def serve(
     config: ManagerConfig,
     stop: threading.Event,
     *,
-    ready_file: Path | None = None,
-    standby_file: Path | None = None,
+    ready_fd: int | None = None,
+    go_fd: int | None = None,
 ) -> Manager | None:
     """Run a manager until ``stop`` is set; returns it (closed) for inspection.
 
@@ -654,65 +657,47 @@ def serve(
     config : ManagerConfig
     stop : threading.Event
         Set it (e.g. from a signal handler) to stop.
-    ready_file : Path, optional
-        Written (with this process id) once the router listens and every declaration is
-        made: a parent process waits for it.
-    standby_file : Path, optional
-        Hot standby: load everything, then wait until this file exists before opening the log
-        and listening. A runner keeps one standby so that a dead manager is replaced in a
-        fraction of a second instead of the seconds a fresh interpreter takes to start.
-        While waiting, ``<standby_file>.waiting`` exists (so the runner can time how long this
-        machine takes to start a process). If the go file holds a number, it is the epoch
-        (the runner fixes the first epoch only once it knows that time). Returns None if
-        ``stop`` is set while waiting.
+    ready_fd : int, optional
+        Write end of the runner's ready pipe (``utm.fleet.processes``): told ``ready`` once
+        the router listens and every declaration is made; a parent process waits for it.
+    go_fd : int, optional
+        Hot standby: load everything, say ``waiting`` on ``ready_fd`` (so the runner can time
+        how long this machine takes to start a process), then wait for the go line on this
+        pipe before opening the log and listening. A runner keeps one standby so that a dead
+        manager is replaced in a fraction of a second instead of the seconds a fresh
+        interpreter takes to start. If the go line holds a number, it is the epoch (the
+        runner fixes the first epoch only once it knows that time). Returns None if ``stop``
+        is set, or the runner goes, while waiting.
 
     Raises
     ------
     ScenarioError, AirspaceError
         The scenario cannot be loaded.
     FleetError
-        The endpoint cannot be listened on, or the log cannot be opened.
+        The endpoint cannot be listened on, the log cannot be opened, or a standby started
+        without an epoch got a go line without one.
     """
     scenario = load_scenario(config.scenario)
-    if standby_file is not None:
-        waiting = standby_file.with_name(standby_file.name + ".waiting")
-        waiting.write_text(f"{os.getpid()}\n")
-        text = wait_for_go(standby_file, stop, need_epoch=config.epoch is None)
+    if go_fd is not None:
+        processes.tell(ready_fd, processes.WAITING)
+        text = processes.wait_for_go(go_fd, lambda timeout: stop.wait(timeout))
         if text is None:
             return None
-        if text:
+        if text or config.epoch is None:
             try:
                 config = dataclasses.replace(config, epoch=float(text))
             except ValueError:
-                raise FleetError(f"{standby_file}: not an epoch: {text!r}") from None
+                raise FleetError(f"the go line is not an epoch: {text!r}") from None
     manager = Manager(config, scenario)
     try:
         manager.open()
-        if ready_file is not None:
-            ready_file.write_text(f"{os.getpid()}\n")
+        processes.signal_ready(ready_fd)
         manager.run(stop)
     except Exception:
         manager.close(clean=False)  # a crash, even a caught one, is an outage in the log
         raise
     manager.close()
     return manager
-
-
-def wait_for_go(path: Path, stop: threading.Event, *, need_epoch: bool) -> str | None:
-    """The text of the go file ``path`` once it exists (None if ``stop`` is set first).
-
-    With ``need_epoch`` (a manager started before the run's epoch was known) it waits until
-    the file holds its number: the file exists a moment before its text is written, and a
-    manager that read it then took its own start as the epoch, so that every agent's state
-    looked seconds old and was refused (a flaky run of tests/test_faults.py had no states).
-    """
-    while True:
-        if path.exists():
-            text = path.read_text().strip()
-            if text or not need_epoch:
-                return text
-        if stop.wait(0.01):
-            return None
 
 
 def _watch_parent(stop: threading.Event, parent: int) -> None:
@@ -750,9 +735,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         metavar="ENDPOINT",
         help="a router run apart (repeatable): be its client instead of the fleet's router",
     )
-    parser.add_argument("--ready-file", type=Path, default=None, help="written once listening")
     parser.add_argument(
-        "--standby-file", type=Path, default=None, help="wait for this file before starting"
+        "--ready-fd", type=int, default=None, help="pipe told 'ready' once listening (runner)"
+    )
+    parser.add_argument(
+        "--go-fd", type=int, default=None, help="standby: wait for a go line on this pipe"
     )
     parser.add_argument(
         "--exit-with-parent",
@@ -782,7 +769,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         connect=tuple(args.connect or ()),
     )
     try:
-        serve(config, stop, ready_file=args.ready_file, standby_file=args.standby_file)
+        serve(config, stop, ready_fd=args.ready_fd, go_fd=args.go_fd)
     except UTMError as error:
         print(f"error: {error}", file=sys.stderr, flush=True)
         return 1

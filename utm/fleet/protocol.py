@@ -933,7 +933,12 @@ _STATUS_COUNTS = (
 # -- batches of states (hosts) ----------------------------------------------------------------
 
 MAX_BATCH = 200
-"""Most states in one :class:`StateBatch` (200 states are about 50 KB: under MAX_PAYLOAD)."""
+"""Most states in one :class:`StateBatch` (200 records are 51 KB: under MAX_PAYLOAD)."""
+
+BATCH_CELLS = 4
+"""A batch cell is BATCH_CELLS x BATCH_CELLS state cells (``cell_of``, the fleet's side):
+a host puts one batch per batch cell it has UAVs in, so a fleet sends fewer, larger
+messages; a receiver drops the states outside the state cells it listens to."""
 
 
 def batch_key(fleet: str, cell: tuple[int, int], host: str) -> str:
@@ -954,61 +959,189 @@ def batch_wildcard(fleet: str) -> str:
     return f"{fleet_prefix(fleet)}/batch/**"
 
 
-@dataclass(frozen=True, slots=True)
+BATCH_ENCODING = "application/octet-stream"
+"""Zenoh encoding of a batch: binary records, not JSON (docs/protocol.md, "Batches")."""
+
+BATCH_MAGIC = b"UTMB\x01"
+"""First bytes of a batch: format name and version 1."""
+
+RECORD = np.dtype(
+    [
+        ("uav", f"S{MAX_NAME}"),
+        ("seq", "<i8"),
+        ("t", "<f8"),
+        ("wall", "<f8"),
+        ("p", "<f8", (2,)),
+        ("v", "<f8", (2,)),
+        ("xi", "<f8", (2,)),
+        ("v_c", "<f8", (2,)),
+        ("l", "<f8"),
+        ("v_max", "<f8"),
+        ("leg", "<i8"),
+        ("tube", f"S{MAX_NAME}"),
+        ("area", "S16"),
+    ]
+)
+"""One state in a batch: a packed little-endian record, the fields of :class:`State` in its
+order (names ASCII, NUL-padded; 256 bytes). Decoding a batch is one ``numpy.frombuffer``:
+about 0.4 us a state against 10 us for its JSON (benchmarks/bench_wire.py)."""
+
+_REAL_FIELDS = ("t", "wall", "p", "v", "xi", "v_c", "l", "v_max")
+
+
+@dataclass(frozen=True)
+class StateRecords:
+    """A host's batch as records (:data:`RECORD`), for receivers that check and keep states
+    as arrays; :class:`StateBatch` is the same message as :class:`State` objects.
+
+    Attributes
+    ----------
+    host : str
+    rec : (K,) RECORD array
+    """
+
+    host: str
+    rec: np.ndarray
+
+    @property
+    def uavs(self) -> list[str]:
+        """Each record's UAV id."""
+        return [u.decode("ascii") for u in self.rec["uav"].tolist()]
+
+    @classmethod
+    def of_states(cls, host: str, states: tuple[State, ...] | list[State]) -> StateRecords:
+        """The records of ``states``."""
+        rec = np.zeros(len(states), RECORD)
+        if states:
+            rec["uav"] = [s.uav.encode() for s in states]
+            rec["seq"] = [s.seq for s in states]
+            rec["t"] = [s.t for s in states]
+            rec["wall"] = [s.wall for s in states]
+            for name in ("p", "v", "xi", "v_c"):
+                rec[name] = [getattr(s, name) for s in states]
+            rec["l"] = [s.l for s in states]
+            rec["v_max"] = [s.v_max for s in states]
+            rec["leg"] = [s.leg for s in states]
+            rec["tube"] = [s.tube.encode() for s in states]
+            rec["area"] = [s.area.encode() for s in states]
+        return cls(host, rec)
+
+    def encode(self) -> bytes:
+        """The batch message: :data:`BATCH_MAGIC`, the host name's length (one byte) and
+        name, then the records."""
+        if len(self.rec) > MAX_BATCH:
+            raise FleetError(f"cannot encode a batch of {len(self.rec)} states (> {MAX_BATCH})")
+        name = check_name(self.host, "host name").encode("ascii")
+        reals = [self.rec[f] for f in _REAL_FIELDS]
+        if not all(bool(np.all(np.isfinite(x))) for x in reals):
+            raise FleetError("cannot encode a batch: a number is not finite")
+        body = self.rec.astype(RECORD, copy=False).tobytes()
+        return BATCH_MAGIC + bytes([len(name)]) + name + body
+
+    @classmethod
+    def decode(cls, data: bytes) -> StateRecords:
+        """Parse a batch; FleetError if it or any of its records is malformed (the whole
+        batch is dropped: a well-behaved host never sends a bad state). Ranges and names are
+        checked here; plausibility is the receiver's (``utm.fleet.plausibility``)."""
+        if len(data) > MAX_PAYLOAD:
+            raise FleetError(f"malformed batch: larger than {MAX_PAYLOAD} bytes")
+        head = len(BATCH_MAGIC)
+        if data[:head] != BATCH_MAGIC or len(data) <= head:
+            raise FleetError("malformed batch: not a utm batch (version 1)")
+        n = data[head]
+        body = head + 1 + n
+        size = len(data) - body
+        if size < 0 or size % RECORD.itemsize or size // RECORD.itemsize > MAX_BATCH:
+            raise FleetError("malformed batch: its length is not a whole number of records")
+        try:
+            host = data[head + 1 : body].decode("ascii")
+        except UnicodeDecodeError:
+            raise FleetError("malformed batch: the host name is not ASCII") from None
+        if not is_name(host):
+            raise FleetError("malformed batch: invalid host name")
+        rec = np.frombuffer(data, RECORD, offset=body)
+        for f in _REAL_FIELDS:
+            if not np.all(np.isfinite(rec[f])):
+                raise FleetError("malformed batch: a number is not finite")
+        for f in ("seq", "leg"):
+            if np.any(np.abs(rec[f]) >= MAX_INT):
+                raise FleetError(f"malformed batch: {f} out of range")
+        for f in ("uav", "tube", "area"):
+            try:
+                names = [x.decode("ascii") for x in set(rec[f].tolist())]
+            except UnicodeDecodeError:
+                raise FleetError(f"malformed batch: a {f} is not ASCII") from None
+            if f != "area" and not all(is_name(x) for x in names):
+                raise FleetError(f"malformed batch: an invalid {f}")
+        return cls(host, rec)
+
+    def states(self, rows: ArrayLike | None = None) -> list[State]:
+        """The records (or ``rows`` of them) as :class:`State` objects."""
+        rec = self.rec if rows is None else self.rec[np.asarray(rows, dtype=np.intp)]
+        out = []
+        for r in rec.tolist():
+            uav, seq, t, wall, p, v, xi, v_c, l, v_max, leg, tube, area = r  # noqa: E741
+            out.append(
+                State(
+                    uav.decode(),
+                    seq,
+                    t,
+                    wall,
+                    (p[0], p[1]),
+                    (v[0], v[1]),
+                    (xi[0], xi[1]),
+                    (v_c[0], v_c[1]),
+                    l,
+                    v_max,
+                    leg,
+                    tube.decode(),
+                    area.decode(),
+                )  # fmt: skip
+            )
+        return out
+
+
+@dataclass(frozen=True)
 class StateBatch:
-    """The states of several UAVs of one host in one cell, in one message.
+    """The states of several UAVs of one host in one batch cell, in one message.
 
     Each state is a :class:`State` as a UAV publishes it alone, and is read as one: a
     receiver checks each (plausibility, rate per UAV) and keeps it per sender. ``host`` must
     be the last chunk of the key, and every state's ``uav`` one of that host's UAVs
-    (``fleet.json``'s ``hosts``; :func:`check_batch_sender`).
+    (``fleet.json``'s ``hosts``; :func:`check_batch_sender`). On the wire it is binary
+    (:class:`StateRecords`); :meth:`to_dict` is its JSON form for people and tools.
     """
 
     host: str
     states: tuple[State, ...]
 
+    @property
+    def uavs(self) -> list[str]:
+        return [s.uav for s in self.states]
+
     def to_dict(self) -> dict[str, Any]:
-        """The JSON object (docs/protocol.md, "Batches")."""
+        """The JSON object of the batch (docs/protocol.md, "Batches")."""
         return {"host": self.host, "states": [s.to_dict() for s in self.states]}
 
     def encode(self) -> bytes:
-        """UTF-8 JSON, by msgspec (every number checked finite first)."""
-        if len(self.states) > MAX_BATCH:
-            raise FleetError(f"cannot encode a batch of {len(self.states)} states (> {MAX_BATCH})")
-        for s in self.states:
-            if not math.isfinite(_sum_of_numbers(s)) and not all(
-                math.isfinite(x) for x in _numbers_of(s)
-            ):
-                raise FleetError(f"cannot encode the state of {s.uav}: a number is not finite")
-        return _STATE_JSON.encode(self)
+        """The binary message (:meth:`StateRecords.encode`)."""
+        return StateRecords.of_states(self.host, self.states).encode()
 
     @classmethod
-    def decode(cls, data: bytes | str) -> StateBatch:
-        """Parse a batch; FleetError if it or any of its states is malformed (the whole batch
-        is dropped: a well-behaved host never sends a bad state)."""
-        if len(data) > MAX_PAYLOAD:
-            raise FleetError(f"malformed batch: larger than {MAX_PAYLOAD} bytes")
-        try:
-            b = _BATCH_WIRE.decode(data)
-        except msgspec.DecodeError as error:  # ValidationError too
-            raise FleetError(f"malformed batch: {error}") from None
-        if len(b.states) > MAX_BATCH or len(b.host) > MAX_NAME:
-            raise FleetError("malformed batch: too many states or too long a host name")
-        for w in b.states:
-            if not (
-                math.isfinite(_sum_of_numbers(w))
-                and -MAX_INT < w.seq < MAX_INT
-                and -MAX_INT < w.leg < MAX_INT
-                and len(w.uav) + len(w.tube) + len(w.area) <= MAX_TEXT
-            ):
-                raise FleetError(f"malformed batch: the state of {w.uav[:64]!r} is out of range")
-        return StateBatch(b.host, tuple(b.states))
+    def decode(cls, data: bytes) -> StateBatch:
+        """Parse a batch (:meth:`StateRecords.decode`)."""
+        records = StateRecords.decode(data)
+        return StateBatch(records.host, tuple(records.states()))
 
 
-_BATCH_WIRE = msgspec.json.Decoder(StateBatch)
+class _Batch(Protocol):
+    @property
+    def host(self) -> str: ...
+    @property
+    def uavs(self) -> list[str]: ...
 
 
-def check_batch_sender(batch: StateBatch, key: str, members: Mapping[str, Any] | None) -> None:
+def check_batch_sender(batch: _Batch, key: str, members: Mapping[str, Any] | None) -> None:
     """FleetError unless ``batch.host`` is the host of its key and, when the fleet's hosts are
     known (``members``: host name -> its UAV ids), every state is of one of its UAVs."""
     owner = uav_of_key(key)
@@ -1019,6 +1152,6 @@ def check_batch_sender(batch: StateBatch, key: str, members: Mapping[str, Any] |
     group = members.get(owner)
     if group is None:
         raise FleetError(f"batch on {key!r}: {owner!r} is not a host of this fleet")
-    for s in batch.states:
-        if s.uav not in group:
-            raise FleetError(f"batch of host {owner!r} holds a state of {s.uav[:64]!r}")
+    for uav in batch.uavs:
+        if uav not in group:
+            raise FleetError(f"batch of host {owner!r} holds a state of {uav[:64]!r}")
