@@ -426,8 +426,6 @@ class FleetRun:
                     self._supervise()
             finally:
                 codes = processes.stop(self._children(), grace=self.options.grace)
-                for handshake in self.out.glob(".manager-*"):
-                    handshake.unlink(missing_ok=True)
                 self._write_run_file(codes, began)
         metrics = write_log_report(self.out, figures=self.options.figures)
         if self._interrupted.is_set():
@@ -446,6 +444,7 @@ class FleetRun:
             # this one's if it fails half-way.
             for name in _REPORT_FILES:
                 (self.out / name).unlink(missing_ok=True)
+            # (.manager-* : the hand-shake files of runs before the pipes, issue 11.)
             for old in [*self.logs.glob("*.log"), *self.out.glob(".manager-*")]:
                 old.unlink()
         except OSError as error:
@@ -469,54 +468,48 @@ class FleetRun:
             "--listen", o.listen,
             "--fleet", o.fleet,
             "--speedup", repr(o.speedup),
-            "--ready-file", str(self._ready_file(generation)),
             "--exit-with-parent", str(os.getpid()),
         ]  # fmt: skip
         if self.credentials is not None:
             args += ["--credentials", str(self.credentials)]
         for endpoint in self.router_endpoints:
             args += ["--connect", endpoint]
-        if math.isfinite(self.epoch):  # else the go file will say it
+        if math.isfinite(self.epoch):  # else its go line will say it
             args += ["--epoch", repr(self.epoch)]
-        if standby:
-            args += ["--standby-file", str(self._go_file(generation))]
         return args
 
-    def _ready_file(self, generation: int) -> Path:
-        return self.out / f".manager-{generation}.ready"
-
-    def _go_file(self, generation: int) -> Path:
-        return self.out / f".manager-{generation}.go"
-
-    def _waiting_file(self, generation: int) -> Path:
-        return self.out / f".manager-{generation}.go.waiting"
-
     def _spawn_manager(self, standby: bool) -> Child:
+        """A manager process; a standby waits for its go (``processes.go``) to listen. It
+        says ``waiting`` (standby) and ``ready`` (listening) on its ready pipe."""
         self._generation += 1
         g = self._generation
-        for stale in (self._ready_file(g), self._go_file(g), self._waiting_file(g)):
-            stale.unlink(missing_ok=True)
         child = processes.spawn(
             f"manager-{g}",
             "utm.fleet.manager",
             self._manager_args(g, standby),
             log=self.logs / "manager.log",
+            ready=True,
+            go=standby,
         )
         child.generation = g
         return child
 
+    def _wait_manager(self, child: Child, word: bytes, what: str) -> None:
+        """Wait for the manager to say ``word`` on its ready pipe; FleetError with its errors
+        if it exits first or takes longer than MANAGER_READY_TIMEOUT."""
+        try:
+            processes.wait_word(
+                child, word, MANAGER_READY_TIMEOUT, cancelled=self._interrupted.is_set
+            )
+        except processes.ChildExitedError:
+            raise FleetError(f"the manager did not {what}:\n{_errors(child)}") from None
+        except FleetError:
+            raise FleetError(
+                f"the manager did not {what} within {MANAGER_READY_TIMEOUT} s"
+            ) from None
+
     def _wait_ready(self, child: Child, what: str) -> None:
-        ready = self._ready_file(child.generation)
-        deadline = time.monotonic() + MANAGER_READY_TIMEOUT
-        while not ready.exists():
-            if self._interrupted.is_set():
-                raise KeyboardInterrupt
-            if not child.alive():
-                raise FleetError(f"the manager did not {what}:\n{_errors(child)}")
-            if time.monotonic() > deadline:
-                raise FleetError(f"the manager did not listen within {MANAGER_READY_TIMEOUT} s")
-            time.sleep(0.01)
-        ready.unlink(missing_ok=True)
+        self._wait_manager(child, processes.READY, what)
 
     def _spawn_router(self, index: int) -> Child:
         o = self.options
@@ -553,24 +546,12 @@ class FleetRun:
         self.epoch = float("nan")
         began = time.monotonic()
         child = self._spawn_manager(standby=True)
-        waiting = self._waiting_file(child.generation)
-        deadline = began + MANAGER_READY_TIMEOUT
-        while not waiting.exists():
-            if self._interrupted.is_set():
-                raise KeyboardInterrupt
-            if not child.alive():
-                raise FleetError(f"the manager did not start:\n{_errors(child)}")
-            if time.monotonic() > deadline:
-                raise FleetError(f"the manager did not start within {MANAGER_READY_TIMEOUT} s")
-            time.sleep(0.01)
+        self._wait_manager(child, processes.WAITING, "start")
         self.process_start_s = time.monotonic() - began
         processes_n = len(self.groups) or self.scenario.n_uav
         self.epoch = time.time() + startup_margin(processes_n, self.process_start_s)
-        # Atomically: the manager polls for the file and must never read it half-written.
-        go = self._go_file(child.generation)
-        partial = go.with_name(go.name + ".tmp")
-        partial.write_text(repr(self.epoch))
-        os.replace(partial, go)
+        # One line in one write on a pipe: the manager reads it whole or not at all.
+        processes.go(child, repr(self.epoch))
         self.manager = child
         self._wait_ready(child, "start")
         # A hot standby (imports done, scenario loaded) replaces a dead manager at once.
@@ -722,7 +703,7 @@ class FleetRun:
             processes.stop([old], grace=0.0)
         standby = self.standby
         if standby is not None and standby.alive():
-            self._go_file(standby.generation).touch()
+            processes.go(standby)  # its epoch is on its command line
             self.manager = standby
         else:
             self.manager = self._spawn_manager(standby=False)
