@@ -3,7 +3,9 @@ message loss and delay. Real processes on 127.0.0.1; small scenarios at a high s
 
 from __future__ import annotations
 
+import contextlib
 import json
+import os
 import threading
 from pathlib import Path
 
@@ -12,7 +14,7 @@ import pytest
 from tests.fleet_support import free_port, wait_no_descendants, write_scenario
 from utm.fleet import recorder
 from utm.fleet.logreport import LOG_FILE
-from utm.fleet.manager import wait_for_go
+from utm.fleet.processes import wait_for_go
 from utm.fleet.runner import Fault, RunOptions, RunResult, run_fleet
 
 
@@ -115,22 +117,31 @@ def test_message_loss_and_delay_are_injected_and_reported(
         assert dropped == 0
 
 
-def test_a_manager_waits_for_the_epoch_in_its_go_file(tmp_path: Path) -> None:
-    # The runner creates the go file, then writes the epoch into it: a manager that read it
-    # in between took its own start as the epoch and refused every state as too old.
-    go = tmp_path / ".manager-1.go"
+def test_a_standby_manager_waits_for_its_go_line_whole(tmp_path: Path) -> None:
+    # The runner gives a standby manager its go (the epoch) as one line on a pipe: read whole
+    # or not at all, never half-written (a manager that read a go file before its epoch was
+    # in it took its own start as the epoch and refused every state as too old).
     stop = threading.Event()
-    go.touch()
-    later = threading.Timer(0.2, lambda: go.write_text("1765929300.5"))
-    later.start()
-    try:
-        assert wait_for_go(go, stop, need_epoch=True) == "1765929300.5"
-    finally:
-        later.cancel()
-    # A standby given its epoch on the command line goes on an empty (touched) file.
-    assert wait_for_go(go, stop, need_epoch=False) == "1765929300.5"
-    empty = tmp_path / ".manager-2.go"
-    empty.touch()
-    assert wait_for_go(empty, stop, need_epoch=False) == ""
+    timers: list[threading.Timer] = []
+
+    def later(text: bytes, delay: float = 0.2) -> int:
+        read, write = os.pipe()
+
+        def say() -> None:
+            with contextlib.suppress(BrokenPipeError):  # the reader already gave up
+                if text:
+                    os.write(write, text)
+            os.close(write)
+
+        timer = threading.Timer(delay, say)
+        timers.append(timer)
+        timer.start()
+        return read
+
+    assert wait_for_go(later(b"1765929300.5\n"), stop.wait) == "1765929300.5"
+    assert wait_for_go(later(b"\n"), stop.wait) == ""  # given its epoch on the command line
+    assert wait_for_go(later(b""), stop.wait) is None  # the runner went without a word
     stop.set()
-    assert wait_for_go(tmp_path / "never.go", stop, need_epoch=True) is None
+    assert wait_for_go(later(b"1\n", delay=0.5), stop.wait) is None  # asked to stop first
+    for timer in timers:
+        timer.join()

@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import json
+import os
+import select
 import signal
 import subprocess
 import sys
@@ -29,8 +31,9 @@ def _now() -> float:
     return time.time() - EPOCH
 
 
-def _start_manager(scenario: Path, log: Path, port: int, ready: Path) -> subprocess.Popen[str]:
-    ready.unlink(missing_ok=True)
+def _start_manager(scenario: Path, log: Path, port: int) -> subprocess.Popen[str]:
+    """A manager process, once it says ``ready`` on its ready pipe (as the runner waits)."""
+    ready, theirs = os.pipe()
     proc = subprocess.Popen(
         [
             sys.executable,
@@ -47,17 +50,26 @@ def _start_manager(scenario: Path, log: Path, port: int, ready: Path) -> subproc
             "1",
             "--epoch",
             repr(EPOCH),
-            "--ready-file",
-            str(ready),
+            "--ready-fd",
+            str(theirs),
         ],
         stderr=subprocess.PIPE,
         text=True,
+        pass_fds=(theirs,),
     )
-    deadline = time.monotonic() + 15
-    while not ready.exists():
-        assert proc.poll() is None, proc.stderr.read() if proc.stderr else ""
-        assert time.monotonic() < deadline, "manager did not become ready"
-        time.sleep(0.02)
+    os.close(theirs)
+    try:
+        said = b""
+        deadline = time.monotonic() + 15
+        while said != b"ready\n":
+            assert time.monotonic() < deadline, "manager did not become ready"
+            readable, _, _ = select.select([ready], [], [], 0.05)
+            if readable:
+                chunk = os.read(ready, 16)
+                assert chunk, proc.stderr.read() if proc.stderr else "the manager exited"
+                said += chunk
+    finally:
+        os.close(ready)
     return proc
 
 
@@ -76,7 +88,7 @@ def manager(tmp_path: Path) -> Iterator[tuple[subprocess.Popen[str], int, Path]]
     scenario = write_scenario(tmp_path)
     port = free_port()
     log = tmp_path / "fleet.sqlite"
-    proc = _start_manager(scenario, log, port, tmp_path / "ready")
+    proc = _start_manager(scenario, log, port)
     try:
         yield proc, port, log
     finally:

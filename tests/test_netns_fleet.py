@@ -142,21 +142,16 @@ def test_a_fleet_over_two_meshed_routers_in_three_namespaces(tmp_path: Path) -> 
             for child in children:
                 processes.wait_ready(child, 30.0)
             epoch = time.time() + 4.0 + 1.5 * len(names)
-            ready = out / ".manager.ready"
             manager = _spawn(
                 ns["m"], "manager", "utm.fleet.manager",
                 [str(scenario), "--log", str(out / "fleet.sqlite"), "--speedup", repr(SPEEDUP),
-                 "--epoch", repr(epoch), "--ready-file", str(ready),
+                 "--epoch", repr(epoch),
                  "--connect", _endpoint("10.231.0.5"), "--connect", _endpoint("10.231.0.9"),
                  *common],
-                logs, False,
+                logs, True,
             )  # fmt: skip
             children.append(manager)
-            deadline = time.monotonic() + 30.0
-            while not ready.exists():
-                assert manager.alive(), manager.tail()
-                assert time.monotonic() < deadline, "the manager did not connect"
-                time.sleep(0.05)
+            processes.wait_ready(manager, 30.0)  # it connected to both routers
             home = {"a": ("10.231.0.1", "10.231.0.2"), "b": ("10.231.0.2", "10.231.0.1")}
             agents: list[Child] = []
             for m, indices in AGENTS.items():

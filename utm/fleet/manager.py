@@ -24,21 +24,18 @@ import dataclasses
 import functools
 import itertools
 import math
-import os
-import signal
 import sys
 import threading
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from types import FrameType
 from typing import Any
 
 import zenoh
 
 from utm.errors import FleetError, NoRouteError, ParameterError, UnknownNameError, UTMError
-from utm.fleet import credentials, protocol, recorder
+from utm.fleet import credentials, processes, protocol, recorder
 from utm.fleet.credentials import MANAGER, MEMBERS_FILE
 from utm.fleet.monitor import STATUSES, Monitor
 from utm.fleet.plausibility import (
@@ -700,20 +697,6 @@ def serve(
     return manager
 
 
-def _watch_parent(stop: threading.Event, parent: int) -> None:
-    """Set ``stop`` once ``parent`` is no longer this process's parent (a runner killed with
-    SIGKILL cannot stop its manager; the manager notices it was re-parented, even if that
-    happened while it was still starting, and stops itself)."""
-
-    def watch() -> None:
-        while os.getppid() == parent:
-            if stop.wait(0.5):
-                return
-        stop.set()
-
-    threading.Thread(target=watch, name="utm-parent-watch", daemon=True).start()
-
-
 def main(argv: Sequence[str] | None = None) -> int:
     """``python -m utm.fleet.manager``: run a manager until SIGTERM or SIGINT; exit code."""
     parser = argparse.ArgumentParser(prog="python -m utm.fleet.manager", description=__doc__)
@@ -749,15 +732,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         help="stop when process PID (the runner that started this one) is no longer the parent",
     )
     args = parser.parse_args(argv)
-    stop = threading.Event()
-
-    def on_signal(_signum: int, _frame: FrameType | None) -> None:
-        stop.set()
-
-    signal.signal(signal.SIGTERM, on_signal)
-    signal.signal(signal.SIGINT, on_signal)
-    if args.exit_with_parent is not None:
-        _watch_parent(stop, args.exit_with_parent)
+    # SIGTERM, SIGINT, or the runner that started us gone (a runner killed with SIGKILL
+    # cannot stop its manager; it notices it was re-parented, even while still starting).
+    # The handlers only set a flag: Event.set() in a handler can deadlock (processes.py).
+    stop = processes.StopSignals(args.exit_with_parent).as_event(poll=0.05)
     config = ManagerConfig(
         scenario=args.scenario,
         log=args.log,

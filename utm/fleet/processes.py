@@ -4,9 +4,13 @@ Every process is started with :mod:`subprocess` (a fresh interpreter, never a fo
 that holds a Zenoh session: Zenoh's runtime threads do not survive a fork). Stopping is
 terminate (SIGTERM), wait a grace period, then kill (SIGKILL), so nothing outlives its run.
 
-A child started with ``ready=True`` tells its parent over a pipe that it is up
-(:func:`signal_ready` in the child, :func:`wait_ready` in the parent), and a child stops on
-SIGTERM, SIGINT or the death of its parent through :class:`StopSignals`.
+A child started with ``ready=True`` tells its parent over a pipe how far it got (:func:`tell`
+and :func:`signal_ready` in the child; :func:`wait_word` and :func:`wait_ready` in the parent);
+one started with ``go=True`` also waits for a word of its parent on a second pipe (:func:`go`
+in the parent, :func:`wait_for_go` in the child). A line on a pipe is written in one
+``write`` of less than ``PIPE_BUF`` bytes, so it is read whole or not at all, and a pipe
+closes when either side exits: no file to poll, none half-written, none left behind. A child
+stops on SIGTERM, SIGINT or the death of its parent through :class:`StopSignals`.
 """
 
 from __future__ import annotations
@@ -45,7 +49,9 @@ class Child:
     generation : int
         For a process restarted several times (the manager): which start this is.
     ready_fd : int or None
-        Read end of the pipe on which it says it is up (started with ``ready=True``).
+        Read end of the pipe on which it says how far it got (started with ``ready=True``).
+    go_fd : int or None
+        Write end of the pipe on which it waits for its go (started with ``go=True``).
     """
 
     name: str
@@ -53,7 +59,9 @@ class Child:
     log: Path | None = None
     generation: int = 0
     ready_fd: int | None = None
+    go_fd: int | None = None
     _log_file: object = field(default=None, repr=False)
+    _heard: bytes = field(default=b"", repr=False)  # what it said on ready_fd, not yet read
 
     @property
     def pid(self) -> int:
@@ -80,6 +88,7 @@ def spawn(
     log: Path | None = None,
     env: dict[str, str] | None = None,
     ready: bool = False,
+    go: bool = False,
     prefix: Sequence[str] = (),
 ) -> Child:
     """Start ``python -m module args...`` with this interpreter.
@@ -99,6 +108,9 @@ def spawn(
     ready : bool
         Give it the write end of a pipe (``--ready-fd N`` is appended to ``args``) on which it
         says it is up; wait for that with :func:`wait_ready`.
+    go : bool
+        Give it the read end of a pipe (``--go-fd N`` is appended) on which it waits for a
+        word of ours (:func:`go`).
     prefix : sequence of str
         A command the interpreter is run under (e.g. ``ip netns exec NS``).
 
@@ -112,9 +124,13 @@ def spawn(
     if env:
         environment.update(env)
     read_end, write_end = os.pipe() if ready else (None, None)
+    go_read, go_write = os.pipe() if go else (None, None)
     command = [*prefix, sys.executable, "-m", module, *args]
     if write_end is not None:
         command += ["--ready-fd", str(write_end)]
+    if go_read is not None:
+        command += ["--go-fd", str(go_read)]
+    theirs = tuple(fd for fd in (write_end, go_read) if fd is not None)
     out = open(log, "ab") if log is not None else subprocess.DEVNULL  # noqa: SIM115
     try:
         popen = subprocess.Popen(
@@ -124,43 +140,109 @@ def spawn(
             stderr=subprocess.STDOUT,
             env=environment,
             close_fds=True,
-            pass_fds=() if write_end is None else (write_end,),
+            pass_fds=theirs,
         )
     except OSError as error:
         if log is not None:
             out.close()  # type: ignore[union-attr]
-        if read_end is not None:
-            os.close(read_end)
+        for fd in (read_end, go_write):
+            if fd is not None:
+                os.close(fd)
         raise FleetError(f"cannot start {name}: {error}") from error
     finally:
-        if write_end is not None:
-            os.close(write_end)  # the child's now: its exit closes the pipe
+        for fd in theirs:
+            os.close(fd)  # the child's now: its exit closes the pipe
     return Child(
         name=name,
         popen=popen,
         log=log,
         ready_fd=read_end,
+        go_fd=go_write,
         _log_file=out if log is not None else None,
     )
 
 
-READY = b"ready\n"
+READY = b"ready"
+"""What a child says on its ready pipe once it is up (its last word there)."""
+
+WAITING = b"waiting"
+"""What a child started with ``go=True`` says once it waits for its go."""
 
 
-def signal_ready(fd: int | None) -> None:
-    """In a child started with ``ready=True``: tell the parent it is up (``--ready-fd``)."""
+class ChildExitedError(FleetError):
+    """A child closed its ready pipe (it exited) before it said what was waited for."""
+
+
+def tell(fd: int | None, word: bytes) -> None:
+    """In a child started with ``ready=True``: say ``word`` to the parent (``--ready-fd``)."""
     if fd is None:
         return
     with contextlib.suppress(OSError):  # a parent that stopped waiting closed its end
-        os.write(fd, READY)
+        os.write(fd, word + b"\n")
+
+
+def signal_ready(fd: int | None) -> None:
+    """In a child started with ``ready=True``: tell the parent it is up, and close the pipe."""
+    if fd is None:
+        return
+    tell(fd, READY)
     with contextlib.suppress(OSError):
         os.close(fd)
+
+
+def go(child: Child, text: str = "") -> None:
+    """Give ``child`` (started with ``go=True``) its go, with ``text`` (one line), once."""
+    if child.go_fd is None:
+        raise FleetError(f"{child.name} was not started with a go pipe, or has had its go")
+    line = (text.strip() + "\n").encode()
+    if len(line) > select.PIPE_BUF:
+        raise FleetError(f"go line for {child.name} too long ({len(line)} bytes)")
+    try:
+        with contextlib.suppress(BrokenPipeError):  # it exited: wait_ready will say why
+            os.write(child.go_fd, line)
+    finally:
+        os.close(child.go_fd)
+        child.go_fd = None
+
+
+def wait_for_go(fd: int, stopped: Callable[[float], bool]) -> str | None:
+    """In a child started with ``go=True``: the line of its go (stripped; may be empty), or
+    None if ``stopped(timeout)`` (polled every 50 ms) says stop first, or the parent closed
+    the pipe without a word (it exited)."""
+    heard = b""
+    try:
+        while b"\n" not in heard:
+            readable, _w, _x = select.select([fd], [], [], 0.05)
+            if readable:
+                chunk = os.read(fd, 4096)
+                if not chunk:
+                    return None
+                heard += chunk
+            elif stopped(0.0):
+                return None
+        return heard.split(b"\n", 1)[0].decode(errors="replace").strip()
+    finally:
+        with contextlib.suppress(OSError):
+            os.close(fd)
 
 
 def wait_ready(
     child: Child, timeout: float, *, cancelled: Callable[[], bool] | None = None
 ) -> None:
-    """Wait until ``child`` says it is up on its ready pipe.
+    """Wait until ``child`` says it is up on its ready pipe (then close it): see
+    :func:`wait_word`."""
+    wait_word(child, READY, timeout, cancelled=cancelled)
+
+
+def wait_word(
+    child: Child,
+    word: bytes,
+    timeout: float,
+    *,
+    cancelled: Callable[[], bool] | None = None,
+) -> None:
+    """Wait until ``child`` says ``word`` on its ready pipe (words before it are passed
+    over); after :data:`READY`, its last word, the pipe is closed.
 
     Parameters
     ----------
@@ -181,8 +263,16 @@ def wait_ready(
     if fd is None:
         raise FleetError(f"{child.name} was not started with a ready pipe")
     deadline = time.monotonic() + timeout
+    done = False
     try:
         while True:
+            lines = child._heard.split(b"\n")
+            for n, line in enumerate(lines[:-1]):
+                if line == word:
+                    child._heard = b"\n".join(lines[n + 1 :])
+                    done = word == READY
+                    return
+            child._heard = lines[-1]
             if cancelled is not None and cancelled():
                 raise KeyboardInterrupt
             left = deadline - time.monotonic()
@@ -190,13 +280,20 @@ def wait_ready(
                 raise FleetError(f"{child.name} did not start within {timeout:g} s")
             readable, _w, _x = select.select([fd], [], [], min(0.05, left))
             if readable:
-                if os.read(fd, len(READY)) == READY:
-                    return
-                child.popen.wait(timeout=5.0)  # closed without a word: it is exiting
-                raise FleetError(f"{child.name} did not start:\n{child.tail(20)}")
+                chunk = os.read(fd, 4096)
+                if not chunk:  # closed without the word: it is exiting
+                    done = True
+                    with contextlib.suppress(subprocess.TimeoutExpired):
+                        child.popen.wait(timeout=5.0)
+                    raise ChildExitedError(f"{child.name} did not start:\n{child.tail(20)}")
+                child._heard += chunk
+    except BaseException:
+        done = True
+        raise
     finally:
-        os.close(fd)
-        child.ready_fd = None
+        if done:
+            os.close(fd)
+            child.ready_fd = None
 
 
 class StopSignals:
@@ -274,9 +371,10 @@ def stop(children: Iterable[Child], *, grace: float = DEFAULT_GRACE) -> dict[str
         if child._log_file is not None:
             child._log_file.close()  # type: ignore[attr-defined]
             child._log_file = None
-        if child.ready_fd is not None:
-            os.close(child.ready_fd)
-            child.ready_fd = None
+        for fd in (child.ready_fd, child.go_fd):
+            if fd is not None:
+                os.close(fd)
+        child.ready_fd = child.go_fd = None
     return codes
 
 
