@@ -185,7 +185,7 @@ def test_two_agents_head_on(fleet: Fleet, drop_rate: float) -> None:
 
 
 @pytest.mark.parametrize("signum", [signal.SIGTERM, signal.SIGINT])
-def test_signal_stops_the_agent_within_a_second(fleet: Fleet, signum: int) -> None:
+def test_signal_stops_the_agent_before_its_watchdog(fleet: Fleet, signum: int) -> None:
     proc = fleet.start(
         "s",
         "--start",
@@ -197,12 +197,13 @@ def test_signal_stops_the_agent_within_a_second(fleet: Fleet, signum: int) -> No
         speedup=1.0,
     )
     assert fleet.watch.wait_for(lambda w: any(s.uav == "s" for s in w.states), 15)
-    begin = time.time()
     proc.send_signal(signum)
     code, stats, err = finish(proc, 5)
-    took = time.time() - begin
+    # An orderly stop, before the watchdog's deadline (EXIT_DEADLINE, 0.9 s): had it run out,
+    # the watchdog would have ended the process with 1 (or SIGALRM), saying so on stderr and
+    # printing its statistics marked hard_exit.
     assert code == 0, err
-    assert took < 1.0
+    assert "did not stop within" not in err and "hard_exit" not in stats
     assert stats["steps"] > 0
     assert fleet.watch.wait_for(lambda w: "stopped" in w.kinds("s"), 1)
     assert fleet.watch.wait_for(lambda w: ("s", "SampleKind.DELETE") in w.alive, 1)

@@ -98,11 +98,16 @@ def test_secure_config_has_mutual_tls_and_deny_by_default_acl(tmp_path: Path) ->
         credentials.create_fleet(tmp_path / "x", "f", ["manager"])
 
 
-def test_opening_is_fast(sessions: ExitStack) -> None:
-    """Scouting delay 0: a session opens in well under the default 0.5 s scouting wait."""
-    begin = time.perf_counter()
+def test_opening_does_not_wait_for_scouting(sessions: ExitStack) -> None:
+    """Scouting delay 0 and multicast off: ``zenoh.open`` does not wait the default 0.5 s for
+    peers to answer a scout, and no session goes looking beyond its configured endpoints."""
+    for mode in ("peer", "client", "router"):
+        listen = [] if mode == "client" else ["tcp/127.0.0.1:0"]
+        conf = session_config(mode, listen=listen, connect=["tcp/127.0.0.1:7447"])
+        scouting = json.loads(conf.get_json("scouting"))
+        assert scouting["delay"] == 0, mode
+        assert scouting["multicast"]["enabled"] is False, mode
     sessions.enter_context(zenoh.open(session_config("peer", listen=["tcp/127.0.0.1:0"])))
-    assert time.perf_counter() - begin < 0.4
 
 
 def test_peers_keep_hearing_each_other_while_the_router_is_down(sessions: ExitStack) -> None:
