@@ -548,7 +548,8 @@ class Host:
         rows = None
         if listening is not None:
             codes = _cell_codes(np.floor(batch.rec["p"] / self.cell_side).astype(np.int64))
-            rows = np.flatnonzero(np.isin(codes, listening))
+            at = np.minimum(np.searchsorted(listening, codes), listening.size - 1)
+            rows = np.flatnonzero(listening[at] == codes)
         for state in batch.states(rows):
             if self.budget.take(state.uav, wall):
                 self._take(state, wall, t_now)
@@ -629,7 +630,7 @@ class Host:
         assert self.session is not None
         fine = self._wanted_cells()
         cells = [c for c in fine if c is not None]
-        if len(cells) == len(fine):  # a batch's states outside these are not for us
+        if cells and len(cells) == len(fine):  # a batch's states outside these: not for us
             self._listening = np.sort(_cell_codes(np.array(cells, dtype=np.int64).reshape(-1, 2)))
         fresh = [c for c in cells if c not in self._asked]
         self._asked = set(cells)

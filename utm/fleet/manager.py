@@ -387,18 +387,24 @@ class Manager:
         self._take_state(wall, key, state)
 
     def _take_state(self, wall: float, key: str, state: State) -> None:
-        """A decoded state, alone or from a batch: plausibility, route check, monitor, log."""
-        reason = check_state(state, self.scenario_time(wall), self.bounds)
-        if reason is not None:
-            self._reject(wall, key, state.uav, reason)
+        """A decoded state: plausibility, route check, monitor, log."""
+        row = self._checked_row(wall, key, state)
+        if row is None:
             return
-        self._check_flown_route(wall, state)
-        row = StateRow.from_state(state, wall)
-        self.received["states"] += 1
         with self._lock:
             events = self.monitor.state(row)
         self.recorder.state(row)
         self._log_events(events)
+
+    def _checked_row(self, wall: float, key: str, state: State) -> StateRow | None:
+        """The log row of a plausible state (its flown route checked), None if refused."""
+        reason = check_state(state, self.scenario_time(wall), self.bounds)
+        if reason is not None:
+            self._reject(wall, key, state.uav, reason)
+            return None
+        self._check_flown_route(wall, state)
+        self.received["states"] += 1
+        return StateRow.from_state(state, wall)
 
     @_guarded
     def _on_batch(self, sample: zenoh.Sample) -> None:
@@ -417,11 +423,20 @@ class Manager:
             self.received["malformed"] += 1
             self._reject(wall, key, host, _reason(error))
             return
+        rows = []
         for state in batch.states():
             if not self.state_budget.take(state.uav, wall):
                 self._reject(wall, key, state.uav, RATE_LIMITED)
                 continue
-            self._take_state(wall, key, state)
+            row = self._checked_row(wall, key, state)
+            if row is not None:
+                rows.append(row)
+        events: list[EventRow] = []
+        with self._lock:  # once a batch, not once a state
+            for row in rows:
+                events += self.monitor.state(row)
+        self.recorder.states(rows)
+        self._log_events(events)
 
     def _check_flown_route(self, wall: float, state: State) -> None:
         """Log ``route_mismatch`` (once per UAV and tube) when a UAV flies a tube that is not

@@ -76,6 +76,7 @@ class Monitor:
     def __init__(self, r_s: float, tubes: Mapping[str, Tube], *, stale_after: float = 1.0) -> None:
         self.r_s = float(r_s)
         self.tubes = tubes
+        self._axes: dict[str, tuple[float, float, float, float]] = {}
         self.stale_after = float(stale_after)
         self._tracks: dict[str, _Track] = {}
         self._conflicts: set[tuple[str, str]] = set()
@@ -180,12 +181,20 @@ class Monitor:
         tube = self.tubes.get(row.tube)
         if tube is None:
             return None
-        y = float(tube.frame((row.xi_x, row.xi_y))[1])
-        return abs(y) <= tube.half_width - self.r_s
+        return abs(self._lateral(tube, row.xi_x, row.xi_y)) <= tube.half_width - self.r_s
+
+    def _lateral(self, tube: Tube, x: float, y: float) -> float:
+        """``tube.frame((x, y))[1]``, the tube-frame y, from the tube's start and normal
+        kept per tube (the manager runs this for every state it hears)."""
+        axes = self._axes.get(tube.id)
+        if axes is None:
+            n = tube.normal
+            axes = self._axes[tube.id] = (tube.start[0], tube.start[1], float(n[0]), float(n[1]))
+        return (x - axes[0]) * axes[2] + (y - axes[1]) * axes[3]
 
     def _conformance(self, kind: str, row: StateRow) -> EventRow:
         tube = self.tubes[row.tube]
-        y = float(tube.frame((row.xi_x, row.xi_y))[1])
+        y = self._lateral(tube, row.xi_x, row.xi_y)
         detail = {"leg": row.leg, "tube": row.tube, "lateral_offset_m": y}
         return EventRow(wall=row.recv_wall, kind=kind, t=row.t, uav=row.uav, detail=detail)
 

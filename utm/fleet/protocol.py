@@ -987,6 +987,8 @@ order (names ASCII, NUL-padded; 256 bytes). Decoding a batch is one ``numpy.from
 about 0.4 us a state against 10 us for its JSON (benchmarks/bench_wire.py)."""
 
 _REAL_FIELDS = ("t", "wall", "p", "v", "xi", "v_c", "l", "v_max")
+_GOOD_NAMES: set[bytes] = set()
+"""Names of records already found valid key chunks (checked once each)."""
 
 
 @dataclass(frozen=True)
@@ -1066,13 +1068,19 @@ class StateRecords:
         for f in ("seq", "leg"):
             if np.any(np.abs(rec[f]) >= MAX_INT):
                 raise FleetError(f"malformed batch: {f} out of range")
-        for f in ("uav", "tube", "area"):
-            try:
-                names = [x.decode("ascii") for x in set(rec[f].tolist())]
-            except UnicodeDecodeError:
-                raise FleetError(f"malformed batch: a {f} is not ASCII") from None
-            if f != "area" and not all(is_name(x) for x in names):
-                raise FleetError(f"malformed batch: an invalid {f}")
+        for f in ("uav", "tube"):
+            fresh = set(rec[f].tolist()) - _GOOD_NAMES
+            for x in fresh:
+                try:
+                    good = is_name(x.decode("ascii"))
+                except UnicodeDecodeError:
+                    good = False
+                if not good:
+                    raise FleetError(f"malformed batch: an invalid {f} {x[:64]!r}")
+            if len(_GOOD_NAMES) < 1_000_000:  # bounded
+                _GOOD_NAMES.update(fresh)
+        if len(rec) and np.frombuffer(rec["area"].tobytes(), np.uint8).max() >= 128:
+            raise FleetError("malformed batch: an area is not ASCII")  # (plausibility: which)
         return cls(host, rec)
 
     def states(self, rows: ArrayLike | None = None) -> list[State]:
@@ -1096,7 +1104,7 @@ class StateRecords:
                     leg,
                     tube.decode(),
                     area.decode(),
-                )  # fmt: skip
+                )
             )
         return out
 

@@ -29,6 +29,7 @@ Schema (version 1; wall times are Unix seconds, ``t`` is scenario time in s, len
 from __future__ import annotations
 
 import json
+import operator
 import os
 import sqlite3
 import threading
@@ -193,6 +194,8 @@ class EventRow:
 
 
 _STATE_COLUMNS = ", ".join(StateRow.__slots__)
+_STATE_VALUES = operator.attrgetter(*StateRow.__slots__)
+"""A row's values in column order, as a tuple."""
 
 
 def connect(path: str | os.PathLike[str], *, readonly: bool = False) -> sqlite3.Connection:
@@ -316,6 +319,11 @@ class Recorder:
         with self._lock:
             self._states.append(row)
 
+    def states(self, rows: list[StateRow]) -> None:
+        """Queue state rows (a host's batch: one lock for all)."""
+        with self._lock:
+            self._states.extend(rows)
+
     def event(self, row: EventRow) -> None:
         """Queue one event row."""
         if row.kind not in EVENT_KINDS:
@@ -332,7 +340,7 @@ class Recorder:
             queued_states, self._states = self._states, []
             queued_events, self._events = self._events, []
             meta, self._meta = self._meta, {}
-        states = [s for s in queued_states if _storable(getattr(s, c) for c in StateRow.__slots__)]
+        states = [v for v in map(_STATE_VALUES, queued_states) if _storable(v)]
         events = []
         for e in queued_events:
             try:
@@ -351,7 +359,7 @@ class Recorder:
             db.executemany(
                 f"INSERT INTO states (session, {_STATE_COLUMNS})"
                 f" VALUES ({', '.join('?' * (len(StateRow.__slots__) + 1))})",
-                [(self.session, *(getattr(s, c) for c in StateRow.__slots__)) for s in states],
+                [(self.session, *v) for v in states],
             )
             db.executemany(
                 "INSERT INTO events (session, wall, t, kind, uav, detail)"
