@@ -153,6 +153,12 @@ def build_parser() -> argparse.ArgumentParser:
         action="store_true",
         help="fly the law alone at junctions (as utm sim --no-junction-rule)",
     )
+    run.add_argument(
+        "--reroute",
+        action="store_true",
+        help="an origin/destination mission asks the route service again at each leg and may "
+        "take another way (as utm sim --reroute; utm.fleet.reroute)",
+    )
     run.add_argument("--seed", type=int, default=0, help="seed of the injected loss (0)")
     run.add_argument("--time-limit", type=_positive, help="stop and exit 1 after this time, s")
     run.add_argument(
@@ -253,6 +259,7 @@ def _from_scenario(args: argparse.Namespace, epoch: float, connect: tuple[str, .
         fleet_v_max=max(u.v_max for u in scenario.uavs),
         fleet_size=scenario.n_uav,
         junctions=None if args.no_junction_rule else JunctionRule.for_scenario(scenario).geometry,
+        reroute_to=spec.od[1] if args.reroute and spec.od is not None else None,
     )
 
 
@@ -307,6 +314,7 @@ def _from_explicit(args: argparse.Namespace, epoch: float, connect: tuple[str, .
         departure=args.departure,
         epoch=epoch,
         fleet_v_max=args.scale_v_max,
+        reroute_to=args.destination if args.reroute and mission is not None else None,
     )
 
 

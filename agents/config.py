@@ -104,6 +104,9 @@ class AgentConfig:
     junctions : JunctionGeometry or None
         The junction rule's geometry (docs/junctions.md), compiled as ``utm sim`` does
         (``JunctionRule.for_scenario``), identical in every agent; None: the law alone.
+    reroute_to : str or None
+        The mission's destination node, to be re-routed in flight: the agent asks the route
+        service again at each leg (``--reroute``, utm.fleet.reroute). None: it keeps its route.
     """
 
     uav: str
@@ -135,6 +138,7 @@ class AgentConfig:
     fleet_v_max: float | None = None
     fleet_size: int | None = None
     junctions: JunctionGeometry | None = None
+    reroute_to: str | None = None
 
     @property
     def period(self) -> float:

@@ -25,8 +25,8 @@ from utm.fleet.router import DEFAULT_ROUTER, RouterConfig
 from utm.fleet.router import serve as serve_router
 from utm.fleet.runner import (
     MAX_ROUTERS,
-    Progress,
     RunOptions,
+    RunProgress,
     parse_faults,
     run_fleet,
 )
@@ -430,6 +430,15 @@ def run(
             "move (what costs a host most), more states heard.",
         ),
     ] = None,
+    reroute: Annotated[
+        bool,
+        typer.Option(
+            "--reroute",
+            help="Re-route in flight: each origin/destination mission asks the manager's route "
+            "service again at each leg, which takes another way when the tubes ahead saturate "
+            "(the rule of utm sim --reroute; README 'Re-routing in flight'). One agent per UAV.",
+        ),
+    ] = False,
 ) -> None:
     """Fly a scenario as one process per UAV over Zenoh, with the manager; write the report.
 
@@ -453,6 +462,7 @@ def run(
         uavs_per_process=uavs_per_process,
         partition=partition.value,
         cell_size=cell_size,
+        reroute=reroute,
     )
     _run(options)
 
@@ -498,7 +508,7 @@ def _run(options: RunOptions) -> None:
     with Bar(*columns, console=out, transient=True) as bar:
         task = bar.add_task(options.scenario.stem, total=1.0, info="starting")
 
-        def progress(p: Progress) -> None:
+        def progress(p: RunProgress) -> None:
             for note in p.notes:
                 bar.console.print(f"[yellow]{note}[/yellow]", highlight=False)
             s = p.status

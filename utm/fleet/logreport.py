@@ -42,6 +42,7 @@ from utm.errors import FleetError
 from utm.fleet import recorder
 from utm.fleet.neighbours import LANDED
 from utm.fleet.recorder import EventRow, StateRow
+from utm.fleet.reroute import rerouting_summary, with_flown_routes
 from utm.report.figures import write_figures
 from utm.report.metrics import MetricsAccumulator, write_metrics
 from utm.report.trajectories import Trajectories, UAVRecord, replay_metrics
@@ -380,7 +381,8 @@ def write_log_report(directory: Path, *, figures: bool = True) -> dict[str, Any]
         raise FleetError(f"{log}: the log does not name its scenario")
     if not Path(scenario_path).is_file():
         raise FleetError(f"{log}: its scenario {scenario_path} is gone")
-    scenario = load_scenario(scenario_path, seed=meta.get("seed"))
+    # The routes flown: re-routed UAVs' from their events (utm.fleet.reroute).
+    scenario = with_flown_routes(load_scenario(scenario_path, seed=meta.get("seed")), events)
     t_end = run.get("t_end_s")
     states, events, out_of_time = within_run(scenario, states, events, t_end)
     blind = [(o["from_t_s"], o["to_t_s"]) for o in outages(meta, events)]
@@ -405,6 +407,9 @@ def write_log_report(directory: Path, *, figures: bool = True) -> dict[str, Any]
     }
     metrics.update(fleet_metrics(scenario, meta, states, events, run))
     metrics["log_rows_out_of_time"] = out_of_time
+    rerouting = rerouting_summary(events)
+    if rerouting is not None:
+        metrics["rerouting"] = rerouting
     write_metrics(metrics, directory)
     traj.save(directory)
     if figures:

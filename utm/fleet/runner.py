@@ -179,6 +179,10 @@ class RunOptions:
     cell_size : float or None
         Side of the fleet's state cells, m, given to every agent or host (None: r_d). Larger
         cells mean fewer subscriptions to declare as UAVs move, and more states heard.
+    reroute : bool
+        Every origin/destination mission asks the route service again at each leg and may
+        be re-routed in flight (``agents.agent --reroute``, utm.fleet.reroute); one agent
+        process per UAV only (hosts do not re-route).
     """
 
     scenario: Path
@@ -198,6 +202,7 @@ class RunOptions:
     uavs_per_process: int = 1
     partition: str = "index"
     cell_size: float | None = None
+    reroute: bool = False
 
 
 PARTITIONS = ("index", "region")
@@ -381,6 +386,8 @@ class FleetRun:
             raise FleetError(f"--cell-size must be a finite number > 0, got {options.cell_size}")
         if options.uavs_per_process < 1:
             raise FleetError(f"--uavs-per-process must be >= 1, got {options.uavs_per_process}")
+        if options.reroute and options.uavs_per_process > 1:
+            raise FleetError("--reroute needs one agent process per UAV (hosts do not re-route)")
         self.groups: dict[str, list[int]] = {}
         if options.uavs_per_process > 1:
             parts = partition(self.scenario, options.uavs_per_process, options.partition)
@@ -573,6 +580,8 @@ class FleetRun:
             common += ["--credentials", str(self.credentials)]
         if not o.junction_rule:
             common.append("--no-junction-rule")
+        if o.reroute:
+            common.append("--reroute")
         if o.cell_size is not None:
             common += ["--cell-size", repr(o.cell_size)]
         if self.groups:
@@ -728,6 +737,7 @@ class FleetRun:
             "drop_rate": o.drop_rate,
             "delay_ms": o.delay_ms,
             "junction_rule": o.junction_rule,
+            "reroute": o.reroute,
             "time_limit_s": self.t_limit,
             "epoch_wall": self.epoch,
             "process_start_s": self.process_start_s,
