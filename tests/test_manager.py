@@ -18,7 +18,7 @@ import zenoh
 from tests.fleet_support import free_port, wait_no_descendants, write_scenario
 from utm.errors import FleetError
 from utm.fleet import protocol, recorder
-from utm.fleet.protocol import Event, RouteReply, RouteRequest, State, Status
+from utm.fleet.protocol import Event, FleetStatus, RouteReply, RouteRequest, State
 from utm.fleet.zenoh_config import Security, session_config
 
 FLEET = "t"
@@ -142,11 +142,11 @@ def test_manager_serves_routes_monitors_and_logs(
 ) -> None:
     proc, port, log = manager
     endpoint = f"tcp/127.0.0.1:{port}"
-    statuses: list[Status] = []
+    statuses: list[FleetStatus] = []
     with zenoh.open(session_config("peer", connect=[endpoint], listen=["tcp/127.0.0.1:0"])) as s:
         s.declare_subscriber(
             protocol.status_key(FLEET),
-            lambda smp: statuses.append(Status.decode(smp.payload.to_bytes())),
+            lambda smp: statuses.append(FleetStatus.decode(smp.payload.to_bytes())),
         )
         # Route service: by nodes, by explicit tubes, and two refusals.
         reply = _ask(s, RouteRequest(origin="a", destination="c"))

@@ -86,9 +86,9 @@ def test_route_request_round_trips(request: proto.RouteRequest) -> None:
     assert proto.RouteRequest.decode(proto.encode(request)) == request
 
 
-@given(st.builds(proto.Status, finite, finite, *[st.integers(0, 10**6)] * 9))
-def test_status_round_trips(status: proto.Status) -> None:
-    assert proto.Status.decode(proto.encode(status)) == status
+@given(st.builds(proto.FleetStatus, finite, finite, *[st.integers(0, 10**6)] * 9))
+def test_status_round_trips(status: proto.FleetStatus) -> None:
+    assert proto.FleetStatus.decode(proto.encode(status)) == status
 
 
 def test_error_reply_round_trips() -> None:
@@ -143,7 +143,7 @@ def test_hostile_payloads_are_malformed_not_exceptions() -> None:
 
 @given(st.binary(max_size=64))
 def test_garbage_is_a_fleet_error(data: bytes) -> None:
-    for cls in (proto.State, proto.Event, proto.RouteReply, proto.RouteRequest, proto.Status):
+    for cls in (proto.State, proto.Event, proto.RouteReply, proto.RouteRequest, proto.FleetStatus):
         with pytest.raises(FleetError):
             cls.decode(data)
 

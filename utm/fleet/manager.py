@@ -10,8 +10,9 @@ can be killed and restarted while the agents fly on. One :class:`Manager`:
 - subscribes to every state, event and liveliness token of the fleet, feeds them to a
   :class:`~utm.fleet.monitor.Monitor` and logs them all with a
   :class:`~utm.fleet.recorder.Recorder` (SQLite, committed every 0.2 s);
-- checks conflicts ten times a second and publishes the live :class:`~utm.fleet.protocol.Status`
-  on ``utm/<fleet>/status`` once a second (congestion control BLOCK).
+- checks conflicts ten times a second and publishes the live
+  :class:`~utm.fleet.protocol.FleetStatus` on ``utm/<fleet>/status`` once a second
+  (congestion control BLOCK).
 
 A restarted manager appends to the same log (the recorder marks the outage) and replays the
 agents' events logged before, so that completed, stopped and lost UAVs keep their status.
@@ -49,12 +50,12 @@ from utm.fleet.plausibility import (
 from utm.fleet.protocol import (
     ErrorReply,
     Event,
+    FleetStatus,
     LastReply,
     LastRequest,
     RouteReply,
     RouteRequest,
     State,
-    Status,
     TubeSpec,
 )
 from utm.fleet.recorder import EventRow, Recorder, StateRow
@@ -332,12 +333,12 @@ class Manager:
         self.recorder.close(clean=clean)
 
     # ------------------------------------------------------------------ status
-    def status(self) -> Status:
+    def status(self) -> FleetStatus:
         """The live summary now."""
         wall = time.time()
         with self._lock:
             counts = self.monitor.counts()
-        return Status(
+        return FleetStatus(
             t=self.scenario_time(wall),
             wall=wall,
             n_uav=self.scenario.n_uav,

@@ -14,7 +14,7 @@ key                                        payload                              
 ``utm/<fleet>/route``                      queryable: :class:`RouteRequest` in,
                                            :class:`RouteReply` or :class:`ErrorReply` out  --
 ``utm/<fleet>/event/<uav>``                :class:`Event`                               BLOCK
-``utm/<fleet>/status``                     :class:`Status`, about once a second          BLOCK
+``utm/<fleet>/status``                     :class:`FleetStatus`, about once a second     BLOCK
 ========================================  ==========================================  ==========
 
 Payloads are UTF-8 JSON objects (Zenoh encoding ``application/json``). Decoders ignore fields
@@ -871,7 +871,7 @@ class Event:
 
 
 @dataclass(frozen=True, slots=True)
-class Status:
+class FleetStatus:
     """The manager's live summary of a fleet, published on ``utm/<fleet>/status``.
 
     Attributes
@@ -906,11 +906,11 @@ class Status:
     nonconforming: int
 
     def to_dict(self) -> dict[str, Any]:
-        """The JSON object (docs/protocol.md, "Status")."""
+        """The JSON object (docs/protocol.md, "FleetStatus")."""
         return asdict(self)
 
     @classmethod
-    def decode(cls, data: bytes | str) -> Status:
+    def decode(cls, data: bytes | str) -> FleetStatus:
         """Parse a status message; FleetError if malformed."""
         f = _Fields(_load(data, "status"), "status")
         counts = {name: f.integer(name) for name in _STATUS_COUNTS}
@@ -935,7 +935,7 @@ _STATUS_COUNTS = (
 MAX_BATCH = 200
 """Most states in one :class:`StateBatch` (200 records are 51 KB: under MAX_PAYLOAD)."""
 
-BATCH_CELLS = 4
+BATCH_CELLS = 8
 """A batch cell is BATCH_CELLS x BATCH_CELLS state cells (``cell_of``, the fleet's side):
 a host puts one batch per batch cell it has UAVs in, so a fleet sends fewer, larger
 messages; a receiver drops the states outside the state cells it listens to."""

@@ -49,7 +49,7 @@ from utm.errors import FleetError
 from utm.fleet import credentials, processes, protocol
 from utm.fleet.logreport import LOG_FILE, RUN_FILE, write_log_report
 from utm.fleet.processes import Child
-from utm.fleet.protocol import Status
+from utm.fleet.protocol import FleetStatus
 from utm.fleet.zenoh_config import (
     DEFAULT_ENDPOINT,
     Security,
@@ -253,14 +253,14 @@ def host_name(index: int) -> str:
 
 
 @dataclass
-class Progress:
+class RunProgress:
     """What the runner shows while it runs (passed to the progress callback)."""
 
     t: float
     t_limit: float
     n_uav: int
     agents_running: int
-    status: Status | None = None
+    status: FleetStatus | None = None
     notes: list[str] = field(default_factory=list)
 
 
@@ -331,11 +331,11 @@ class FleetRun:
     ----------
     options : RunOptions
     progress : callable, optional
-        Called about ten times a second with a :class:`Progress`.
+        Called about ten times a second with a :class:`RunProgress`.
     """
 
     def __init__(
-        self, options: RunOptions, progress: Callable[[Progress], None] | None = None
+        self, options: RunOptions, progress: Callable[[RunProgress], None] | None = None
     ) -> None:
         if not options.speedup > 0:
             raise FleetError(f"--speedup must be positive, got {options.speedup}")
@@ -407,7 +407,7 @@ class FleetRun:
         self.epoch = 0.0
         self.applied: list[dict[str, Any]] = []
         self.exited: dict[str, dict[str, Any]] = {}
-        self._status: Status | None = None
+        self._status: FleetStatus | None = None
         self._interrupted = threading.Event()
 
     # ------------------------------------------------------------------ public
@@ -656,7 +656,9 @@ class FleetRun:
                     self.exited[name] = {"wall": now, "t_s": t, "code": agent.popen.returncode}
             running = len(self.agents) - len(self.exited)
             if self.progress is not None:
-                self.progress(Progress(t, self.t_limit, self.scenario.n_uav, running, self._status))
+                self.progress(
+                    RunProgress(t, self.t_limit, self.scenario.n_uav, running, self._status)
+                )
             if running == 0:
                 return
             if now > deadline:
@@ -789,7 +791,7 @@ class FleetRun:
     def _note(self, text: str) -> None:
         if self.progress is not None:
             self.progress(
-                Progress(self.scenario_time(), self.t_limit, self.scenario.n_uav,
+                RunProgress(self.scenario_time(), self.t_limit, self.scenario.n_uav,
                          sum(1 for a in self.agents.values() if a.alive()), self._status,
                          notes=[text])
             )  # fmt: skip
@@ -814,7 +816,7 @@ class FleetRun:
 
     def _on_status(self, sample: zenoh.Sample) -> None:
         with contextlib.suppress(FleetError):
-            self._status = Status.decode(sample.payload.to_bytes())
+            self._status = FleetStatus.decode(sample.payload.to_bytes())
 
     @contextlib.contextmanager
     def _signals(self) -> Iterator[None]:
@@ -843,12 +845,14 @@ def _errors(child: Child) -> str:
     return "\n".join(errors) if errors else text
 
 
-def run_fleet(options: RunOptions, progress: Callable[[Progress], None] | None = None) -> RunResult:
+def run_fleet(
+    options: RunOptions, progress: Callable[[RunProgress], None] | None = None
+) -> RunResult:
     """Run a fleet (see :class:`FleetRun`)."""
     return FleetRun(options, progress).run()
 
 
-__all__ = ["Fault", "FleetRun", "Progress", "RunOptions", "RunResult", "run_fleet"]
+__all__ = ["Fault", "FleetRun", "RunOptions", "RunProgress", "RunResult", "run_fleet"]
 
 
 def parse_faults(texts: Sequence[str]) -> tuple[Fault, ...]:
