@@ -384,8 +384,10 @@ class Host:
                 asked.append((k, u, replies))
             for k, u, replies in asked:
                 answers = list(replies)
-                if len(answers) > 1:
+                if len({a.ok.payload.to_bytes() if a.ok else b"" for a in answers}) > 1:
                     raise FleetError(f"{len(answers)} answers to one route request of {u.name}")
+                # The same answer twice (only the manager may answer: the access rules) is
+                # one answer: a query can reach a queryable by two routes of a router mesh.
                 if not answers:
                     continue
                 reply = answers[0]
@@ -594,11 +596,11 @@ class Host:
         # Landing UAVs too: their goodbyes must come back, or the host would hold them.
         air = (self.phase == FLYING) | (self.phase == LANDING)
         live = np.flatnonzero(air | ((self.phase == WAITING) & soon))
-        side = self.cell_side
-        for k in live:
-            cell = proto.cell_of(self.p[k], side)
-            tube = self.tube_ids[int(k)][int(self.leg[k])]
-            wanted |= self._cells_near(cell)
+        # Once per distinct cell and tube (``proto.cell_of``'s cells, on the array).
+        cells = np.unique(np.floor(self.p[live] / self.cell_side).astype(np.int64), axis=0)
+        for cx, cy in cells.tolist():
+            wanted |= self._cells_near((cx, cy))
+        for tube in {self.tube_ids[k][self.leg[k]] for k in live.tolist()}:
             wanted |= self._region(tube)
         return wanted
 
