@@ -1,7 +1,8 @@
 """Hosts at city scale: ``utm run --uavs-per-process K`` in real time at 20 Hz.
 
-Run: ``.venv/bin/python benchmarks/bench_hosts.py [--fleets 100 300 1000] [--uavs-per-process 50]
-[--seconds 90] [--full 100] [--partition region] [--cell-size 44] [--out DIR]``
+Run: ``.venv/bin/python benchmarks/bench_hosts.py [--fleets 100 300 1000] [--uavs-per-process
+50 [K ...]] [--routers 0] [--seconds 90] [--full 100] [--partition region] [--cell-size 44]
+[--out DIR]``
 
 For each fleet size N, a city scenario is generated on the shipped Voronoi city
 (``utm generate demand airspaces/cities/city_voronoi.yaml --uavs N --seed 1 --poisson N/60``:
@@ -17,6 +18,8 @@ processes). Reported per size:
   after the next one is due, or it is skipped), and the worst host's;
 - CPU, % of one core over the flight (hosts, manager, everything), and memory (RSS summed);
 - state latency p50 (median of the hosts' medians) and p99 (worst host's);
+- CPU of the manager and of ``--routers`` routers (% of one core over the run's wall time),
+  and the states the log misses (``states_missing_outside_outages`` of ``utm run``);
 - the load average (``uptime``) before and after: the machine is shared.
 
 With ``--full N``: that fleet is also flown to its end (no time limit) and compared with
@@ -64,6 +67,8 @@ def _role(cmd: str) -> str:
         return "hosts"
     if "utm.fleet.manager" in cmd:
         return "manager"
+    if "utm.fleet.router" in cmd:
+        return "router"
     return "other"
 
 
@@ -83,12 +88,14 @@ def generate(n: int, directory: Path) -> Path:
 
 
 def fly(
-    scenario: Path, out: Path, options: argparse.Namespace, seconds: float | None
+    scenario: Path, out: Path, options: argparse.Namespace, seconds: float | None, k: int
 ) -> dict[str, Any]:
-    """One ``utm run``, sampled from /proc; the figures of the run."""
+    """One ``utm run`` with hosts of ``k`` UAVs, sampled from /proc; the figures of the run."""
     args = [str(UTM), "run", str(scenario), "--out", str(out),
-            "--uavs-per-process", str(options.uavs_per_process), "--partition", options.partition,
+            "--uavs-per-process", str(k), "--partition", options.partition,
             "--no-figures", "--listen", f"tls/127.0.0.1:{options.port}"]  # fmt: skip
+    if options.routers:
+        args += ["--routers", str(options.routers)]
     if options.cell_size:
         args += ["--cell-size", repr(options.cell_size)]
     if seconds is not None:
@@ -122,12 +129,12 @@ def fly(
     output = child.stdout.read().decode() if child.stdout else ""
     load_after = uptime()
     span = max(1e-9, time.time() - (flying_since or began))
-    used: dict[str, float] = {"hosts": 0.0, "manager": 0.0, "all": 0.0}
+    used: dict[str, float] = {"hosts": 0.0, "manager": 0.0, "router": 0.0, "all": 0.0}
     for pid, (role, seconds_cpu) in cpu.items():
         spent = seconds_cpu - (first[pid] if role == "hosts" else 0.0)
         used["all"] += seconds_cpu
         if role in used:
-            used[role] += seconds_cpu if role == "manager" else spent
+            used[role] += spent if role == "hosts" else seconds_cpu
     stats = []
     for log in sorted((out / "logs").glob("host-*.log")):
         lines = [x for x in log.read_text().splitlines() if x.startswith('{"host"')]
@@ -149,6 +156,11 @@ def fly(
         "latency_p99_ms": max(p99) if p99 else None,
         "cpu_hosts_pct": 100.0 * used["hosts"] / span,
         "cpu_manager_s": used["manager"],
+        "cpu_manager_pct": 100.0 * used["manager"] / max(wall, 1e-9),
+        "cpu_router_pct": 100.0 * used["router"] / max(wall, 1e-9),
+        "states_logged": metrics.get("states_logged"),
+        "states_missing": metrics.get("states_missing_outside_outages"),
+        "deadline_miss_fraction": metrics.get("deadline_miss_fraction"),
         "rss_hosts_mb": rss_peak["hosts"],
         "rss_manager_mb": rss_peak["manager"],
         "rss_all_mb": rss_peak["all"],
@@ -179,7 +191,9 @@ def sim(scenario: Path, out: Path) -> dict[str, Any]:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--fleets", type=int, nargs="+", default=[100, 300, 1000])
-    ap.add_argument("--uavs-per-process", type=int, default=50)
+    ap.add_argument("--uavs-per-process", type=int, nargs="+", default=[50],
+                    help="host sizes K (each fleet is flown with each)")  # fmt: skip
+    ap.add_argument("--routers", type=int, default=0, help="utm run --routers (0: the manager)")
     ap.add_argument("--partition", choices=("index", "region"), default="region")
     ap.add_argument("--seconds", type=float, default=90.0, help="scenario time flown per size")
     ap.add_argument("--full", type=int, nargs="*", default=[], help="sizes flown to the end")
@@ -192,29 +206,35 @@ def main() -> None:
     rows = []
     for n in args.fleets:
         scenario = generate(n, base)
-        row = {"n": n, "k": args.uavs_per_process, "seconds": args.seconds,
-               "cell_size": args.cell_size}  # fmt: skip
-        row.update(fly(scenario, base / f"run_{n}", args, args.seconds))
-        print(json.dumps(row), flush=True)
-        rows.append(row)
+        for k in args.uavs_per_process:
+            row = {"n": n, "k": k, "seconds": args.seconds, "cell_size": args.cell_size,
+                   "routers": args.routers}  # fmt: skip
+            row.update(fly(scenario, base / f"run_{n}_{k}", args, args.seconds, k))
+            print(json.dumps(row), flush=True)
+            rows.append(row)
     for n in args.full:
         scenario = generate(n, base)
-        row = {"n": n, "k": args.uavs_per_process, "seconds": None, "full": True}
-        row.update(fly(scenario, base / f"full_{n}", args, None))
+        k = args.uavs_per_process[0]
+        row = {"n": n, "k": k, "seconds": None, "full": True, "routers": args.routers}
+        row.update(fly(scenario, base / f"full_{n}", args, None, k))
         row["sim"] = sim(scenario, base / f"sim_{n}")
         print(json.dumps(row), flush=True)
         rows.append(row)
     (base / "bench_hosts.json").write_text(json.dumps(rows, indent=2) + "\n")
     print(f"\n{'N':>5} {'K':>3} {'missed':>8} {'worst':>7} {'lat p50':>8} {'lat p99':>8} "
-          f"{'CPU hosts':>9} {'RSS MB':>7} {'done':>9} {'viol':>5}  load")  # fmt: skip
+          f"{'CPU hosts':>9} {'mgr':>5} {'rtr':>5} {'RSS MB':>7} {'done':>9} {'viol':>5} "
+          f"{'missing':>8}  load")  # fmt: skip
     nan = float("nan")
     for r in rows:
         missed, worst = 100 * (r["missed_fraction"] or 0), 100 * (r["worst_host_missed"] or 0)
         print(
             f"{r['n']:>5} {r['k']:>3} {missed:>7.2f}% {worst:>6.2f}% "
             f"{r['latency_p50_ms'] or nan:>8.2f} {r['latency_p99_ms'] or nan:>8.2f} "
-            f"{r['cpu_hosts_pct']:>8.0f}% {r['rss_all_mb']:>7.0f} "
+            f"{r['cpu_hosts_pct']:>8.0f}% {r['cpu_manager_pct']:>4.0f}% "
+            f"{r['cpu_router_pct']:>4.0f}% "
+            f"{r['rss_all_mb']:>7.0f} "
             f"{r['completed']}/{r['n_uav']:<4} {r['separation_violations']}+{r['tube_violations']}"
+            f" {r['states_missing']}/{r['states_logged']}"
             f"  {r['load_before']} -> {r['load_after']}"
         )  # fmt: skip
     print(f"runs in {base}")
