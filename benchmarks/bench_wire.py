@@ -13,7 +13,10 @@ Run: ``.venv/bin/python benchmarks/bench_wire.py [--repeats 20000] [--seconds 3]
    - ``struct``: a fixed little-endian record (``struct.Struct``) of the 11 numbers plus the
      three strings, length-prefixed;
    - ``records x100``: 100 states in one message as a NumPy structured array (fixed-size
-     strings), cost per state.
+     strings), cost per state;
+   - ``batch (utm) x100``: ``protocol.StateRecords``, the hosts' batch as sent now (records
+     and a header; decode checks every field on arrays), and ``+ State objects``: decoded
+     and made into :class:`State` objects, as a receiver does with the states it keeps.
 2. **Messages through a router**: a router process (``python -m utm.fleet.router``), a
    publisher process putting states as fast as it can (congestion control BLOCK: nothing is
    dropped, the pipeline sets the pace), and a subscriber session here that decodes each one;
@@ -178,6 +181,17 @@ def costs(repeats: int) -> list[tuple[str, float, float, int]]:
             len(blob) // BATCH,
         )
     )
+    # What hosts send now: protocol.StateRecords (the records plus a header, and the checks
+    # of every field on arrays); a receiver then makes State objects of those it keeps.
+    utm_batch = proto.StateRecords.of_states("host-0", batch)
+    wire = utm_batch.encode()
+    assert proto.StateRecords.decode(wire).states()[0] == STATE
+    rows.append((f"batch (utm) x{BATCH}", per_call(utm_batch.encode, n) / BATCH,
+                 per_call(lambda: proto.StateRecords.decode(wire), n) / BATCH,
+                 len(wire) // BATCH))  # fmt: skip
+    rows.append((f"batch (utm) x{BATCH} + State objects", per_call(utm_batch.encode, n) / BATCH,
+                 per_call(lambda: proto.StateRecords.decode(wire).states(), n) / BATCH,
+                 len(wire) // BATCH))  # fmt: skip
     return rows
 
 
