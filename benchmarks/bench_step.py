@@ -61,7 +61,7 @@ import numpy as np
 from utm.airspace import load_airspace
 from utm.control import ControlParams
 from utm.control.vehicle import step as vehicle_step
-from utm.sim.neighbours import mutual_pairs
+from utm.sim.neighbour_pairs import mutual_pairs
 from utm.sim.step import control_step
 
 ROOT = Path(__file__).resolve().parent.parent

@@ -12,7 +12,7 @@ from utm.control import general_commands
 from utm.scenario import load_scenario
 from utm.sim import Status, simulate
 from utm.sim.departures import clear_to_enter
-from utm.sim.neighbours import neighbour_pairs
+from utm.sim.neighbour_pairs import neighbour_pairs
 from utm.sim.step import commands
 
 ROOT = Path(__file__).resolve().parent.parent

@@ -6,7 +6,7 @@ exact vehicle model (``utm.control.vehicle.step``) until UAV 1 passes the finish
 (``utm.control.arrived``, Assumption 4); UAVs that pass leave the airspace. What is timed,
 with ``time.perf_counter``, is the controller alone, once per control step:
 
-- ``law``: the neighbour search of the simulator (``utm.sim.neighbours``) and the call to
+- ``law``: the neighbour search of the simulator (``utm.sim.neighbour_pairs``) and the call to
   ``utm.control.fleet_commands`` for every flying UAV;
 - ``planner_<coupling>``: :meth:`RecedingHorizonPlanner.commands`, the optimisation.
 
@@ -34,7 +34,7 @@ from utm.errors import ParameterError
 from utm.planning.horizon_problem import FloatArray
 from utm.planning.receding_horizon import PlannerParams, RecedingHorizonPlanner
 from utm.planning.sweep_file import CalcSpeedConfig, Sweep
-from utm.sim.neighbours import neighbour_pairs
+from utm.sim.neighbour_pairs import neighbour_pairs
 
 LAW = "law"
 

@@ -10,7 +10,7 @@ from numpy.typing import NDArray
 from utm.control import ControlParams, fleet_commands
 from utm.control.remedy import AgedPairs
 from utm.control.vehicle import step as vehicle_step
-from utm.sim.neighbours import mutual_pairs
+from utm.sim.neighbour_pairs import mutual_pairs
 
 FloatArray = NDArray[np.float64]
 
