@@ -387,6 +387,10 @@ def test_the_log_gives_the_routes_flown_and_the_rerouting_entry() -> None:
 
 
 def test_utm_run_reroutes_a_mission_in_flight(tmp_path: Path) -> None:
+    """The law alone: the fork compiles into one junction cluster (a diverge just before a
+    merge, docs/junctions.md), whose rule holds u0 at B while the slow UAVs are inside it,
+    detour or not (utm sim: 109.45 s, re-routed 110.25 s). Without it u0 passes them on BE
+    (utm sim: 87.65 s on BC, 60.9 s re-routed; b1 completes at 70.1 s)."""
     (tmp_path / "fork.yaml").write_text(FORK)
     scenario = tmp_path / "fork_run.yaml"
     scenario.write_text(SCENARIO.format(blockers="\n".join(BLOCKERS)))
@@ -402,6 +406,7 @@ def test_utm_run_reroutes_a_mission_in_flight(tmp_path: Path) -> None:
             "--speedup",
             "2",
             "--no-figures",
+            "--no-junction-rule",
             "--listen",
             f"tls/127.0.0.1:{free_port()}",
         ],
@@ -413,6 +418,8 @@ def test_utm_run_reroutes_a_mission_in_flight(tmp_path: Path) -> None:
     assert metrics["all_completed"], metrics["not_completed"]
     assert metrics["separation_violations"] == 0 and metrics["tube_violations"] == 0
     assert_states_kept(metrics)
+    times = dict(zip(["b1", "b2", "b3", "b4", "u0"], metrics["completion_times_s"], strict=True))
+    assert times["u0"] < times["b1"], times  # it did not queue behind them
     rerouting = metrics["rerouting"]
     assert rerouting["reroutes"] == 1 and rerouting["uavs_rerouted"] == 1, rerouting
     event = rerouting["events"][0]
