@@ -25,8 +25,8 @@ from utm.fleet.router import DEFAULT_ROUTER, RouterConfig
 from utm.fleet.router import serve as serve_router
 from utm.fleet.runner import (
     MAX_ROUTERS,
-    Progress,
     RunOptions,
+    RunProgress,
     parse_faults,
     run_fleet,
 )
@@ -508,7 +508,7 @@ def _run(options: RunOptions) -> None:
     with Bar(*columns, console=out, transient=True) as bar:
         task = bar.add_task(options.scenario.stem, total=1.0, info="starting")
 
-        def progress(p: Progress) -> None:
+        def progress(p: RunProgress) -> None:
             for note in p.notes:
                 bar.console.print(f"[yellow]{note}[/yellow]", highlight=False)
             s = p.status
