@@ -10,7 +10,7 @@ mission looks again **at each junction, as it enters its next tube**:
    (``utm.routing.live``): each flying UAV books the rest of its current tube (from now until
    it leaves it) and then the tubes that follow on its route, each for the time its plan
    expects; each waiting UAV books its plan from its departure or now, whichever is later.
-   Unlike the route service, a flying UAV leaves its tube at its current speed (at least
+   As in the route service, a flying UAV leaves its tube at its current speed (at least
    ``SPEED_FLOOR`` v_max, ``utm.routing.decision.leave_time``): a UAV held before a junction
    stays in its tube. With
    ``observed_delay`` each tube also carries the delay UAVs meet on it now (the latest exits'
