@@ -245,6 +245,8 @@ class Host:
         # a batch cell's states outside them are dropped before any per-state work.
         self._listening: NDArray[np.int64] | None = None
         self._asked: set[tuple[int, int]] = set()  # fine cells whose last states were asked
+        self._wanted_signature: tuple[bytes, bytes, bytes] | None = None
+        self._wanted: frozenset[tuple[int, int] | None] = frozenset()
         self._batch_pubs: dict[tuple[int, int], list[Any]] = {}  # cell -> [publisher, last]
         self._sends = 0
         uavs = scenario.uavs
@@ -596,12 +598,17 @@ class Host:
         # Landing UAVs too: their goodbyes must come back, or the host would hold them.
         air = (self.phase == FLYING) | (self.phase == LANDING)
         live = np.flatnonzero(air | ((self.phase == WAITING) & soon))
-        # Once per distinct cell and tube (``proto.cell_of``'s cells, on the array).
-        cells = np.unique(np.floor(self.p[live] / self.cell_side).astype(np.int64), axis=0)
-        for cx, cy in cells.tolist():
-            wanted |= self._cells_near((cx, cy))
+        # Once per distinct cell and tube (``proto.cell_of``'s cells, on the array), and not
+        # at all while no UAV changed cells, legs or phase.
+        codes = np.unique(_cell_codes(np.floor(self.p[live] / self.cell_side).astype(np.int64)))
+        signature = (codes.tobytes(), live.tobytes(), self.leg[live].tobytes())
+        if signature == self._wanted_signature:
+            return set(self._wanted)
+        for code in codes.tolist():
+            wanted |= self._cells_near(_cell_of_code(code))
         for tube in {self.tube_ids[k][self.leg[k]] for k in live.tolist()}:
             wanted |= self._region(tube)
+        self._wanted_signature, self._wanted = signature, frozenset(wanted)
         return wanted
 
     def _cells_near(self, cell: tuple[int, int]) -> frozenset[tuple[int, int]]:
@@ -862,6 +869,12 @@ class Host:
 def _cell_codes(cells: NDArray[np.int64]) -> NDArray[np.int64]:
     """One integer per cell ``(cx, cy)`` (|cx|, |cy| < 2**31), for ``numpy.isin``."""
     return cells[:, 0] * (1 << 32) + cells[:, 1]
+
+
+def _cell_of_code(code: int) -> tuple[int, int]:
+    """The cell of one of :func:`_cell_codes`' integers."""
+    cy = (code + (1 << 31)) % (1 << 32) - (1 << 31)
+    return (code - cy) >> 32, cy
 
 
 _AREAS = [Area(i).label for i in range(len(Area))] + [LANDED]

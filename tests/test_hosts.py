@@ -22,6 +22,7 @@ import pytest
 import zenoh
 from typer.testing import CliRunner
 
+from agents.host import _cell_codes, _cell_of_code
 from tests.fleet_support import free_port, wait_no_descendants, write_scenario
 from tests.test_agent_junction import ROOT, SMALL_T
 from utm.cli import app
@@ -154,6 +155,13 @@ def test_heard_pairs_match_a_brute_force() -> None:
     assert (0, 0) not in want and (3, 5) not in want
 
 
+def test_cell_codes_round_trip() -> None:
+    cells = np.array([[-3, 5], [7, -2], [-1, -1], [0, 0], [12345, -67890], [-5, 1 - 2**31]])
+    codes = _cell_codes(cells)
+    assert [_cell_of_code(c) for c in codes.tolist()] == [tuple(c) for c in cells.tolist()]
+    assert len(set(codes.tolist())) == len(cells)
+
+
 def _state(uav: str) -> proto.State:
     return proto.State(uav=uav, seq=1, t=1.0, wall=2.0, p=(1.0, 2.0), v=(0.0, 0.0),
                        xi=(1.0, 2.0), v_c=(0.0, 0.0), l=5.0, v_max=1.0, leg=0, tube="t",
@@ -179,7 +187,9 @@ def test_a_batch_holds_only_its_hosts_uavs() -> None:
 
 def _corrupt(data: bytes, record: int, field: str, value: bytes) -> bytes:
     """``data`` with ``field`` of record ``record`` overwritten by ``value``."""
-    at = len(data) - (2 - record) * proto.RECORD.itemsize + proto.RECORD.fields[field][1]
+    fields = proto.RECORD.fields
+    assert fields is not None
+    at = len(data) - (2 - record) * proto.RECORD.itemsize + fields[field][1]
     return data[:at] + value + data[at + len(value) :]
 
 
