@@ -226,6 +226,9 @@ def main() -> None:
           f"{'missing':>8}  load")  # fmt: skip
     nan = float("nan")
     for r in rows:
+        if not r["hosts"]:
+            print(f"{r['n']:>5} {r['k']:>3} did not fly: {' '.join(r['output_tail'][-1:])}")
+            continue
         missed, worst = 100 * (r["missed_fraction"] or 0), 100 * (r["worst_host_missed"] or 0)
         print(
             f"{r['n']:>5} {r['k']:>3} {missed:>7.2f}% {worst:>6.2f}% "
