@@ -48,6 +48,7 @@ from utm.errors import FleetError, UTMError
 from utm.fleet import protocol as proto
 from utm.fleet.neighbours import LANDED, NeighbourTable
 from utm.fleet.plausibility import Bounds
+from utm.fleet.reroute import Rerouting
 
 Vec = np.ndarray
 VehicleFactory = Callable[[Vec, Vec, float, float, float], Vehicle]
@@ -87,12 +88,22 @@ class Agent:
             # hear of it a little later: scenario s (docs/protocol.md).
             lost_within=(2.0 * config.lease + LOST_SLACK) * config.speedup,
         )
-        self.pilot = AgentPilot(config, self.table, self.stats)
         self.route: tuple[proto.TubeSpec, ...] = ()
-        self.leg = -1
+        self.pilot: AgentPilot | None = None  # once the route is known
+        self.rerouting: Rerouting | None = None
+        if config.reroute_to is not None:  # re-routing in flight (utm.fleet.reroute)
+            self.rerouting = Rerouting(config.fleet, config.uav, config.reroute_to,
+                                       config.params.r_a + config.params.r_s,
+                                       lambda r: check_route_against(r, config.airspace),
+                                       config.params.r_s)  # fmt: skip
         self.vehicle: Vehicle | None = None
         self.seq = 0
         self._last_p = np.asarray(config.start, dtype=float)
+
+    @property
+    def leg(self) -> int:
+        """The current leg of the route (-1 before departure)."""
+        return -1 if self.pilot is None else self.pilot.leg
 
     def summary(self) -> dict[str, Any]:
         """The loop statistics as a JSON-ready dict (the ``info`` of completed/stopped)."""
@@ -130,6 +141,7 @@ class Agent:
             raise
         if self.stop.is_set():
             return 0
+        self.pilot = AgentPilot(cfg, self.route, self.table, self.stats)
         self._event(
             "ready",
             self.now(),
@@ -191,19 +203,19 @@ class Agent:
     def _step(self, t: float) -> bool:
         """Control step at scenario time ``t``; True once the mission is completed."""
         cfg = self.cfg
+        pilot = self.pilot
+        assert pilot is not None
         self._ingest(t)
         self._flush(0.0)
+        heard = None
         if self.vehicle is None:
-            if not self.pilot.may_depart(t):
+            start = np.asarray(cfg.start, dtype=float)
+            heard = pilot.heard(t, start)
+            if not pilot.departs(t, heard):
                 return False
             self.vehicle = self.vehicle_factory(
-                np.asarray(cfg.start, dtype=float),
-                np.asarray(cfg.velocity, dtype=float),
-                cfg.l,
-                t,
-                cfg.period,
+                start, np.asarray(cfg.velocity, dtype=float), cfg.l, t, cfg.period
             )
-            self.leg = 0
             self._event("departed", t)
             p, v = self.vehicle.state(t)
         else:
@@ -211,21 +223,29 @@ class Agent:
             if self._arrival(t, p):
                 return True
         self._last_p = p
-        xi = p + v / cfg.l
         self._subscribe_around(p)
-        v_c, area = self.pilot.command(t, p, xi, self.route, self.leg)
-        self.vehicle.command(t, v_c)
-        self._publish_state(t, p, v, xi, v_c, self.route[self.leg].id, area)
+        if self.rerouting is not None:
+            taken = self.rerouting.step(self.link.session, self.route, self.leg, p, t, cfg.v_max)
+            if taken is not None:  # another way from the end of this leg
+                self.route = taken.route
+                pilot.reroute(taken.route)
+                self._event("rerouted", t, p=p, info=taken.info())
+        if heard is None:
+            heard = pilot.heard(t, p)
+        c = pilot.command(t, p, v, heard)
+        self.vehicle.command(t, c.v_c)
+        self._publish_state(t, p, v, c.xi, c.v_c, self.route[self.leg].id, c.area)
         return False
 
     def _arrival(self, t: float, p: Vec) -> bool:
         """Leg switching on Assumption 4 (one leg per step, as ``utm sim``); True if completed."""
-        if not self.pilot.arrived(p, self.route[self.leg]):
+        assert self.pilot is not None
+        before = self.leg
+        arrived, completed = self.pilot.arrives(p)
+        if not arrived:
             return False
-        self._event("arrived", t, p=p)
-        self.leg += 1
-        if self.leg >= len(self.route):
-            self.leg = len(self.route) - 1
+        self._event("arrived", t, p=p, leg=before)
+        if completed:
             if self.vehicle is not None:
                 self.vehicle.land(t)
             self._event("completed", t, p=p, info=self.summary())
@@ -286,7 +306,8 @@ class Agent:
     # -- what it says --------------------------------------------------------------------------
 
     def _subscribe_around(self, p: Vec) -> None:
-        self.link.subscribe_around(p, self.pilot.listen_region(self.route, self.leg))
+        region = None if self.pilot is None else self.pilot.listen_region()
+        self.link.subscribe_around(p, region)
 
     def _flush(self, timeout: float) -> None:
         self.link.flush(timeout)
@@ -333,18 +354,26 @@ class Agent:
             self._publish_state(at, p, v, xi, np.zeros(2), tube, LANDED)
 
     def _event(
-        self, kind: str, t: float, *, p: Vec | None = None, info: dict[str, Any] | None = None
+        self,
+        kind: str,
+        t: float,
+        *,
+        p: Vec | None = None,
+        info: dict[str, Any] | None = None,
+        leg: int | None = None,
     ) -> None:
-        """Queue an event; it is sent at once if a subscriber is there, else when one is."""
+        """Queue an event (on the current leg, or ``leg``); it is sent at once if a subscriber
+        is there, else when one is."""
         where = self._last_p if p is None else p
-        tube = self.route[self.leg].id if 0 <= self.leg < len(self.route) else None
+        leg = self.leg if leg is None else leg
+        tube = self.route[leg].id if 0 <= leg < len(self.route) else None
         self.link.send_event(
             proto.Event(
                 uav=self.cfg.uav,
                 kind=kind,
                 t=t,
                 wall=time.time(),
-                leg=self.leg,
+                leg=leg,
                 tube=tube,
                 p=(float(where[0]), float(where[1])),
                 info=info or {},

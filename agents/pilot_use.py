@@ -1,137 +1,135 @@
-"""The agent's mission logic around the law, for its one UAV (M = 1), from what it heard.
+"""The agent's mission logic: the fleet's one pilot (``utm.fleet.pilot.Pilot``) with M = 1.
 
-Each control step the agent (``agents.agent``) asks :class:`AgentPilot`: may it depart (due,
-and its start clear of every neighbour heard, with the entry margin of ``utm sim``), has it
-arrived at the end of its leg (``utm.control.arrived``), and which command to fly: the law's
-neighbours (``utm.fleet.pilot.heard_pairs``), what the remedy may assume of aged ones
-(``utm.fleet.pilot.aged_pairs``), the junction rule's wall (``agent_wall``) and the law
-itself (``utm.control.fleet_commands`` with M = 1).
+A host flies M UAVs with one :class:`~utm.fleet.pilot.Pilot`; an agent flies one, through
+the same object: leg switching and arrival, departures (``clear_to_enter`` with the entry
+margin), the neighbours heard with the gap floors of aged ones, the junction walls decided
+on the states heard, the per-leg speed cap and the law (``utm.sim.step.commands(heard=)``,
+the simulator's step). :class:`AgentPilot` only turns the agent's single row into the
+pilot's arrays and back.
 """
 
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
-from scipy.spatial import cKDTree
 
 from agents.config import AgentConfig
 from agents.statistics import LoopStats
-from utm.control import Area, arrived, fleet_commands
-from utm.control.remedy import AgedPairs
+from utm.control import Area
 from utm.fleet import protocol as proto
 from utm.fleet.neighbours import Heard, NeighbourTable
-from utm.fleet.pilot import OwnHistory, aged_pairs, heard_pairs
-from utm.sim.junction_rule import agent_wall, listen_region
+from utm.fleet.pilot import FLYING, WAITING, Pilot, PilotUAV
+from utm.sim.junction_rule import listen_region
 from utm.sim.link_faults import LinkFaults, entry_margin
 
 Vec = np.ndarray
 
 
+@dataclass(frozen=True)
+class Command:
+    """One step's command of the agent's UAV.
+
+    Attributes
+    ----------
+    v_c, xi : (2,) float
+        Velocity command (m/s) and the filtered position it was computed at (m).
+    area : str
+        The law's area (``utm.control.Area`` label).
+    """
+
+    v_c: Vec
+    xi: Vec
+    area: str
+
+
 class AgentPilot:
-    """One UAV's rules around the law, on its neighbour table.
+    """The agent's UAV as row 0 of a :class:`~utm.fleet.pilot.Pilot`, on its neighbour table.
 
     Parameters
     ----------
     config : AgentConfig
+    route : tuple of TubeSpec
+        Its legs (from the route service, or given).
     table : NeighbourTable
         What the agent heard (filled by its loop from its link).
     stats : LoopStats
         Where the most neighbours and silent neighbours seen are kept.
     """
 
-    def __init__(self, config: AgentConfig, table: NeighbourTable, stats: LoopStats) -> None:
+    def __init__(
+        self,
+        config: AgentConfig,
+        route: tuple[proto.TubeSpec, ...],
+        table: NeighbourTable,
+        stats: LoopStats,
+    ) -> None:
         self.cfg = config
+        self.route = route
         self.table = table
         self.stats = stats
-        # Our xi at the last steps, for the gap floors of aged neighbours.
-        self.history = OwnHistory(1, 2 + math.ceil(config.neighbour_timeout / config.period))
-        g = config.junctions
-        self._core_tree = cKDTree(g.core_xy) if g is not None and g.n_clusters > 0 else None
-
-    def may_depart(self, t: float) -> bool:
-        """Due, and (unless departing at t = 0, as ``utm sim``) the start is clear."""
-        cfg = self.cfg
-        if t < cfg.departure - 1e-9:
-            return False
-        if cfg.departure <= 0.0:
-            return True
-        heard = self.table.heard(t)
-        start = np.asarray(cfg.start, dtype=float)
-        # The others have not heard us yet: clear by 2 r_s, plus what they may close unaware
-        # (utm.sim.link_faults.entry_margin, as utm sim), plus where each may be unseen.
-        fastest = max(cfg.fleet_v_max or cfg.v_max, cfg.v_max)
-        margin = entry_margin(LinkFaults(cfg.drop_rate, cfg.delay), cfg.period, fastest)
-        gap = np.sqrt(np.sum((heard.xi - start) ** 2, axis=1)) - heard.reach
-        return bool(np.all(gap >= 2.0 * cfg.params.r_s + margin))
-
-    def arrived(self, p: Vec, tube: proto.TubeSpec) -> bool:
-        """Assumption 4: ``p`` has passed the end of ``tube`` (``utm.control.arrived``)."""
-        ends = (np.array([tube.start]), np.array([tube.end]), np.array([tube.half_width]))
-        return bool(arrived(p[None], *ends, self.cfg.params.eps_0)[0])
-
-    def command(
-        self, t: float, p: Vec, xi: Vec, route: tuple[proto.TubeSpec, ...], leg: int
-    ) -> tuple[Vec, str]:
-        """The velocity command at ``t`` on leg ``leg`` of ``route``, and the law's area."""
-        cfg = self.cfg
-        tube = route[leg]
-        near, heard = self._neighbours(t, p, xi)
-        xi_j, aged = near.xi, self._aged(t, xi, near)
-        g = cfg.junctions
-        if g is not None:
-            ahead = [u.id for u in route[leg + 1 :]]  # its exit: room there?
-            wall = agent_wall(g, t, xi, tube.id, heard.xi, heard.tubes, self._core_tree, ahead)
-            if wall is not None:  # a fixed point: known exactly
-                xi_j = np.vstack([xi_j, wall[None]])
-                aged = AgedPairs.concat(aged, AgedPairs.exact(1))
-        v_max = min(cfg.v_max, tube.max_speed) if tube.max_speed is not None else cfg.v_max
-        v_c, area = fleet_commands(
-            xi[None],
-            np.array([v_max]),
-            np.array([tube.start]),
-            np.array([tube.end]),
-            np.array([tube.half_width]),
-            np.zeros(len(xi_j), dtype=np.intp),
-            xi_j,
-            cfg.params,
-            period=cfg.period,
-            aged=aged,
+        fastest = max(config.fleet_v_max or config.v_max, config.v_max)
+        uav = PilotUAV(
+            config.uav,
+            route,
+            config.start,
+            config.velocity,
+            config.l,
+            config.v_max,
+            config.departure,
         )
-        self.history.keep(round(t / cfg.period), np.zeros(1, dtype=np.intp), xi[None])
-        return v_c[0], Area(int(area[0])).label
+        self.pilot = Pilot(
+            [uav],
+            config.params,
+            config.r_d,
+            config.period,
+            margin=entry_margin(LinkFaults(config.drop_rate, config.delay), config.period, fastest),
+            junctions=config.junctions,
+            history_steps=2 + math.ceil(config.neighbour_timeout / config.period),
+        )
 
-    def listen_region(
-        self, route: tuple[proto.TubeSpec, ...], leg: int
-    ) -> tuple[np.ndarray, float] | None:
-        """The disk the junction rule needs heard for the current (or first) tube, if any."""
-        g = self.cfg.junctions
-        if g is None or g.n_clusters == 0 or not route:
-            return None
-        tube = route[leg if 0 <= leg < len(route) else 0]
-        return listen_region(g, tube.id)
+    @property
+    def leg(self) -> int:
+        """The current leg (-1 before departure)."""
+        return -1 if self.pilot.phase[0] == WAITING else int(self.pilot.leg[0])
 
-    def _neighbours(self, t: float, p: Vec, xi: Vec) -> tuple[Heard, Heard]:
-        """The neighbours the law must see (as ``utm sim``: xi within r_a + r_s, or within it
-        once their reach is counted), and every state the table holds (for the junction rule)."""
+    def heard(self, t: float, p: Vec) -> Heard:
+        """Every state the table holds at ``t``, listening within r_d of ``p`` (a silent
+        neighbour is let go once it may have left earshot)."""
         self.table.listen(p, self.cfg.r_d)  # within r_d of p every cell is subscribed
         heard = self.table.heard(t)
         self.stats.max_neighbours = max(self.stats.max_neighbours, len(heard.xi))
         self.stats.max_silent = max(self.stats.max_silent, self.table.silent)
-        if not len(heard.xi):
-            return heard, heard
-        r_avoid = self.cfg.params.r_a + self.cfg.params.r_s
-        others = np.full(len(heard.xi), -1, dtype=np.intp)  # we never hear ourselves (REMOTE)
-        _, j = heard_pairs(xi[None], p[None], heard.xi, heard.reach, heard.p, others, r_avoid,
-                           self.cfg.r_d)  # fmt: skip
-        keep = np.zeros(len(heard.xi), dtype=bool)
-        keep[j] = True
-        return heard.where(keep), heard
+        return heard
 
-    def _aged(self, t: float, xi: Vec, near: Heard) -> AgedPairs:
-        """What the remedy may assume of aged neighbours (``utm.fleet.pilot.aged_pairs``, as
-        a host's: their reach, and the gap floor from our xi when each was last exact)."""
-        e = len(near.xi)
-        h = self.cfg.period
-        return aged_pairs(round(t / h), h, np.tile(xi, (e, 1)), np.zeros(e, dtype=np.intp),
-                          near.xi, near.age, near.reach, self.history, self.cfg.params)  # fmt: skip
+    def departs(self, t: float, heard: Heard) -> bool:
+        """Due, and (unless departing at t <= 0, as ``utm sim``) the start is clear of every
+        neighbour heard: it is flying from now on."""
+        return bool(self.pilot.departures(t, heard).size)
+
+    def arrives(self, p: Vec) -> tuple[bool, bool]:
+        """Leg switching on Assumption 4 at position ``p``: (arrived at the end of the leg,
+        and it was the last: completed)."""
+        done = self.pilot.arrivals(p[None])
+        return bool(done.arrived.size), bool(done.completed.size)
+
+    def command(self, t: float, p: Vec, v: Vec, heard: Heard) -> Command:
+        """The command at ``t`` (a step of the control period) from position and velocity."""
+        k = round(t / self.cfg.period)
+        assert self.pilot.phase[0] == FLYING
+        c = self.pilot.commands(k, t, p[None], v[None], heard)
+        return Command(c.v_c[0], c.xi[0], Area(int(c.area[0])).label)
+
+    def reroute(self, route: tuple[proto.TubeSpec, ...]) -> None:
+        """Fly ``route`` from now on: the same legs up to the current one, another way after
+        it (re-routing in flight, ``utm.fleet.reroute``)."""
+        self.pilot.reroute(0, route[self.leg + 1 :])
+        self.route = route
+
+    def listen_region(self) -> tuple[np.ndarray, float] | None:
+        """The disk the junction rule needs heard for the current (or first) tube, if any."""
+        g = self.cfg.junctions
+        if g is None or g.n_clusters == 0 or not self.route:
+            return None
+        return listen_region(g, self.route[max(self.leg, 0)].id)

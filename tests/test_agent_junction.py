@@ -1,7 +1,8 @@
-"""The agent's control step applies the junction rule as ``utm sim`` does (in-process, no Zenoh).
+"""The agent's control step gives the simulator's commands, junction rule included (in-process).
 
-The step of :class:`agents.agent.Agent` is called directly with its Zenoh I/O stubbed out; its
-neighbour table holds the states of the UAVs that ``utm sim`` flies at that instant.
+The step of :class:`agents.agent.Agent` (the one pilot, ``utm.fleet.pilot.Pilot``, with M = 1)
+is called directly with its Zenoh I/O stubbed out; its neighbour table holds the states of the
+UAVs that ``utm sim`` flies at that instant.
 """
 
 from __future__ import annotations
@@ -15,16 +16,20 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-import agents.pilot_use as pilot_mod
 from agents.agent import Agent
 from agents.command_line import build_parser, config_from_args
+from agents.pilot_use import AgentPilot
 from agents.vehicle import Vec
 from tests.fleet_support import free_port, wait_no_descendants
 from utm.cli import app
+from utm.control import Area
+from utm.fleet.pilot import FLYING
 from utm.fleet.protocol import State
 from utm.scenario import load_scenario
 from utm.sim import simulate
-from utm.sim.junction_rule import JunctionRule, agent_wall
+from utm.sim.junction_rule import JunctionRule
+from utm.sim.legs import Legs
+from utm.sim.step import commands
 
 ROOT = Path(__file__).resolve().parent.parent
 SCENARIO = ROOT / "scenarios/junctions/t_head_on.yaml"
@@ -46,6 +51,11 @@ class FixedVehicle:
         pass
 
 
+class Calls(list[tuple[Any, ...]]):
+    def append_args(self, *args: Any) -> None:
+        self.append(args)
+
+
 def _agent_at(index: int, extra: list[str], monkeypatch: pytest.MonkeyPatch) -> Agent:
     args = build_parser().parse_args(
         ["u", "--scenario", str(SCENARIO), "--index", str(index), "--local-route", *extra]
@@ -55,39 +65,44 @@ def _agent_at(index: int, extra: list[str], monkeypatch: pytest.MonkeyPatch) -> 
         monkeypatch.setattr(agent, name, lambda *a, **k: None)
     assert agent.cfg.route is not None
     agent.route = agent.cfg.route
+    agent.pilot = AgentPilot(agent.cfg, agent.route, agent.table, agent.stats)
     return agent
 
 
 @pytest.mark.parametrize("rule_on", [True, False])
-def test_the_agents_step_appends_the_simulators_wall(
+def test_the_agents_pilot_gives_the_simulators_commands(
     rule_on: bool, monkeypatch: pytest.MonkeyPatch
 ) -> None:
+    # utm sim flies the T head-on to step 600; then every flying UAV in turn is an agent
+    # (the one pilot, M = 1) whose neighbour table holds the others' states at that instant,
+    # exact. Its command must be the simulator's for that UAV: the same neighbours, the same
+    # junction walls (decided on the states heard), the same speed cap and law.
     sc = load_scenario(SCENARIO)
-    st = simulate(sc, max_steps=STEPS).state
-    rule = JunctionRule.for_scenario(sc)
+    st = simulate(sc, max_steps=STEPS, junctions=rule_on).state
     rows = np.flatnonzero(st.flying)
-    xi = st.p[rows] + st.v[rows] / st.l[rows, None]
     t = STEPS * sc.period
-    walls = rule.walls(t, rows, st.leg[rows], xi)
-    assert 0 < walls.hold.sum() < len(rows)
+    p, v, l = st.p[rows], st.v[rows], st.l[rows]  # noqa: E741
+    xi = p + v / l[:, None]
+    legs = Legs.of(sc)
+    p1, p2, r_t, limit = legs.current(rows, st.leg[rows])
+    v_max = np.minimum(st.v_max[rows], limit)
+    walls = None
+    if rule_on:
+        rule = JunctionRule.for_scenario(sc)
+        held = rule.walls(t, rows, st.leg[rows], xi)
+        assert 0 < held.hold.sum() < len(rows)  # the instant tests walls both ways
+        walls = held.pairs()
+    sim_v_c, sim_area = commands(p, v, l, v_max, p1, p2, r_t, sc.params, sc.r_d, sc.period, walls)
     tubes = [sc.uavs[i].route[min(st.leg[i], len(sc.uavs[i].route) - 1)] for i in rows]
-
-    seen: list[np.ndarray] = []
-    real = pilot_mod.fleet_commands
-
-    def spy(*args: Any, **kwargs: Any) -> Any:
-        seen.append(np.array(args[6]))
-        assert len(args[5]) == len(args[6])  # pair_i covers the wall row too
-        return real(*args, **kwargs)
-
-    monkeypatch.setattr(pilot_mod, "fleet_commands", spy)
     extra = [] if rule_on else ["--no-junction-rule"]
-    n_walls = 0
     for k, i in enumerate(rows):
         agent = _agent_at(int(i), extra, monkeypatch)
         assert (agent.cfg.junctions is not None) == rule_on
-        agent.vehicle = FixedVehicle(st.p[i].copy(), st.v[i].copy(), float(st.l[i]))
-        agent.leg = int(st.leg[i])
+        assert agent.pilot is not None
+        agent.pilot.pilot.phase[0] = FLYING
+        agent.pilot.pilot.leg[0] = st.leg[i]
+        vehicle = FixedVehicle(st.p[i].copy(), st.v[i].copy(), float(st.l[i]))
+        agent.vehicle = vehicle
         for j, o in enumerate(rows):
             if o == i:
                 continue
@@ -98,24 +113,15 @@ def test_the_agents_step_appends_the_simulators_wall(
                 tube=tubes[j], area="tube",
             )  # fmt: skip
             assert agent.table.offer(state, t)
-        seen.clear()
+        published = Calls()
+        monkeypatch.setattr(agent, "_publish_state", published.append_args)
         assert agent._step(t) is False
-        assert len(seen) == 1
-        xi_j = seen[0]
-        r = sc.params.r_a + sc.params.r_s
-        near = [j for j in range(len(rows)) if j != k and np.linalg.norm(xi[j] - xi[k]) <= r]
-        if rule_on and walls.hold[k]:
-            n_walls += 1
-            assert len(xi_j) == len(near) + 1
-            assert xi_j[-1] == pytest.approx(walls.point[k])
-            others = [j for j in range(len(rows)) if j != k]
-            point = agent_wall(
-                rule.geometry, t, xi[k], tubes[k], xi[others], [tubes[j] for j in others]
-            )
-            assert point is not None and xi_j[-1] == pytest.approx(point)
-        else:
-            assert len(xi_j) == len(near)
-    assert n_walls == (int(walls.hold.sum()) if rule_on else 0)
+        assert agent.leg == st.leg[i]
+        (v_c,) = vehicle.commands
+        np.testing.assert_allclose(v_c, sim_v_c[k], rtol=0, atol=1e-9)
+        ((_, _, _, xi_k, _, tube, area),) = published
+        np.testing.assert_allclose(xi_k, xi[k], rtol=0, atol=1e-12)
+        assert tube == tubes[k] and area == Area(int(sim_area[k])).label
 
 
 SMALL_T = """\

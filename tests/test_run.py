@@ -62,6 +62,16 @@ def test_run_completes_and_writes_the_simulators_keys(tmp_path: Path) -> None:
     # uav2 (0.5 m/s) starts beside uav1 and ahead of uav3 (both 1 m/s): uav3 overtakes it.
     times = metrics["completion_times_s"]
     assert times[2] < times[1] and times[0] < times[1]
+    # The fleet's deadline misses are the agents' own, summed over their loops.
+    db = recorder.connect(out / "fleet.sqlite", readonly=True)
+    reports = [e.detail["info"] for e in recorder.read_events(db, "completed") if e.detail]
+    db.close()
+    assert len(reports) == 3 and metrics["loop_processes_reported"] == 3
+    due = sum(r["steps"] + r["skipped_steps"] for r in reports)
+    assert metrics["deadline_steps_due"] == due > 0
+    assert metrics["deadline_misses"] == sum(r["missed_deadlines"] for r in reports)
+    assert metrics["deadline_miss_fraction"] == metrics["deadline_misses"] / due
+    assert metrics["loop_unreported_uavs"] == []
     for name in ("fleet.sqlite", "run.json", "trajectories.npz", "motion.png", "distance.png"):
         assert (out / name).is_file(), name
 
