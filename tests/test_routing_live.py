@@ -31,52 +31,19 @@ from utm.fleet.zenoh_config import session_config
 from utm.routing import CapacityModel
 from utm.routing.decision import ReroutePolicy
 from utm.routing.live import LiveTraffic, Seen
-from utm.scenario import Scenario, load_scenario
+from utm.scenario import load_scenario
 
 runner = CliRunner()
 
-# A fork: S -> A -> B, then B -> C -> D (40 m) or B -> E -> D (41.6 m), E off BC (3 m and
-# more where UAVs fly BC, x >= 26 m: beyond r_a + r_s = 2.8 m); F -> C makes C a merge, so that BC's
-# capacity is shared by two arms: 20 m / 2.8 m / 2 = 3.6 UAVs.
-FORK = """\
-name: fork
-defaults: {half_width: 1.0}
-nodes:
-  - {id: S, x: -30, y: 0}
-  - {id: A, x: 0, y: 0}
-  - {id: B, x: 20, y: 0}
-  - {id: C, x: 40, y: 0}
-  - {id: D, x: 60, y: 0}
-  - {id: E, x: 30, y: 5}
-  - {id: F, x: 40, y: -8}
-tubes:
-  - {id: SA, from: S, to: A}
-  - {id: AB, from: A, to: B}
-  - {id: BC, from: B, to: C}
-  - {id: CD, from: C, to: D}
-  - {id: BE, from: B, to: E}
-  - {id: ED, from: E, to: D}
-  - {id: FC, from: F, to: C}
-"""
-# u0 is planned S-A-B-C-D (the shortest). Four slow UAVs, 3 m apart, fly BC from the start:
-# three of them are still there 27-37 s later, when u0 reaches B after 30 m of SA and 20 m of
-# AB. Both depend only on when the agents start (late on a loaded machine, all of them), not
-# on a fixed time. u0 is last, so that its agent starts after theirs.
-SCENARIO = """\
-name: fork_reroute
-airspace: fork.yaml
-seed: 1
-period: 0.05
-time_limit: 240
-control: {{r_s: 0.3, r_a: 2.5}}
-vehicle: {{l: 5}}
-uavs:
-{blockers}
-  - {{name: u0, start: [-30, 0], v_max: 2.0, route: {{origin: S, destination: D}}}}
-"""
-BLOCKERS = [
-    f"  - {{name: b{k}, start: [{23 + 3 * k}, 0], v_max: 0.2, route: [BC]}}" for k in range(1, 5)
-]
+REPO = Path(__file__).resolve().parents[1]
+FORK_FILE = REPO / "airspaces" / "reroute_fork.yaml"
+FORK = FORK_FILE.read_text()
+# u0 is planned S-A-B-C-D (the shortest; the other way is B-E-D). Four slow UAVs (0.2 m/s),
+# 3 m apart, fly BC from the start: three of them are still there 27-37 s later, when u0
+# reaches B after 30 m of SA and 20 m of AB. Both depend only on when the agents start (late
+# on a loaded machine, all of them), not on a fixed time. u0 is last, so that its agent
+# starts after theirs. BC's capacity: 20 m / (r_a + r_s = 2.8 m) / 2 arms = 3.6 UAVs.
+SCENARIO_FILE = REPO / "scenarios" / "reroute_fork.yaml"
 MODEL = CapacityModel(r_s=0.3, r_a=2.5)
 FLEET = "rr"
 
@@ -87,7 +54,7 @@ def fork() -> Airspace:
 
 
 def _blockers(a: Airspace) -> list[Seen]:
-    """The four slow UAVs of SCENARIO, flying: on BC for another 25-70 s."""
+    """The four slow UAVs of the scenario, flying: on BC for another 25-70 s."""
     return [Seen(f"b{k}", "BC", (23.0 + 3 * k, 0.0), 0.2, 0.2) for k in range(1, 5)]
 
 
@@ -146,11 +113,8 @@ def test_a_held_uav_stays_in_its_tube_in_the_picture(fork: Airspace) -> None:
 
 
 def _manager(tmp_path: Path) -> Manager:
-    (tmp_path / "fork.yaml").write_text(FORK)
-    scenario = tmp_path / "fork_run.yaml"
-    scenario.write_text(SCENARIO.format(blockers="\n".join(BLOCKERS)))
-    config = ManagerConfig(scenario=scenario, log=tmp_path / "fleet.sqlite", fleet=FLEET)
-    return Manager(config, load_scenario(scenario))
+    config = ManagerConfig(scenario=SCENARIO_FILE, log=tmp_path / "fleet.sqlite", fleet=FLEET)
+    return Manager(config, load_scenario(SCENARIO_FILE))
 
 
 def test_manager_judges_only_a_uavs_own_served_rest(tmp_path: Path) -> None:
@@ -192,7 +156,7 @@ def test_manager_judges_only_a_uavs_own_served_rest(tmp_path: Path) -> None:
 def test_the_pilot_flies_the_new_rest_after_its_current_leg(fork: Airspace) -> None:
     route = _specs(fork, ["AB", "BC", "CD"])
     uav = PilotUAV("u0", route, (0.0, 0.0), (0.0, 0.0), 5.0, 2.0, 0.0)
-    sc = _fork_scenario()
+    sc = load_scenario(SCENARIO_FILE)
     pilot = Pilot([uav], sc.params, math.inf, 0.05, 0.0, junctions_of(sc), 10)
     pilot.leg[0] = 0
     pilot.reroute(0, _specs(fork, ["BE", "ED"]))
@@ -208,16 +172,6 @@ def test_the_pilot_flies_the_new_rest_after_its_current_leg(fork: Airspace) -> N
     assert [t.id for t in pilot.uavs[0].route] == ["AB", "BC", "CD"]
     with pytest.raises(ValueError):
         pilot.reroute(0, [])
-
-
-def _fork_scenario() -> Scenario:
-    """The fork scenario (its params and airspace), loaded from a temporary file."""
-    import tempfile
-
-    with tempfile.TemporaryDirectory() as d:
-        (Path(d) / "fork.yaml").write_text(FORK)
-        (Path(d) / "s.yaml").write_text(SCENARIO.format(blockers="\n".join(BLOCKERS)))
-        return load_scenario(Path(d) / "s.yaml")
 
 
 # -- a UAV's side, over real Zenoh, against a route service written here -----------------------
@@ -391,9 +345,7 @@ def test_utm_run_reroutes_a_mission_in_flight(tmp_path: Path) -> None:
     merge, docs/junctions.md), whose rule holds u0 at B while the slow UAVs are inside it,
     detour or not (utm sim: 109.45 s, re-routed 110.25 s). Without it u0 passes them on BE
     (utm sim: 87.65 s on BC, 60.9 s re-routed; b1 completes at 70.1 s)."""
-    (tmp_path / "fork.yaml").write_text(FORK)
-    scenario = tmp_path / "fork_run.yaml"
-    scenario.write_text(SCENARIO.format(blockers="\n".join(BLOCKERS)))
+    scenario = SCENARIO_FILE
     out = tmp_path / "out"
     result = runner.invoke(
         app,
