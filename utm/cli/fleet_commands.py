@@ -446,6 +446,10 @@ def run(
     are created in OUT/credentials and every session uses them; a stock Zenoh client watches
     with OUT/credentials/observer.pem and observer.key (docs/protocol.md).
     """
+    if reroute and uavs_per_process > 1:
+        raise typer.BadParameter(
+            "needs one agent process per UAV (hosts do not re-route)", param_hint="--reroute"
+        )
     options = RunOptions(
         scenario=scenario,
         out=out_dir,
