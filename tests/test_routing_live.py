@@ -396,3 +396,13 @@ def test_utm_run_reroutes_a_mission_in_flight(tmp_path: Path) -> None:
     ]
     assert all(d["request"]["uav"] == "u0" for d in judged)
     assert [d["rerouted"] for d in judged].count(True) == 1
+
+
+def test_hosts_do_not_reroute_a_usage_error(tmp_path: Path) -> None:
+    result = runner.invoke(
+        app,
+        ["run", str(SCENARIO_FILE), "--reroute", "--uavs-per-process", "2", "--out",
+         str(tmp_path / "out")],
+    )  # fmt: skip
+    assert result.exit_code == 2 and "one agent process per UAV" in " ".join(result.output.split())
+    assert not (tmp_path / "out").exists()
