@@ -164,6 +164,9 @@ class Manager:
         self.epoch = config.epoch if config.epoch is not None else time.time()
         self.monitor = Monitor(scenario.params.r_s, scenario.airspace.tubes)
         self._lock = threading.Lock()
+        # Route queries may come on several Zenoh threads at once; the plans they read and
+        # keep (self.traffic) are one at a time.
+        self._route_lock = threading.Lock()
         self.recorder = Recorder(config.log, listen=config.listen)
         self.received = {"states": 0, "events": 0, "malformed": 0, "routes": 0, "last": 0,
                          "rejected": 0, "callback_errors": 0}  # fmt: skip
@@ -505,7 +508,8 @@ class Manager:
         try:
             request = RouteRequest.decode(payload.to_bytes() if payload is not None else b"")
             request = _bound_to_key(request, str(query.key_expr), self.config.fleet)
-            answer, tubes, judged = self._answer(request)
+            with self._route_lock:
+                answer, tubes, judged = self._answer(request)
         except (FleetError, NoRouteError, UnknownNameError, ParameterError) as error:
             reply = ErrorReply(type(error).__name__, str(error))
             query.reply_err(protocol.encode(reply), encoding=zenoh.Encoding(protocol.ENCODING))
@@ -518,7 +522,8 @@ class Manager:
         )
         if request.uav is not None and protocol.is_name(request.uav) and len(self._served) < 10_000:
             # A union: a request in another's name can only widen what that UAV may fly.
-            self._served.setdefault(request.uav, set()).update(t.id for t in tubes)
+            with self._route_lock:  # Manager.reroute reads it
+                self._served.setdefault(request.uav, set()).update(t.id for t in tubes)
         detail: dict[str, Any] = {"request": request.to_dict(), "tubes": [t.id for t in tubes]}
         if judged is not None:  # a re-route: what the rule saw
             detail.update(expected_s=judged.new_s if judged.taken else judged.old_s,
