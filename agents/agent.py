@@ -382,10 +382,10 @@ class Agent:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """``python -m agents.agent``: the agent's command line (``agents.command_line.main``)."""
-    from agents.command_line import main as command_line_main
+    """``python -m agents.agent``: ``utm agent`` alone (``utm.cli.agent_commands``)."""
+    from utm.cli.agent_commands import run_agent
 
-    return command_line_main(argv)
+    return run_agent(argv)
 
 
 # Where agents/host.py imports them from today (their homes: agents.config, .link, .statistics).

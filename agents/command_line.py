@@ -1,8 +1,9 @@
-"""The agent's command line: ``python -m agents.agent UAV [options]`` (docs/agents.md).
+"""The agent's command line behind ``utm agent`` / ``python -m agents.agent`` (docs/agents.md).
 
-:func:`build_parser` reads the options, :func:`config_from_args` resolves them (and the
-scenario file) into an :class:`~agents.config.AgentConfig`, and :func:`main` flies the agent
-under the stop-signal watchdog: SIGTERM or SIGINT make it land, say ``stopped`` and exit 0
+``utm.cli.agent_commands`` reads the options (Typer, as every ``utm`` command);
+:func:`config_from_args` resolves them (and the scenario file) into an
+:class:`~agents.config.AgentConfig`, and :func:`fly` flies the agent under the stop-signal
+watchdog: SIGTERM or SIGINT make it land, say ``stopped`` and exit 0
 within ``EXIT_DEADLINE`` s, whatever happens.
 
 Exit codes: 0 completed or stopped on request; 1 could not fly (bad input, no route, manager
@@ -21,9 +22,7 @@ import signal
 import sys
 import threading
 import time
-from collections.abc import Callable, Sequence
 from dataclasses import replace
-from pathlib import Path
 from types import FrameType
 
 from agents.agent import Agent
@@ -32,156 +31,12 @@ from utm.control import ControlParams
 from utm.errors import FleetError, UTMError
 from utm.fleet import protocol as proto
 from utm.fleet.neighbours import DEFAULT_TIMEOUT_PERIODS
-from utm.fleet.zenoh_config import DEFAULT_ENDPOINT, DEFAULT_LEASE, Security
-
-
-def _pair(text: str) -> tuple[float, float]:
-    try:
-        x, y = (float(v) for v in text.split(","))
-    except ValueError as error:
-        raise argparse.ArgumentTypeError(f"expected X,Y (two numbers), got {text!r}") from error
-    if not (math.isfinite(x) and math.isfinite(y)):
-        raise argparse.ArgumentTypeError(f"expected finite numbers, got {text!r}")
-    return (x, y)
-
-
-def _number(accept: Callable[[float], bool], expected: str) -> Callable[[str], float]:
-    """An argparse ``type`` reading a float that ``accept`` admits, else "expected ..."."""
-
-    def parse(text: str) -> float:
-        try:
-            value = float(text)
-        except ValueError as error:
-            raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from error
-        if not accept(value):
-            raise argparse.ArgumentTypeError(f"expected {expected}, got {text!r}")
-        return value
-
-    return parse
-
-
-_positive = _number(lambda x: x > 0 and math.isfinite(x), "a finite number > 0")
-_fraction = _number(lambda x: 0.0 <= x <= 1.0, "a probability in [0, 1]")
-_nonnegative = _number(lambda x: x >= 0 and math.isfinite(x), "a finite number >= 0")
-
-
-def build_parser() -> argparse.ArgumentParser:
-    """The agent's argument parser (``python -m agents.agent --help``)."""
-    ap = argparse.ArgumentParser(
-        prog="python -m agents.agent",
-        description="Fly one UAV as a Zenoh agent with the virtual-tube control law.",
-    )
-    ap.add_argument(
-        "uav", help="UAV id (letters, digits, _ . -); with --scenario, default: its name"
-    )
-    ap.add_argument("--fleet", default="utm", help="fleet name, the key prefix utm/<fleet>/")
-    ap.add_argument(
-        "--connect",
-        action="append",
-        metavar="ENDPOINT",
-        help=f"Zenoh endpoint of the manager's router (repeatable; default {DEFAULT_ENDPOINT})",
-    )
-    ap.add_argument(
-        "--mode",
-        choices=("peer", "client"),
-        default="peer",
-        help="peer (default: keeps hearing neighbours while the manager is down) or client",
-    )
-    ap.add_argument(
-        "--credentials",
-        type=Path,
-        metavar="DIR",
-        help="the fleet's credentials directory: ca.pem, fleet.json, UAV.pem, UAV.key "
-        "(mutual TLS as this UAV; default: plain TCP on loopback)",
-    )
-    src = ap.add_argument_group("mission from a scenario file")
-    src.add_argument("--scenario", type=Path, help="scenario YAML (docs/scenario-format.md)")
-    src.add_argument("--index", type=int, help="0-based index of this UAV in the scenario")
-    src.add_argument(
-        "--local-route",
-        action="store_true",
-        help="take the route's geometry from the scenario's airspace, not the route service",
-    )
-    exp = ap.add_argument_group("explicit mission (without --scenario)")
-    exp.add_argument("--start", type=_pair, metavar="X,Y", help="start position, m")
-    exp.add_argument("--velocity", type=_pair, default=(0.0, 0.0), metavar="VX,VY", help="m/s")
-    exp.add_argument("--v-max", type=_positive, help="maximum speed v_m, m/s")
-    exp.add_argument("--l", type=_positive, default=5.0, help="autopilot gain l, 1/s (5)")
-    exp.add_argument("--r-s", type=_positive, help="safety radius r_s, m")
-    exp.add_argument("--r-a", type=_positive, help="avoidance radius r_a, m")
-    exp.add_argument("--r-d", type=_positive, help="detection radius r_d, m (default: no limit)")
-    exp.add_argument(
-        "--scale-v-max",
-        type=_positive,
-        help="the fleet's largest v_m, for the scale-aware gains (default: --v-max)",
-    )
-    exp.add_argument("--tubes", help="route as tube ids t1,t2,... asked of the route service")
-    exp.add_argument("--origin", help="route from this node (with --destination), via the service")
-    exp.add_argument("--destination", help="route to this node")
-    exp.add_argument(
-        "--weight",
-        choices=("length", "time", "capacity"),
-        default="length",
-        help="route weight asked of the service with --origin/--destination: length (default), "
-        "time, or capacity (against the occupancy the manager hears, utm.routing.live)",
-    )
-    exp.add_argument(
-        "--route-json", help="the route itself: a route reply JSON object (docs/protocol.md)"
-    )
-    exp.add_argument("--departure", type=float, default=0.0, help="departure time, s (0)")
-    run = ap.add_argument_group("clock, rate and faults")
-    run.add_argument("--epoch", type=float, help="Unix time of scenario t = 0 (default: now)")
-    run.add_argument("--speedup", type=_positive, default=1.0, help="K, scenario/wall time (1)")
-    run.add_argument(
-        "--rate-hz",
-        type=_positive,
-        help="control rate, Hz of scenario time (20, or the scenario's)",
-    )
-    run.add_argument("--cell-size", type=_positive, help="state cell side, m (default: r_d)")
-    run.add_argument(
-        "--neighbour-timeout",
-        type=_positive,
-        help=f"drop neighbour states older than this, s ({DEFAULT_TIMEOUT_PERIODS} periods "
-        "plus --delay-ms)",
-    )
-    run.add_argument("--drop-rate", type=_fraction, default=0.0, help="injected loss, 0..1")
-    run.add_argument(
-        "--delay-ms", type=_nonnegative, default=0.0, help="injected delay, ms of scenario time"
-    )
-    run.add_argument(
-        "--no-junction-rule",
-        action="store_true",
-        help="fly the law alone at junctions (as utm sim --no-junction-rule)",
-    )
-    run.add_argument(
-        "--reroute",
-        action="store_true",
-        help="an origin/destination mission asks the route service again at each leg and may "
-        "take another way (as utm sim --reroute; utm.fleet.reroute)",
-    )
-    run.add_argument("--seed", type=int, default=0, help="seed of the injected loss (0)")
-    run.add_argument("--time-limit", type=_positive, help="stop and exit 1 after this time, s")
-    run.add_argument(
-        "--lease",
-        type=_positive,
-        default=DEFAULT_LEASE,
-        help=f"Zenoh link lease, s: a hung agent is declared gone after it ({DEFAULT_LEASE:g})",
-    )
-    run.add_argument(
-        "--exit-with-parent",
-        type=int,
-        metavar="PID",
-        help="land and exit when process PID (the runner that started this agent) is no "
-        "longer its parent: a runner killed with SIGKILL leaves no agent flying",
-    )
-    run.add_argument(
-        "--print-stats", action="store_true", help="print the loop statistics as JSON at exit"
-    )
-    return ap
+from utm.fleet.zenoh_config import DEFAULT_ENDPOINT, Security
 
 
 def config_from_args(args: argparse.Namespace) -> AgentConfig:
-    """Resolve the parsed command line (and scenario file) into an :class:`AgentConfig`.
+    """Resolve the parsed command line (``utm.cli.agent_commands``; and the scenario file)
+    into an :class:`AgentConfig`.
 
     Raises
     ------
@@ -344,9 +199,9 @@ def _watch_parent(stop: threading.Event, parent: int) -> None:
     threading.Thread(target=watch, name="agent-parent-watch", daemon=True).start()
 
 
-def main(argv: Sequence[str] | None = None) -> int:
-    """Run one agent; the process exit code (see the module docstring)."""
-    args = build_parser().parse_args(argv)
+def fly(args: argparse.Namespace) -> int:
+    """Run one agent of the resolved command line; the process exit code (see the module
+    docstring)."""
     stop = threading.Event()
     running: dict[str, Agent] = {}  # for the watchdog's last statistics
 

@@ -11,7 +11,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from typer.testing import CliRunner
 
-from utm.cli.app import app
+from utm.cli import app
 from utm.control import ControlParams, fleet_commands
 from utm.control.remedy import AgedPairs, gap_floor, reach_of
 from utm.scenario import load_scenario

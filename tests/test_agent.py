@@ -20,8 +20,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 import zenoh
+from typer.testing import CliRunner
 
 from agents.agent import main as agent_main
+from utm.cli import app
 from utm.fleet import protocol as proto
 from utm.fleet.processes import descendants
 from utm.fleet.zenoh_config import session_config
@@ -288,6 +290,10 @@ def test_bad_input_is_a_clear_message(capsys: pytest.CaptureFixture[str], tmp_pa
     scenario = ROOT / "scenarios" / "experiment1.yaml"
     assert agent_main(["u1", "--scenario", str(scenario), "--index", "6"]) == 1
     assert "out of range: the scenario has 6 UAVs" in capsys.readouterr().err
-    with pytest.raises(SystemExit) as usage:
-        agent_main(["u1", "--drop-rate", "2"])
-    assert usage.value.code == 2
+    # Wrong usage is exit 2, named by the option, as every utm command (Typer).
+    assert agent_main(["u1", "--drop-rate", "2"]) == 2
+    assert "--drop-rate" in capsys.readouterr().err
+    assert agent_main(["u1", "--start", "1,x", *EXPLICIT]) == 2
+    assert "--start" in capsys.readouterr().err
+    result = CliRunner().invoke(app, ["agent", "u1", "--speedup", "0"])
+    assert result.exit_code == 2 and "--speedup" in result.output

@@ -14,9 +14,10 @@ import pytest
 import zenoh
 
 from agents.agent import Agent
-from agents.command_line import build_parser, config_from_args
+from agents.command_line import config_from_args
 from agents.link import check_route_against
 from tests.fleet_support import free_port, write_scenario
+from utm.cli.agent_commands import agent_args
 from utm.errors import FleetError
 from utm.fleet import protocol as proto
 from utm.fleet.zenoh_config import session_config
@@ -39,7 +40,7 @@ class Sample:
 
 def agent_from_scenario(tmp_path: Path, *extra: str) -> Agent:
     scenario = write_scenario(tmp_path)
-    args = build_parser().parse_args(
+    args = agent_args(
         ["uav1", "--scenario", str(scenario), "--index", "0", "--epoch", str(time.time()),
          *extra]
     )  # fmt: skip

@@ -17,11 +17,12 @@ import pytest
 from typer.testing import CliRunner
 
 from agents.agent import Agent
-from agents.command_line import build_parser, config_from_args
+from agents.command_line import config_from_args
 from agents.pilot_use import AgentPilot
 from agents.vehicle import Vec
 from tests.fleet_support import free_port, wait_no_descendants
 from utm.cli import app
+from utm.cli.agent_commands import agent_args
 from utm.control import Area
 from utm.fleet.pilot import FLYING
 from utm.fleet.protocol import State
@@ -57,7 +58,7 @@ class Calls(list[tuple[Any, ...]]):
 
 
 def _agent_at(index: int, extra: list[str], monkeypatch: pytest.MonkeyPatch) -> Agent:
-    args = build_parser().parse_args(
+    args = agent_args(
         ["u", "--scenario", str(SCENARIO), "--index", str(index), "--local-route", *extra]
     )
     agent = Agent(config_from_args(args), threading.Event())

@@ -365,13 +365,12 @@ def test_manager_route_service_weighs_the_occupancy_it_hears(tmp_path: Path) -> 
 
 
 def test_agent_asks_the_route_service_for_the_weight_it_is_given() -> None:
-    from agents.command_line import build_parser, config_from_args
+    from agents.command_line import config_from_args
+    from utm.cli.agent_commands import agent_args, run_agent
 
     base = ["u1", "--start", "0,0", "--v-max", "10", "--r-s", "2", "--r-a", "5",
             "--origin", "A", "--destination", "B"]  # fmt: skip
     for extra, weight in (([], "length"), (["--weight", "capacity"], "capacity")):
-        mission = config_from_args(build_parser().parse_args(base + extra)).mission
+        mission = config_from_args(agent_args(base + extra)).mission
         assert mission is not None and mission.weight == weight
-    with pytest.raises(SystemExit) as e:
-        build_parser().parse_args([*base, "--weight", "nope"])
-    assert e.value.code == 2
+    assert run_agent([*base, "--weight", "nope"]) == 2  # a usage error: it does not fly
