@@ -31,6 +31,7 @@ from __future__ import annotations
 import argparse
 import contextlib
 import faulthandler
+import gc
 import json
 import math
 import signal
@@ -344,6 +345,11 @@ class Host:
             self._event(k, "ready", self.now(), info=info)
         self._flush(0.0)
         self._subscribe()
+        # What exists now (the scenario, airspace, junctions: ~170k objects at 1,000 UAVs)
+        # lives to the end: out of the collector's sight, a full collection takes 0.01 ms
+        # instead of 30-40 ms, a pause that made a step miss its deadline.
+        gc.collect()
+        gc.freeze()
         outcome = self._loop()
         t = self.now()
         info = self._summary()
