@@ -19,7 +19,7 @@ from utm.control import vehicle
 from utm.fleet.neighbours import Heard
 from utm.fleet.pilot import DONE, FLYING, LANDING, Pilot, PilotUAV, junctions_of
 from utm.scenario import Scenario, load_scenario
-from utm.sim import simulate
+from utm.sim import SimResult, simulate
 
 pytestmark = pytest.mark.slow
 
@@ -71,7 +71,7 @@ def fly_over_a_perfect_bus(
     return completed, np.array(frames)
 
 
-def _both(name: str) -> tuple[object, np.ndarray, np.ndarray, np.ndarray]:
+def _both(name: str) -> tuple[SimResult, np.ndarray, np.ndarray, np.ndarray]:
     """``simulate``'s result and times, and the pilot's times and frames, for one scenario."""
     scenario = load_scenario(SCENARIOS / name)
     sim = simulate(scenario)
@@ -81,8 +81,8 @@ def _both(name: str) -> tuple[object, np.ndarray, np.ndarray, np.ndarray]:
     return sim, sim_times, times, frames
 
 
-def _sim_frames(sim: object, m: int) -> np.ndarray:
-    tr = sim.trajectories  # type: ignore[attr-defined]
+def _sim_frames(sim: SimResult, m: int) -> np.ndarray:
+    tr = sim.trajectories
     return np.where((tr.status[:m] == 1)[..., None], tr.xi[:m], np.nan)
 
 
@@ -111,7 +111,7 @@ def test_a_head_on_t_junction_is_decided_as_utm_sim_decides_it():
     # runs agree until the rounding of the pair sums (see above) moves a decision; then
     # both still complete every UAV, none closer than 2 r_s.
     scenario = load_scenario(SCENARIOS / "junctions" / "t_head_on.yaml")
-    sim, sim_times, times, frames = _both("junctions/t_head_on.yaml")
+    sim, _, times, frames = _both("junctions/t_head_on.yaml")
     assert sim.metrics["all_completed"] and np.isfinite(times).all()
     first = round(5.0 / sim.trajectories.record_period_s)  # the first 5 s: the queues form
     np.testing.assert_allclose(frames[:first], _sim_frames(sim, first), rtol=0, atol=1e-4)
