@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from enum import StrEnum
 from pathlib import Path
 from typing import Annotated, Any
@@ -178,6 +178,22 @@ def serve(
     ] = None,
     insecure: InsecureOption = False,
     connect: ConnectOption = None,
+    exit_with_parent: Annotated[
+        int | None,
+        typer.Option(
+            metavar="PID",
+            hidden=True,
+            help="Stop when process PID (the runner that started this one) is no longer the "
+            "parent.",
+        ),
+    ] = None,
+    ready_fd: Annotated[
+        int | None, typer.Option(hidden=True, help="Pipe told 'ready' once listening (runner).")
+    ] = None,
+    go_fd: Annotated[
+        int | None,
+        typer.Option(hidden=True, help="Hot standby: wait for a go line on this pipe (runner)."),
+    ] = None,
 ) -> None:
     """Run the traffic manager: Zenoh router, route service, monitor, status and log.
 
@@ -213,16 +229,34 @@ def serve(
     config = ManagerConfig(
         scenario, log, endpoint, fleet, epoch, speedup, credentials=cred, connect=tuple(routers)
     )
-    # SIGTERM closes the log cleanly, as Ctrl-C does (else the next start logs an outage).
-    # The handlers only set a flag: an Event set from a handler can deadlock the manager's
-    # loop, which waits on that Event in this same thread.
-    stop = processes.StopSignals().as_event()
+    # SIGTERM closes the log cleanly, as Ctrl-C does (else the next start logs an outage), and
+    # so does the death of the runner that started this manager (--exit-with-parent; a runner
+    # killed with SIGKILL cannot stop it). The handlers only set a flag: an Event set from a
+    # handler can deadlock the manager's loop, which waits on that Event in this same thread.
+    stop = processes.StopSignals(exit_with_parent).as_event(poll=0.05)
     where = f"client of {', '.join(routers)}" if routers else f"on {endpoint}"
     out.print(f"traffic manager {where}, fleet {fleet!r}, log {log} (Ctrl-C to stop)")
     try:
-        serve_manager(config, stop)
+        serve_manager(config, stop, ready_fd=ready_fd, go_fd=go_fd)
     except KeyboardInterrupt:
         stop.set()
+
+
+serve_app = typer.Typer(add_completion=False, pretty_exceptions_enable=False)
+"""``utm serve`` alone: ``python -m utm.fleet.manager`` (what ``utm run`` starts) runs it."""
+serve_app.command(name="serve")(serve)
+
+
+def run_serve(argv: Sequence[str] | None = None) -> int:
+    """``utm serve`` on ``argv`` as its own program; the exit code (2: wrong usage)."""
+    command = typer.main.get_command(serve_app)
+    try:
+        command.main(
+            args=list(argv) if argv is not None else None, prog_name="python -m utm.fleet.manager"
+        )
+    except SystemExit as done:
+        return done.code if isinstance(done.code, int) else (0 if done.code is None else 1)
+    return 0
 
 
 @app.command()

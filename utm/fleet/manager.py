@@ -20,7 +20,6 @@ agents' events logged before, so that completed, stopped and lost UAVs keep thei
 
 from __future__ import annotations
 
-import argparse
 import dataclasses
 import functools
 import itertools
@@ -35,7 +34,7 @@ from typing import Any
 
 import zenoh
 
-from utm.errors import FleetError, NoRouteError, ParameterError, UnknownNameError, UTMError
+from utm.errors import FleetError, NoRouteError, ParameterError, UnknownNameError
 from utm.fleet import credentials, processes, protocol, recorder
 from utm.fleet.credentials import MANAGER, MEMBERS_FILE
 from utm.fleet.monitor import STATUSES, Monitor
@@ -719,60 +718,12 @@ def serve(
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """``python -m utm.fleet.manager``: run a manager until SIGTERM or SIGINT; exit code."""
-    parser = argparse.ArgumentParser(prog="python -m utm.fleet.manager", description=__doc__)
-    parser.add_argument("scenario", type=Path)
-    parser.add_argument("--log", type=Path, required=True, help="SQLite log file")
-    parser.add_argument("--listen", default=DEFAULT_ENDPOINT, help="Zenoh endpoint")
-    parser.add_argument("--fleet", default="utm", help="fleet name (key prefix)")
-    parser.add_argument("--epoch", type=float, default=None, help="Unix time of t = 0")
-    parser.add_argument("--speedup", type=float, default=1.0, help="scenario s per wall s")
-    parser.add_argument(
-        "--credentials",
-        type=Path,
-        default=None,
-        help="the fleet's credentials directory (mutual TLS as 'manager', ACL)",
-    )
-    parser.add_argument(
-        "--connect",
-        action="append",
-        metavar="ENDPOINT",
-        help="a router run apart (repeatable): be its client instead of the fleet's router",
-    )
-    parser.add_argument(
-        "--ready-fd", type=int, default=None, help="pipe told 'ready' once listening (runner)"
-    )
-    parser.add_argument(
-        "--go-fd", type=int, default=None, help="standby: wait for a go line on this pipe"
-    )
-    parser.add_argument(
-        "--exit-with-parent",
-        type=int,
-        metavar="PID",
-        default=None,
-        help="stop when process PID (the runner that started this one) is no longer the parent",
-    )
-    args = parser.parse_args(argv)
-    # SIGTERM, SIGINT, or the runner that started us gone (a runner killed with SIGKILL
-    # cannot stop its manager; it notices it was re-parented, even while still starting).
-    # The handlers only set a flag: Event.set() in a handler can deadlock (processes.py).
-    stop = processes.StopSignals(args.exit_with_parent).as_event(poll=0.05)
-    config = ManagerConfig(
-        scenario=args.scenario,
-        log=args.log,
-        listen=args.listen,
-        fleet=args.fleet,
-        epoch=args.epoch,
-        speedup=args.speedup,
-        credentials=args.credentials,
-        connect=tuple(args.connect or ()),
-    )
-    try:
-        serve(config, stop, ready_fd=args.ready_fd, go_fd=args.go_fd)
-    except UTMError as error:
-        print(f"error: {error}", file=sys.stderr, flush=True)
-        return 1
-    return 0
+    """``python -m utm.fleet.manager``: ``utm serve`` alone (``utm.cli.fleet_commands``), the
+    way ``utm run`` starts its managers (with the hidden runner options --ready-fd, --go-fd,
+    --exit-with-parent); the exit code."""
+    from utm.cli.fleet_commands import run_serve
+
+    return run_serve(argv)
 
 
 __all__ = ["STATUSES", "Manager", "ManagerConfig", "main", "serve"]

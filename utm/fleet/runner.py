@@ -477,8 +477,11 @@ class FleetRun:
             "--speedup", repr(o.speedup),
             "--exit-with-parent", str(os.getpid()),
         ]  # fmt: skip
+        # ``utm serve``'s options (python -m utm.fleet.manager runs that command alone).
         if self.credentials is not None:
             args += ["--credentials", str(self.credentials)]
+        else:
+            args.append("--insecure")
         for endpoint in self.router_endpoints:
             args += ["--connect", endpoint]
         if math.isfinite(self.epoch):  # else its go line will say it
