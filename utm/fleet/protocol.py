@@ -935,10 +935,13 @@ _STATUS_COUNTS = (
 MAX_BATCH = 200
 """Most states in one :class:`StateBatch` (200 records are 51 KB: under MAX_PAYLOAD)."""
 
-BATCH_CELLS = 8
-"""A batch cell is BATCH_CELLS x BATCH_CELLS state cells (``cell_of``, the fleet's side):
-a host puts one batch per batch cell it has UAVs in, so a fleet sends fewer, larger
-messages; a receiver drops the states outside the state cells it listens to."""
+BATCH_CELLS = 64
+"""A batch cell is BATCH_CELLS x BATCH_CELLS state cells (``cell_of``, the fleet's side;
+2.8 km with 44 m cells, 704 m with the 11 m of r_d): a host puts one batch per batch cell it
+has UAVs in, so a fleet sends few, large messages, and a receiver drops the states outside
+the state cells it listens to on the array, before any work per state. Measured on a city of
+300 UAVs in 2 hosts (benchmarks/bench_hosts.py, same load): 8 x 8 cells cost the hosts 38 %
+of a core, 16 x 16 30 %, 64 x 64 12 %; the states the log missed fell from 14,299 to 105."""
 
 
 def batch_key(fleet: str, cell: tuple[int, int], host: str) -> str:
