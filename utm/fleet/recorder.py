@@ -265,6 +265,7 @@ class Recorder:
         self._db = connect(self.path)
         self._lock = threading.Lock()
         self._states: list[StateRow] = []
+        self._checked: list[StateRow] = []  # rows known storable (states())
         self._events: list[EventRow] = []
         self._meta: dict[str, Any] = {}
         self._closed = False
@@ -320,9 +321,12 @@ class Recorder:
             self._states.append(row)
 
     def states(self, rows: list[StateRow]) -> None:
-        """Queue state rows (a host's batch: one lock for all)."""
+        """Queue the rows of states that passed the plausibility checks
+        (``utm.fleet.plausibility.check_state``: integers in range, finite numbers, names of
+        at most 64 characters, so SQLite stores every one as given), a host's batch under
+        one lock, without the per-value check of :meth:`state`."""
         with self._lock:
-            self._states.extend(rows)
+            self._checked.extend(rows)
 
     def event(self, row: EventRow) -> None:
         """Queue one event row."""
@@ -338,9 +342,12 @@ class Recorder:
         """
         with self._lock:
             queued_states, self._states = self._states, []
+            checked, self._checked = self._checked, []
             queued_events, self._events = self._events, []
             meta, self._meta = self._meta, {}
         states = [v for v in map(_STATE_VALUES, queued_states) if _storable(v)]
+        stored = len(states)
+        states += map(_STATE_VALUES, checked)
         events = []
         for e in queued_events:
             try:
@@ -349,7 +356,7 @@ class Recorder:
                 continue
             if _storable((e.wall, e.t, e.kind, e.uav)):
                 events.append((e, detail))
-        self.dropped += len(queued_states) - len(states) + len(queued_events) - len(events)
+        self.dropped += len(queued_states) - stored + len(queued_events) - len(events)
         db = self._db
         with db:
             db.executemany(
