@@ -106,13 +106,64 @@ def junction_walls(
     c_n = g.n_clusters
     if m == 0 or c_n == 0:
         return Walls(hold, point, committed, candidate)
+    occ = _occupancy(g, xi, arm, interior, core_tree)
+    on_arm, a, s, com, cand = occ.on_arm, occ.arm, occ.s, occ.com, occ.cand
+    committed[on_arm[com]] = True
+    candidate[on_arm[cand]] = True
+    occ_arm, occ_cluster, unattributed = occ.occ_arm, occ.occ_cluster, occ.unattributed
+
+    # Candidates: the arms' priority rotates with the clock; an arm goes only if no arm with
+    # a candidate ranks above it, and every occupant of the cluster is its own.
+    ca = a[cand]
+    if ca.size:
+        cc = g.arm_cluster[ca]
+        n_arms = g.cluster_n_arms[cc]
+        turn = np.floor(t / g.cluster_turn[cc]).astype(np.int64)
+        prio = (g.arm_rank[ca] - turn) % n_arms
+        best = np.full(c_n, np.iinfo(np.int64).max)
+        np.minimum.at(best, cc, prio)
+        own = occ_arm[g.arm_path[ca]]
+        free = (unattributed[cc] == 0) & (occ_cluster[cc] == own) & (own < g.cluster_cap[cc])
+        go = free & (prio == best[cc])
+        if on_exit is not None and next_exit is not None and go.any():
+            go &= _room(g, on_exit, next_exit[on_arm[cand]], ca, own,
+                        s[cand] - g.arm_wall[ca])  # fmt: skip
+        rows = on_arm[cand][~go]
+        hold[rows] = True
+        stop = s[cand][~go] - g.arm_wall[ca[~go]]
+        point[rows] = xi[rows] + stop[:, None] * g.arm_u[ca[~go]]
+    return Walls(hold, point, committed, candidate)
+
+
+@dataclass(frozen=True)
+class _Occupancy:
+    on_arm: IntArray  # rows on an arm tube
+    arm: IntArray  # their arms
+    s: FloatArray  # their distance before the arm's node
+    com: NDArray[np.bool_]  # committed (of on_arm)
+    cand: NDArray[np.bool_]  # candidate (of on_arm)
+    occ_arm: IntArray  # committed UAVs per arm path
+    occ_cluster: IntArray  # committed UAVs per cluster
+    unattributed: IntArray  # other occupants per cluster
+
+
+def _occupancy(
+    g: JunctionGeometry,
+    xi: FloatArray,
+    arm: IntArray,
+    interior: IntArray,
+    core_tree: cKDTree | None,
+) -> _Occupancy:
+    """Who is committed, a candidate, an occupant of which cluster (docs/junctions.md)."""
+    m = xi.shape[0]
+    c_n = g.n_clusters
     on_arm = np.flatnonzero(arm >= 0)
     a = arm[on_arm]
     s = np.einsum("kj,kj->k", g.arm_end[a] - xi[on_arm], g.arm_u[a])
     lim = g.arm_wall[a] + 2.0 * g.r_s
     com = s <= lim
     cand = ~com & (s <= lim + g.claim)
-    committed[on_arm[com]] = True
+    candidate = np.zeros(m, dtype=bool)
     candidate[on_arm[cand]] = True
 
     # Occupants: committed UAVs (attributed to their arm), and, unattributed, UAVs on an
@@ -145,27 +196,7 @@ def junction_walls(
         keep = (cl_of[who] != cq) & (interior[who] != cq) & ~candidate[who]
         unattributed += np.bincount(cq[keep], minlength=c_n)
 
-    # Candidates: the arms' priority rotates with the clock; an arm goes only if no arm with
-    # a candidate ranks above it, and every occupant of the cluster is its own.
-    ca = a[cand]
-    if ca.size:
-        cc = g.arm_cluster[ca]
-        n_arms = g.cluster_n_arms[cc]
-        turn = np.floor(t / g.cluster_turn[cc]).astype(np.int64)
-        prio = (g.arm_rank[ca] - turn) % n_arms
-        best = np.full(c_n, np.iinfo(np.int64).max)
-        np.minimum.at(best, cc, prio)
-        own = occ_arm[g.arm_path[ca]]
-        free = (unattributed[cc] == 0) & (occ_cluster[cc] == own) & (own < g.cluster_cap[cc])
-        go = free & (prio == best[cc])
-        if on_exit is not None and next_exit is not None and go.any():
-            go &= _room(g, on_exit, next_exit[on_arm[cand]], ca, own,
-                        s[cand] - g.arm_wall[ca])  # fmt: skip
-        rows = on_arm[cand][~go]
-        hold[rows] = True
-        stop = s[cand][~go] - g.arm_wall[ca[~go]]
-        point[rows] = xi[rows] + stop[:, None] * g.arm_u[ca[~go]]
-    return Walls(hold, point, committed, candidate)
+    return _Occupancy(on_arm, a, s, com, cand, occ_arm, occ_cluster, unattributed)
 
 
 def _room(
@@ -269,6 +300,64 @@ class JunctionRule:
             on_exit=self.leg_on_exit[rows, k],
             next_exit=self.leg_next_exit[rows, k],
         )
+
+    def departures_clear(
+        self,
+        due: IntArray,
+        starts: FloatArray,
+        flying: IntArray,
+        leg: NDArray[np.int64],
+        xi: FloatArray,
+    ) -> NDArray[np.bool_]:
+        """Which UAVs due to depart may enter, as the rule sees it (docs/junctions.md).
+
+        A UAV starting at a cluster's node appears inside its core, on one of its exits,
+        without passing a stop line. It therefore asks as an arriving UAV would: it enters
+        only when the cluster has no occupant (no committed UAV, nobody inside its cores or
+        on its interior tubes) and its first exit has room for it, and at most one a
+        cluster a step. A start outside every core (or no junction) is not held.
+
+        Parameters
+        ----------
+        due : (K,) int
+            UAV indices due to depart (already clear of others' safety areas).
+        starts : (K, 2) float
+            Their starts.
+        flying : (F,) int
+            The flying UAVs; ``leg`` (F,) their legs and ``xi`` (F, 2) their filtered
+            positions.
+        """
+        g = self.geometry
+        ok = np.ones(len(due), dtype=bool)
+        if len(due) == 0 or g.n_clusters == 0:
+            return ok
+        dist, q = self.core_tree.query(starts)
+        at = dist <= g.core_radius[q]
+        if not at.any():
+            return ok
+        cluster = g.core_cluster[q]
+        n_e = len(g.exit_capacity)
+        busy = np.zeros(g.n_clusters, dtype=bool)
+        queued = np.zeros(n_e, dtype=np.intp)
+        if flying.size:
+            k = np.minimum(leg, self.leg_arm.shape[1] - 1)
+            occ = _occupancy(
+                g, xi, self.leg_arm[flying, k], self.leg_interior[flying, k], self.core_tree
+            )
+            busy = (occ.occ_cluster > 0) | (occ.unattributed > 0)
+            on_exit = self.leg_on_exit[flying, k]
+            queued = np.bincount(on_exit[on_exit >= 0], minlength=n_e)
+        e = self.leg_on_exit[due, 0]
+        room = np.ones(len(due), dtype=bool)
+        known = e >= 0
+        room[known] = queued[e[known]] + 1 <= g.exit_capacity[e[known]]
+        ok = ~at | (~busy[cluster] & room)
+        # One departure a cluster a step: the first of each (the others wait a step).
+        asking = np.flatnonzero(ok & at)
+        _, first = np.unique(cluster[asking], return_index=True)
+        ok[asking] = False
+        ok[asking[first]] = True
+        return ok
 
 
 def agent_wall(
