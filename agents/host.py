@@ -87,6 +87,10 @@ PUBLISHER_IDLE_STEPS = 40
 """A batch publisher of a cell none of the host's UAVs has been in for this many steps is
 undeclared."""
 
+ASK_AGAIN_AFTER = 2.0
+"""Wall s before a host asks the manager again for the last states of a cell it listens to
+anew (UAVs crossing back and forth at a cell's edge asked every step)."""
+
 ROUTE_SECONDS_PER_UAV = 0.02
 """Extra time a host gives the route service per UAV, s, on top of an agent's time-out."""
 
@@ -245,7 +249,9 @@ class Host:
         # The fine cells our UAVs listen to (codes, see _cell_codes), read by the callbacks:
         # a batch cell's states outside them are dropped before any per-state work.
         self._listening: NDArray[np.int64] | None = None
-        self._asked: set[tuple[int, int]] = set()  # fine cells whose last states were asked
+        # Fine cells listened to at the last step, and when each was last asked about.
+        self._listened: set[tuple[int, int]] = set()
+        self._asked: dict[tuple[int, int], float] = {}
         self._wanted_signature: tuple[bytes, bytes, bytes] | None = None
         self._wanted: frozenset[tuple[int, int] | None] = frozenset()
         self._batch_pubs: dict[tuple[int, int], list[Any]] = {}  # cell -> [publisher, last]
@@ -647,8 +653,14 @@ class Host:
         cells = [c for c in fine if c is not None]
         if cells and len(cells) == len(fine):  # a batch's states outside these: not for us
             self._listening = np.sort(_cell_codes(np.array(cells, dtype=np.int64).reshape(-1, 2)))
-        fresh = [c for c in cells if c not in self._asked]
-        self._asked = set(cells)
+        now = time.time()
+        fresh = [c for c in cells if c not in self._listened
+                 and now - self._asked.get(c, -math.inf) >= ASK_AGAIN_AFTER]  # fmt: skip
+        self._listened = set(cells)
+        for c in fresh:
+            self._asked[c] = now
+        if len(self._asked) > 100_000:  # bounded: forget the oldest
+            self._asked = dict(sorted(self._asked.items(), key=lambda x: x[1])[-50_000:])
         if fresh:  # who hung there before we listened? (asynchronous, as an agent asks)
             self._ask_last(fresh)
         wanted: set[tuple[int, int] | None] = (
