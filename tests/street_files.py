@@ -7,8 +7,9 @@ flaws real street data has: near-duplicate nodes (a second node 0.5 m from a
 junction, joined by a tiny edge), a stray street outside the main network, and a street laid
 1.5 m beside another (too narrow for both).
 
-Run ``python -m tests.street_files DIR`` to write ``streets.geojson``, ``streets.graphml`` and
-``streets.csv`` there.
+Run ``python -m tests.street_files DIR [--seed S --size M --block M]`` to write
+``streets.geojson``, ``streets.graphml`` and ``streets.csv`` there (default: seed 0, 4 km, 80 m
+blocks, the 7,403 streets of ``benchmarks/imported_city.py``).
 """
 
 from __future__ import annotations
@@ -113,9 +114,17 @@ def write_csv(path: Path, lines: list[tuple[str, str, np.ndarray, bool]]) -> Non
 
 
 if __name__ == "__main__":
-    out = Path(sys.argv[1])
+    import argparse
+
+    ap = argparse.ArgumentParser(description="Write the synthetic street files.")
+    ap.add_argument("dir", type=Path)
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--size", type=float, default=4000.0, help="side of the city, m")
+    ap.add_argument("--block", type=float, default=80.0, help="mean Voronoi block, m")
+    args = ap.parse_args(sys.argv[1:])
+    out = args.dir
     out.mkdir(parents=True, exist_ok=True)
-    lines = street_lines()
+    lines = street_lines(args.seed, args.size, args.block)
     write_geojson(out / "streets.geojson", lines)
     write_graphml(out / "streets.graphml", lines)
     write_csv(out / "streets.csv", lines)

@@ -40,6 +40,7 @@ def test_import_validates(tmp_path: Path, lines: list, kind: str) -> None:
     text = " ".join(result.stdout.split())
     assert "EPSG:32633" in text
     assert "merged" in text and "strongly connected component" in text and "valid" in text
+    assert "junctions (r_s 2, r_a 5 m):" in text and "arms shorter than their stop line" in text
     a = load_airspace(out)
     assert nx.is_strongly_connected(a.graph)
     assert len(a.tubes) > 3000

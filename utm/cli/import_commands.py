@@ -9,6 +9,7 @@ from typing import Annotated
 import typer
 
 from utm.airspace import load_airspace
+from utm.airspace.junctions import MAX_CLUSTER_NODES, compile_junctions
 from utm.cli.app import app, out, report_errors
 from utm.generate.output import write_generated_airspace
 from utm.generate.streetfiles import read_street_file
@@ -98,3 +99,11 @@ def streets(
     write_generated_airspace(airspace, out_file, f"# utm import streets {street_file.name}\n")
     a = load_airspace(out_file)
     _say(f"wrote {out_file} ({len(a.nodes)} nodes, {len(a.tubes)} tubes; valid)")
+    g = compile_junctions(a, r_s, r_a)
+    short = sum("shorter than" in w.message for w in g.warnings)
+    largest = max((len(c) for c in g.cluster_nodes), default=0)
+    _say(
+        f"junctions (r_s {r_s:g}, r_a {r_a:g} m): {g.n_clusters} clusters, the largest of "
+        f"{largest} nodes ({MAX_CLUSTER_NODES} is the cap); {short} arms shorter than their "
+        "stop line needs (utm validate lists them)"
+    )
