@@ -97,29 +97,3 @@ def test_close_junctions_merge_into_clusters_of_at_most_the_cap() -> None:
     assert max(sizes) <= MAX_CLUSTER_NODES
     assert sizes.count(MAX_CLUSTER_NODES) >= 4  # merged as far as the cap lets them
     assert any("merged" in w.message for w in g.warnings)
-
-
-def test_a_departure_from_a_junction_node_asks_like_an_arriving_uav() -> None:
-    from utm.sim.junction_rule import JunctionRule
-
-    g = _geometry()
-    # UAV 0 departs from C along CD; UAV 1 comes down WC; UAVs 2-7 queue on CD.
-    routes = [("CD", "DE"), ("WC", "CN"), *[("CD", "DE")] * 6, ("CN",)]
-    rule = JunctionRule.of(g, routes)
-    start = np.array([[0.0, 0.0]])
-
-    def clear(flying: list[int], xi: list[list[float]], due: list[int] | None = None) -> list:
-        rows = np.array(flying, dtype=np.intp)
-        legs = np.zeros(len(rows), dtype=np.int64)
-        due_rows = np.array(due or [0], dtype=np.intp)
-        starts = np.repeat(start, len(due_rows), axis=0)
-        xi_a = np.array(xi, dtype=float).reshape(-1, 2)
-        return rule.departures_clear(due_rows, starts, rows, legs, xi_a).tolist()
-
-    assert clear([], []) == [True]  # nobody about: it goes
-    assert clear([1], [[-80.0, 0.0]]) == [True]  # a UAV far up its arm: no occupant
-    assert clear([1], [[-20.0, 0.0]]) == [False]  # committed at C: the box is taken
-    full = [[30.0 + 15.0 * k, 0.0] for k in range(6)]
-    assert clear(list(range(2, 8)), full) == [False]  # CD has no room
-    assert clear(list(range(2, 7)), full[:5]) == [True]  # one place left
-    assert clear([], [], due=[0, 8]) == [True, False]  # one departure a cluster a step

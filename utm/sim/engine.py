@@ -178,7 +178,7 @@ def simulate(
         """Control step k (from t = k h to (k + 1) h); a reason if the run ends after it."""
         nonlocal rule
         t = k * h
-        _depart(state, t, departure, starts, v0, r_enter, rule)
+        _depart(state, t, departure, starts, v0, r_enter)
         if k == 0:
             measure(t)
         rows = np.flatnonzero(state.flying)
@@ -309,19 +309,14 @@ def _depart(
     starts: NDArray[np.float64],
     v0: NDArray[np.float64],
     r_s: float,
-    rule: JunctionRule | None = None,
 ) -> None:
-    """Let due, clear UAVs enter (in place); with the junction rule, one starting at a
-    junction's node also waits until the junction lets it in (``departures_clear``)."""
+    """Let due, clear UAVs enter (in place)."""
     due = np.flatnonzero((state.status == Status.WAITING) & (departure <= t + 1e-9))
     if due.size == 0:
         return
     flying = state.flying
     xi_flying = state.p[flying] + state.v[flying] / state.l[flying, None]
     enter = due[clear_to_enter(starts[due], xi_flying, r_s)]
-    if rule is not None and enter.size:
-        rows = np.flatnonzero(flying)
-        enter = enter[rule.departures_clear(enter, starts[enter], rows, state.leg[rows], xi_flying)]
     state.p[enter] = starts[enter]
     state.v[enter] = v0[enter]
     state.status[enter] = Status.FLYING

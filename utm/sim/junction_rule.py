@@ -301,64 +301,6 @@ class JunctionRule:
             next_exit=self.leg_next_exit[rows, k],
         )
 
-    def departures_clear(
-        self,
-        due: IntArray,
-        starts: FloatArray,
-        flying: IntArray,
-        leg: NDArray[np.int64],
-        xi: FloatArray,
-    ) -> NDArray[np.bool_]:
-        """Which UAVs due to depart may enter, as the rule sees it (docs/junctions.md).
-
-        A UAV starting at a cluster's node appears inside its core, on one of its exits,
-        without passing a stop line. It therefore asks as an arriving UAV would: it enters
-        only when the cluster has no occupant (no committed UAV, nobody inside its cores or
-        on its interior tubes) and its first exit has room for it, and at most one a
-        cluster a step. A start outside every core (or no junction) is not held.
-
-        Parameters
-        ----------
-        due : (K,) int
-            UAV indices due to depart (already clear of others' safety areas).
-        starts : (K, 2) float
-            Their starts.
-        flying : (F,) int
-            The flying UAVs; ``leg`` (F,) their legs and ``xi`` (F, 2) their filtered
-            positions.
-        """
-        g = self.geometry
-        ok = np.ones(len(due), dtype=bool)
-        if len(due) == 0 or g.n_clusters == 0:
-            return ok
-        dist, q = self.core_tree.query(starts)
-        at = dist <= g.core_radius[q]
-        if not at.any():
-            return ok
-        cluster = g.core_cluster[q]
-        n_e = len(g.exit_capacity)
-        busy = np.zeros(g.n_clusters, dtype=bool)
-        queued = np.zeros(n_e, dtype=np.intp)
-        if flying.size:
-            k = np.minimum(leg, self.leg_arm.shape[1] - 1)
-            occ = _occupancy(
-                g, xi, self.leg_arm[flying, k], self.leg_interior[flying, k], self.core_tree
-            )
-            busy = (occ.occ_cluster > 0) | (occ.unattributed > 0)
-            on_exit = self.leg_on_exit[flying, k]
-            queued = np.bincount(on_exit[on_exit >= 0], minlength=n_e)
-        e = self.leg_on_exit[due, 0]
-        room = np.ones(len(due), dtype=bool)
-        known = e >= 0
-        room[known] = queued[e[known]] + 1 <= g.exit_capacity[e[known]]
-        ok = ~at | (~busy[cluster] & room)
-        # One departure a cluster a step: the first of each (the others wait a step).
-        asking = np.flatnonzero(ok & at)
-        _, first = np.unique(cluster[asking], return_index=True)
-        ok[asking] = False
-        ok[asking[first]] = True
-        return ok
-
 
 def agent_wall(
     geometry: JunctionGeometry,
