@@ -183,19 +183,10 @@ class Agent:
             if t > cfg.time_limit:
                 return "time_limit"
             done = self._step(t)
-            end = time.time()
-            self.stats.steps += 1
-            self.stats.lateness.append(begin - due)
-            self.stats.work.append(end - begin)
-            if end > due + h_wall:
-                self.stats.missed += 1
+            self.stats.timed(due, begin, time.time(), h_wall)
             if done:
                 return "completed"
-            k += 1
-            behind = math.floor((time.time() - cfg.epoch) / h_wall)
-            if behind > k:  # more than a whole period late: run the latest due step now
-                self.stats.skipped += behind - k
-                k = behind
+            k = self.stats.catch_up(k + 1, cfg.epoch, h_wall)
         return "signal"
 
     # -- one control step ------------------------------------------------------------------

@@ -350,7 +350,9 @@ class AgentLink:
                 try:
                     message = proto.ErrorReply.decode(err.payload.to_bytes()).message
                 except FleetError:
-                    message = err.payload.to_string()
+                    # Not the route service's refusal (Zenoh's own error, a time-out of a
+                    # busy manager): ask again, as a host does, until ROUTE_TIMEOUT.
+                    continue
                 raise FleetError(f"the route service refused the mission: {message}")
             self.stop.wait(0.2)
         if self.stop.is_set():

@@ -6,6 +6,8 @@ An agent (and a host, ``agents/host.py``) reports them in the ``info`` of its ``
 
 from __future__ import annotations
 
+import math
+import time
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -31,6 +33,24 @@ class LoopStats:
     latency: list[float] = field(default_factory=list)
     max_neighbours: int = 0
     max_silent: int = 0
+
+    def timed(self, due: float, begin: float, end: float, h_wall: float) -> None:
+        """Count one step due at wall time ``due`` that ran from ``begin`` to ``end``: its
+        lateness, its work, and a miss if it ended after the next step was due."""
+        self.steps += 1
+        self.lateness.append(begin - due)
+        self.work.append(end - begin)
+        if end > due + h_wall:
+            self.missed += 1
+
+    def catch_up(self, k: int, epoch: float, h_wall: float) -> int:
+        """The step to run after step ``k - 1``: ``k``, or, more than a whole period late, the
+        latest due step (the ones passed over are counted as skipped, so missed)."""
+        behind = math.floor((time.time() - epoch) / h_wall)
+        if behind > k:
+            self.skipped += behind - k
+            return behind
+        return k
 
     def summary(
         self, inbox: Inbox, table: NeighbourTable, rejections: Rejections | None = None

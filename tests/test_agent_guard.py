@@ -142,3 +142,29 @@ def test_two_answers_to_a_route_request_are_both_refused(tmp_path: Path) -> None
         time.sleep(0.5)
         with pytest.raises(FleetError, match="2 answers to one route request"):
             agent.link.ask_route()
+
+
+def test_an_error_that_is_not_a_refusal_is_asked_again(tmp_path: Path) -> None:
+    # A Zenoh error reply that is not the route service's ErrorReply (a time-out of a busy
+    # manager) is no refusal: the agent asks again, as a host does, and flies the answer.
+    endpoint = f"tcp/127.0.0.1:{free_port()}"
+    agent = agent_from_scenario(tmp_path, "--connect", endpoint)
+    route = tuple(agent.cfg.airspace or ())[:1]
+    asked: list[int] = []
+
+    def answer(query: zenoh.Query) -> None:
+        asked.append(1)
+        if len(asked) == 1:
+            query.reply_err(b"timeout")
+        else:
+            query.reply(query.key_expr, proto.encode(proto.RouteReply(route)))
+
+    with contextlib.ExitStack() as stack:
+        router = stack.enter_context(zenoh.open(session_config("router", listen=[endpoint])))
+        router.declare_queryable("utm/utm/route/*", answer)
+        agent.link.session = stack.enter_context(
+            zenoh.open(session_config("peer", connect=[endpoint], listen=["tcp/127.0.0.1:0"]))
+        )
+        time.sleep(0.5)
+        assert agent.link.ask_route() == route
+    assert len(asked) == 2
