@@ -58,6 +58,7 @@ from agents.agent import (
     LoopStats,
     check_route_against,
 )
+from agents.link import matched, open_session
 from utm.control import Area
 from utm.control.kernel import warm_up
 from utm.control.vehicle import step as vehicle_step
@@ -75,7 +76,7 @@ from utm.fleet.plausibility import (
     check_state,
 )
 from utm.fleet.processes import StopSignals
-from utm.fleet.zenoh_config import DEFAULT_ENDPOINT, DEFAULT_LEASE, Security, session_config
+from utm.fleet.zenoh_config import DEFAULT_ENDPOINT, DEFAULT_LEASE, Security
 from utm.scenario import Scenario, load_scenario
 from utm.sim.junction_rule import listen_region
 from utm.sim.link_faults import LinkFaults, entry_margin
@@ -294,20 +295,7 @@ class Host:
         """Open the session, fly every UAV, close; the exit code."""
         cfg = self.cfg
         warm_up(law_only=True)
-        own = "tls/127.0.0.1:0" if cfg.security is not None else "tcp/127.0.0.1:0"
-        conf = session_config(
-            "peer" if cfg.mode == "peer" else "client",
-            listen=[own] if cfg.mode == "peer" else [],
-            connect=cfg.connect,
-            lease=cfg.lease,
-            security=cfg.security,
-        )
-        try:
-            session = zenoh.open(conf)
-        except zenoh.ZError as error:
-            raise FleetError(
-                f"cannot open a Zenoh session to {', '.join(cfg.connect)}: {error}"
-            ) from error
+        session = open_session(cfg.mode, cfg.connect, cfg.lease, cfg.security)
         self.session = session
         try:
             for name in self.names:
@@ -442,19 +430,10 @@ class Host:
             self._advance(k - last)
             last = k
             self._step(k, t)
-            end = time.time()
-            self.stats.steps += 1
-            self.stats.lateness.append(begin - due)
-            self.stats.work.append(end - begin)
-            if end > due + h_wall:
-                self.stats.missed += 1
+            self.stats.timed(due, begin, time.time(), h_wall)
             if np.all(self.phase == DONE):
                 return "completed"
-            k += 1
-            behind = math.floor((time.time() - cfg.epoch) / h_wall)
-            if behind > k:  # more than a whole period late: run the latest due step now
-                self.stats.skipped += behind - k
-                k = behind
+            k = self.stats.catch_up(k + 1, cfg.epoch, h_wall)
         return "signal"
 
     def _advance(self, n: int) -> None:
@@ -857,8 +836,7 @@ class Host:
         )
 
     def _matching(self, k: int) -> bool:
-        status = self._event_pubs[k].matching_status
-        return bool(getattr(status, "matching", status))
+        return matched(self._event_pubs[k])
 
     def _wait_matching(self, k: int, timeout: float) -> bool:
         deadline = time.time() + timeout
