@@ -45,10 +45,10 @@ from agents.statistics import LoopStats
 from agents.vehicle import SimulatedVehicle, Vehicle
 from utm.control.kernel import warm_up
 from utm.errors import FleetError, UTMError
-from utm.fleet import protocol as proto
-from utm.fleet.neighbours import LANDED, NeighbourTable
-from utm.fleet.plausibility import Bounds
-from utm.fleet.reroute import Rerouting
+from utm.fleet.uav.neighbours import LANDED, NeighbourTable
+from utm.fleet.uav.reroute import Rerouting
+from utm.fleet.wire import protocol as proto
+from utm.fleet.wire.plausibility import Bounds
 
 Vec = np.ndarray
 VehicleFactory = Callable[[Vec, Vec, float, float, float], Vehicle]
@@ -91,7 +91,7 @@ class Agent:
         self.route: tuple[proto.TubeSpec, ...] = ()
         self.pilot: AgentPilot | None = None  # once the route is known
         self.rerouting: Rerouting | None = None
-        if config.reroute_to is not None:  # re-routing in flight (utm.fleet.reroute)
+        if config.reroute_to is not None:  # re-routing in flight (utm.fleet.uav.reroute)
             self.rerouting = Rerouting(config.fleet, config.uav, config.reroute_to,
                                        config.params.r_a + config.params.r_s,
                                        lambda r: check_route_against(r, config.airspace),

@@ -29,9 +29,9 @@ from agents.agent import Agent
 from agents.config import EXIT_DEADLINE, PLAIN_ENDPOINT, AgentConfig, default_cell
 from utm.control import ControlParams
 from utm.errors import FleetError, UTMError
-from utm.fleet import protocol as proto
-from utm.fleet.neighbours import DEFAULT_TIMEOUT_PERIODS
-from utm.fleet.zenoh_config import DEFAULT_ENDPOINT, Security
+from utm.fleet.uav.neighbours import DEFAULT_TIMEOUT_PERIODS
+from utm.fleet.wire import protocol as proto
+from utm.fleet.wire.zenoh_config import DEFAULT_ENDPOINT, Security
 
 
 def config_from_args(args: argparse.Namespace) -> AgentConfig:

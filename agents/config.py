@@ -11,9 +11,9 @@ from dataclasses import dataclass
 
 from utm.airspace.junctions import JunctionGeometry
 from utm.control import ControlParams
-from utm.fleet import protocol as proto
-from utm.fleet.neighbours import DEFAULT_TIMEOUT_PERIODS
-from utm.fleet.zenoh_config import DEFAULT_LEASE, Security
+from utm.fleet.uav.neighbours import DEFAULT_TIMEOUT_PERIODS
+from utm.fleet.wire import protocol as proto
+from utm.fleet.wire.zenoh_config import DEFAULT_LEASE, Security
 
 PLAIN_ENDPOINT = "tcp/127.0.0.1:7447"
 """The manager's endpoint for an agent without credentials (a plain, loopback-only fleet)."""
@@ -94,7 +94,7 @@ class AgentConfig:
         The agent's certificate and the fleet's ACL (mutual TLS); None: plain TCP on loopback.
     airspace : tuple of TubeSpec or None
         Every tube of the airspace, if known (from the scenario): received states must lie
-        in its bounds (utm.fleet.plausibility). None: the bounds of the route.
+        in its bounds (utm.fleet.wire.plausibility). None: the bounds of the route.
     starts : tuple of (float, float)
         The fleet's start positions (they may lie outside every tube), for those bounds.
     fleet_v_max : float or None
@@ -106,7 +106,7 @@ class AgentConfig:
         (``JunctionRule.for_scenario``), identical in every agent; None: the law alone.
     reroute_to : str or None
         The mission's destination node, to be re-routed in flight: the agent asks the route
-        service again at each leg (``--reroute``, utm.fleet.reroute). None: it keeps its route.
+        service again at each leg (``--reroute``, utm.fleet.uav.reroute). None: it keeps its route.
     """
 
     uav: str

@@ -15,7 +15,7 @@ Each step, for the M UAVs flying (docs/agents.md for the agent's same rules):
    simulator's leg frames), one leg per step; after the last the UAV has completed;
 2. departures: due UAVs whose starts are clear of every heard neighbour
    (``utm.sim.departures.clear_to_enter``, with the entry margin of ``utm.sim.link_faults``);
-3. neighbours heard (``utm.fleet.pilot.heard_pairs``, ``aged_pairs``) and the junction rule
+3. neighbours heard (``utm.fleet.uav.pilot.heard_pairs``, ``aged_pairs``) and the junction rule
    (``utm.sim.junction_rule.junction_walls`` on the states heard);
 4. commands: ``utm.sim.step.commands(..., heard=...)``, the simulator's step, with the
    discrete-time remedy; the vehicles are simulated exactly (``utm.control.vehicle.step``,
@@ -63,11 +63,12 @@ from utm.control import Area
 from utm.control.kernel import warm_up
 from utm.control.vehicle import step as vehicle_step
 from utm.errors import FleetError, UTMError
-from utm.fleet import protocol as proto
-from utm.fleet.last_states import ask_last, plausible_last
-from utm.fleet.neighbours import DEFAULT_TIMEOUT_PERIODS, LANDED, Heard, Inbox, NeighbourTable
-from utm.fleet.pilot import DONE, FLYING, LANDING, WAITING, Pilot, PilotUAV, junctions_of
-from utm.fleet.plausibility import (
+from utm.fleet.run.processes import StopSignals
+from utm.fleet.uav.neighbours import DEFAULT_TIMEOUT_PERIODS, LANDED, Heard, Inbox, NeighbourTable
+from utm.fleet.uav.pilot import DONE, FLYING, LANDING, WAITING, Pilot, PilotUAV, junctions_of
+from utm.fleet.wire import protocol as proto
+from utm.fleet.wire.last_states import ask_last, plausible_last
+from utm.fleet.wire.plausibility import (
     RATE_LIMITED,
     TOO_OLD,
     Bounds,
@@ -75,8 +76,7 @@ from utm.fleet.plausibility import (
     SenderBudget,
     check_state,
 )
-from utm.fleet.processes import StopSignals
-from utm.fleet.zenoh_config import DEFAULT_ENDPOINT, DEFAULT_LEASE, Security
+from utm.fleet.wire.zenoh_config import DEFAULT_ENDPOINT, DEFAULT_LEASE, Security
 from utm.scenario import Scenario, load_scenario
 from utm.sim.junction_rule import listen_region
 from utm.sim.link_faults import LinkFaults, entry_margin
@@ -194,7 +194,7 @@ class Host:
         self.timeout = DEFAULT_TIMEOUT_PERIODS * self.h + config.delay
         fastest = max(u.v_max for u in scenario.uavs)
         faults = LinkFaults(config.drop_rate, config.delay)
-        # The mission logic of our UAVs around the law (utm.fleet.pilot): only our own
+        # The mission logic of our UAVs around the law (utm.fleet.uav.pilot): only our own
         # routes are resolved; the junctions are the airspace's.
         self.pilot = Pilot(
             [PilotUAV.of_scenario(scenario, i) for i in config.indices],
@@ -674,7 +674,7 @@ class Host:
             self._subs.pop(cell).undeclare()
 
     def _ask_last(self, cells: list[tuple[int, int]]) -> None:
-        """Ask the manager (``utm.fleet.last_states``) for the last states of the UAVs in
+        """Ask the manager (``utm.fleet.wire.last_states``) for the last states of the UAVs in
         the air in each of ``cells`` (the circle around it), in our UAVs' names in turn (the
         manager's per-UAV answer budget, docs/protocol.md)."""
         assert self.session is not None

@@ -4,7 +4,7 @@ The pieces any fleet process needs, whether it flies one UAV or a host's many:
 
 - :func:`open_session` opens the session as docs/protocol.md "Sessions" says;
 - :class:`StateGate` is the state callback's checks (rate budget before decoding, the key's
-  sender, plausibility) in front of the :class:`~utm.fleet.neighbours.Inbox`;
+  sender, plausibility) in front of the :class:`~utm.fleet.uav.neighbours.Inbox`;
 - :class:`RejectionLog` counts refused states and thins them into ``rejected`` events;
 - :class:`TokenNews` hands liveliness news from Zenoh's threads to the loop;
 - :func:`matched` tells whether a publisher has a subscriber.
@@ -29,10 +29,10 @@ import zenoh
 
 from agents.config import HANDSHAKE_TIMEOUT, ROUTE_TIMEOUT, AgentConfig
 from utm.errors import FleetError
-from utm.fleet import protocol as proto
-from utm.fleet.last_states import ask_last, plausible_last
-from utm.fleet.neighbours import Inbox
-from utm.fleet.plausibility import (
+from utm.fleet.uav.neighbours import Inbox
+from utm.fleet.wire import protocol as proto
+from utm.fleet.wire.last_states import ask_last, plausible_last
+from utm.fleet.wire.plausibility import (
     RATE_LIMITED,
     TOO_OLD,
     Bounds,
@@ -40,7 +40,7 @@ from utm.fleet.plausibility import (
     SenderBudget,
     check_state,
 )
-from utm.fleet.zenoh_config import Security, session_config
+from utm.fleet.wire.zenoh_config import Security, session_config
 
 Vec = np.ndarray
 
@@ -78,7 +78,7 @@ def matched(publisher: zenoh.Publisher | None) -> bool:
 
 
 class RejectionLog:
-    """Refused states: all counted (:class:`~utm.fleet.plausibility.Rejections`), a thinned
+    """Refused states: all counted (:class:`~utm.fleet.wire.plausibility.Rejections`), a thinned
     few kept for the loop to publish as ``rejected`` events (Zenoh threads add, the loop
     drains)."""
 
@@ -400,7 +400,7 @@ class AgentLink:
 
     def _ask_last(self, p: Vec, radius: float | None) -> None:
         """Ask the manager for the last states of the UAVs in the air within ``radius`` of
-        ``p`` (``utm.fleet.last_states``); the answer comes to :meth:`_on_last`."""
+        ``p`` (``utm.fleet.wire.last_states``); the answer comes to :meth:`_on_last`."""
         assert self.session is not None
         centre = (float(p[0]), float(p[1]))
         ask_last(self.session, self.cfg.fleet, self.cfg.uav, centre, radius, self._on_last)

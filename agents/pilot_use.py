@@ -1,6 +1,6 @@
-"""The agent's mission logic: the fleet's one pilot (``utm.fleet.pilot.Pilot``) with M = 1.
+"""The agent's mission logic: the fleet's one pilot (``utm.fleet.uav.pilot.Pilot``) with M = 1.
 
-A host flies M UAVs with one :class:`~utm.fleet.pilot.Pilot`; an agent flies one, through
+A host flies M UAVs with one :class:`~utm.fleet.uav.pilot.Pilot`; an agent flies one, through
 the same object: leg switching and arrival, departures (``clear_to_enter`` with the entry
 margin), the neighbours heard with the gap floors of aged ones, the junction walls decided
 on the states heard, the per-leg speed cap and the law (``utm.sim.step.commands(heard=)``,
@@ -18,9 +18,9 @@ import numpy as np
 from agents.config import AgentConfig
 from agents.statistics import LoopStats
 from utm.control import Area
-from utm.fleet import protocol as proto
-from utm.fleet.neighbours import Heard, NeighbourTable
-from utm.fleet.pilot import FLYING, WAITING, Pilot, PilotUAV
+from utm.fleet.uav.neighbours import Heard, NeighbourTable
+from utm.fleet.uav.pilot import FLYING, WAITING, Pilot, PilotUAV
+from utm.fleet.wire import protocol as proto
 from utm.sim.junction_rule import listen_region
 from utm.sim.link_faults import LinkFaults, entry_margin
 
@@ -45,7 +45,7 @@ class Command:
 
 
 class AgentPilot:
-    """The agent's UAV as row 0 of a :class:`~utm.fleet.pilot.Pilot`, on its neighbour table.
+    """The agent's UAV as row 0 of a :class:`~utm.fleet.uav.pilot.Pilot`, on its neighbour table.
 
     Parameters
     ----------
@@ -123,7 +123,7 @@ class AgentPilot:
 
     def reroute(self, route: tuple[proto.TubeSpec, ...]) -> None:
         """Fly ``route`` from now on: the same legs up to the current one, another way after
-        it (re-routing in flight, ``utm.fleet.reroute``)."""
+        it (re-routing in flight, ``utm.fleet.uav.reroute``)."""
         self.pilot.reroute(0, route[self.leg + 1 :])
         self.route = route
 

@@ -1,7 +1,7 @@
 """The control loop's statistics: deadlines, jitter, work, latency, what the table held.
 
 An agent (and a host, ``agents/host.py``) reports them in the ``info`` of its ``completed`` or
-``stopped`` event; the manager's log report sums them over the fleet (``utm.fleet.logreport``).
+``stopped`` event; the manager's log report sums them over the fleet (``utm.fleet.run.logreport``).
 """
 
 from __future__ import annotations
@@ -13,8 +13,8 @@ from typing import Any
 
 import numpy as np
 
-from utm.fleet.neighbours import Inbox, NeighbourTable
-from utm.fleet.plausibility import Rejections
+from utm.fleet.uav.neighbours import Inbox, NeighbourTable
+from utm.fleet.wire.plausibility import Rejections
 
 
 @dataclass

@@ -7,7 +7,7 @@ Run: ``.venv/bin/python benchmarks/bench_agents.py [--fleets 6 20 50] [--seconds
 flies them (docs/protocol.md, "Security"); by default plain TCP, to compare.
 
 For each fleet size N, a router session opened here stands in for the manager (with
-``--routers K``: K router processes, ``python -m utm.fleet.router``, run apart as
+``--routers K``: K router processes, ``python -m utm.fleet.run.router``, run apart as
 ``utm run --routers K`` runs them, and the session here and every agent are their clients) and
 N agent processes (``python -m agents.agent``) fly one wide tube side by side, 2 m apart with
 r_d = 3 m, so that each hears its neighbours as in a dense fleet. Their clock starts once all
@@ -36,10 +36,11 @@ import numpy as np
 import zenoh
 
 from utm.control import ControlParams, fleet_commands
-from utm.fleet import credentials, processes
-from utm.fleet import protocol as proto
-from utm.fleet.runner import router_endpoints, router_name
-from utm.fleet.zenoh_config import Security, session_config
+from utm.fleet.run import processes
+from utm.fleet.run.runner import router_endpoints, router_name
+from utm.fleet.wire import credentials
+from utm.fleet.wire import protocol as proto
+from utm.fleet.wire.zenoh_config import Security, session_config
 
 ROOT = Path(__file__).resolve().parent.parent
 TICKS = os.sysconf("SC_CLK_TCK")
@@ -109,7 +110,7 @@ def _start_routers(endpoints: list[str], extra: list[str]) -> list[processes.Chi
         args = ["--name", router_name(i), "--listen", endpoint, "--fleet", "bench", *extra]
         for other in endpoints[:i] + endpoints[i + 1 :]:
             args += ["--connect", other]
-        children.append(processes.spawn(router_name(i), "utm.fleet.router", args, ready=True))
+        children.append(processes.spawn(router_name(i), "utm.fleet.run.router", args, ready=True))
     for child in children:
         processes.wait_ready(child, 20.0)
     return children

@@ -42,7 +42,7 @@ from typing import Any
 
 import numpy as np
 
-from utm.fleet.processes import descendants
+from utm.fleet.run.processes import descendants
 
 ROOT = Path(__file__).resolve().parent.parent
 CITY = ROOT / "airspaces" / "cities" / "city_voronoi.yaml"
@@ -67,7 +67,7 @@ def _role(cmd: str) -> str:
         return "hosts"
     if "utm.fleet.manager" in cmd:
         return "manager"
-    if "utm.fleet.router" in cmd:
+    if "utm.fleet.run.router" in cmd:
         return "router"
     return "other"
 

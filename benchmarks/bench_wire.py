@@ -17,7 +17,7 @@ Run: ``.venv/bin/python benchmarks/bench_wire.py [--repeats 20000] [--seconds 3]
    - ``batch (utm) x100``: ``protocol.StateRecords``, the hosts' batch as sent now (records
      and a header; decode checks every field on arrays), and ``+ State objects``: decoded
      and made into :class:`State` objects, as a receiver does with the states it keeps.
-2. **Messages through a router**: a router process (``python -m utm.fleet.router``), a
+2. **Messages through a router**: a router process (``python -m utm.fleet.run.router``), a
    publisher process putting states as fast as it can (congestion control BLOCK: nothing is
    dropped, the pipeline sets the pace), and a subscriber session here that decodes each one;
    states per second received, for JSON checked, JSON (utm), struct and records x100.
@@ -44,9 +44,10 @@ import msgspec
 import numpy as np
 import zenoh
 
-from utm.fleet import credentials, processes
-from utm.fleet import protocol as proto
-from utm.fleet.zenoh_config import Security, session_config
+from utm.fleet.run import processes
+from utm.fleet.wire import credentials
+from utm.fleet.wire import protocol as proto
+from utm.fleet.wire.zenoh_config import Security, session_config
 
 STATE = proto.State(
     uav="uav0123", seq=123456, t=1234.55, wall=1797450000.123456,
@@ -236,7 +237,10 @@ def through_router(encoding: str, seconds: float, secure: bool, tmp: Path) -> fl
     endpoint = f"{'tls' if secure else 'tcp'}/127.0.0.1:{port}"
     args = ["--name", "router-0", "--listen", endpoint, "--fleet", "bench"]
     router = processes.spawn(
-        "router", "utm.fleet.router", args + (["--credentials", creds] if creds else []), ready=True
+        "router",
+        "utm.fleet.run.router",
+        args + (["--credentials", creds] if creds else []),
+        ready=True,
     )
     pub = None
     try:

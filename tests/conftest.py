@@ -15,7 +15,7 @@ def root() -> Path:
     return ROOT
 
 
-FLEET_SOURCES = ("agents.agent", "utm.fleet.manager", "utm.fleet.router")
+FLEET_SOURCES = ("agents.agent", "utm.fleet.manager.service", "utm.fleet.run.router")
 """Modules whose functions or classes in a test module make it a fleet test."""
 
 

@@ -7,7 +7,7 @@ import time
 from pathlib import Path
 from typing import Any
 
-from utm.fleet.processes import descendants
+from utm.fleet.run.processes import descendants
 
 AIRSPACE = """\
 name: line

@@ -24,9 +24,9 @@ from typer.testing import CliRunner
 
 from agents.agent import main as agent_main
 from utm.cli import app
-from utm.fleet import protocol as proto
-from utm.fleet.processes import descendants
-from utm.fleet.zenoh_config import session_config
+from utm.fleet.run.processes import descendants
+from utm.fleet.wire import protocol as proto
+from utm.fleet.wire.zenoh_config import session_config
 
 ROOT = Path(__file__).resolve().parent.parent
 FLEET = "t"

@@ -19,8 +19,8 @@ from agents.link import check_route_against
 from tests.fleet_support import free_port, write_scenario
 from utm.cli.agent_commands import agent_args
 from utm.errors import FleetError
-from utm.fleet import protocol as proto
-from utm.fleet.zenoh_config import session_config
+from utm.fleet.wire import protocol as proto
+from utm.fleet.wire.zenoh_config import session_config
 
 
 @dataclasses.dataclass

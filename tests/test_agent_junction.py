@@ -1,6 +1,6 @@
 """The agent's control step gives the simulator's commands, junction rule included (in-process).
 
-The step of :class:`agents.agent.Agent` (the one pilot, ``utm.fleet.pilot.Pilot``, with M = 1)
+The step of :class:`agents.agent.Agent` (the one pilot, ``utm.fleet.uav.pilot.Pilot``, with M = 1)
 is called directly with its Zenoh I/O stubbed out; its neighbour table holds the states of the
 UAVs that ``utm sim`` flies at that instant.
 """
@@ -24,8 +24,8 @@ from tests.fleet_support import free_port, wait_no_descendants
 from utm.cli import app
 from utm.cli.agent_commands import agent_args
 from utm.control import Area
-from utm.fleet.pilot import FLYING
-from utm.fleet.protocol import State
+from utm.fleet.uav.pilot import FLYING
+from utm.fleet.wire.protocol import State
 from utm.scenario import load_scenario
 from utm.sim import simulate
 from utm.sim.junction_rule import JunctionRule

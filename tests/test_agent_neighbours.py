@@ -12,8 +12,8 @@ from hypothesis import strategies as st
 from agents.vehicle import SimulatedVehicle
 from utm.control.vehicle import step
 from utm.errors import FleetError
-from utm.fleet.neighbours import Inbox, NeighbourTable
-from utm.fleet.protocol import State
+from utm.fleet.uav.neighbours import Inbox, NeighbourTable
+from utm.fleet.wire.protocol import State
 
 
 def _state(uav: str, t: float, seq: int = 0, xi=(0.0, 0.0), v_c=(0.0, 0.0)) -> State:

@@ -12,10 +12,10 @@ from pathlib import Path
 import pytest
 
 from tests.fleet_support import free_port, wait_no_descendants, write_scenario
-from utm.fleet import recorder
-from utm.fleet.logreport import LOG_FILE
-from utm.fleet.processes import wait_for_go
-from utm.fleet.runner import Fault, RunOptions, RunResult, run_fleet
+from utm.fleet.manager import recorder
+from utm.fleet.run.logreport import LOG_FILE
+from utm.fleet.run.processes import wait_for_go
+from utm.fleet.run.runner import Fault, RunOptions, RunResult, run_fleet
 
 
 def _run(

@@ -27,12 +27,13 @@ from tests.fleet_support import free_port, wait_no_descendants, write_scenario
 from tests.test_agent_junction import ROOT, SMALL_T
 from utm.cli import app
 from utm.errors import FleetError
-from utm.fleet import credentials, processes
-from utm.fleet import protocol as proto
-from utm.fleet.neighbours import NeighbourTable
-from utm.fleet.pilot import heard_pairs
-from utm.fleet.runner import partition
-from utm.fleet.zenoh_config import Security, acl_config, session_config
+from utm.fleet.run import processes
+from utm.fleet.run.runner import partition
+from utm.fleet.uav.neighbours import NeighbourTable
+from utm.fleet.uav.pilot import heard_pairs
+from utm.fleet.wire import credentials
+from utm.fleet.wire import protocol as proto
+from utm.fleet.wire.zenoh_config import Security, acl_config, session_config
 from utm.scenario import load_scenario
 from utm.sim import simulate
 
@@ -242,7 +243,7 @@ def test_a_host_cannot_put_another_hosts_uav_state(tmp_path: Path) -> None:
     args = ["--name", "router-0", "--listen", endpoint, "--fleet", FLEET,
             "--credentials", str(directory)]  # fmt: skip
     router = processes.spawn(
-        "router-0", "utm.fleet.router", args, log=tmp_path / "router.log", ready=True
+        "router-0", "utm.fleet.run.router", args, log=tmp_path / "router.log", ready=True
     )
     sessions: list[zenoh.Session] = []
     try:

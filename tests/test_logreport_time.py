@@ -6,8 +6,8 @@ import math
 
 import numpy as np
 
-from utm.fleet.logreport import frames, within_run
-from utm.fleet.recorder import EventRow, StateRow
+from utm.fleet.manager.recorder import EventRow, StateRow
+from utm.fleet.run.logreport import frames, within_run
 from utm.scenario import load_scenario
 from utm.shipped import shipped_file
 

@@ -17,14 +17,15 @@ import zenoh
 
 from tests.fleet_support import free_port, wait_no_descendants, write_scenario
 from utm.errors import FleetError
-from utm.fleet import protocol, recorder
-from utm.fleet.protocol import Event, FleetStatus, RouteReply, RouteRequest, State
-from utm.fleet.zenoh_config import Security, session_config
+from utm.fleet.manager import recorder
+from utm.fleet.wire import protocol
+from utm.fleet.wire.protocol import Event, FleetStatus, RouteReply, RouteRequest, State
+from utm.fleet.wire.zenoh_config import Security, session_config
 
 FLEET = "t"
 EPOCH = time.time()
 """Scenario t = 0 of the managers started here: the messages below carry real time stamps,
-since the manager refuses states and events from the future (utm.fleet.plausibility)."""
+since the manager refuses states and events from the future (utm.fleet.wire.plausibility)."""
 
 
 def _now() -> float:

@@ -1,4 +1,4 @@
-"""The manager's bookkeeping (utm.fleet.monitor) and the runner's fault syntax, without Zenoh."""
+"""The manager's bookkeeping (utm.fleet.manager.monitor) and the runner's fault syntax, no Zenoh."""
 
 from __future__ import annotations
 
@@ -11,10 +11,10 @@ from hypothesis import strategies as st
 
 from utm.airspace import Tube
 from utm.errors import FleetError
-from utm.fleet.monitor import Monitor
-from utm.fleet.protocol import Event
-from utm.fleet.recorder import StateRow
-from utm.fleet.runner import Fault, check_endpoint_free
+from utm.fleet.manager.monitor import Monitor
+from utm.fleet.manager.recorder import StateRow
+from utm.fleet.run.runner import Fault, check_endpoint_free
+from utm.fleet.wire.protocol import Event
 
 TUBES = {
     "ab": Tube("ab", "a", "b", (0.0, 0.0), (8.0, 0.0), 1.5),

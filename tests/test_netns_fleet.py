@@ -33,9 +33,9 @@ from pathlib import Path
 import pytest
 
 from tests.fleet_support import wait_no_descendants, write_scenario
-from utm.fleet import processes
-from utm.fleet.logreport import write_log_report
-from utm.fleet.processes import Child
+from utm.fleet.run import processes
+from utm.fleet.run.logreport import write_log_report
+from utm.fleet.run.processes import Child
 from utm.scenario import load_scenario
 from utm.sim import simulate
 
@@ -137,7 +137,9 @@ def test_a_fleet_over_two_meshed_routers_in_three_namespaces(tmp_path: Path) -> 
                       "--listen", _endpoint("10.231.0.9"), "--connect", _endpoint("10.231.0.1")],
             }  # fmt: skip
             for m, args in routers.items():
-                child = _spawn(ns[m], f"router-{m}", "utm.fleet.router", args + common, logs, True)
+                child = _spawn(
+                    ns[m], f"router-{m}", "utm.fleet.run.router", args + common, logs, True
+                )
                 children.append(child)
             for child in children:
                 processes.wait_ready(child, 30.0)

@@ -1,4 +1,4 @@
-"""The fleet's one pilot (``utm.fleet.pilot.Pilot``) flown in-process against ``simulate``.
+"""The fleet's one pilot (``utm.fleet.uav.pilot.Pilot``) flown in-process against ``simulate``.
 
 Agents (M = 1) and hosts (M UAVs) fly with :class:`Pilot`, which knows the others only from
 the states it hears. Here every UAV of a scenario is one row of one pilot, over a perfect
@@ -16,8 +16,8 @@ import numpy as np
 import pytest
 
 from utm.control import vehicle
-from utm.fleet.neighbours import Heard
-from utm.fleet.pilot import DONE, FLYING, LANDING, Pilot, PilotUAV, junctions_of
+from utm.fleet.uav.neighbours import Heard
+from utm.fleet.uav.pilot import DONE, FLYING, LANDING, Pilot, PilotUAV, junctions_of
 from utm.scenario import Scenario, load_scenario
 from utm.sim import SimResult, simulate
 

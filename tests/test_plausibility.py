@@ -1,4 +1,4 @@
-"""Plausibility checks of received states and events (utm.fleet.plausibility, issue 12)."""
+"""Plausibility checks of received states and events (utm.fleet.wire.plausibility, issue 12)."""
 
 from __future__ import annotations
 
@@ -6,8 +6,8 @@ import dataclasses
 
 import pytest
 
-from utm.fleet.neighbours import NeighbourTable
-from utm.fleet.plausibility import (
+from utm.fleet.uav.neighbours import NeighbourTable
+from utm.fleet.wire.plausibility import (
     LOG_EVERY,
     LOG_FIRST,
     Bounds,
@@ -15,7 +15,7 @@ from utm.fleet.plausibility import (
     check_event,
     check_state,
 )
-from utm.fleet.protocol import Event, State, TubeSpec
+from utm.fleet.wire.protocol import Event, State, TubeSpec
 
 TUBE = TubeSpec("ab", "a", "b", (0.0, 0.0), (10.0, 0.0), 1.0)
 BOUNDS = Bounds.of_tubes([TUBE], [(-2.0, 0.0)], margin=1.0, v_max=1.0, timeout=0.25,
@@ -95,7 +95,7 @@ def test_the_neighbour_table_is_bounded() -> None:
 
 
 def test_a_sender_budget_cuts_a_flood_to_the_senders_rate() -> None:
-    from utm.fleet.plausibility import SenderBudget
+    from utm.fleet.wire.plausibility import SenderBudget
 
     budget = SenderBudget.for_states(20.0, 3.0)  # 60 states a wall second: 120 allowed
     assert budget.burst == 60.0 and budget.rate == 120.0

@@ -14,8 +14,8 @@ from pathlib import Path
 import pytest
 
 from utm.errors import FleetError
-from utm.fleet import recorder
-from utm.fleet.recorder import EventRow, Recorder, StateRow
+from utm.fleet.manager import recorder
+from utm.fleet.manager.recorder import EventRow, Recorder, StateRow
 
 
 def _state(uav: str, t: float, wall: float) -> StateRow:
@@ -86,7 +86,7 @@ def test_not_a_log_is_refused(tmp_path: Path) -> None:
 _WRITER = textwrap.dedent(
     """
     import sys, time
-    from utm.fleet.recorder import Recorder, StateRow
+    from utm.fleet.manager.recorder import Recorder, StateRow
     rec = Recorder(sys.argv[1], commit_interval=0.2)
     print("ready", flush=True)
     i = 0

@@ -17,10 +17,11 @@ from typer.testing import CliRunner
 from tests.fleet_support import free_port, wait_no_descendants, write_scenario
 from utm.cli import app
 from utm.errors import FleetError
-from utm.fleet import credentials, processes
-from utm.fleet.processes import Child
-from utm.fleet.runner import Fault, router_endpoints
-from utm.fleet.zenoh_config import Security, acl_config, session_config
+from utm.fleet.run import processes
+from utm.fleet.run.processes import Child
+from utm.fleet.run.runner import Fault, router_endpoints
+from utm.fleet.wire import credentials
+from utm.fleet.wire.zenoh_config import Security, acl_config, session_config
 
 FLEET = "f"
 UAVS = ("uav1", "uav2")
@@ -45,7 +46,7 @@ def _start_router(directory: Path, name: str, listen: str, *others: str) -> Chil
     for other in others:
         args += ["--connect", other]
     log = directory.parent / f"{name}.log"
-    child = processes.spawn(name, "utm.fleet.router", args, log=log, ready=True)
+    child = processes.spawn(name, "utm.fleet.run.router", args, log=log, ready=True)
     processes.wait_ready(child, 20.0)
     return child
 
@@ -237,7 +238,7 @@ def test_a_router_stops_when_its_parent_is_gone(tmp_path: Path) -> None:
     it was re-parented) stops by itself, and says so by exiting 0."""
     endpoint = f"tcp/127.0.0.1:{free_port()}"
     child = processes.spawn(
-        "router", "utm.fleet.router",
+        "router", "utm.fleet.run.router",
         ["--listen", endpoint, "--exit-with-parent", "1"],  # this test is not PID 1
         log=tmp_path / "router.log", ready=True,
     )  # fmt: skip

@@ -21,9 +21,10 @@ from utm.airspace import Airspace, load_airspace, parse_airspace
 from utm.airspace.model import Tube
 from utm.cli import app
 from utm.errors import NoRouteError, ParameterError, UnknownNameError
-from utm.fleet import protocol, recorder
-from utm.fleet.protocol import RouteReply, RouteRequest, State
-from utm.fleet.zenoh_config import session_config
+from utm.fleet.manager import recorder
+from utm.fleet.wire import protocol
+from utm.fleet.wire.protocol import RouteReply, RouteRequest, State
+from utm.fleet.wire.zenoh_config import session_config
 from utm.generate import grid_airspace
 from utm.generate.demand import DemandParams, demand_document
 from utm.generate.output import write_generated_airspace

@@ -1,5 +1,5 @@
 """Re-routing in flight in a live fleet: the route service's judgement
-(``utm.routing.live``, ``Manager.reroute``), a UAV's side (``utm.fleet.reroute``) over real
+(``utm.routing.live``, ``Manager.reroute``), a UAV's side (``utm.fleet.uav.reroute``) over real
 Zenoh with a route service that answers late, refuses or answers twice, and ``utm run
 --reroute`` end to end (real manager and agent processes on 127.0.0.1)."""
 
@@ -22,12 +22,12 @@ from tests.fleet_support import assert_states_kept, free_port, wait_no_descendan
 from utm.airspace import Airspace, parse_airspace
 from utm.cli import app
 from utm.errors import FleetError
-from utm.fleet import protocol, recorder
-from utm.fleet.manager import Manager, ManagerConfig
-from utm.fleet.pilot import Pilot, PilotUAV, junctions_of
-from utm.fleet.protocol import RouteReply, RouteRequest, TubeSpec
-from utm.fleet.reroute import Rerouting, flown_routes, rerouting_summary
-from utm.fleet.zenoh_config import session_config
+from utm.fleet.manager.service import Manager, ManagerConfig, recorder
+from utm.fleet.uav.pilot import Pilot, PilotUAV, junctions_of
+from utm.fleet.uav.reroute import Rerouting, flown_routes, rerouting_summary
+from utm.fleet.wire import protocol
+from utm.fleet.wire.protocol import RouteReply, RouteRequest, TubeSpec
+from utm.fleet.wire.zenoh_config import session_config
 from utm.routing import CapacityModel
 from utm.routing.decision import ReroutePolicy
 from utm.routing.live import LiveTraffic, Seen

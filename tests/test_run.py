@@ -16,8 +16,8 @@ from typer.testing import CliRunner
 from tests.fleet_support import assert_states_kept, free_port, wait_no_descendants, write_scenario
 from utm.cli import app
 from utm.errors import FleetError
-from utm.fleet import recorder
-from utm.fleet.processes import descendants
+from utm.fleet.manager import recorder
+from utm.fleet.run.processes import descendants
 from utm.scenario import load_scenario
 from utm.sim import simulate
 

@@ -1,4 +1,4 @@
-"""The fleet-wide loop statistics of ``metrics.json`` (``utm.fleet.logreport.loop_metrics``),
+"""The fleet-wide loop statistics of ``metrics.json`` (``utm.fleet.run.logreport.loop_metrics``),
 from the reports agents and hosts put in their ``completed`` and ``stopped`` events."""
 
 from __future__ import annotations
@@ -7,8 +7,8 @@ from typing import Any
 
 import pytest
 
-from utm.fleet.logreport import loop_metrics
-from utm.fleet.recorder import EventRow
+from utm.fleet.manager.recorder import EventRow
+from utm.fleet.run.logreport import loop_metrics
 
 
 def _report(kind: str, uav: str, steps: int, skipped: int, missed: int, **more: Any) -> EventRow:

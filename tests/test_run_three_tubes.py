@@ -11,8 +11,8 @@ from pathlib import Path
 import pytest
 
 from tests.fleet_support import assert_states_kept, free_port, wait_no_descendants
-from utm.fleet import recorder
-from utm.fleet.runner import RunOptions, run_fleet
+from utm.fleet.manager import recorder
+from utm.fleet.run.runner import RunOptions, run_fleet
 from utm.scenario import load_scenario
 from utm.sim import simulate
 

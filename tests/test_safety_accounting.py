@@ -244,7 +244,7 @@ def test_for_scenario_defaults_and_overrides() -> None:
 def test_replay_and_fleet_report_use_the_same_definitions() -> None:
     """``utm run`` / ``utm report`` replay frames through ``for_scenario`` (the scenario's
     deadlines and stall window) and take the end reason from the runner's run.json."""
-    from utm.fleet.logreport import end_reason
+    from utm.fleet.run.logreport import end_reason
     from utm.report.trajectories import replay_metrics
     from utm.sim import simulate
 

@@ -1,8 +1,8 @@
 """Attacks on a fleet's message bus, written with plain eclipse-zenoh calls (issue 12).
 
 The fleet side (a manager's router and two agents' peers, all in this process) is built the
-way the fleet builds it: :mod:`utm.fleet.credentials` and
-:func:`utm.fleet.zenoh_config.session_config`. Every attacker below is a bare ``zenoh.Config``
+way the fleet builds it: :mod:`utm.fleet.wire.credentials` and
+:func:`utm.fleet.wire.zenoh_config.session_config`. Every attacker below is a bare ``zenoh.Config``
 written from docs/protocol.md, with nothing of utm in it: no credentials at all, its own CA,
 a stolen agent's certificate, or the read-only observer's.
 """
@@ -20,8 +20,8 @@ import pytest
 import zenoh
 
 from tests.fleet_support import free_port
-from utm.fleet import credentials
-from utm.fleet.zenoh_config import Security, session_config
+from utm.fleet.wire import credentials
+from utm.fleet.wire.zenoh_config import Security, session_config
 
 FLEET = "sec"
 UAVS = ("uav1", "uav2")
@@ -364,7 +364,7 @@ def test_attacks_with_a_stolen_certificate_leave_a_real_run_intact(tmp_path: Pat
     import sys
 
     from tests.fleet_support import wait_no_descendants, write_scenario
-    from utm.fleet import recorder
+    from utm.fleet.manager import recorder
 
     scenario = write_scenario(tmp_path)
     port = free_port()

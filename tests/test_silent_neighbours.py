@@ -21,13 +21,15 @@ from tests.fleet_support import free_port, wait_no_descendants
 from tests.test_manager import FLEET, _ask, _stop, manager  # noqa: F401 (manager: a fixture)
 from tests.test_manager import _state as _manager_state
 from utm.errors import FleetError
-from utm.fleet import recorder
-from utm.fleet.last_states import ask_last
-from utm.fleet.logreport import frames
-from utm.fleet.monitor import Monitor
-from utm.fleet.neighbours import LANDED, NeighbourTable
-from utm.fleet.processes import descendants
-from utm.fleet.protocol import (
+from utm.fleet.manager import recorder
+from utm.fleet.manager.monitor import Monitor
+from utm.fleet.manager.recorder import StateRow
+from utm.fleet.run.logreport import frames
+from utm.fleet.run.processes import descendants
+from utm.fleet.run.runner import RunOptions, run_fleet
+from utm.fleet.uav.neighbours import LANDED, NeighbourTable
+from utm.fleet.wire.last_states import ask_last
+from utm.fleet.wire.protocol import (
     MAX_LAST_STATES,
     LastReply,
     LastRequest,
@@ -37,9 +39,7 @@ from utm.fleet.protocol import (
     last_key,
     state_key,
 )
-from utm.fleet.recorder import StateRow
-from utm.fleet.runner import RunOptions, run_fleet
-from utm.fleet.zenoh_config import session_config
+from utm.fleet.wire.zenoh_config import session_config
 from utm.scenario import load_scenario
 from utm.shipped import shipped_file
 
@@ -324,7 +324,7 @@ def test_the_manager_answers_with_the_last_states_of_uavs_in_the_air(
         assert states[0].p == (9.0, 0.0) and states[0].seq == 1
         bad = _last(s, "uav2", b'{"centre":"here"}')
         assert bad and bad[0].err is not None
-        # what agents and hosts call (utm.fleet.last_states): the same answer, decoded
+        # what agents and hosts call (utm.fleet.wire.last_states): the same answer, decoded
         answers: list[list[State] | None] = []
         answered = threading.Event()
         ask_last(s, FLEET, "uav2", (0.0, 0.0), 3.0, lambda st: (answers.append(st), answered.set()))

@@ -12,8 +12,8 @@ from __future__ import annotations
 
 import pytest
 
-from utm.fleet.neighbours import NeighbourTable
-from utm.fleet.protocol import State
+from utm.fleet.uav.neighbours import NeighbourTable
+from utm.fleet.wire.protocol import State
 
 PERIOD = 0.05
 TIMEOUT = 5 * PERIOD  # the agents' and hosts' default neighbour time-out

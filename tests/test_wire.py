@@ -12,7 +12,7 @@ from hypothesis import strategies as st
 
 from tests.test_protocol import states
 from utm.errors import FleetError
-from utm.fleet import protocol as proto
+from utm.fleet.wire import protocol as proto
 
 json_values = st.recursive(
     st.none()

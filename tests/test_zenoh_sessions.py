@@ -17,8 +17,8 @@ import pytest
 import zenoh
 
 from utm.errors import FleetError
-from utm.fleet import credentials
-from utm.fleet.zenoh_config import Security, session_config
+from utm.fleet.wire import credentials
+from utm.fleet.wire.zenoh_config import Security, session_config
 
 
 def free_port() -> int:

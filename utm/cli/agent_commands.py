@@ -22,8 +22,8 @@ from typing import Annotated, Any
 import typer
 
 from utm.cli.app import app
-from utm.fleet.neighbours import DEFAULT_TIMEOUT_PERIODS
-from utm.fleet.zenoh_config import DEFAULT_ENDPOINT, DEFAULT_LEASE
+from utm.fleet.uav.neighbours import DEFAULT_TIMEOUT_PERIODS
+from utm.fleet.wire.zenoh_config import DEFAULT_ENDPOINT, DEFAULT_LEASE
 
 agent_app = typer.Typer(add_completion=False, pretty_exceptions_enable=False)
 """``utm agent`` alone: ``python -m agents.agent`` runs it."""
@@ -266,7 +266,7 @@ def agent(
         typer.Option(
             "--reroute",
             help="An origin/destination mission asks the route service again at each leg and "
-            "may take another way (as utm sim --reroute; utm.fleet.reroute).",
+            "may take another way (as utm sim --reroute; utm.fleet.uav.reroute).",
             rich_help_panel=RUN,
         ),
     ] = False,

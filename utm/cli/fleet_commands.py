@@ -17,20 +17,21 @@ from rich.progress import Progress as Bar
 from utm.cli.app import app, err, out, report_errors
 from utm.cli.options import output_directory
 from utm.errors import FleetError
-from utm.fleet import credentials, processes
-from utm.fleet.logreport import write_log_report
-from utm.fleet.manager import ManagerConfig
-from utm.fleet.manager import serve as serve_manager
-from utm.fleet.router import DEFAULT_ROUTER, RouterConfig
-from utm.fleet.router import serve as serve_router
-from utm.fleet.runner import (
+from utm.fleet.manager.service import ManagerConfig
+from utm.fleet.manager.service import serve as serve_manager
+from utm.fleet.run import processes
+from utm.fleet.run.logreport import write_log_report
+from utm.fleet.run.router import DEFAULT_ROUTER, RouterConfig
+from utm.fleet.run.router import serve as serve_router
+from utm.fleet.run.runner import (
     MAX_ROUTERS,
     RunOptions,
     RunProgress,
     parse_faults,
     run_fleet,
 )
-from utm.fleet.zenoh_config import DEFAULT_ENDPOINT, is_loopback, split_endpoint
+from utm.fleet.wire import credentials
+from utm.fleet.wire.zenoh_config import DEFAULT_ENDPOINT, is_loopback, split_endpoint
 from utm.scenario import load_scenario
 from utm.shipped import shipped_file
 

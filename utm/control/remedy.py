@@ -118,7 +118,7 @@ def floor_from(
     """:func:`gap_floor` of each pair from our own xi at the step its neighbour's state was last
     exact (``own_then``, (E, 2), NaN rows where we no longer know it: no bound) and that
     neighbour's xi then (``xi_j``: its state moved on by its held command), m. Agents and hosts
-    (``utm.fleet.pilot.aged_pairs``) and ``utm sim`` with link faults (``utm.sim.link_faults``)
+    (``utm.fleet.uav.pilot.aged_pairs``) and ``utm sim`` with link faults (``utm.sim.link_faults``)
     all call it.
     """
     own = np.asarray(own_then, dtype=float).reshape(-1, 2)

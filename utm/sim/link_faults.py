@@ -1,7 +1,7 @@
 """Lossy, late links in fast time: each UAV sees the others' states as an agent would.
 
 ``utm run --drop-rate P --delay-ms D`` loses and delays the states each agent receives
-(``utm.fleet.neighbours.Inbox``); :class:`AgedLinks` is the same model for ``utm sim`` (the
+(``utm.fleet.uav.neighbours.Inbox``); :class:`AgedLinks` is the same model for ``utm sim`` (the
 1,000-UAV city cannot run as 1,000 processes), with the same law:
 
 - every flying UAV publishes its state (xi, command, position, v_max) at each control step k;
@@ -35,7 +35,7 @@ from utm.control import ControlParams, fleet_commands
 from utm.control.remedy import AgedPairs, floor_from, reach_of
 from utm.control.vehicle import step as vehicle_step
 from utm.errors import ParameterError
-from utm.fleet.neighbours import DEFAULT_TIMEOUT_PERIODS
+from utm.fleet.uav.neighbours import DEFAULT_TIMEOUT_PERIODS
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.intp]

@@ -21,7 +21,7 @@ LAWS: tuple[Law, ...] = ("remedied", "printed")
 
 HeardPairs = tuple[NDArray[np.intp], FloatArray, AgedPairs]
 """``(pair_i, xi_j, aged)``: one-way neighbour pairs from states heard in messages (a host or
-an agent, ``utm.fleet.pilot.heard_pairs``), instead of the mutual pairs among the M rows."""
+an agent, ``utm.fleet.uav.pilot.heard_pairs``), instead of the mutual pairs among the M rows."""
 
 
 def commands(

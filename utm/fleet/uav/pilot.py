@@ -30,7 +30,7 @@ from utm.sim.legs import Legs
 from utm.sim.step import commands
 
 if TYPE_CHECKING:
-    from utm.fleet.neighbours import Heard
+    from utm.fleet.uav.neighbours import Heard
     from utm.scenario import Scenario
 
 FloatArray = NDArray[np.float64]
@@ -54,7 +54,7 @@ def heard_pairs(
     xi, p : (M, 2) float
         Own UAVs' filtered positions and positions now.
     xi_heard, reach, p_heard : (P, 2), (P,), (P, 2) float
-        The states heard (``utm.fleet.neighbours.Heard``: xi moved on by the held command,
+        The states heard (``utm.fleet.uav.neighbours.Heard``: xi moved on by the held command,
         how far the truth may be from it, the published position).
     self_row : (P,) int
         Own row each heard state is of (a UAV of this process heard back), -1 for others':
@@ -161,7 +161,7 @@ FAR = np.array([1e12, 1e12])
 
 class Leg(Protocol):
     """What the pilot reads of one leg: a ``utm.airspace.Tube`` or a route service's
-    ``utm.fleet.protocol.TubeSpec``."""
+    ``utm.fleet.wire.protocol.TubeSpec``."""
 
     @property
     def id(self) -> str: ...
@@ -255,7 +255,7 @@ class Pilot:
     junction rule, per-leg speed caps and the law itself (``utm.sim.step.commands``, the
     simulator's step). A host flies M UAVs with one pilot; an agent is M = 1.
 
-    The pilot knows its neighbours only from a ``Heard`` (``utm.fleet.neighbours``: the
+    The pilot knows its neighbours only from a ``Heard`` (``utm.fleet.uav.neighbours``: the
     states heard from Zenoh, its own UAVs' among them when heard back); it never reads
     another UAV's state from memory. It keeps the rows' ``phase`` and ``leg``; positions and
     velocities are the caller's (the vehicles).

@@ -2,7 +2,7 @@
 
 The manager feeds a :class:`Monitor` every state, every agent event and every liveliness change
 it receives, and asks it a few times a second for conflicts; the monitor answers with the events
-to log (:class:`~utm.fleet.recorder.EventRow`) and keeps the live status summary.
+to log (:class:`~utm.fleet.manager.recorder.EventRow`) and keeps the live status summary.
 
 Definitions (also in docs/fleet.md):
 
@@ -30,8 +30,8 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from utm.airspace import Tube
-from utm.fleet.protocol import LANDED, Event
-from utm.fleet.recorder import EventRow, StateRow
+from utm.fleet.manager.recorder import EventRow, StateRow
+from utm.fleet.wire.protocol import LANDED, Event
 
 WAITING, FLYING, COMPLETED, STOPPED, LOST, FAILED = (
     "waiting",

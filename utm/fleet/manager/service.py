@@ -8,10 +8,10 @@ can be killed and restarted while the agents fly on. One :class:`Manager`:
 - answers the route service ``utm/<fleet>/route`` from ``utm.routing`` on the scenario's
   airspace;
 - subscribes to every state, event and liveliness token of the fleet, feeds them to a
-  :class:`~utm.fleet.monitor.Monitor` and logs them all with a
-  :class:`~utm.fleet.recorder.Recorder` (SQLite, committed every 0.2 s);
+  :class:`~utm.fleet.manager.monitor.Monitor` and logs them all with a
+  :class:`~utm.fleet.manager.recorder.Recorder` (SQLite, committed every 0.2 s);
 - checks conflicts ten times a second and publishes the live
-  :class:`~utm.fleet.protocol.FleetStatus` on ``utm/<fleet>/status`` once a second
+  :class:`~utm.fleet.wire.protocol.FleetStatus` on ``utm/<fleet>/status`` once a second
   (congestion control BLOCK).
 
 A restarted manager appends to the same log (the recorder marks the outage) and replays the
@@ -24,7 +24,6 @@ import dataclasses
 import functools
 import itertools
 import math
-import sys
 import threading
 import time
 from collections.abc import Sequence
@@ -35,10 +34,13 @@ from typing import Any
 import zenoh
 
 from utm.errors import FleetError, NoRouteError, ParameterError, UnknownNameError
-from utm.fleet import credentials, processes, protocol, recorder
-from utm.fleet.credentials import MANAGER, MEMBERS_FILE
-from utm.fleet.monitor import STATUSES, Monitor
-from utm.fleet.plausibility import (
+from utm.fleet.manager import recorder
+from utm.fleet.manager.monitor import STATUSES, Monitor
+from utm.fleet.manager.recorder import EventRow, Recorder, StateRow
+from utm.fleet.run import processes
+from utm.fleet.wire import credentials, protocol
+from utm.fleet.wire.credentials import MANAGER, MEMBERS_FILE
+from utm.fleet.wire.plausibility import (
     RATE_LIMITED,
     Bounds,
     Rejections,
@@ -46,7 +48,7 @@ from utm.fleet.plausibility import (
     check_event,
     check_state,
 )
-from utm.fleet.protocol import (
+from utm.fleet.wire.protocol import (
     ErrorReply,
     Event,
     FleetStatus,
@@ -57,8 +59,7 @@ from utm.fleet.protocol import (
     State,
     TubeSpec,
 )
-from utm.fleet.recorder import EventRow, Recorder, StateRow
-from utm.fleet.zenoh_config import DEFAULT_ENDPOINT, Security, session_config
+from utm.fleet.wire.zenoh_config import DEFAULT_ENDPOINT, Security, session_config
 from utm.routing import CapacityModel, Mission
 from utm.routing import route as find_route
 from utm.routing.decision import Judgement, ReroutePolicy
@@ -101,7 +102,7 @@ class ManagerConfig:
     meta : dict
         Extra run settings to store in the log's ``meta`` table.
     credentials : Path or None
-        The fleet's credentials directory (utm.fleet.credentials): the router speaks mutual
+        The fleet's credentials directory (utm.fleet.wire.credentials): the router speaks mutual
         TLS as ``manager`` and enforces the fleet's ACL. None: plain TCP on loopback only.
     connect : tuple of str
         Endpoints of routers run apart (``utm router``, docs/deployment.md): the manager is
@@ -675,7 +676,7 @@ def serve(
     stop : threading.Event
         Set it (e.g. from a signal handler) to stop.
     ready_fd : int, optional
-        Write end of the runner's ready pipe (``utm.fleet.processes``): told ``ready`` once
+        Write end of the runner's ready pipe (``utm.fleet.run.processes``): told ``ready`` once
         the router listens and every declaration is made; a parent process waits for it.
     go_fd : int, optional
         Hot standby: load everything, say ``waiting`` on ``ready_fd`` (so the runner can time
@@ -727,6 +728,3 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 __all__ = ["STATUSES", "Manager", "ManagerConfig", "main", "serve"]
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -34,7 +34,7 @@ import numpy as np
 import zenoh
 
 from utm.errors import FleetError
-from utm.fleet import protocol as proto
+from utm.fleet.wire import protocol as proto
 
 REROUTE_TIMEOUT = 1.0
 """Wall seconds a re-route question waits for the manager's answer."""

@@ -14,8 +14,8 @@ from collections.abc import Callable, Container
 import zenoh
 
 from utm.errors import FleetError
-from utm.fleet import protocol as proto
-from utm.fleet.plausibility import Bounds, check_state
+from utm.fleet.wire import protocol as proto
+from utm.fleet.wire.plausibility import Bounds, check_state
 
 LAST_TIMEOUT = 2.0
 """How long a last-state query waits for the manager, s."""

@@ -3,7 +3,7 @@
 Every Zenoh session of a fleet speaks mutual TLS (docs/protocol.md, "Security"): it presents a
 certificate signed by the fleet's CA and accepts only peers that present one too. The
 certificate's common name (CN) is the identity the access-control rules are written for
-(:func:`utm.fleet.zenoh_config.acl_rules`):
+(:func:`utm.fleet.wire.zenoh_config.acl_rules`):
 
 - ``manager``: the traffic manager (router, route service, status);
 - one per UAV, CN = the UAV id: may speak only as that UAV;
@@ -44,7 +44,7 @@ from cryptography.hazmat.primitives.asymmetric import ec
 from cryptography.x509.oid import ExtendedKeyUsageOID, NameOID
 
 from utm.errors import FleetError
-from utm.fleet import protocol
+from utm.fleet.wire import protocol
 
 MANAGER = "manager"
 """Common name of the traffic manager's certificate."""

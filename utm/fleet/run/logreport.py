@@ -2,7 +2,7 @@
 
 ``utm report DIR`` and the end of ``utm run`` go through :func:`write_log_report`:
 
-1. read every state and event of ``DIR/fleet.sqlite`` (:mod:`utm.fleet.recorder`);
+1. read every state and event of ``DIR/fleet.sqlite`` (:mod:`utm.fleet.manager.recorder`);
 2. build :class:`~utm.report.trajectories.Trajectories` frames at the control period (the rate
    at which agents publish, and at which ``utm sim`` accumulates its metrics):
    at frame time t_k each UAV shows its latest state with t <= t_k, brought to t_k (xi exactly,
@@ -39,10 +39,10 @@ import numpy as np
 
 from utm.control import Area
 from utm.errors import FleetError
-from utm.fleet import recorder
-from utm.fleet.neighbours import LANDED
-from utm.fleet.recorder import EventRow, StateRow
-from utm.fleet.reroute import rerouting_summary, with_flown_routes
+from utm.fleet.manager import recorder
+from utm.fleet.manager.recorder import EventRow, StateRow
+from utm.fleet.uav.neighbours import LANDED
+from utm.fleet.uav.reroute import rerouting_summary, with_flown_routes
 from utm.report.figures import write_figures
 from utm.report.metrics import MetricsAccumulator, write_metrics
 from utm.report.trajectories import Trajectories, UAVRecord, replay_metrics
@@ -381,7 +381,7 @@ def write_log_report(directory: Path, *, figures: bool = True) -> dict[str, Any]
         raise FleetError(f"{log}: the log does not name its scenario")
     if not Path(scenario_path).is_file():
         raise FleetError(f"{log}: its scenario {scenario_path} is gone")
-    # The routes flown: re-routed UAVs' from their events (utm.fleet.reroute).
+    # The routes flown: re-routed UAVs' from their events (utm.fleet.uav.reroute).
     scenario = with_flown_routes(load_scenario(scenario_path, seed=meta.get("seed")), events)
     t_end = run.get("t_end_s")
     states, events, out_of_time = within_run(scenario, states, events, t_end)

@@ -11,11 +11,11 @@ whether its content can be true. A state is refused, with a reason, when
   vehicle (with 10 % slack), its gain ``l`` is outside (0, 1000] 1/s, or ``xi`` disagrees with
   ``p + v / l`` (eq. FilteredPosition) by more than 1 mm;
 - a field is out of range: ``seq`` outside [0, 2**53), ``leg`` outside [0, 10**4), names
-  longer than :data:`~utm.fleet.protocol.MAX_NAME` or not key chunks, an unknown ``area``.
+  longer than :data:`~utm.fleet.wire.protocol.MAX_NAME` or not key chunks, an unknown ``area``.
 
 Events are refused when future-dated, or when their position is outside the bounds. Malformed
 messages (not JSON, too deep, too large, numbers beyond float range) never get this far: the
-decoders in :mod:`utm.fleet.protocol` raise ``FleetError`` for them.
+decoders in :mod:`utm.fleet.wire.protocol` raise ``FleetError`` for them.
 
 :class:`Rejections` counts refusals by reason and says which ones to log: the first few of
 each (sender, reason), then one in :data:`LOG_EVERY`, so a flood cannot flood the log too.
@@ -34,8 +34,8 @@ from collections import Counter
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
-from utm.fleet import protocol
-from utm.fleet.protocol import Event, State, TubeSpec
+from utm.fleet.wire import protocol
+from utm.fleet.wire.protocol import Event, State, TubeSpec
 
 SPEED_SLACK = 1.1
 """A state may report up to 10 % more than the fleet's largest v_max (autopilot overshoot)."""

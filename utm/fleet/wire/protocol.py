@@ -74,7 +74,7 @@ EVENT_KINDS: tuple[str, ...] = (
     "rerouted",
 )
 """Event kinds, in the order they can happen to one UAV (docs/protocol.md, "Events");
-``rejected`` (a received message the agent refused, utm.fleet.plausibility) at any time;
+``rejected`` (a received message the agent refused, utm.fleet.wire.plausibility) at any time;
 ``rerouted`` (it took another way from the end of its current leg: ``info`` has the new
 ``route``, ``old_rest``, ``new_rest`` and both expected times) in flight."""
 
@@ -1047,7 +1047,7 @@ class StateRecords:
     def decode(cls, data: bytes) -> StateRecords:
         """Parse a batch; FleetError if it or any of its records is malformed (the whole
         batch is dropped: a well-behaved host never sends a bad state). Ranges and names are
-        checked here; plausibility is the receiver's (``utm.fleet.plausibility``)."""
+        checked here; plausibility is the receiver's (``utm.fleet.wire.plausibility``)."""
         if len(data) > MAX_PAYLOAD:
             raise FleetError(f"malformed batch: larger than {MAX_PAYLOAD} bytes")
         head = len(BATCH_MAGIC)

@@ -20,7 +20,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from utm.control.remedy import reach_of
 from utm.errors import FleetError
-from utm.fleet.protocol import LANDED, State
+from utm.fleet.wire.protocol import LANDED, State
 
 DEFAULT_TIMEOUT_PERIODS = 5
 """Default neighbour time-out in control periods (docs/protocol.md, "Neighbour time-out")."""

@@ -29,8 +29,9 @@ from pathlib import Path
 import zenoh
 
 from utm.errors import FleetError, UTMError
-from utm.fleet import processes, protocol
-from utm.fleet.zenoh_config import DEFAULT_LEASE, Security, session_config, split_endpoint
+from utm.fleet.run import processes
+from utm.fleet.wire import protocol
+from utm.fleet.wire.zenoh_config import DEFAULT_LEASE, Security, session_config, split_endpoint
 
 DEFAULT_ROUTER = "router-0"
 """Name (certificate CN) of a router when none is given."""
@@ -107,8 +108,8 @@ def serve(
     """Run a router until ``stopped(timeout)`` returns True.
 
     ``stopped`` waits up to ``timeout`` s for a stop request and says whether one came
-    (:meth:`utm.fleet.processes.StopSignals.wait`); ``ready_fd`` is told once the router
-    listens (:func:`utm.fleet.processes.signal_ready`).
+    (:meth:`utm.fleet.run.processes.StopSignals.wait`); ``ready_fd`` is told once the router
+    listens (:func:`utm.fleet.run.processes.signal_ready`).
     """
     session = open_router(config)
     try:
@@ -127,9 +128,9 @@ def endpoint_list(values: Sequence[str] | None) -> tuple[str, ...]:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """``python -m utm.fleet.router``: run a router until SIGTERM, SIGINT or parent death."""
+    """``python -m utm.fleet.run.router``: run a router until SIGTERM, SIGINT or parent death."""
     stop = processes.StopSignals()  # before the session: no signal may find it unhandled
-    parser = argparse.ArgumentParser(prog="python -m utm.fleet.router", description=__doc__)
+    parser = argparse.ArgumentParser(prog="python -m utm.fleet.run.router", description=__doc__)
     parser.add_argument("--name", default=DEFAULT_ROUTER, help="router name (certificate CN)")
     parser.add_argument("--listen", action="append", required=True, metavar="ENDPOINT")
     parser.add_argument("--connect", action="append", metavar="ENDPOINT", help="another router")

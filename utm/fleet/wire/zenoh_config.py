@@ -22,7 +22,7 @@ from typing import Any, Literal
 import zenoh
 
 from utm.errors import FleetError
-from utm.fleet import credentials, protocol
+from utm.fleet.wire import credentials, protocol
 
 Mode = Literal["router", "peer", "client"]
 

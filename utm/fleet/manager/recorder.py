@@ -40,8 +40,8 @@ from pathlib import Path
 from typing import Any
 
 from utm.errors import FleetError
-from utm.fleet import protocol
-from utm.fleet.protocol import State
+from utm.fleet.wire import protocol
+from utm.fleet.wire.protocol import State
 
 SCHEMA_VERSION = 1
 
@@ -108,12 +108,12 @@ MANAGER_EVENT_KINDS = (
 """Event kinds the manager derives itself; docs/fleet.md describes each one's ``detail``."""
 
 EVENT_KINDS = MANAGER_EVENT_KINDS + protocol.EVENT_KINDS
-"""Every kind in ``events``: the manager's, and the agents' own (``utm.fleet.protocol``)."""
+"""Every kind in ``events``: the manager's, and the agents' own (``utm.fleet.wire.protocol``)."""
 
 
 @dataclass(frozen=True, slots=True)
 class StateRow:
-    """One received state message (``utm.fleet.protocol.State``), as stored in ``states``.
+    """One received state message (``utm.fleet.wire.protocol.State``), as stored in ``states``.
 
     Positions in m, velocities (v, the command v_c) in m/s, ``l`` in 1/s, ``t`` in scenario
     seconds, walls in Unix seconds (``sent_wall`` by the agent's clock, ``recv_wall`` by the
@@ -322,7 +322,7 @@ class Recorder:
 
     def states(self, rows: list[StateRow]) -> None:
         """Queue the rows of states that passed the plausibility checks
-        (``utm.fleet.plausibility.check_state``: integers in range, finite numbers, names of
+        (``utm.fleet.wire.plausibility.check_state``: integers in range, finite numbers, names of
         at most 64 characters, so SQLite stores every one as given), a host's batch under
         one lock, without the per-value check of :meth:`state`."""
         with self._lock:

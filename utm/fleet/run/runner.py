@@ -3,7 +3,7 @@
 :class:`FleetRun` checks its input (scenario, port, output directory) before it starts
 anything, then:
 
-1. with ``routers = N > 0``, starts N Zenoh routers of its own (``python -m utm.fleet.router``,
+1. with ``routers = N > 0``, starts N Zenoh routers of its own (``python -m utm.fleet.run.router``,
    linked as a mesh) and waits until they listen; then starts the traffic manager
    (``python -m utm.fleet.manager``, a client of those routers, or else the fleet's router)
    and waits until it is up;
@@ -19,7 +19,7 @@ anything, then:
 4. when every agent has exited (completed, stopped or lost) or the time limit has passed, stops
    every process it started (SIGTERM, then SIGKILL after a grace period; the same on Ctrl-C or
    SIGTERM to the runner), writes ``run.json`` and turns the log into the report
-   (:func:`utm.fleet.logreport.write_log_report`).
+   (:func:`utm.fleet.run.logreport.write_log_report`).
 
 Processes are spawned, never forked (Zenoh's threads do not survive a fork); the runner opens
 its own Zenoh session only after the manager is up and closes it before it returns.
@@ -46,11 +46,12 @@ from typing import Any
 import zenoh
 
 from utm.errors import FleetError
-from utm.fleet import credentials, processes, protocol
-from utm.fleet.logreport import LOG_FILE, RUN_FILE, write_log_report
-from utm.fleet.processes import Child
-from utm.fleet.protocol import FleetStatus
-from utm.fleet.zenoh_config import (
+from utm.fleet.run import processes
+from utm.fleet.run.logreport import LOG_FILE, RUN_FILE, write_log_report
+from utm.fleet.run.processes import Child
+from utm.fleet.wire import credentials, protocol
+from utm.fleet.wire.protocol import FleetStatus
+from utm.fleet.wire.zenoh_config import (
     DEFAULT_ENDPOINT,
     Security,
     is_loopback,
@@ -181,7 +182,7 @@ class RunOptions:
         cells mean fewer subscriptions to declare as UAVs move, and more states heard.
     reroute : bool
         Every origin/destination mission asks the route service again at each leg and may
-        be re-routed in flight (``agents.agent --reroute``, utm.fleet.reroute); one agent
+        be re-routed in flight (``agents.agent --reroute``, utm.fleet.uav.reroute); one agent
         process per UAV only (hosts do not re-route).
     """
 
@@ -536,7 +537,7 @@ class FleetRun:
             args += ["--credentials", str(self.credentials)]
         child = processes.spawn(
             router_name(index),
-            "utm.fleet.router",
+            "utm.fleet.run.router",
             args,
             log=self.logs / f"{router_name(index)}.log",
             ready=True,

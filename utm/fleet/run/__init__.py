@@ -1,0 +1,1 @@
+"""``utm run``: a fleet's child processes, its routers, and its report from the log."""
