@@ -282,7 +282,7 @@ def _rebind(rule: JunctionRule, routes: list[list[Tube]], i: int) -> JunctionRul
     one = JunctionRule.of(rule.geometry, [ids[i]])
     width = rule.leg_arm.shape[1]
     if len(ids[i]) > width:
-        return JunctionRule.of(rule.geometry, ids)
+        return JunctionRule.of(rule.geometry, ids, rule.settle)
     for f in fields(rule):
         if f.name.startswith("leg_"):
             row = getattr(rule, f.name)[i]

@@ -28,6 +28,12 @@ from utm.scenario import Scenario
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.intp]
 
+TRUSTED_PERIODS = 2
+"""How old (in control periods) a state may be for the rule to decide on it: a fresh state is
+one step old (heard the step after it was published), one more step is lag the rule absorbs.
+An arm also waits this long after it gains the turn, so that two processes whose views differ
+by that lag never both see their own arm on top (docs/junctions.md, "Decided on late states")."""
+
 
 @dataclass(frozen=True)
 class Walls:
@@ -63,6 +69,9 @@ def junction_walls(
     core_tree: cKDTree | None = None,
     on_exit: IntArray | None = None,
     next_exit: IntArray | None = None,
+    settle: float = 0.0,
+    late_reach: FloatArray | None = None,
+    regions: tuple[FloatArray, FloatArray] | None = None,
 ) -> Walls:
     """Which of M UAVs hold before their stop line at time ``t``, and their wall points.
 
@@ -92,6 +101,18 @@ def junction_walls(
         The exit each UAV's route takes out of the cluster its arm leads into
         (``geometry.exit_after``), -1 if none or unknown (no room check for that UAV).
         Without ``on_exit`` and ``next_exit`` nobody's room is checked.
+    settle : float
+        An arm goes only if it has ranked top among its cluster's candidate arms both at
+        ``t`` and at ``t - settle`` (s; ``TRUSTED_PERIODS`` periods in ``utm sim`` and every
+        process of a fleet).
+    late_reach : (M,) float, optional
+        For a UAV known only from a late state (older than the rule trusts, younger than
+        the neighbour time-out after which a sender is braked): how far it may be from its
+        ``xi`` (its reach); NaN for the others. Whether it has committed since is unknown, so
+        it counts as an occupant of every cluster whose ``regions`` disk its reach touches:
+        no candidate there goes. Needs ``regions``.
+    regions : ((C, 2), (C,)) float, optional
+        Each cluster's :meth:`JunctionGeometry.region` disk (:func:`cluster_regions`).
 
     Returns
     -------
@@ -111,20 +132,19 @@ def junction_walls(
     committed[on_arm[com]] = True
     candidate[on_arm[cand]] = True
     occ_arm, occ_cluster, unattributed = occ.occ_arm, occ.occ_cluster, occ.unattributed
+    if late_reach is not None and regions is not None:
+        unattributed = unattributed + _late_occupants(xi, late_reach, regions)
 
     # Candidates: the arms' priority rotates with the clock; an arm goes only if no arm with
     # a candidate ranks above it, and every occupant of the cluster is its own.
     ca = a[cand]
     if ca.size:
         cc = g.arm_cluster[ca]
-        n_arms = g.cluster_n_arms[cc]
-        turn = np.floor(t / g.cluster_turn[cc]).astype(np.int64)
-        prio = (g.arm_rank[ca] - turn) % n_arms
-        best = np.full(c_n, np.iinfo(np.int64).max)
-        np.minimum.at(best, cc, prio)
         own = occ_arm[g.arm_path[ca]]
         free = (unattributed[cc] == 0) & (occ_cluster[cc] == own) & (own < g.cluster_cap[cc])
-        go = free & (prio == best[cc])
+        go = free & _on_top(g, ca, cc, t)
+        if settle > 0.0:
+            go &= _on_top(g, ca, cc, t - settle)
         if on_exit is not None and next_exit is not None and go.any():
             go &= _room(g, on_exit, next_exit[on_arm[cand]], ca, own,
                         s[cand] - g.arm_wall[ca])  # fmt: skip
@@ -133,6 +153,35 @@ def junction_walls(
         stop = s[cand][~go] - g.arm_wall[ca[~go]]
         point[rows] = xi[rows] + stop[:, None] * g.arm_u[ca[~go]]
     return Walls(hold, point, committed, candidate)
+
+
+def _on_top(g: JunctionGeometry, ca: IntArray, cc: IntArray, t: float) -> NDArray[np.bool_]:
+    """Per candidate (arm ``ca`` of cluster ``cc``): does its arm rank top among the arms
+    with a candidate at time ``t``? (The priority rotates with the clock.)"""
+    turn = np.floor(t / g.cluster_turn[cc]).astype(np.int64)
+    prio = (g.arm_rank[ca] - turn) % g.cluster_n_arms[cc]
+    best = np.full(g.n_clusters, np.iinfo(np.int64).max)
+    np.minimum.at(best, cc, prio)
+    return prio == best[cc]
+
+
+def _late_occupants(
+    xi: FloatArray, late_reach: FloatArray, regions: tuple[FloatArray, FloatArray]
+) -> IntArray:
+    """Per cluster, the UAVs known from late states whose reach touches its region disk."""
+    centre, radius = regions
+    late = np.flatnonzero(np.isfinite(late_reach))
+    if not late.size or not len(radius):
+        return np.zeros(len(radius), dtype=np.intp)
+    gap = np.linalg.norm(xi[late, None, :] - centre[None, :, :], axis=2)
+    return np.count_nonzero(gap <= radius[None, :] + late_reach[late, None], axis=0)
+
+
+def cluster_regions(g: JunctionGeometry) -> tuple[FloatArray, FloatArray]:
+    """Every cluster's :meth:`JunctionGeometry.region` disk: centres (C, 2), radii (C,)."""
+    disks = [g.region(c) for c in range(g.n_clusters)]
+    centre = np.array([d[0] for d in disks], dtype=float).reshape(-1, 2)
+    return centre, np.array([d[1] for d in disks], dtype=float)
 
 
 @dataclass(frozen=True)
@@ -242,6 +291,8 @@ class JunctionRule:
     leg_on_exit, leg_next_exit : (N, L) int
         Exit the leg's tube is on, and the exit the route takes out of the cluster the
         leg's arm leads into (-1: none).
+    settle : float
+        How long an arm waits after it gains the turn (``junction_walls``), s.
     """
 
     geometry: JunctionGeometry
@@ -250,6 +301,7 @@ class JunctionRule:
     core_tree: cKDTree
     leg_on_exit: NDArray[np.intp]
     leg_next_exit: NDArray[np.intp]
+    settle: float = 0.0
 
     @classmethod
     def for_scenario(cls, scenario: Scenario) -> JunctionRule:
@@ -262,10 +314,13 @@ class JunctionRule:
             v_ref=v_ref,
             period=scenario.period,
         )
-        return cls.of(geometry, [u.route for u in scenario.uavs])
+        settle = TRUSTED_PERIODS * scenario.period
+        return cls.of(geometry, [u.route for u in scenario.uavs], settle)
 
     @classmethod
-    def of(cls, geometry: JunctionGeometry, routes: list[tuple[str, ...]]) -> JunctionRule:
+    def of(
+        cls, geometry: JunctionGeometry, routes: list[tuple[str, ...]], settle: float = 0.0
+    ) -> JunctionRule:
         """Bind ``geometry`` to routes (tube ids per UAV)."""
         width = max(len(r) for r in routes)
         leg_arm = np.full((len(routes), width), -1, dtype=np.intp)
@@ -280,7 +335,7 @@ class JunctionRule:
                 if leg_arm[i, k] >= 0:
                     leg_next_exit[i, k] = geometry.exit_after(tube, route[k + 1 :])
         tree = cKDTree(geometry.core_xy if len(geometry.core_xy) else np.zeros((0, 2)))
-        return cls(geometry, leg_arm, leg_interior, tree, leg_on_exit, leg_next_exit)
+        return cls(geometry, leg_arm, leg_interior, tree, leg_on_exit, leg_next_exit, settle)
 
     @property
     def active(self) -> bool:
@@ -299,6 +354,7 @@ class JunctionRule:
             self.core_tree,
             on_exit=self.leg_on_exit[rows, k],
             next_exit=self.leg_next_exit[rows, k],
+            settle=self.settle,
         )
 
 

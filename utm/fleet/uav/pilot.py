@@ -25,7 +25,7 @@ from utm.airspace.junctions import JunctionGeometry, compile_junctions
 from utm.control import ControlParams, arrived
 from utm.control.remedy import AgedPairs, floor_from
 from utm.sim.departures import clear_to_enter
-from utm.sim.junction_rule import junction_walls
+from utm.sim.junction_rule import TRUSTED_PERIODS, cluster_regions, junction_walls
 from utm.sim.legs import Legs
 from utm.sim.step import commands
 
@@ -275,6 +275,11 @@ class Pilot:
     history_steps : int
         Steps of own filtered positions kept for aged neighbours' gap floors (at least the
         neighbour time-out in periods, plus 2).
+    neighbour_timeout : float
+        The neighbour table's time-out, s: a state older than it is a braked sender's, which
+        the junction rule takes where it stands; one between ``TRUSTED_PERIODS`` periods and
+        it is late, and keeps every cluster it may be near from admitting anyone (inf: every
+        state older than ``TRUSTED_PERIODS`` periods is late).
     """
 
     def __init__(
@@ -286,6 +291,7 @@ class Pilot:
         margin: float,
         junctions: JunctionGeometry | None,
         history_steps: int,
+        neighbour_timeout: float = math.inf,
     ) -> None:
         if not uavs:
             raise ValueError("a pilot needs at least one UAV")
@@ -309,9 +315,12 @@ class Pilot:
         self.phase = np.full(m, WAITING, dtype=np.int8)
         self.geometry = junctions if junctions is not None and junctions.n_clusters else None
         self.core_tree: cKDTree | None = None
+        self.regions: tuple[FloatArray, FloatArray] | None = None
         if self.geometry is not None:
             core = self.geometry.core_xy
             self.core_tree = cKDTree(core if len(core) else np.zeros((0, 2)))
+            self.regions = cluster_regions(self.geometry)
+        self.neighbour_timeout = float(neighbour_timeout)
         self.history = OwnHistory(m, history_steps)
         self._tube_codes: dict[str, tuple[int, int, int]] = {}
         self._exits: dict[tuple[int, int], int] = {}
@@ -459,6 +468,7 @@ class Pilot:
         tubes = list(heard.tubes)
         where = np.empty(rows.size, dtype=np.intp)
         extra: list[FloatArray] = []
+        blanked: list[int] = []
         for n, r in enumerate(rows):
             q = own_at.get(int(r))
             if q is not None and tubes[q] == current[n]:
@@ -467,12 +477,19 @@ class Pilot:
                 if q is not None:  # its stale row stands for nobody: off every tube and core
                     tubes[q] = ""
                     xs[0][q] = FAR
+                    blanked.append(q)
                 where[n] = len(tubes)
                 tubes.append(current[n])
                 extra.append(xi[n])
         if extra:
             xs.append(np.asarray(extra))
         xi_all = np.vstack(xs) if len(xs) > 1 else heard.xi
+        # States older than the rule trusts, not yet a braked sender's (see junction_walls).
+        trusted = (TRUSTED_PERIODS + 0.5) * self.h  # ages are whole periods (+ jitter)
+        late = (heard.age > trusted) & (heard.age <= self.neighbour_timeout)
+        late_reach = np.full(len(tubes), np.nan)
+        late_reach[: len(heard.age)] = np.where(late, heard.reach, np.nan)
+        late_reach[blanked] = np.nan
         codes = [self._codes(name) for name in tubes]
         arm = np.array([c[0] for c in codes], dtype=np.intp).reshape(-1)
         interior = np.array([c[1] for c in codes], dtype=np.intp).reshape(-1)
@@ -482,8 +499,9 @@ class Pilot:
         next_exit = np.full(len(tubes), -1, dtype=np.intp)
         next_exit[where] = [self._next_exit(int(r)) for r in rows]
         w = junction_walls(
-            g, t, xi_all.reshape(-1, 2), arm, interior, self.core_tree, on_exit, next_exit
-        )
+            g, t, xi_all.reshape(-1, 2), arm, interior, self.core_tree, on_exit, next_exit,
+            settle=TRUSTED_PERIODS * self.h, late_reach=late_reach, regions=self.regions,
+        )  # fmt: skip
         hold = w.hold[where]
         n_hold = np.flatnonzero(hold).astype(np.intp)
         return n_hold, w.point[where[n_hold]]
