@@ -28,7 +28,7 @@ from utm.fleet.run.logreport import frames
 from utm.fleet.run.processes import descendants
 from utm.fleet.run.runner import RunOptions, run_fleet
 from utm.fleet.uav.neighbours import LANDED, NeighbourTable
-from utm.fleet.wire.last_states import ask_last
+from utm.fleet.wire.last_states import ask_about, ask_last
 from utm.fleet.wire.protocol import (
     MAX_LAST_STATES,
     LastReply,
@@ -74,16 +74,18 @@ def test_without_holding_a_silent_neighbour_is_forgotten() -> None:
     assert table.heard(1.3).uavs == [] and table.expired == 1
 
 
-def test_a_silent_neighbour_is_let_go_once_it_may_have_left_earshot() -> None:
+def test_a_silent_neighbour_is_let_go_once_all_of_where_it_may_be_is_out_of_earshot() -> None:
     table = _table()
     table.offer(_state("near", 1.0, 0, p=(5.0, 0.0)), 1.0)
     table.offer(_state("edge", 1.0, 0, p=(9.9, 0.0)), 1.0)
+    table.offer(_state("out", 1.0, 0, p=(10.3, 0.0)), 1.0)
     table.listen((0.0, 0.0), 10.0)
-    # near: 5 m + its reach 0.2 m inside the 10 m we hear: held; edge could be out: let go
-    assert table.heard(2.0).uavs == ["near"] and table.left == 1
+    # its reach 0.2 m: near and edge (9.7 m at the closest: maybe starved of CPU within
+    # earshot) are held; all of where out may be is beyond 10 m: let go
+    assert table.heard(2.0).uavs == ["near", "edge"] and table.left == 1
     # while it publishes, a neighbour is kept wherever it is
-    table.offer(_state("edge", 2.0, 1, p=(9.9, 0.0)), 2.0)
-    assert sorted(table.heard(2.0).uavs) == ["edge", "near"]
+    table.offer(_state("out", 2.0, 1, p=(10.3, 0.0)), 2.0)
+    assert sorted(table.heard(2.0).uavs) == ["edge", "near", "out"]
 
 
 def _table_with_tokens() -> NeighbourTable:
@@ -103,22 +105,22 @@ def test_a_neighbour_let_go_is_held_again_if_its_session_ends_soon_after() -> No
     table = _table_with_tokens()
     for uav in ("soon", "late"):
         table.token("alive", uav, True, 0.0)
-        table.offer(_state(uav, 1.0, 0, p=(9.9, 0.0)), 1.0)
+        table.offer(_state(uav, 1.0, 0, p=(10.3, 0.0)), 1.0)
     table.listen((0.0, 0.0), 10.0)
-    assert table.heard(2.0).uavs == [] and table.left == 2  # alive, may have left earshot
+    assert table.heard(2.0).uavs == [] and table.left == 2  # alive, out of earshot
     table.token("alive", "soon", False, 3.5)  # within lost_within of its last state: hung there
     table.token("alive", "late", False, 4.5)  # it flew on for 3.5 s unheard: not hung there
     assert table.heard(4.5).uavs == ["soon"] and table.reinstated == 1
     # its states resume (SIGCONT): it is a neighbour like any other
     table.token("alive", "soon", True, 5.0)
-    assert table.offer(_state("soon", 5.0, 1, p=(9.9, 0.0)), 5.0)
+    assert table.offer(_state("soon", 5.0, 1, p=(10.3, 0.0)), 5.0)
     assert table.heard(5.0).uavs == ["soon"] and table.silent == 0
 
 
 def test_a_done_token_lets_a_neighbour_go_for_good() -> None:
     table = _table_with_tokens()
     table.token("alive", "a", True, 0.0)
-    table.offer(_state("a", 1.0, 0, p=(9.9, 0.0)), 1.0)
+    table.offer(_state("a", 1.0, 0, p=(10.3, 0.0)), 1.0)
     table.listen((0.0, 0.0), 10.0)
     assert table.heard(2.0).uavs == []
     table.token("done", "a", True, 2.5)  # it landed where we did not hear its goodbye
@@ -330,4 +332,12 @@ def test_the_manager_answers_with_the_last_states_of_uavs_in_the_air(
         ask_last(s, FLEET, "uav2", (0.0, 0.0), 3.0, lambda st: (answers.append(st), answered.set()))
         assert answered.wait(5.0)
         assert answers[0] is not None and [st.uav for st in answers[0]] == ["uav1"]
+        # by name (a silent neighbour, wherever it is): in the air, or known to be down
+        news: list[LastReply | None] = []
+        told = threading.Event()
+        ask_about(
+            s, FLEET, "uav2", ["uav3", "uav4", "nobody"], lambda r: (news.append(r), told.set())
+        )
+        assert told.wait(5.0) and news[0] is not None
+        assert [st.uav for st in news[0].states] == ["uav3"] and news[0].landed == ("uav4",)
     assert _stop(proc) == 0

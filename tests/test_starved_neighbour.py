@@ -2,18 +2,37 @@
 
 Replayed from the log of a 1,000-UAV host flight (README, Fleet): uav873's host stepped at
 about 1.5 Hz for 4 s, its UAV braking after each step, while uav308 of another host flew up
-behind it at 10 m/s and came within 0.73 m (2 r_s = 4 m). After the time-out the table let
-uav873 go as one that "may have left earshot" (``far + v_max (T - h) > r_d``: 9.1 + 2 > 11 m),
-so uav308's law never saw it again. Known open: the fix needs the manager's word on where a
-silent, live neighbour is (README, Known limitations); until then this test fails.
+behind it at 10 m/s and came within 0.73 m (2 r_s = 4 m). After the time-out the table then
+let uav873 go as one that "may have left earshot" (``far + v_max (T - h) > r_d``: 9.1 + 2 >
+11 m), so uav308's law never saw it again. Now a silent, live neighbour is held (braked) until
+positive news lets it go: a newer state (heard, or the manager's) that puts all of where it
+may be out of earshot, or its landing.
 """
 
 from __future__ import annotations
 
+import json
+from dataclasses import replace
+
 import pytest
 
+from utm.errors import FleetError
+from utm.fleet.manager.monitor import Monitor
+from utm.fleet.manager.recorder import StateRow
 from utm.fleet.uav.neighbours import NeighbourTable
-from utm.fleet.wire.protocol import State
+from utm.fleet.wire.last_states import plausible_news
+from utm.fleet.wire.plausibility import Bounds
+from utm.fleet.wire.protocol import (
+    LANDED,
+    MAX_LAST_STATES,
+    Event,
+    LastReply,
+    LastRequest,
+    State,
+    encode,
+)
+from utm.scenario import load_scenario
+from utm.shipped import shipped_file
 
 PERIOD = 0.05
 TIMEOUT = 5 * PERIOD  # the agents' and hosts' default neighbour time-out
@@ -41,12 +60,148 @@ def test_a_silent_live_neighbour_is_held_within_the_time_out():
     assert heard.uavs == [STALLED.uav]
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="known open (README, Known limitations): a silent neighbour whose process is alive "
-    "is let go after the time-out as 'may have left earshot', also when it is starved of CPU",
-)
 def test_a_starved_neighbour_is_still_held_after_the_time_out():
     # 0.3 s of silence: past the time-out; it braked within v_max (T - h) of its last state.
     heard = _table().heard(402.1)
     assert heard.uavs == [STALLED.uav]
+
+
+# -- how a held silent neighbour is let go: only on positive news ---------------------------
+
+FAR_P = (600.0, 857.0)  # where a neighbour that really left is, by the manager's newer word
+
+
+def _newer(p: tuple[float, float], t: float, seq: int, area: str = "tube") -> State:
+    return State(
+        uav=STALLED.uav, seq=seq, t=t, wall=0.0, p=p, v=(0.0, -10.0), xi=p, v_c=(0.0, -10.0),
+        l=5.0, v_max=10.0, leg=20, tube=STALLED.tube, area=area,
+    )  # fmt: skip
+
+
+def _asking_table() -> NeighbourTable:
+    table = NeighbourTable(TIMEOUT, period=PERIOD, hold_silent=True, ask_every=1.0)
+    table.token("alive", STALLED.uav, True, 401.0)
+    assert table.offer(STALLED, 401.8)
+    table.listen(FOLLOWER_P, R_D)
+    return table
+
+
+def test_a_held_silent_neighbour_is_asked_about_about_once_a_second():
+    table = _asking_table()
+    assert table.asking(401.9) == []  # not silent yet
+    table.heard(402.1)
+    assert table.asking(402.1) == [STALLED.uav]
+    assert table.asking(402.5) == []  # asked 0.4 s ago
+    assert table.asking(403.1) == [STALLED.uav]
+    # no answer (the manager is down): held for as long as that lasts, asked again and again
+    assert table.heard(430.0).uavs == [STALLED.uav] and table.asking(430.0) == [STALLED.uav]
+    assert NeighbourTable(TIMEOUT, period=PERIOD, hold_silent=True).asking(500.0) == []
+
+
+def test_asking_names_at_most_so_many_the_longest_unasked_first():
+    table = NeighbourTable(TIMEOUT, period=PERIOD, hold_silent=True, ask_every=1.0)
+    for k in range(5):
+        table.offer(replace(_newer((0.0, float(k)), 1.0, 0), uav=f"u{k}"), 1.0)
+    table.heard(2.0)
+    first = table.asking(2.0, most=3)
+    assert len(first) == 3
+    rest = table.asking(2.1, most=3)  # the two not asked yet: asked about as soon as due
+    assert sorted(first + rest) == [f"u{k}" for k in range(5)]
+
+
+def test_the_managers_older_or_same_state_is_no_news_the_starved_neighbour_stays():
+    table = _asking_table()
+    table.heard(402.1)
+    assert not table.offer_news(STALLED, 402.2)  # the manager heard no more than we did
+    heard = table.heard(403.0)
+    assert heard.uavs == [STALLED.uav] and table.news == 0
+    # braked where it hung: its reach stays capped at v_max (T - h) = 2 m
+    assert heard.reach[0] == pytest.approx(10.0 * (TIMEOUT - PERIOD), rel=1e-5)
+
+
+def test_the_managers_newer_state_out_of_earshot_lets_a_neighbour_go():
+    # lost messages (drop_rate): it flew on and away; the manager heard it
+    table = _asking_table()
+    table.heard(402.1)
+    assert table.offer_news(_newer(FAR_P, 402.3, STALLED.seq + 10), 402.35)
+    assert table.news == 1 and table.silent == 1  # still unheard by us
+    assert table.heard(402.35).uavs == [STALLED.uav]  # fresh news: a neighbour like any other
+    assert table.heard(402.7).uavs == [] and table.left == 1  # then silent, far out: let go
+
+
+def test_a_newer_state_still_within_earshot_keeps_it_held_where_it_now_is():
+    table = _asking_table()
+    table.heard(402.1)
+    moved = (STALLED.p[0], STALLED.p[1] + 0.5)
+    assert table.offer_news(_newer(moved, 402.5, STALLED.seq + 1), 402.6)
+    heard = table.heard(404.0)
+    assert heard.uavs == [STALLED.uav] and tuple(heard.p[0]) == moved
+
+
+def test_the_managers_landed_word_lets_it_go_for_good():
+    table = _asking_table()
+    table.heard(402.1)
+    table.landed_news(STALLED.uav)
+    assert table.heard(402.2).uavs == [] and table.landed == 1
+    assert not table.offer(STALLED, 402.2)  # a late state does not bring it back
+    assert not table.offer_news(_newer(FAR_P, 402.3, 1, area=LANDED), 402.3)
+    table.landed_news("never-held")  # news about one not held changes nothing
+    assert len(table) == 0 and table.landed == 1
+
+
+def test_a_host_holds_it_while_any_of_its_uavs_may_hear_it():
+    table = _asking_table()
+    far_away = (FOLLOWER_P[0] + 500.0, FOLLOWER_P[1])
+    table.listen([far_away, FOLLOWER_P], R_D)
+    assert table.heard(402.1).uavs == [STALLED.uav]
+    table.listen([far_away, (far_away[0] + 40.0, far_away[1])], R_D)  # none of them near
+    assert table.heard(402.2).uavs == [] and table.left == 1
+
+
+def test_the_bad_interval_between_questions_is_refused():
+    with pytest.raises(FleetError):
+        NeighbourTable(TIMEOUT, ask_every=0.0)
+
+
+def test_by_name_requests_and_replies_round_trip_and_refuse_bad_input():
+    request = LastRequest((0.0, 0.0), 0.0, ("uav873", "uav1"))
+    assert LastRequest.decode(encode(request)) == request
+    assert LastRequest.decode(encode(LastRequest((1.0, 2.0), 3.0))).uavs is None
+    too_many = [f"u{k}" for k in range(MAX_LAST_STATES + 1)]
+    for bad in (
+        {"centre": [0, 0], "radius": 0, "uavs": "uav1"},
+        {"centre": [0, 0], "radius": 0, "uavs": ["a/b"]},
+        {"centre": [0, 0], "radius": 0, "uavs": [3]},
+        {"centre": [0, 0], "radius": 0, "uavs": too_many},
+    ):
+        with pytest.raises(FleetError):
+            LastRequest.decode(json.dumps(bad))
+    reply = LastReply((STALLED,), ("uav9",))
+    assert LastReply.decode(encode(reply)) == reply
+    assert LastReply.decode(b'{"states": []}').landed == ()
+    for bad in ({"states": [], "landed": "uav9"}, {"states": [], "landed": ["*"]}):
+        with pytest.raises(FleetError):
+            LastReply.decode(json.dumps(bad))
+
+
+def test_only_news_of_uavs_asked_about_passes_and_is_checked_like_any_state():
+    other = replace(STALLED, uav="uav999")
+    wild = replace(STALLED, p=(1e9, 857.0), xi=(1e9, 857.0))
+    answer = LastReply((STALLED, other, wild), ("uav873", "uav5"))
+    bounds = Bounds(0.0, 2000.0, 0.0, 2000.0, 10.0, TIMEOUT, PERIOD)
+    states, down = plausible_news(answer, {"uav873"}, 402.0, bounds)
+    assert states == [STALLED] and down == ["uav873"]
+
+
+def test_the_monitor_answers_by_name_with_those_in_the_air_and_those_down():
+    sc = load_scenario(shipped_file("scenarios", "three_tubes.yaml"))
+    monitor = Monitor(sc.params.r_s, sc.airspace.tubes)
+    tube = next(iter(sc.airspace.tubes))
+    for uav, area in (("up", "tube"), ("down", LANDED), ("failed", "tube")):
+        monitor.appeared(uav, 0.0)
+        monitor.state(StateRow(uav=uav, seq=1, t=1.0, sent_wall=0.0, recv_wall=0.0, px=0.0,
+                               py=0.0, vx=0.0, vy=0.0, xi_x=0.0, xi_y=0.0, vc_x=0.0, vc_y=0.0,
+                               l=5.0, v_max=1.0, leg=0, tube=tube, area=area))  # fmt: skip
+    monitor.agent_event(Event("failed", "failed", 1.1, 0.0, 0, tube, (0.0, 0.0)))
+    rows, down = monitor.last_of(["up", "down", "failed", "unknown"])
+    assert [r.uav for r in rows] == ["up"] and down == ["down"]

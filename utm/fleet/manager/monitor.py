@@ -22,7 +22,7 @@ Definitions (also in docs/fleet.md):
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from typing import Any
 
@@ -289,6 +289,22 @@ class Monitor:
             for tr in self._tracks.values()
             if tr.last is not None and tr.status not in _FINAL and tr.last.area != LANDED
         ]
+
+    def last_of(self, uavs: Iterable[str]) -> tuple[list[StateRow], list[str]]:
+        """For a by-name last-state question (docs/protocol.md, "Last states"): the last
+        state of each of ``uavs`` that may still be in the air (as :meth:`in_air`), and those
+        known to be down: landed, completed or stopped (which lands where it is). A failed
+        UAV is neither (its vehicle may be anywhere it was heard); unknown names are left out."""
+        rows, down = [], []
+        for uav in uavs:
+            tr = self._tracks.get(uav)
+            if tr is None or tr.last is None:
+                continue
+            if tr.last.area == LANDED or tr.status in (COMPLETED, STOPPED):
+                down.append(uav)
+            elif tr.status != FAILED:
+                rows.append(tr.last)
+        return rows, down
 
     def finished(self) -> set[str]:
         """UAVs that completed, stopped, failed or were lost."""

@@ -534,7 +534,8 @@ class Manager:
     @_guarded
     def _on_last(self, query: zenoh.Query) -> None:
         """A UAV asks for the last states near it (``last/<uav>``: the ACL lets only that
-        UAV's certificate ask there): those of :meth:`Monitor.in_air`, nearest first."""
+        UAV's certificate ask there): those of :meth:`Monitor.in_air`, nearest first; or of
+        the UAVs it names (:meth:`Monitor.last_of`)."""
         wall = time.time()
         key = str(query.key_expr)
         asker = protocol.uav_of_key(key)
@@ -550,6 +551,13 @@ class Manager:
             query.reply_err(protocol.encode(reply), encoding=zenoh.Encoding(protocol.ENCODING))
             return
         self.received["last"] += 1
+        if request.uavs is not None:  # by name: a silent neighbour's newest word
+            with self._lock:
+                rows, down = self.monitor.last_of(request.uavs)
+            answer = LastReply(tuple(r.to_state() for r in rows), tuple(down))
+            query.reply(query.key_expr, protocol.encode(answer),
+                        encoding=zenoh.Encoding(protocol.ENCODING))  # fmt: skip
+            return
         with self._lock:
             rows = self.monitor.in_air()
         cx, cy = request.centre

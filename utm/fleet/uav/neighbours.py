@@ -158,16 +158,21 @@ class NeighbourTable:
     hold_silent : bool
         Keep a neighbour whose states stop (docs/protocol.md, "A silent neighbour stays an
         obstacle"): at its last state, with its reach grown to at most ``v_max (timeout - h)``
-        (a sender silent for longer is hung, braked by its vehicle's command time-out), until
-        it says it landed (a state of area :data:`LANDED`, or its ``done`` token:
-        :meth:`token`), or, while its ``alive`` token lives, its last position is outside the
-        disk this UAV listens to (:meth:`listen`: it may have left it unheard). A neighbour
-        whose ``alive`` token has gone without a landing (hung beyond the lease, or dead) is
-        held wherever it is. False: forget it after the time-out.
+        (a sender silent for longer is hung or starved of CPU, braked by its vehicle's command
+        time-out), until positive news lets it go: it landed (a state of area :data:`LANDED`,
+        its ``done`` token: :meth:`token`, or the manager's word: :meth:`landed_news`), or,
+        while its ``alive`` token lives, its newest state (heard, or the manager's:
+        :meth:`offer_news`, asked for by :meth:`asking`) puts all of where it may be outside
+        every disk this table listens to (:meth:`listen`). A neighbour whose ``alive`` token
+        has gone without a landing (hung beyond the lease, or dead) is held wherever it is.
+        False: forget it after the time-out.
     lost_within : float
         A neighbour let go as out of earshot whose ``alive`` token goes within this long of
         its last state (scenario s: the lease and the time to hear of it) may have hung there
         unheard: it is held again (``reinstated``). 0: never.
+    ask_every : float
+        Scenario s between two questions to the manager about one silent neighbour
+        (:meth:`asking`); inf: never ask.
     """
 
     def __init__(
@@ -177,6 +182,7 @@ class NeighbourTable:
         period: float = np.inf,
         hold_silent: bool = False,
         lost_within: float = 0.0,
+        ask_every: float = math.inf,
     ) -> None:
         if not timeout > 0:
             raise FleetError(f"the neighbour time-out must be > 0 s, got {timeout}")
@@ -189,6 +195,10 @@ class NeighbourTable:
         self.period = float(period)
         self.hold_silent = bool(hold_silent)
         self.lost_within = float(lost_within)
+        if not ask_every > 0:
+            raise FleetError(f"the interval between questions must be > 0 s, got {ask_every}")
+        self.ask_every = float(ask_every)
+        self._asked: dict[str, float] = {}  # silent neighbour -> when we last asked about it
         self._latest: dict[str, State] = {}
         self._released: dict[str, State] = {}  # let go as out of earshot, while alive
         self._alive: dict[str, bool] = {}  # its alive token, as last heard of (absent: unknown)
@@ -203,6 +213,7 @@ class NeighbourTable:
         self.left = 0
         self.reinstated = 0
         self.from_manager = 0
+        self.news = 0
 
     def __len__(self) -> int:
         return len(self._latest)
@@ -313,18 +324,57 @@ class NeighbourTable:
                 gone.append(k)
             elif self._here is not None and np.isfinite(self._radius) and self._alive.get(k, True):
                 s = self._latest[k]
-                # Where it may be, all within what we hear? If not, it may have left unheard
-                # (alive: a session that ended unannounced keeps it here, see token()).
+                # Silent and alive: starved of CPU (braked, within _cap of s) or gone where we
+                # do not hear it. Let it go only once all of where it may be is out of every
+                # disk we listen to; else hold it (a newer state, heard or the manager's,
+                # moves it on). A session that ended unannounced keeps it here (token()).
                 gaps = np.hypot(s.p[0] - self._here[:, 0], s.p[1] - self._here[:, 1])
                 far = float(gaps.min()) if gaps.size else math.inf
-                if far + self._cap(s) > self._radius:
+                if far - self._cap(s) > self._radius:
                     gone.append(k)
                     self.left += 1
                     self._release(s, t_now)
         for k in gone:
             del self._latest[k]
             self._silent.discard(k)
+            self._asked.pop(k, None)
         return len(gone)
+
+    def asking(self, t_now: float, most: int = 128) -> list[str]:
+        """The silent neighbours held now to ask the manager about by name (docs/protocol.md,
+        "Last states"), each at most once per ``ask_every``; at most ``most`` of them, the
+        longest unasked first. Asking is the way out for one that left unheard."""
+        if not math.isfinite(self.ask_every):
+            return []
+        for k in [k for k in self._asked if k not in self._silent]:
+            del self._asked[k]
+        due = [k for k in self._silent if t_now - self._asked.get(k, -math.inf) >= self.ask_every]
+        due.sort(key=lambda k: self._asked.get(k, -math.inf))
+        for k in due[:most]:
+            self._asked[k] = t_now
+        return due[:most]
+
+    def offer_news(self, state: State, t_now: float) -> bool:
+        """The manager's last state of a silent neighbour we asked about (:meth:`asking`):
+        kept if newer than what is held (it published after we last heard it), as a heard
+        state would be, but the neighbour stays counted as silent; False otherwise."""
+        held = self._latest.get(state.uav)
+        if held is None or state.area == LANDED:
+            return False  # not (or no longer) held; a landing is the manager's landed word
+        if (state.t, state.seq) <= (held.t, held.seq):
+            return False  # no news: still where we last heard it
+        silent = state.uav in self._silent
+        if not self.offer(state, t_now):
+            return False
+        if silent:
+            self._silent.add(state.uav)
+        self.news += 1
+        return True
+
+    def landed_news(self, uav: str) -> None:
+        """The manager says ``uav``, which we asked about, has landed or finished."""
+        if uav in self._latest:
+            self._gone(uav, (math.inf, 0))
 
     def _release(self, s: State, t_now: float) -> None:
         """Remember a neighbour let go as out of earshot for ``lost_within`` (see token())."""

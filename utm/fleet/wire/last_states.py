@@ -4,16 +4,22 @@ states"): the one request and the one check of its answer, for agents and hosts 
 A UAV that starts listening to a cell cannot know who hung there before it listened (a hung
 process sends nothing); the manager, which logs every state, can tell. Only the manager may
 answer (the ACL), and its answer can only add obstacles (``NeighbourTable.offer_last``): no
-manager, no answer, and the table holds what it heard itself.
+manager, no answer, and the table holds what it heard itself. Asked by name about silent
+neighbours (:func:`ask_about`), its newer word is what lets the table release one that left
+unheard (``NeighbourTable.offer_news``, ``landed_news``).
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable, Container
+import math
+import threading
+import time
+from collections.abc import Callable, Container, Sequence
 
 import zenoh
 
 from utm.errors import FleetError
+from utm.fleet.uav.neighbours import NeighbourTable
 from utm.fleet.wire import protocol as proto
 from utm.fleet.wire.plausibility import Bounds, check_state
 
@@ -32,18 +38,41 @@ def ask_last(
     """Ask, as UAV ``asker`` (its own key: the ACL), for the last states of the UAVs in the
     air within ``radius`` of ``centre`` (None: all). ``on_states`` gets them on a Zenoh
     thread, or None for a malformed answer; no call at all without an answer."""
+    request = proto.LastRequest((float(centre[0]), float(centre[1])), radius)
+    _ask(session, fleet, asker, request, lambda r: on_states(None if r is None else list(r.states)))
 
+
+def ask_about(
+    session: zenoh.Session,
+    fleet: str,
+    asker: str,
+    uavs: Sequence[str],
+    on_news: Callable[[proto.LastReply | None], None],
+) -> None:
+    """Ask, as UAV ``asker``, for the last states of the silent neighbours ``uavs`` by name
+    (``NeighbourTable.asking``). ``on_news`` gets the reply (its ``states`` and ``landed``)
+    on a Zenoh thread, or None for a malformed one; no call at all without an answer."""
+    names = tuple(uavs[: proto.MAX_LAST_STATES])
+    _ask(session, fleet, asker, proto.LastRequest((0.0, 0.0), 0.0, names), on_news)
+
+
+def _ask(
+    session: zenoh.Session,
+    fleet: str,
+    asker: str,
+    request: proto.LastRequest,
+    on_reply_decoded: Callable[[proto.LastReply | None], None],
+) -> None:
     def on_reply(reply: zenoh.Reply) -> None:
         if reply.ok is None:
             return
         try:
-            states = proto.LastReply.decode(reply.ok.payload.to_bytes()).states
+            answer = proto.LastReply.decode(reply.ok.payload.to_bytes())
         except FleetError:
-            on_states(None)
+            on_reply_decoded(None)
             return
-        on_states(list(states))
+        on_reply_decoded(answer)
 
-    request = proto.LastRequest((float(centre[0]), float(centre[1])), radius)
     try:
         session.get(
             proto.last_key(fleet, asker),
@@ -68,3 +97,80 @@ def plausible_last(
         s for s in states if s.uav not in own and check_state(s, min(s.t, t_now), bounds) is None
     ]
     return fine[: proto.MAX_LAST_STATES]
+
+
+def plausible_news(
+    answer: proto.LastReply, asked: Container[str], t_now: float, bounds: Bounds | None
+) -> tuple[list[proto.State], list[str]]:
+    """Of the manager's answer to :func:`ask_about`: the states of UAVs we asked about that
+    pass the checks of any state but their age, and the asked UAVs it says are down."""
+    states = plausible_last([s for s in answer.states if s.uav in asked], (), t_now, bounds)
+    return states, [u for u in answer.landed if u in asked]
+
+
+ASK_SILENT_EVERY = 1.0
+"""Wall s between two questions about one silent neighbour (``NeighbourTable(ask_every=)``
+takes it in scenario s: times the speed-up)."""
+
+ASK_GAP = 0.25
+"""Least wall s between two by-name questions of one process (the manager's answer budget
+per asker, docs/protocol.md): the names due meanwhile go together."""
+
+
+class SilentQuestions:
+    """A process's questions to the manager about its table's silent neighbours, by name,
+    and the answers, from Zenoh's threads to the control loop (agents and hosts alike).
+
+    Parameters
+    ----------
+    fleet : str
+        The fleet's name (the key of the manager's ``last/`` service).
+    """
+
+    def __init__(self, fleet: str) -> None:
+        self.fleet = fleet
+        self.asked = 0
+        self._lock = threading.Lock()
+        self._answers: list[proto.LastReply] = []
+        self._names: dict[str, float] = {}  # asked about -> wall time of the question
+        self._last_ask = -math.inf
+
+    def step(
+        self,
+        table: NeighbourTable,
+        session: zenoh.Session | None,
+        asker: str,
+        t_now: float,
+        bounds: Bounds | None,
+    ) -> None:
+        """On the loop: the answers received since the last step into ``table`` (a newer
+        state, checked like any state but for its age; or its landing), then a question
+        about the silent neighbours due (``table.asking``), in the name of UAV ``asker``."""
+        with self._lock:
+            answers, self._answers = self._answers, []
+        for answer in answers:
+            states, down = plausible_news(answer, self._names, t_now, bounds)
+            for state in states:
+                table.offer_news(state, t_now)
+            for uav in down:
+                table.landed_news(uav)
+        wall = time.time()
+        if session is None or wall - self._last_ask < ASK_GAP:
+            return
+        names = table.asking(t_now, proto.MAX_LAST_STATES)
+        if not names:
+            return
+        self._last_ask = wall
+        for k in [k for k, w in self._names.items() if wall - w > 2.0 * LAST_TIMEOUT]:
+            del self._names[k]
+        self._names.update(dict.fromkeys(names, wall))
+        self.asked += 1
+        ask_about(session, self.fleet, asker, names, self._on_news)
+
+    def _on_news(self, answer: proto.LastReply | None) -> None:
+        """Zenoh callback thread: one answer (None, malformed: nothing learnt)."""
+        if answer is None:
+            return
+        with self._lock:
+            if len(self._answers) < 100:  # bounded even if the loop is stalled
+                self._answers.append(answer)

@@ -733,49 +733,79 @@ MAX_LAST_STATES = 128
 class LastRequest:
     """A UAV's question to the manager: the last state of every UAV in the air (not landed,
     not finished) whose last published position lies within ``radius`` of ``centre``
-    (None: anywhere)."""
+    (None: anywhere); or, with ``uavs`` (at most :data:`MAX_LAST_STATES` names), of those
+    UAVs by name, wherever they are (``centre`` and ``radius`` then unused)."""
 
     centre: Vec2
     radius: float | None
+    uavs: tuple[str, ...] | None = None
 
     def __post_init__(self) -> None:
         if not all(math.isfinite(c) for c in self.centre):
             raise FleetError("a last-state request's centre must be finite")
         if self.radius is not None and not (math.isfinite(self.radius) and self.radius >= 0):
             raise FleetError(f"a last-state request's radius must be >= 0, got {self.radius}")
+        if self.uavs is not None and (
+            len(self.uavs) > MAX_LAST_STATES or not all(map(is_name, self.uavs))
+        ):
+            raise FleetError(
+                f"a last-state request's 'uavs' must be at most {MAX_LAST_STATES} UAV ids"
+            )
 
     def to_dict(self) -> dict[str, Any]:
         """The JSON object (docs/protocol.md, "Last states")."""
-        return {"centre": list(self.centre), "radius": self.radius}
+        by_name = {} if self.uavs is None else {"uavs": list(self.uavs)}
+        return {"centre": list(self.centre), "radius": self.radius, **by_name}
 
     @classmethod
     def decode(cls, data: bytes | str) -> LastRequest:
         """Parse a last-state request; FleetError if malformed."""
-        f = _Fields(_load(data, "last-state request"), "last-state request")
-        return cls(centre=f.vec2("centre"), radius=f.number("radius", optional=True))
+        obj = _load(data, "last-state request")
+        f = _Fields(obj, "last-state request")
+        uavs = obj.get("uavs")
+        if uavs is not None and not isinstance(uavs, list):
+            raise f._bad("uavs", "a list of UAV ids")
+        return cls(
+            centre=f.vec2("centre"),
+            radius=f.number("radius", optional=True),
+            uavs=None if uavs is None else tuple(uavs),
+        )
 
 
 @dataclass(frozen=True, slots=True)
 class LastReply:
     """The manager's answer to a :class:`LastRequest`: states as their senders published
-    them (at most :data:`MAX_LAST_STATES`)."""
+    them (at most :data:`MAX_LAST_STATES`); to a question by name also ``landed``, the
+    UAVs asked about that the manager knows are down (landed, completed or stopped)."""
 
     states: tuple[State, ...]
+    landed: tuple[str, ...] = ()
 
     def to_dict(self) -> dict[str, Any]:
-        """The JSON object ``{"states": [State, ...]}``."""
-        return {"states": [s.to_dict() for s in self.states]}
+        """The JSON object ``{"states": [State, ...]}`` (and ``"landed": [id, ...]``)."""
+        down = {"landed": list(self.landed)} if self.landed else {}
+        return {"states": [s.to_dict() for s in self.states], **down}
 
     @classmethod
     def decode(cls, data: bytes | str) -> LastReply:
         """Parse a last-state reply; FleetError if malformed or too long."""
-        states = _load(data, "last-state reply").get("states")
+        obj = _load(data, "last-state reply")
+        states, landed = obj.get("states"), obj.get("landed", [])
         if not isinstance(states, list) or len(states) > MAX_LAST_STATES:
             raise FleetError(
                 f"malformed last-state reply: 'states' must be a list of at most "
                 f"{MAX_LAST_STATES} states"
             )
-        return cls(tuple(State.decode_checked(json.dumps(s)) for s in states))
+        if (
+            not isinstance(landed, list)
+            or len(landed) > MAX_LAST_STATES
+            or not all(map(is_name, landed))
+        ):
+            raise FleetError(
+                f"malformed last-state reply: 'landed' must be a list of at most "
+                f"{MAX_LAST_STATES} UAV ids"
+            )
+        return cls(tuple(State.decode_checked(json.dumps(s)) for s in states), tuple(landed))
 
 
 @dataclass(frozen=True, slots=True)
