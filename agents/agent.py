@@ -29,6 +29,7 @@ from typing import Any
 
 import numpy as np
 
+from agents.clock import Clock, fixed_rate
 from agents.config import (
     FLUSH_TIMEOUT,
     GOODBYE_PERIODS,
@@ -45,9 +46,11 @@ from agents.statistics import LoopStats
 from agents.vehicle import SimulatedVehicle, Vehicle
 from utm.control.kernel import warm_up
 from utm.errors import FleetError, UTMError
+from utm.fleet.run.processes import freeze_loaded
 from utm.fleet.uav.neighbours import LANDED, NeighbourTable
 from utm.fleet.uav.reroute import Rerouting
 from utm.fleet.wire import protocol as proto
+from utm.fleet.wire.last_states import ASK_SILENT_EVERY, SilentQuestions
 from utm.fleet.wire.plausibility import Bounds
 
 Vec = np.ndarray
@@ -78,6 +81,7 @@ class Agent:
         self.stop = stop
         self.vehicle_factory = vehicle_factory
         self.stats = LoopStats()
+        self.clock = Clock(config.epoch, config.speedup, config.period)
         self.link = AgentLink(config, stop, self.stats.latency)
         self.table = NeighbourTable(
             config.neighbour_timeout,
@@ -87,7 +91,9 @@ class Agent:
             # A hung agent's alive token goes a lease after its last state (wall s), and we
             # hear of it a little later: scenario s (docs/protocol.md).
             lost_within=(2.0 * config.lease + LOST_SLACK) * config.speedup,
+            ask_every=ASK_SILENT_EVERY * config.speedup,
         )
+        self.silent = SilentQuestions(config.fleet)  # the manager's word on silent ones
         self.route: tuple[proto.TubeSpec, ...] = ()
         self.pilot: AgentPilot | None = None  # once the route is known
         self.rerouting: Rerouting | None = None
@@ -113,10 +119,7 @@ class Agent:
 
     def now(self) -> float:
         """Scenario time now, s: ``(wall - epoch) * K``."""
-        return (time.time() - self.cfg.epoch) * self.cfg.speedup
-
-    def _wall_of_step(self, k: int) -> float:
-        return self.cfg.epoch + k * self.cfg.period / self.cfg.speedup
+        return self.clock.now()
 
     # -- life --------------------------------------------------------------------------------
 
@@ -149,6 +152,7 @@ class Agent:
         )
         self.link.bounds = self._bounds()
         self._subscribe_around(np.asarray(cfg.start, dtype=float))
+        freeze_loaded()  # what exists now lives to the end (as a host)
         try:
             outcome = self._loop()
         except UTMError as error:
@@ -170,24 +174,11 @@ class Agent:
         return 1 if outcome == "time_limit" else 0
 
     def _loop(self) -> str:
-        """The fixed-rate loop; returns ``completed``, ``signal`` or ``time_limit``."""
-        cfg = self.cfg
-        h_wall = cfg.period / cfg.speedup
-        k = max(0, math.ceil(self.now() / cfg.period))
-        while not self.stop.is_set():
-            due = self._wall_of_step(k)
-            if self.stop.wait(max(0.0, due - time.time())):
-                break
-            begin = time.time()
-            t = k * cfg.period
-            if t > cfg.time_limit:
-                return "time_limit"
-            done = self._step(t)
-            self.stats.timed(due, begin, time.time(), h_wall)
-            if done:
-                return "completed"
-            k = self.stats.catch_up(k + 1, cfg.epoch, h_wall)
-        return "signal"
+        """The fixed-rate loop (``agents.clock.fixed_rate``); returns ``completed``,
+        ``signal`` or ``time_limit``."""
+        return fixed_rate(
+            self.clock, self.stop, self.stats, self.cfg.time_limit, lambda _, t: self._step(t)
+        )
 
     # -- one control step ------------------------------------------------------------------
 
@@ -248,10 +239,11 @@ class Agent:
         """What the link heard since the last step, into the neighbour table."""
         for kind, uav, present in self.link.tokens.drain():
             self.table.token(kind, uav, present, t)
-        for state in self.link.take_last():
+        for state in self.link.last.take():
             self.table.offer_last(state, t)
         for state, _ in self.link.inbox.take(t):
             self.table.offer(state, t)
+        self.silent.step(self.table, self.link.session, self.cfg.uav, t, self.link.bounds)
         for info in self.link.log.drain():  # logged as events (thinned out: RejectionLog)
             self._event("rejected", t, info=info)
 

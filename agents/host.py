@@ -31,7 +31,6 @@ from __future__ import annotations
 import argparse
 import contextlib
 import faulthandler
-import gc
 import json
 import math
 import signal
@@ -48,34 +47,35 @@ import numpy as np
 import zenoh
 from numpy.typing import NDArray
 
-from agents.agent import (
+from agents.clock import Clock, fixed_rate
+from agents.config import (
     FLUSH_TIMEOUT,
     GOODBYE_PERIODS,
     HANDSHAKE_TIMEOUT,
     LOST_SLACK,
     PLAIN_ENDPOINT,
     ROUTE_TIMEOUT,
-    LoopStats,
-    check_route_against,
 )
-from agents.link import matched, open_session
+from agents.link import (
+    LastStates,
+    RejectionLog,
+    StateGate,
+    TokenNews,
+    check_route_against,
+    matched,
+    open_session,
+)
+from agents.statistics import LoopStats
 from utm.control import Area
 from utm.control.kernel import warm_up
 from utm.control.vehicle import step as vehicle_step
 from utm.errors import FleetError, UTMError
-from utm.fleet.run.processes import StopSignals
+from utm.fleet.run.processes import StopSignals, freeze_loaded
 from utm.fleet.uav.neighbours import DEFAULT_TIMEOUT_PERIODS, LANDED, Heard, Inbox, NeighbourTable
 from utm.fleet.uav.pilot import DONE, FLYING, LANDING, WAITING, Pilot, PilotUAV, junctions_of
 from utm.fleet.wire import protocol as proto
-from utm.fleet.wire.last_states import ask_last, plausible_last
-from utm.fleet.wire.plausibility import (
-    RATE_LIMITED,
-    TOO_OLD,
-    Bounds,
-    Rejections,
-    SenderBudget,
-    check_state,
-)
+from utm.fleet.wire.last_states import ASK_SILENT_EVERY, SilentQuestions, ask_last
+from utm.fleet.wire.plausibility import RATE_LIMITED, Bounds, Rejections, SenderBudget
 from utm.fleet.wire.zenoh_config import DEFAULT_ENDPOINT, DEFAULT_LEASE, Security
 from utm.scenario import Scenario, load_scenario
 from utm.sim.junction_rule import listen_region
@@ -224,10 +224,12 @@ class Host:
             period=self.h,
             hold_silent=True,
             lost_within=(2.0 * config.lease + LOST_SLACK) * config.speedup,
+            ask_every=ASK_SILENT_EVERY * config.speedup,
         )
-        self._token_news: list[tuple[str, str, bool]] = []
-        self._token_lock = threading.Lock()
-        self.rejections = Rejections()
+        self.silent = SilentQuestions(config.fleet)  # the manager's word on silent ones
+        # Our own UAVs' tokens are news too: they are each other's neighbours.
+        self.tokens = TokenNews(config.fleet)
+        self.log = RejectionLog()
         self.budget = SenderBudget.for_states(1.0 / self.h, config.speedup)
         # The fleet's hosts (from its credentials): a batch holds only its host's UAVs.
         self.groups = (
@@ -268,6 +270,12 @@ class Host:
             period=self.h,
         )  # fmt: skip
         self.stats = LoopStats()
+        self.clock = Clock(config.epoch, config.speedup, self.h)
+        # The agent's checks of every state heard, then the inbox (agents.link).
+        self.gate = StateGate(config.epoch, config.speedup, self.inbox, self.budget, self.log,
+                              self.stats.latency, own=self.own)  # fmt: skip
+        self.gate.bounds = self.bounds
+        self.last = LastStates(self.gate, self.own)  # the manager's answers, for the loop
         self.session: zenoh.Session | None = None
         self._tokens: list[Any] = []
         self._subs_tokens: list[Any] = []
@@ -276,9 +284,6 @@ class Host:
         self._state_pubs: dict[int, tuple[tuple[int, int], zenoh.Publisher]] = {}
         self._subs: dict[tuple[int, int] | None, zenoh.Subscriber] = {}
         self._pending: dict[int, list[proto.Event]] = {}
-        self._rejected: list[dict[str, Any]] = []
-        self._rejected_lock = threading.Lock()
-        self._last: list[proto.State] = []  # the manager's answers, for the loop
         self._asks = 0
         self._cells_of: dict[tuple[tuple[int, int], int], frozenset[tuple[int, int]]] = {}
         self._region_cells: dict[str, frozenset[tuple[int, int]]] = {}
@@ -287,7 +292,11 @@ class Host:
 
     def now(self) -> float:
         """Scenario time now, s."""
-        return (time.time() - self.cfg.epoch) * self.cfg.speedup
+        return self.clock.now()
+
+    @property
+    def rejections(self) -> Rejections:
+        return self.log.rejections
 
     # -- life ------------------------------------------------------------------------------
 
@@ -311,7 +320,7 @@ class Host:
                 )
             for key in (proto.alive_wildcard(cfg.fleet), proto.done_wildcard(cfg.fleet)):
                 self._subs_tokens.append(
-                    session.liveliness().declare_subscriber(key, self._on_token, history=True)
+                    session.liveliness().declare_subscriber(key, self.tokens.on_token, history=True)
                 )
             self._wait_matching(0, HANDSHAKE_TIMEOUT)
             return self._fly()
@@ -339,11 +348,7 @@ class Host:
             self._event(k, "ready", self.now(), info=info)
         self._flush(0.0)
         self._subscribe()
-        # What exists now (the scenario, airspace, junctions: ~170k objects at 1,000 UAVs)
-        # lives to the end: out of the collector's sight, a full collection takes 0.01 ms
-        # instead of 30-40 ms, a pause that made a step miss its deadline.
-        gc.collect()
-        gc.freeze()
+        freeze_loaded()  # what exists now lives to the end
         outcome = self._loop()
         t = self.now()
         info = self._summary()
@@ -414,27 +419,18 @@ class Host:
             )
 
     def _loop(self) -> str:
-        """The fixed-rate loop; ``completed``, ``signal`` or ``time_limit``."""
-        cfg = self.cfg
-        h_wall = self.h / cfg.speedup
-        k = max(0, math.ceil(self.now() / self.h))
-        last = k - 1
-        while not self.stop.is_set():
-            due = cfg.epoch + k * h_wall
-            if self.stop.wait(max(0.0, due - time.time())):
-                break
-            begin = time.time()
-            t = k * self.h
-            if t > self.time_limit:
-                return "time_limit"
+        """The fixed-rate loop (``agents.clock.fixed_rate``, as an agent's); ``completed``,
+        ``signal`` or ``time_limit``."""
+        last = max(0, math.ceil(self.now() / self.h)) - 1
+
+        def step(k: int, t: float) -> bool:
+            nonlocal last
             self._advance(k - last)
             last = k
             self._step(k, t)
-            self.stats.timed(due, begin, time.time(), h_wall)
-            if np.all(self.phase == DONE):
-                return "completed"
-            k = self.stats.catch_up(k + 1, cfg.epoch, h_wall)
-        return "signal"
+            return bool(np.all(self.phase == DONE))
+
+        return fixed_rate(self.clock, self.stop, self.stats, self.time_limit, step)
 
     def _advance(self, n: int) -> None:
         """The vehicles over n periods: the held command for one (then, on skipped steps,
@@ -451,18 +447,14 @@ class Host:
     # -- one step --------------------------------------------------------------------------
 
     def _step(self, k: int, t: float) -> None:
-        with self._token_lock:
-            news, self._token_news = self._token_news, []
-            last, self._last = self._last, []
-        for kind, uav, present in news:
+        for kind, uav, present in self.tokens.drain():
             self.table.token(kind, uav, present, t)
-        for state in last:
+        for state in self.last.take():
             self.table.offer_last(state, t)
         for state, _ in self.inbox.take(t):
             self.table.offer(state, t)
-        with self._rejected_lock:
-            rejected, self._rejected = self._rejected, []
-        for info in rejected:
+        self.silent.step(self.table, self.session, self.names[k % len(self.names)], t, self.bounds)
+        for info in self.log.drain():  # logged as events (thinned out: RejectionLog)
             self._event(0, "rejected", t, info=info)
         self._goodbye(t)
         self._arrivals(t)
@@ -503,24 +495,6 @@ class Host:
 
     # -- Zenoh -----------------------------------------------------------------------------
 
-    def _on_state(self, sample: zenoh.Sample) -> None:
-        """Zenoh callback thread: the agent's checks, then the inbox."""
-        wall = time.time()
-        t_now = (wall - self.cfg.epoch) * self.cfg.speedup
-        key = str(sample.key_expr)
-        sender = proto.uav_of_key(key)
-        if not self.budget.take(sender, wall):
-            self._reject(sender, RATE_LIMITED, None)
-            return
-        try:
-            state = proto.State.decode(sample.payload.to_bytes())
-            proto.check_sender(state.uav, key)
-        except FleetError:
-            self.inbox.malformed()
-            self._reject(sender, "malformed", None)
-            return
-        self._take(state, wall, t_now)
-
     def _on_batch(self, sample: zenoh.Sample) -> None:
         """Zenoh callback thread: a host's batch (its budget before decoding; every state one
         of its UAVs), then the states in the cells we listen to, each as if it came alone
@@ -530,14 +504,14 @@ class Host:
         key = str(sample.key_expr)
         host = proto.uav_of_key(key)
         if not self.batch_budget.take(host, wall):
-            self._reject(host, RATE_LIMITED, None)
+            self.log.add(host, RATE_LIMITED, None)
             return
         try:
             batch = proto.StateRecords.decode(sample.payload.to_bytes())
             proto.check_batch_sender(batch, key, self.groups)
         except FleetError:
             self.inbox.malformed()
-            self._reject(host, "malformed", None)
+            self.log.add(host, "malformed", None)
             return
         listening = self._listening
         rows = None
@@ -547,37 +521,9 @@ class Host:
             rows = np.flatnonzero(listening[at] == codes)
         for state in batch.states(rows):
             if self.budget.take(state.uav, wall):
-                self._take(state, wall, t_now)
+                self.gate.take(state, wall, t_now)
             else:
-                self._reject(state.uav, RATE_LIMITED, None)
-
-    def _on_token(self, sample: zenoh.Sample) -> None:
-        """Zenoh callback thread: an ``alive`` or ``done`` token came or went (our own UAVs'
-        too: they are each other's neighbours), handed to the loop."""
-        try:
-            kind, uav = proto.token_of_key(self.cfg.fleet, str(sample.key_expr))
-        except FleetError:
-            return
-        with self._token_lock:
-            if len(self._token_news) < 100_000:  # bounded even if the loop is stalled
-                self._token_news.append((kind, uav, sample.kind == zenoh.SampleKind.PUT))
-
-    def _take(self, state: proto.State, wall: float, t_now: float) -> None:
-        reason = check_state(state, t_now, self.bounds)
-        if reason is not None:
-            self._reject(state.uav, reason, state.t)
-            return
-        if state.uav not in self.own and len(self.stats.latency) < 1_000_000:
-            self.stats.latency.append(wall - state.wall)  # others' only: ours come back at once
-        self.inbox.put(state, t_now, wall)
-
-    def _reject(self, sender: str, reason: str, t: float | None) -> None:
-        n = self.rejections.add(sender, reason)
-        if n is not None and reason != TOO_OLD:
-            info = {"reason": reason, "sender": sender[: proto.MAX_NAME], "count": n, "t_msg": t}
-            with self._rejected_lock:
-                if len(self._rejected) < 100:
-                    self._rejected.append(info)
+                self.log.add(state.uav, RATE_LIMITED, None)
 
     def _wanted_cells(self) -> set[tuple[int, int] | None]:
         """The cells within r_d of every UAV in the air or about to depart, and the junction
@@ -664,7 +610,7 @@ class Host:
                     if cell is None
                     else proto.cell_key(fleet, cell) + "/*"
                 )
-            callback = self._on_batch if self.cfg.batch else self._on_state
+            callback = self._on_batch if self.cfg.batch else self.gate.on_state
             # Direct (not indirect): no Python thread per subscriber, the callback runs on
             # Zenoh's own receive thread (a host declares a few cells every step).
             self._subs[cell] = self.session.declare_subscriber(
@@ -684,16 +630,7 @@ class Host:
             asker = self.names[self._asks % len(self.names)]
             self._asks += 1
             ask_last(self.session, self.cfg.fleet, asker, centre, side / math.sqrt(2.0),
-                     self._on_last)  # fmt: skip
-
-    def _on_last(self, states: list[proto.State] | None) -> None:
-        """Zenoh callback thread: the manager's last states, checked like any state."""
-        if states is None:
-            self._reject("manager", "malformed", None)
-            return
-        fine = plausible_last(states, self.own, self.now(), self.bounds)
-        with self._token_lock:
-            self._last.extend(fine)
+                     self.last.on_last)  # fmt: skip
 
     def _publish(
         self, k: int, t: float, p: FloatArray, v: FloatArray, xi: FloatArray, v_c: FloatArray,

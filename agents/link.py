@@ -7,6 +7,7 @@ The pieces any fleet process needs, whether it flies one UAV or a host's many:
   sender, plausibility) in front of the :class:`~utm.fleet.uav.neighbours.Inbox`;
 - :class:`RejectionLog` counts refused states and thins them into ``rejected`` events;
 - :class:`TokenNews` hands liveliness news from Zenoh's threads to the loop;
+- :class:`LastStates` does the same with the manager's last states, checked;
 - :func:`matched` tells whether a publisher has a subscriber.
 
 :class:`AgentLink` puts them together for a one-UAV agent: subscriptions by cell, its state
@@ -205,6 +206,42 @@ class StateGate:
         self.inbox.put(state, t_now, wall)
 
 
+class LastStates:
+    """The manager's last states (``utm.fleet.wire.last_states``), from Zenoh's threads to the
+    loop, checked like any state against the gate's bounds (their age apart).
+
+    Parameters
+    ----------
+    gate : StateGate
+        Its clock, bounds and rejection log.
+    own : collection of str
+        UAVs of this process: the manager's word on them is not news.
+    """
+
+    def __init__(self, gate: StateGate, own: frozenset[str] | set[str] | dict[str, int]) -> None:
+        self.gate = gate
+        self.own = own
+        self._states: list[proto.State] = []
+        self._lock = threading.Lock()
+
+    def on_last(self, states: list[proto.State] | None) -> None:
+        """Zenoh callback thread: the manager's answer (None: it could not be read)."""
+        gate = self.gate
+        if states is None:
+            gate.log.add("manager", "malformed", None)
+            return
+        now = (time.time() - gate.epoch) * gate.speedup
+        fine = plausible_last(states, self.own, now, gate.bounds)
+        with self._lock:
+            self._states.extend(fine)
+
+    def take(self) -> list[proto.State]:
+        """The states received since the last call."""
+        with self._lock:
+            states, self._states = self._states, []
+        return states
+
+
 def check_route_against(
     route: Sequence[proto.TubeSpec], airspace: Sequence[proto.TubeSpec] | None
 ) -> None:
@@ -261,8 +298,7 @@ class AgentLink:
             latency,
             own={config.uav},
         )
-        self._last: list[proto.State] = []  # the manager's last states, for the loop
-        self._last_lock = threading.Lock()
+        self.last = LastStates(self.gate, {config.uav})  # the manager's, for the loop
         self.session: zenoh.Session | None = None
         self._alive: zenoh.LivelinessToken | None = None
         self._done: zenoh.LivelinessToken | None = None
@@ -400,26 +436,10 @@ class AgentLink:
 
     def _ask_last(self, p: Vec, radius: float | None) -> None:
         """Ask the manager for the last states of the UAVs in the air within ``radius`` of
-        ``p`` (``utm.fleet.wire.last_states``); the answer comes to :meth:`_on_last`."""
+        ``p`` (``utm.fleet.wire.last_states``); the answer comes to :attr:`last`."""
         assert self.session is not None
         centre = (float(p[0]), float(p[1]))
-        ask_last(self.session, self.cfg.fleet, self.cfg.uav, centre, radius, self._on_last)
-
-    def _on_last(self, states: list[proto.State] | None) -> None:
-        """Zenoh callback thread: the manager's last states, checked like any state."""
-        if states is None:
-            self.log.add("manager", "malformed", None)
-            return
-        now = (time.time() - self.cfg.epoch) * self.cfg.speedup
-        fine = plausible_last(states, {self.cfg.uav}, now, self.gate.bounds)
-        with self._last_lock:
-            self._last.extend(fine)
-
-    def take_last(self) -> list[proto.State]:
-        """The manager's last states received since the last call."""
-        with self._last_lock:
-            last, self._last = self._last, []
-        return last
+        ask_last(self.session, self.cfg.fleet, self.cfg.uav, centre, radius, self.last.on_last)
 
     # -- saying ----------------------------------------------------------------------------
 

@@ -16,6 +16,7 @@ stops on SIGTERM, SIGINT or the death of its parent through :class:`StopSignals`
 from __future__ import annotations
 
 import contextlib
+import gc
 import os
 import select
 import signal
@@ -294,6 +295,15 @@ def wait_word(
         if done:
             os.close(fd)
             child.ready_fd = None
+
+
+def freeze_loaded() -> None:
+    """Put what a fleet process has loaded before its loop (scenario, airspace, junctions:
+    ~170k objects at 1,000 UAVs) out of the garbage collector's sight for good: a full
+    collection then takes ~0.01 ms instead of 30-40 ms, a pause that made steps miss their
+    deadline. Call it once, after loading, before the loop."""
+    gc.collect()
+    gc.freeze()
 
 
 class StopSignals:
