@@ -220,6 +220,10 @@ class Manager:
         )
         self._session: zenoh.Session | None = None
         self._publisher: zenoh.Publisher | None = None
+        # The status publisher is put on by the loop and by Zenoh's liveliness callbacks,
+        # and undeclared by close(): a publisher undeclared while another thread is in its
+        # put raised "Already borrowed" (PyO3) at close under load.
+        self._publisher_lock = threading.Lock()
         self._entities: list[Any] = []
 
     def scenario_time(self, wall: float) -> float:
@@ -321,8 +325,10 @@ class Manager:
                 self.publish_status()
                 for entity in self._entities:
                     entity.undeclare()
-                if self._publisher is not None:
-                    self._publisher.undeclare()
+                with self._publisher_lock:
+                    publisher, self._publisher = self._publisher, None
+                    if publisher is not None:
+                        publisher.undeclare()
             finally:
                 self._session.close()
                 self._session = None
@@ -356,9 +362,11 @@ class Manager:
         )
 
     def publish_status(self) -> None:
-        """Publish :meth:`status` on the status key."""
-        if self._publisher is not None:
-            self._publisher.put(protocol.encode(self.status()))
+        """Publish :meth:`status` on the status key (until close)."""
+        payload = protocol.encode(self.status())
+        with self._publisher_lock:
+            if self._publisher is not None:
+                self._publisher.put(payload)
 
     # ------------------------------------------------------------------ callbacks
     def _log_events(self, events: Sequence[EventRow]) -> None:
@@ -718,6 +726,7 @@ def serve(
     try:
         manager.open()
         processes.signal_ready(ready_fd)
+        processes.freeze_loaded()  # scenario, airspace, route service: they live to the end
         manager.run(stop)
     except Exception:
         manager.close(clean=False)  # a crash, even a caught one, is an outage in the log
