@@ -14,6 +14,7 @@ from __future__ import annotations
 import json
 from dataclasses import replace
 
+import numpy as np
 import pytest
 
 from utm.errors import FleetError
@@ -205,3 +206,32 @@ def test_the_monitor_answers_by_name_with_those_in_the_air_and_those_down():
     monitor.agent_event(Event("failed", "failed", 1.1, 0.0, 0, tube, (0.0, 0.0)))
     rows, down = monitor.last_of(["up", "down", "failed", "unknown"])
     assert [r.uav for r in rows] == ["up"] and down == ["down"]
+
+
+def test_one_let_go_far_off_is_held_again_when_we_come_near_where_it_hung():
+    # a follower far behind lets the silent one go (all of where it may be is beyond r_d);
+    # a process starved of CPU publishes nothing, so coming near must bring it back
+    table = _asking_table()
+    behind = (FOLLOWER_P[0], FOLLOWER_P[1] + 30.0)
+    table.listen(behind, R_D)
+    assert table.heard(402.1).uavs == [] and table.left == 1
+    table.listen(FOLLOWER_P, R_D)  # 2 s later, 9.1 m behind it
+    heard = table.heard(404.1)
+    assert heard.uavs == [STALLED.uav] and table.recalled == 1 and table.silent == 1
+    assert table.asking(404.1) == [STALLED.uav]  # and asked about: it may have flown on
+    # the manager says it did: let go again, at its newer state
+    assert table.offer_news(_newer(FAR_P, 404.0, STALLED.seq + 44), 404.2)
+    assert table.heard(404.6).uavs == [] and table.left == 2
+    table.listen((FAR_P[0] + 200.0, FAR_P[1]), R_D)
+    assert table.heard(405.0).uavs == []  # its newer state is not near us either
+
+
+def test_a_host_recalls_among_hundreds_of_uavs():
+    table = NeighbourTable(TIMEOUT, period=PERIOD, hold_silent=True, ask_every=1.0)
+    for k in range(300):
+        table.offer(replace(STALLED, uav=f"u{k}", p=(float(k) * 50.0, 0.0)), 401.8)
+    table.listen(np.array([[-1000.0, 0.0]] * 400), R_D)
+    assert table.heard(402.1).uavs == [] and table.left == 300
+    ours = np.array([[50.0 * k + 5.0, 0.0] for k in (3, 7)] + [[-1000.0, 0.0]] * 398)
+    table.listen(ours, R_D)  # 400 x 300: the tree
+    assert sorted(table.heard(402.2).uavs) == ["u3", "u7"] and table.recalled == 2

@@ -17,6 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
+from scipy.spatial import cKDTree
 
 from utm.control.remedy import reach_of
 from utm.errors import FleetError
@@ -201,6 +202,7 @@ class NeighbourTable:
         self._asked: dict[str, float] = {}  # silent neighbour -> when we last asked about it
         self._latest: dict[str, State] = {}
         self._released: dict[str, State] = {}  # let go as out of earshot, while alive
+        self._dormant: tuple[list[State], NDArray[np.float64], NDArray[np.float64]] | None = None
         self._alive: dict[str, bool] = {}  # its alive token, as last heard of (absent: unknown)
         self._silent: set[str] = set()
         self._landed: dict[str, tuple[float, int]] = {}  # newest landed (t, seq) per sender
@@ -214,6 +216,7 @@ class NeighbourTable:
         self.reinstated = 0
         self.from_manager = 0
         self.news = 0
+        self.recalled = 0
 
     def __len__(self) -> int:
         return len(self._latest)
@@ -235,7 +238,7 @@ class NeighbourTable:
         if state.area == LANDED:
             self._gone(state.uav, (state.t, state.seq))
             return True
-        self._released.pop(state.uav, None)
+        self._unrelease(state.uav)
         held = self._latest.get(state.uav)
         if held is not None and (state.t, state.seq) <= (held.t, held.seq):
             self.duplicates += 1
@@ -256,7 +259,7 @@ class NeighbourTable:
             del self._landed[next(iter(self._landed))]
         if self._latest.pop(uav, None) is not None:
             self.landed += 1
-        self._released.pop(uav, None)
+        self._unrelease(uav)
         self._silent.discard(uav)
 
     def token(self, kind: str, uav: str, present: bool, t_now: float) -> None:
@@ -277,7 +280,7 @@ class NeighbourTable:
             del self._alive[next(iter(self._alive))]
         if present:
             return
-        s = self._released.pop(uav, None)
+        s = self._unrelease(uav)
         if s is None or uav in self._latest or t_now - s.t > self.lost_within:
             return
         if len(self._latest) < self.max_size:
@@ -286,11 +289,16 @@ class NeighbourTable:
 
     def offer_last(self, state: State, t_now: float) -> bool:
         """Keep ``state``, a last state the manager keeps of a UAV in the air (docs/protocol.md,
-        "Last states"), unless this table knows that sender already (held, let go, landed):
-        it only adds UAVs never heard, such as one hung before we listened to its cell."""
+        "Last states"), unless this table knows that sender already (held, landed, or let go
+        as out of earshot at a state as new): it adds UAVs never heard, such as one hung
+        before we listened to its cell."""
         uav = state.uav
-        if uav in self._latest or uav in self._released or uav in self._landed:
+        if uav in self._latest or uav in self._landed:
             return False
+        gone = self._released.get(uav)
+        if gone is not None and (state.t, state.seq) <= (gone.t, gone.seq):
+            return False
+        self._unrelease(uav)
         if len(self._latest) >= self.max_size:
             self.refused += 1
             return False
@@ -314,6 +322,8 @@ class NeighbourTable:
         ``expired`` counts neighbours whose states stopped for longer than the time-out
         (held or not), ``left`` those dropped as out of earshot.
         """
+        if self.hold_silent:
+            self._recall()
         old = [k for k, s in self._latest.items() if t_now - s.t > self.timeout]
         gone = []
         for k in old:
@@ -377,14 +387,50 @@ class NeighbourTable:
             self._gone(uav, (math.inf, 0))
 
     def _release(self, s: State, t_now: float) -> None:
-        """Remember a neighbour let go as out of earshot for ``lost_within`` (see token())."""
-        if self.lost_within <= 0.0:
-            return
-        for k in [k for k, old in self._released.items() if t_now - old.t > self.lost_within]:
-            del self._released[k]
+        """Remember a neighbour let go as out of earshot (at most ``max_size``, the oldest
+        forgotten first): held again if its session ends soon after (token()), or once a
+        disk we listen to comes near its last state again (:meth:`_recall`)."""
+        self._unrelease(s.uav)
         self._released[s.uav] = s
         while len(self._released) > self.max_size:
             del self._released[next(iter(self._released))]
+        self._dormant = None
+
+    def _unrelease(self, uav: str) -> State | None:
+        """Forget ``uav`` as let go (its state, if it was)."""
+        s = self._released.pop(uav, None)
+        if s is not None:
+            self._dormant = None
+        return s
+
+    def _recall(self) -> None:
+        """Hold again each neighbour let go as out of earshot that may now be within it: we
+        moved towards where it was last heard, and a process starved of CPU publishes nothing
+        (no state would bring it back). One that flew on is let go again on the manager's
+        newer word (:meth:`asking`)."""
+        if not self._released or self._here is None or not np.isfinite(self._radius):
+            return
+        if not self._here.size:
+            return
+        if self._dormant is None:  # the arrays change only when the released do
+            states = list(self._released.values())
+            where = np.array([s.p for s in states], dtype=float).reshape(-1, 2)
+            self._dormant = states, where, np.array([self._cap(s) for s in states])
+        states, where, cap = self._dormant
+        reach = self._radius + cap
+        if len(states) * len(self._here) <= 50_000:
+            gaps = np.hypot(where[:, None, 0] - self._here[None, :, 0],
+                            where[:, None, 1] - self._here[None, :, 1]).min(axis=1)  # fmt: skip
+        else:  # a host's hundreds of UAVs: a tree
+            gaps, _ = cKDTree(self._here).query(where, distance_upper_bound=float(reach.max()))
+        for k in np.flatnonzero(gaps <= reach):
+            s = states[int(k)]
+            if len(self._latest) >= self.max_size:
+                break
+            self._unrelease(s.uav)
+            self._latest[s.uav] = s
+            self._silent.add(s.uav)  # silent all along: counted in expired once
+            self.recalled += 1
 
     def _cap(self, s: State) -> float:
         """The largest reach a held state gets: ``v_max (timeout - h)``."""
@@ -399,7 +445,7 @@ class NeighbourTable:
     def forget(self, uav: str) -> None:
         """Drop one sender (e.g. it announced it left the airspace)."""
         self._latest.pop(uav, None)
-        self._released.pop(uav, None)
+        self._unrelease(uav)
 
     def states(self, t_now: float) -> list[State]:
         """The fresh neighbours at ``t_now`` (expired ones dropped first)."""
