@@ -29,6 +29,7 @@ from agents.agent import Agent
 from agents.config import EXIT_DEADLINE, PLAIN_ENDPOINT, AgentConfig, default_cell
 from utm.control import ControlParams
 from utm.errors import FleetError, UTMError
+from utm.fleet.run.processes import stall_on_signal
 from utm.fleet.uav.neighbours import DEFAULT_TIMEOUT_PERIODS
 from utm.fleet.wire import protocol as proto
 from utm.fleet.wire.zenoh_config import DEFAULT_ENDPOINT, Security
@@ -229,6 +230,7 @@ def fly(args: argparse.Namespace) -> int:
     # `kill -USR1 PID` prints every thread's stack to stderr, even if the process is stuck.
     with contextlib.suppress(ValueError, OSError):  # stderr without a file descriptor
         faulthandler.register(signal.SIGUSR1, all_threads=True)
+    stall_on_signal(stop.is_set)  # fault injection: utm run --fault stall-agent:UAV@T:FOR
     if args.exit_with_parent is not None:
         _watch_parent(stop, args.exit_with_parent)
     try:

@@ -70,7 +70,7 @@ from utm.control import Area
 from utm.control.kernel import warm_up
 from utm.control.vehicle import step as vehicle_step
 from utm.errors import FleetError, UTMError
-from utm.fleet.run.processes import StopSignals, freeze_loaded
+from utm.fleet.run.processes import StopSignals, freeze_loaded, stall_on_signal
 from utm.fleet.uav.neighbours import DEFAULT_TIMEOUT_PERIODS, LANDED, Heard, Inbox, NeighbourTable
 from utm.fleet.uav.pilot import DONE, FLYING, LANDING, WAITING, Pilot, PilotUAV, junctions_of
 from utm.fleet.wire import protocol as proto
@@ -906,6 +906,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     stop = signals.as_event(poll=0.02)
     with contextlib.suppress(ValueError, OSError):
         faulthandler.register(signal.SIGUSR1, all_threads=True)
+    stall_on_signal(lambda: signals.requested)  # fault injection: --fault stall-agent:...
     try:
         config = config_from_args(args)
         host = Host(config, load_scenario(config.scenario), stop)

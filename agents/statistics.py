@@ -84,6 +84,8 @@ class LoopStats:
             "neighbours_left": table.left,
             "neighbours_reinstated": table.reinstated,
             "neighbours_from_manager": table.from_manager,
+            "neighbours_recalled": table.recalled,
+            "neighbours_news": table.news,
             "max_neighbours": self.max_neighbours,
             "neighbours_refused": table.refused,
             "states_rejected": rejections.summary() if rejections is not None else {},

@@ -12,14 +12,23 @@ may be out of earshot, or its landing.
 from __future__ import annotations
 
 import json
+import os
+import threading
+import time
 from dataclasses import replace
+from pathlib import Path
 
 import numpy as np
 import pytest
 
+from tests.fleet_support import free_port, wait_no_descendants
+from tests.test_silent_neighbours import _agent_pid, _someone_behind
 from utm.errors import FleetError
+from utm.fleet.manager import recorder
 from utm.fleet.manager.monitor import Monitor
 from utm.fleet.manager.recorder import StateRow
+from utm.fleet.run.processes import STALL_SIGNAL
+from utm.fleet.run.runner import Fault, RunOptions, run_fleet
 from utm.fleet.uav.neighbours import NeighbourTable
 from utm.fleet.wire.last_states import plausible_news
 from utm.fleet.wire.plausibility import Bounds
@@ -235,3 +244,67 @@ def test_a_host_recalls_among_hundreds_of_uavs():
     ours = np.array([[50.0 * k + 5.0, 0.0] for k in (3, 7)] + [[-1000.0, 0.0]] * 398)
     table.listen(ours, R_D)  # 400 x 300: the tree
     assert sorted(table.heard(402.2).uavs) == ["u3", "u7"] and table.recalled == 2
+
+
+# -- a real fleet: one agent's loop stalled while its session lives --------------------------
+
+
+def test_the_stall_fault_parses_and_refuses_bad_input():
+    fault = Fault.parse("stall-agent:uav3@60:4.5")
+    assert (fault.kind, fault.uav, fault.at, fault.down) == ("stall-agent", "uav3", 60.0, 4.5)
+    for bad in ("stall-agent:uav3@60", "stall-agent:uav3@-1:2", "stall-agent:@1:2"):
+        with pytest.raises(FleetError):
+            Fault.parse(bad)
+
+
+@pytest.mark.slow
+def test_a_starved_agent_is_flown_around_not_through(root: Path, tmp_path: Path) -> None:
+    """Stall one agent's control loop for 10 s (processes.STALL_SIGNAL, what ``--fault
+    stall-agent`` sends) when another UAV comes up behind it: its session and its alive token
+    live on, so it is not lost, and it publishes nothing. Its neighbours hold it, braked, and
+    fly around it; the others complete with no violation."""
+    shipped = root / "scenarios" / "three_tubes.yaml"
+    path = tmp_path / "three_tubes_one_lap.yaml"
+    path.write_text(
+        shipped.read_text()
+        .replace("laps: 2", "laps: 1")
+        .replace("../airspaces/", f"{root / 'airspaces'}/")
+    )
+    log = tmp_path / "run" / "fleet.sqlite"
+    stalled: dict[str, float] = {}
+
+    def stall() -> None:
+        deadline = time.monotonic() + 120.0
+        while time.monotonic() < deadline and "at" not in stalled:
+            time.sleep(0.2)
+            pid = _agent_pid("uav1")  # the slow UAV: the others come up behind it
+            if pid is not None and _someone_behind(log, "uav1", 1.0, after=10.0):
+                os.kill(pid, STALL_SIGNAL)
+                stalled["at"] = time.time()
+                time.sleep(10.0)
+                os.kill(pid, STALL_SIGNAL)
+                stalled["for"] = time.time() - stalled["at"]
+
+    worker = threading.Thread(target=stall, daemon=True)
+    worker.start()
+    options = RunOptions(path, tmp_path / "run", speedup=3.0,
+                         listen=f"tls/127.0.0.1:{free_port()}", figures=False)  # fmt: skip
+    m = run_fleet(options).metrics
+    worker.join(15.0)
+    assert wait_no_descendants() == []
+    assert stalled.get("for", 0.0) >= 10.0, "the agent was not stalled"
+    assert m["all_completed"], m["completion_times_s"]
+    assert m["separation_violations"] == 0 and m["physical_separation_violations"] == 0
+    db = recorder.connect(log, readonly=True)
+    try:
+        infos = {e.uav: (e.detail or {})["info"] for e in recorder.read_events(db, "completed")}
+        lost = [e.uav for e in recorder.read_events(db, "agent_lost")]
+        gap = db.execute(
+            "SELECT MAX(t - prev) FROM (SELECT t, LAG(t) OVER (ORDER BY t) AS prev "
+            "FROM states WHERE uav = 'uav1')"
+        ).fetchone()[0]
+    finally:
+        db.close()
+    assert gap >= 3 * 10.0 * 0.9  # it published nothing for the 10 wall s (30 scenario s)
+    assert "uav1" not in lost  # its session lived on: starved, not hung
+    assert max(info["neighbours_silent_max"] for uav, info in infos.items() if uav != "uav1") >= 1

@@ -411,7 +411,8 @@ def run(
             help="Inject a fault (repeatable): kill-agent:UAV@T (SIGKILL an agent at scenario "
             "time T), kill-manager@T:DOWN (SIGKILL the manager, restart it DOWN s later), "
             "kill-router:I@T[:DOWN] (SIGKILL router I of --routers, restart it DOWN s later "
-            "or never)."
+            "or never), stall-agent:UAV@T:FOR (stall the loop of the process flying UAV for FOR "
+            "s, its session alive: starved of CPU)."
         ),
     ] = None,
     time_limit: Annotated[

@@ -306,6 +306,30 @@ def freeze_loaded() -> None:
     gc.freeze()
 
 
+STALL_SIGNAL = signal.SIGUSR2
+"""Fault injection (``utm run --fault stall-agent:UAV@T:D``): the first of two stalls a fleet
+process's main thread, the second ends the stall (:func:`stall_on_signal`)."""
+
+
+def stall_on_signal(stopped: Callable[[], bool]) -> None:
+    """Let :data:`STALL_SIGNAL` stall this process's main thread (its control loop) until the
+    next one, or until ``stopped()``: Zenoh's own threads, the session and its liveliness
+    tokens live on and states are still received, as in a process starved of CPU (SIGSTOP
+    instead stops every thread, and the tokens go a lease later). Call it in the main thread."""
+    stalled = [False]
+
+    def on_stall(_signum: int, _frame: FrameType | None) -> None:
+        if stalled[0]:  # the second signal, run inside the first one's wait
+            stalled[0] = False
+            return
+        stalled[0] = True
+        while stalled[0] and not stopped():
+            time.sleep(0.01)
+        stalled[0] = False
+
+    signal.signal(STALL_SIGNAL, on_stall)
+
+
 class StopSignals:
     """Stop requests of a child process: SIGTERM, SIGINT, or its parent gone.
 

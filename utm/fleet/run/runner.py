@@ -95,6 +95,8 @@ class Fault:
     ``kill-manager@T:D``: SIGKILL the manager at T and start it again D scenario seconds later.
     ``kill-router:I@T``: SIGKILL router I (0-based, of ``--routers``) at T, for good;
     ``kill-router:I@T:D``: and start it again D scenario seconds later.
+    ``stall-agent:UAV@T:D``: stall the control loop of the process flying UAV (an agent, or
+    its host) from T for D scenario seconds, its session and tokens alive (starved of CPU).
     """
 
     kind: str
@@ -109,6 +111,10 @@ class Fault:
         m = re.fullmatch(r"kill-agent:([A-Za-z0-9_.\-]+)@([0-9.eE+]+)", text.strip())
         if m:
             return cls("kill-agent", _number(m.group(2), text), uav=m.group(1))
+        m = re.fullmatch(r"stall-agent:([A-Za-z0-9_.\-]+)@([0-9.eE+]+):([0-9.eE+]+)", text.strip())
+        if m:
+            return cls("stall-agent", _number(m.group(2), text), uav=m.group(1),
+                       down=_number(m.group(3), text))  # fmt: skip
         m = re.fullmatch(r"kill-manager@([0-9.eE+]+)(?::([0-9.eE+]+))?", text.strip())
         if m:
             down = _number(m.group(2), text) if m.group(2) else 0.0
@@ -118,8 +124,8 @@ class Fault:
             back = _number(m.group(3), text) if m.group(3) else None
             return cls("kill-router", _number(m.group(2), text), down=back, router=int(m.group(1)))
         raise FleetError(
-            f"malformed fault {text!r}: use kill-agent:UAV@T, kill-manager@T:DOWN or "
-            "kill-router:I@T[:DOWN] (T and DOWN in scenario seconds)"
+            f"malformed fault {text!r}: use kill-agent:UAV@T, kill-manager@T:DOWN, "
+            "kill-router:I@T[:DOWN] or stall-agent:UAV@T:FOR (T, DOWN, FOR in scenario seconds)"
         )
 
 
@@ -638,6 +644,11 @@ class FleetRun:
                     assert fault.router is not None
                     router_back[fault.router] = self._kill_router(fault, now)
                     continue
+                if fault.kind in ("stall-agent", "resume-agent"):
+                    resume = self._stall(fault)
+                    if resume is not None:
+                        pending = sorted([*pending, resume], key=lambda f: f.at)
+                    continue
                 restart_at = self._inject(fault, now) or restart_at
             for index, router in self.routers.items():
                 if not router.alive() and index not in router_back:
@@ -692,6 +703,29 @@ class FleetRun:
             processes.kill(self.manager)
         self._note(f"fault: killed the manager at t = {record['t_s']:.2f} s")
         return now + (fault.down or 0.0) / self.options.speedup
+
+    def _stall(self, fault: Fault) -> Fault | None:
+        """Stall (or resume) the process flying ``fault.uav`` (``processes.STALL_SIGNAL``);
+        the fault that resumes it."""
+        record: dict[str, Any] = {**asdict(fault), "wall": time.time(), "t_s": self.scenario_time()}
+        self.applied.append(record)
+        process = record["process"] = self._process_of(fault.uav or "")
+        child = self.agents[process]
+        if child.alive():
+            os.kill(child.popen.pid, processes.STALL_SIGNAL)
+        if fault.kind == "resume-agent":
+            self._note(f"fault: {process} resumed at t = {record['t_s']:.2f} s")
+            return None
+        self._note(f"fault: stalled {process} at t = {record['t_s']:.2f} s")
+        return Fault("resume-agent", fault.at + (fault.down or 0.0), uav=fault.uav)
+
+    def _process_of(self, uav: str) -> str:
+        """The process flying ``uav`` (its name or 0-based index): its agent, or its host."""
+        names = [u.name for u in self.scenario.uavs]
+        name = uav if uav in names else names[int(uav)]
+        if not self.groups:
+            return name
+        return next(h for h, g in self.groups.items() if name in (names[i] for i in g))
 
     def _kill_router(self, fault: Fault, now: float) -> float | None:
         """Kill a router (fault); the wall time to restart it at, None for never."""
