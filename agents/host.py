@@ -204,6 +204,7 @@ class Host:
             entry_margin(faults, self.h, fastest),
             junctions_of(scenario) if config.junction_rule else None,
             2 + math.ceil(self.timeout / self.h),
+            neighbour_timeout=self.timeout,  # a state older is of a hung, braked neighbour
         )
         # The pilot's arrays, updated in place by it (phase, leg) or read only.
         self.phase, self.leg = self.pilot.phase, self.pilot.leg

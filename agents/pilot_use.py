@@ -87,6 +87,7 @@ class AgentPilot:
             margin=entry_margin(LinkFaults(config.drop_rate, config.delay), config.period, fastest),
             junctions=config.junctions,
             history_steps=2 + math.ceil(config.neighbour_timeout / config.period),
+            neighbour_timeout=config.neighbour_timeout,
         )
 
     @property

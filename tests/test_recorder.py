@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import dataclasses
 import signal
 import sqlite3
 import subprocess
@@ -140,7 +139,7 @@ def test_a_row_sqlite_cannot_store_is_dropped_and_the_writer_goes_on(tmp_path: P
     with Recorder(path, commit_interval=0.05) as rec:
         good = _state("a", 1.0, time.time())
         rec.state(good)
-        rec.state(dataclasses.replace(good, seq=2**63))  # no SQLite INTEGER holds it
+        rec.state(good._replace(seq=2**63))  # no SQLite INTEGER holds it
         nested: dict = {}
         for _ in range(5000):  # too deep for json.dumps
             nested = {"x": nested}

@@ -168,7 +168,7 @@ def test_the_monitor_answers_with_uavs_in_the_air_however_old() -> None:
     monitor.vanished("uav1", 2.0)  # lost: its UAV is where it was last heard
     assert [r.uav for r in monitor.in_air()] == ["uav1"]
     assert monitor.in_air()[0].to_state() == _row(1.0, 0.1).to_state()
-    monitor.state(replace(_row(1.05, 0.1, LANDED), uav="uav2"))
+    monitor.state(_row(1.05, 0.1, LANDED)._replace(uav="uav2"))
     assert [r.uav for r in monitor.in_air()] == ["uav1"]  # landed: not in the air
 
 

@@ -29,7 +29,6 @@ Schema (version 1; wall times are Unix seconds, ``t`` is scenario time in s, len
 from __future__ import annotations
 
 import json
-import operator
 import os
 import sqlite3
 import threading
@@ -37,7 +36,7 @@ import time
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 from utm.errors import FleetError
 from utm.fleet.wire import protocol
@@ -111,13 +110,13 @@ EVENT_KINDS = MANAGER_EVENT_KINDS + protocol.EVENT_KINDS
 """Every kind in ``events``: the manager's, and the agents' own (``utm.fleet.wire.protocol``)."""
 
 
-@dataclass(frozen=True, slots=True)
-class StateRow:
+class StateRow(NamedTuple):
     """One received state message (``utm.fleet.wire.protocol.State``), as stored in ``states``.
 
     Positions in m, velocities (v, the command v_c) in m/s, ``l`` in 1/s, ``t`` in scenario
     seconds, walls in Unix seconds (``sent_wall`` by the agent's clock, ``recv_wall`` by the
-    manager's).
+    manager's). A named tuple (immutable; its values in column order): the manager makes one
+    per state it hears, and a frozen dataclass took 2.2 us to build against 0.2-0.4 us.
     """
 
     uav: str
@@ -163,6 +162,25 @@ class StateRow:
             area=state.area,
         )
 
+    @classmethod
+    def of_records(cls, rec: Any, recv_wall: float) -> list[StateRow]:
+        """The rows of a batch's records (``protocol.RECORD``) received at ``recv_wall``,
+        built column by column (as ``StateRecords.states``: no State object between)."""
+        uav, tube, area = (
+            list(map(bytes.decode, rec[f].tolist())) for f in ("uav", "tube", "area")
+        )
+        seq, t, wall, gain, v_max, leg = (
+            rec[f].tolist() for f in ("seq", "t", "wall", "l", "v_max", "leg")
+        )
+        (px, py), (vx, vy), (xi_x, xi_y), (vc_x, vc_y) = (
+            (rec[f][:, 0].tolist(), rec[f][:, 1].tolist()) for f in ("p", "v", "xi", "v_c")
+        )
+        recv = [recv_wall] * len(uav)
+        return list(
+            map(cls._make, zip(uav, seq, t, wall, recv, px, py, vx, vy, xi_x, xi_y, vc_x, vc_y,
+                               gain, v_max, leg, tube, area, strict=True))
+        )  # fmt: skip
+
     def to_state(self) -> State:
         """The state message this row was received as."""
         return State(
@@ -193,9 +211,7 @@ class EventRow:
     detail: Mapping[str, Any] | None = None
 
 
-_STATE_COLUMNS = ", ".join(StateRow.__slots__)
-_STATE_VALUES = operator.attrgetter(*StateRow.__slots__)
-"""A row's values in column order, as a tuple."""
+_STATE_COLUMNS = ", ".join(StateRow._fields)
 
 
 def connect(path: str | os.PathLike[str], *, readonly: bool = False) -> sqlite3.Connection:
@@ -345,9 +361,9 @@ class Recorder:
             checked, self._checked = self._checked, []
             queued_events, self._events = self._events, []
             meta, self._meta = self._meta, {}
-        states = [v for v in map(_STATE_VALUES, queued_states) if _storable(v)]
+        states = [row for row in queued_states if _storable(row)]  # rows are their values
         stored = len(states)
-        states += map(_STATE_VALUES, checked)
+        states += checked
         events = []
         for e in queued_events:
             try:
@@ -365,7 +381,7 @@ class Recorder:
             )
             db.executemany(
                 f"INSERT INTO states (session, {_STATE_COLUMNS})"
-                f" VALUES ({', '.join('?' * (len(StateRow.__slots__) + 1))})",
+                f" VALUES ({', '.join('?' * (len(StateRow._fields) + 1))})",
                 [(self.session, *v) for v in states],
             )
             db.executemany(

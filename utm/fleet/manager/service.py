@@ -31,6 +31,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import zenoh
 
 from utm.errors import FleetError, NoRouteError, ParameterError, UnknownNameError
@@ -42,10 +43,12 @@ from utm.fleet.wire import credentials, protocol
 from utm.fleet.wire.credentials import MANAGER, MEMBERS_FILE
 from utm.fleet.wire.plausibility import (
     RATE_LIMITED,
+    RECORD_REASONS,
     Bounds,
     Rejections,
     SenderBudget,
     check_event,
+    check_records,
     check_state,
 )
 from utm.fleet.wire.protocol import (
@@ -421,7 +424,9 @@ class Manager:
     @_guarded
     def _on_batch(self, sample: zenoh.Sample) -> None:
         """A host's batch of states (docs/protocol.md, "Batches"): its host's budget before
-        decoding, then each state as if it came alone (its UAV's budget and checks)."""
+        decoding, then each state as if it came alone (its UAV's budget, the checks of
+        ``check_state``), checked on the batch's arrays (``check_records``) and logged
+        without a State object per record."""
         wall = time.time()
         key = str(sample.key_expr)
         host = protocol.uav_of_key(key)
@@ -435,14 +440,18 @@ class Manager:
             self.received["malformed"] += 1
             self._reject(wall, key, host, _reason(error))
             return
-        rows = []
-        for state in batch.states():
-            if not self.state_budget.take(state.uav, wall):
-                self._reject(wall, key, state.uav, RATE_LIMITED)
-                continue
-            row = self._checked_row(wall, key, state)
-            if row is not None:
-                rows.append(row)
+        uavs = batch.uavs
+        budget = self.state_budget.take_each(uavs, wall)
+        keep = np.flatnonzero(budget)
+        for n in np.flatnonzero(~np.asarray(budget, dtype=bool)).tolist():
+            self._reject(wall, key, uavs[n], RATE_LIMITED)
+        codes = check_records(batch.rec[keep], self.scenario_time(wall), self.bounds)
+        for n in np.flatnonzero(codes >= 0).tolist():
+            self._reject(wall, key, uavs[keep[n]], RECORD_REASONS[codes[n]])
+        rows = StateRow.of_records(batch.rec[keep[codes < 0]], wall)
+        for row in rows:
+            self._check_flown_route(wall, row)
+        self.received["states"] += len(rows)
         events: list[EventRow] = []
         with self._lock:  # once a batch, not once a state
             for row in rows:
@@ -450,7 +459,7 @@ class Manager:
         self.recorder.states(rows)
         self._log_events(events)
 
-    def _check_flown_route(self, wall: float, state: State) -> None:
+    def _check_flown_route(self, wall: float, state: State | StateRow) -> None:
         """Log ``route_mismatch`` (once per UAV and tube) when a UAV flies a tube that is not
         on any route the manager served it."""
         served = self._served.get(state.uav)

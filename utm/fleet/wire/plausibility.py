@@ -33,6 +33,10 @@ import threading
 from collections import Counter
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
 
 from utm.fleet.wire import protocol
 from utm.fleet.wire.protocol import Event, State, TubeSpec
@@ -167,6 +171,62 @@ def check_state(state: State, t_now: float, bounds: Bounds) -> str | None:
     return None
 
 
+RECORD_REASONS = (
+    "unknown area",
+    "seq out of range",
+    "leg out of range",
+    "time stamp in the future",
+    TOO_OLD,
+    "position outside the airspace",
+    "v_max above the fleet's",
+    "speed above the fleet's v_max",
+    "gain l out of range",
+    "xi disagrees with p + v / l",
+)
+"""The reasons :func:`check_records` gives, in :func:`check_state`'s order (after the names)."""
+
+_AREA_BYTES = np.array(sorted(a.encode() for a in AREAS), dtype="S16")
+
+
+def check_records(rec: NDArray[Any], t_now: float, bounds: Bounds) -> NDArray[np.intp]:
+    """:func:`check_state` on a batch's records (``protocol.RECORD``) at once, on the arrays.
+
+    Per record: -1 if it can be true, else the index in :data:`RECORD_REASONS` of the reason
+    :func:`check_state` gives for it (the first check it fails, in the same order). Names are
+    not checked here: ``StateRecords.decode`` refuses a batch with any name that is not a key
+    chunk (and a record cannot hold more than ``MAX_NAME`` characters).
+    """
+    n = len(rec)
+    reason = np.full(n, -1, dtype=np.intp)
+    if n == 0:
+        return reason
+    p, v, xi, v_c = rec["p"], rec["v"], rec["xi"], rec["v_c"]
+    t, gain, seq, leg = rec["t"], rec["l"], rec["seq"], rec["leg"]
+    limit = bounds.v_max * SPEED_SLACK + 1e-9
+
+    def inside(q: NDArray[np.float64]) -> NDArray[np.bool_]:
+        x, y = q[:, 0], q[:, 1]
+        return (bounds.x_min <= x) & (x <= bounds.x_max) & (bounds.y_min <= y) & (y <= bounds.y_max)
+
+    with np.errstate(divide="ignore", invalid="ignore"):  # l = 0 is refused before its use
+        expected = p + v / gain[:, None]
+    failed = (
+        ~np.isin(rec["area"], _AREA_BYTES),
+        ~((seq >= 0) & (seq < MAX_SEQ)),
+        ~((leg >= 0) & (leg < MAX_LEG)),
+        t > t_now + bounds.period,
+        t < t_now - bounds.timeout,
+        ~(inside(p) & inside(xi)),
+        rec["v_max"] > limit,
+        (np.hypot(v[:, 0], v[:, 1]) > limit) | (np.hypot(v_c[:, 0], v_c[:, 1]) > limit),
+        ~((gain > 0) & (gain <= MAX_GAIN)),
+        np.hypot(xi[:, 0] - expected[:, 0], xi[:, 1] - expected[:, 1]) > XI_TOLERANCE,
+    )
+    for code in range(len(failed) - 1, -1, -1):  # the first check failed wins
+        reason[failed[code]] = code
+    return reason
+
+
 def check_event(event: Event, t_now: float, bounds: Bounds) -> str | None:
     """Why ``event``, received at scenario time ``t_now``, cannot be true; None if it can.
 
@@ -251,16 +311,33 @@ class SenderBudget:
         per_second = rate_hz * speedup
         return cls(2.0 * per_second, max(20.0, per_second))
 
+    def take_each(self, senders: Sequence[str], wall: float) -> list[bool]:
+        """:meth:`take` for each of ``senders`` in turn (a batch's, under one lock)."""
+        with self._lock:
+            return [self._take(sender, wall) for sender in senders]
+
     def take(self, sender: str, wall: float) -> bool:
         """Spend one message of ``sender`` at wall time ``wall``; False if over budget."""
         with self._lock:
-            tokens, last = self._buckets.pop(sender, (self.burst, wall))
-            tokens = min(self.burst, tokens + max(wall - last, 0.0) * self.rate)
-            ok = tokens >= 1.0
-            self._buckets[sender] = (tokens - 1.0 if ok else tokens, wall)  # most recent last
-            if len(self._buckets) > self.max_senders:
-                del self._buckets[next(iter(self._buckets))]
-            return ok
+            return self._take(sender, wall)
+
+    def _take(self, sender: str, wall: float) -> bool:
+        tokens, last = self._buckets.pop(sender, (self.burst, wall))
+        tokens = min(self.burst, tokens + max(wall - last, 0.0) * self.rate)
+        ok = tokens >= 1.0
+        self._buckets[sender] = (tokens - 1.0 if ok else tokens, wall)  # most recent last
+        if len(self._buckets) > self.max_senders:
+            del self._buckets[next(iter(self._buckets))]
+        return ok
 
 
-__all__ = ["RATE_LIMITED", "Bounds", "Rejections", "SenderBudget", "check_event", "check_state"]
+__all__ = [
+    "RATE_LIMITED",
+    "RECORD_REASONS",
+    "Bounds",
+    "Rejections",
+    "SenderBudget",
+    "check_event",
+    "check_records",
+    "check_state",
+]
