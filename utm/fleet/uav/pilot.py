@@ -15,6 +15,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
+from itertools import repeat
 from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
@@ -322,8 +323,21 @@ class Pilot:
             self.regions = cluster_regions(self.geometry)
         self.neighbour_timeout = float(neighbour_timeout)
         self.history = OwnHistory(m, history_steps)
-        self._tube_codes: dict[str, tuple[int, int, int]] = {}
-        self._exits: dict[tuple[int, int], int] = {}
+        # The junction rule's codes on arrays: every tube the geometry knows and every own
+        # route's tube gets an index; the codes' last entry (index -1) is an unknown tube's.
+        self._tube_index: dict[str, int] = {}
+        self._codes = np.full((1, 3), -1, dtype=np.intp)  # (arm, interior, exit) per index
+        self._leg_tube = np.zeros((m, 1), dtype=np.intp)  # each row's legs' tube indices
+        self._leg_exit = np.zeros((m, 1), dtype=np.intp)  # exit after each leg, -2: not yet
+        if self.geometry is not None:
+            g = self.geometry
+            known = [*g.arm_of_tube, *g.interior_of_tube, *g.exit_of_tube]
+            self._index_tubes([*known, *(t for route in self.tube_ids for t in route)])
+            width = max(len(route) for route in self.tube_ids)
+            self._leg_tube = np.zeros((m, width), dtype=np.intp)
+            self._leg_exit = np.full((m, width), -2, dtype=np.intp)
+            for k in range(m):
+                self._set_legs(k)
 
     def tube(self, k: int) -> str:
         """Row k's current tube id."""
@@ -340,8 +354,14 @@ class Pilot:
         self.tube_ids[k] = [t.id for t in route]
         self.legs.set_route(k, route)  # type: ignore[arg-type]
         self.n_legs = self.legs.n_legs
-        for key in [key for key in self._exits if key[0] == k]:
-            del self._exits[key]
+        if self.geometry is not None:
+            self._index_tubes(self.tube_ids[k])
+            width = len(route)
+            if width > self._leg_tube.shape[1]:  # a longer route than any so far
+                grow = ((0, 0), (0, width - self._leg_tube.shape[1]))
+                self._leg_tube = np.pad(self._leg_tube, grow)
+                self._leg_exit = np.pad(self._leg_exit, grow, constant_values=-2)
+            self._set_legs(k)
 
     # -- leg switching and arrival --------------------------------------------------------
 
@@ -424,8 +444,7 @@ class Pilot:
             return Commands(rows, np.zeros((0, 2)), np.zeros(0, dtype=np.int_), np.zeros((0, 2)))
         p, v, l = p[rows], v[rows], self.l[rows]  # noqa: E741
         xi = p + v / l[:, None]
-        self_row = np.array([self.own.get(u, -1) for u in heard.uavs], dtype=np.intp)
-        self_row = self_row.reshape(-1)
+        self_row = np.fromiter(map(self.own.get, heard.uavs, repeat(-1)), np.intp, len(heard.uavs))
         # heard_pairs works on the flying rows: own indices mapped to positions in ``rows``.
         pos = np.full(len(self.names), -1, dtype=np.intp)
         pos[rows] = np.arange(rows.size)
@@ -462,75 +481,86 @@ class Pilot:
         g = self.geometry
         if g is None:
             return None
-        current = [self.tube(int(r)) for r in rows]
-        own_at = {int(r): q for q, r in enumerate(self_row) if r >= 0}
-        xs = [heard.xi.copy()]
-        tubes = list(heard.tubes)
-        where = np.empty(rows.size, dtype=np.intp)
-        extra: list[FloatArray] = []
-        blanked: list[int] = []
-        for n, r in enumerate(rows):
-            q = own_at.get(int(r))
-            if q is not None and tubes[q] == current[n]:
-                where[n] = q
-            else:
-                if q is not None:  # its stale row stands for nobody: off every tube and core
-                    tubes[q] = ""
-                    xs[0][q] = FAR
-                    blanked.append(q)
-                where[n] = len(tubes)
-                tubes.append(current[n])
-                extra.append(xi[n])
-        if extra:
-            xs.append(np.asarray(extra))
-        xi_all = np.vstack(xs) if len(xs) > 1 else heard.xi
+        n_heard = len(heard.tubes)
+        tube_index = self._tube_index.get
+        heard_tube = np.fromiter(map(tube_index, heard.tubes, repeat(-1)), np.intp, n_heard)
+        current = self._leg_tube[rows, self.leg[rows]]
+        # Each own row's state heard back (-1: none): it stands for the row if it is on the
+        # row's current tube; else the row is appended as it is now, and a stale state of it
+        # stands for nobody (off every tube and core).
+        heard_at = np.full(len(self.names), -1, dtype=np.intp)
+        mine = np.flatnonzero(self_row >= 0)
+        heard_at[self_row[mine]] = mine
+        q = heard_at[rows]
+        same = np.zeros(rows.size, dtype=bool)
+        back = np.flatnonzero(q >= 0)
+        same[back] = heard_tube[q[back]] == current[back]
+        appended = np.flatnonzero(~same)
+        blanked = q[(q >= 0) & ~same]
+        where = np.where(same, q, 0)
+        where[appended] = n_heard + np.arange(appended.size)
+        tube = np.concatenate([heard_tube, current[appended]])
+        tube[blanked] = -1
+        if appended.size:
+            xi_all = np.concatenate([heard.xi.reshape(-1, 2), xi[appended]])
+        else:
+            xi_all = heard.xi.reshape(-1, 2).copy()
+        xi_all[blanked] = FAR
         # States older than the rule trusts, not yet a braked sender's (see junction_walls).
         trusted = (TRUSTED_PERIODS + 0.5) * self.h  # ages are whole periods (+ jitter)
         late = (heard.age > trusted) & (heard.age <= self.neighbour_timeout)
-        late_reach = np.full(len(tubes), np.nan)
-        late_reach[: len(heard.age)] = np.where(late, heard.reach, np.nan)
+        late_reach = np.full(tube.size, np.nan)
+        late_reach[:n_heard] = np.where(late, heard.reach, np.nan)
         late_reach[blanked] = np.nan
-        codes = [self._codes(name) for name in tubes]
-        arm = np.array([c[0] for c in codes], dtype=np.intp).reshape(-1)
-        interior = np.array([c[1] for c in codes], dtype=np.intp).reshape(-1)
-        on_exit = np.array([c[2] for c in codes], dtype=np.intp).reshape(-1)
+        codes = self._codes[tube]
+        arm, interior, on_exit = codes[:, 0], codes[:, 1], codes[:, 2]
         # Each own row knows the exit its own route takes (others' rows: unknown, -1), as an
         # agent does: don't block the box.
-        next_exit = np.full(len(tubes), -1, dtype=np.intp)
-        next_exit[where] = [self._next_exit(int(r)) for r in rows]
+        next_exit = np.full(tube.size, -1, dtype=np.intp)
+        next_exit[where] = self._exits_after(rows)
         w = junction_walls(
-            g, t, xi_all.reshape(-1, 2), arm, interior, self.core_tree, on_exit, next_exit,
+            g, t, xi_all, arm, interior, self.core_tree, on_exit, next_exit,
             settle=TRUSTED_PERIODS * self.h, late_reach=late_reach, regions=self.regions,
         )  # fmt: skip
         hold = w.hold[where]
         n_hold = np.flatnonzero(hold).astype(np.intp)
         return n_hold, w.point[where[n_hold]]
 
-    def _next_exit(self, k: int) -> int:
-        """The exit row k's route takes out of the junction its current leg leads into
-        (``JunctionGeometry.exit_after``), -1 if none (cached per row and leg)."""
-        key = (k, int(self.leg[k]))
-        got = self._exits.get(key)
-        if got is None:
-            assert self.geometry is not None
-            route, leg = self.tube_ids[k], key[1]
-            got = self._exits[key] = self.geometry.exit_after(route[leg], route[leg + 1 :])
-        return got
+    def _index_tubes(self, names: Sequence[str]) -> None:
+        """Give each new tube id of ``names`` an index and its junction codes (arm, interior
+        cluster, exit; -1 for none)."""
+        assert self.geometry is not None
+        g = self.geometry
+        fresh = [n for n in dict.fromkeys(names) if n not in self._tube_index]
+        if not fresh:
+            return
+        first = len(self._tube_index)
+        self._tube_index.update((n, first + i) for i, n in enumerate(fresh))
+        new = np.array(
+            [(g.arm_of_tube.get(n, -1), g.interior_of_tube.get(n, -1), g.exit_of_tube.get(n, -1))
+             for n in fresh],
+            dtype=np.intp,
+        ).reshape(-1, 3)  # fmt: skip
+        self._codes = np.concatenate([self._codes[:-1], new, self._codes[-1:]])
 
-    def _codes(self, tube: str) -> tuple[int, int, int]:
-        """(arm, interior cluster, exit) of a tube id, -1 for none (cached)."""
-        code = self._tube_codes.get(tube)
-        if code is None:
-            assert self.geometry is not None
-            g = self.geometry
-            code = (
-                g.arm_of_tube.get(tube, -1),
-                g.interior_of_tube.get(tube, -1),
-                g.exit_of_tube.get(tube, -1),
-            )
-            if len(self._tube_codes) < 100_000:
-                self._tube_codes[tube] = code
-        return code
+    def _set_legs(self, k: int) -> None:
+        """Row k's legs' tube indices, and their exits to be found again."""
+        route = [self._tube_index[t] for t in self.tube_ids[k]]
+        self._leg_tube[k, : len(route)] = route
+        self._leg_tube[k, len(route) :] = route[-1]
+        self._leg_exit[k] = -2
+
+    def _exits_after(self, rows: IntArray) -> IntArray:
+        """The exit each of ``rows``' routes takes out of the junction its current leg leads
+        into (``JunctionGeometry.exit_after``), -1 if none (found once per row and leg)."""
+        assert self.geometry is not None
+        legs = self.leg[rows]
+        got = self._leg_exit[rows, legs]
+        for n in np.flatnonzero(got == -2).tolist():
+            k, leg = int(rows[n]), int(legs[n])
+            route = self.tube_ids[k]
+            got[n] = self._leg_exit[k, leg] = self.geometry.exit_after(route[leg], route[leg + 1 :])
+        return got
 
 
 def junctions_of(scenario: Scenario) -> JunctionGeometry:
