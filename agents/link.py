@@ -21,12 +21,13 @@ import math
 import threading
 import time
 import zlib
-from collections.abc import Sequence
+from collections.abc import Callable, Collection, Mapping, Sequence
 from dataclasses import replace
 from typing import Any
 
 import numpy as np
 import zenoh
+from numpy.typing import NDArray
 
 from agents.config import HANDSHAKE_TIMEOUT, ROUTE_TIMEOUT, AgentConfig
 from utm.errors import FleetError
@@ -35,10 +36,12 @@ from utm.fleet.wire import protocol as proto
 from utm.fleet.wire.last_states import ask_last, plausible_last
 from utm.fleet.wire.plausibility import (
     RATE_LIMITED,
+    RECORD_REASONS,
     TOO_OLD,
     Bounds,
     Rejections,
     SenderBudget,
+    check_records,
     check_state,
 )
 from utm.fleet.wire.zenoh_config import Security, session_config
@@ -156,6 +159,10 @@ class StateGate:
         Wall s from publishing to arrival of each accepted state, appended here.
     own : collection of str
         UAVs of this process: their states come back at once, so no latency is counted.
+    batch_budget : SenderBudget, optional
+        Each host's budget of batches (:meth:`on_batch`), spent before decoding.
+    members : mapping of str to collection of str, optional
+        The fleet's hosts and their UAVs (a batch holds only its host's); None: not known.
     """
 
     def __init__(
@@ -167,6 +174,8 @@ class StateGate:
         log: RejectionLog,
         latency: list[float],
         own: frozenset[str] | set[str] | dict[str, int] = frozenset(),
+        batch_budget: SenderBudget | None = None,
+        members: Mapping[str, Collection[str]] | None = None,
     ) -> None:
         self.epoch = epoch
         self.speedup = speedup
@@ -175,7 +184,11 @@ class StateGate:
         self.log = log
         self.latency = latency
         self.own = own
+        self.batch_budget = batch_budget
+        self.members = members
         self.bounds: Bounds | None = None  # None: not checked (no route known yet)
+        # Which of a batch's records to take (e.g. those in the cells listened to); None: all.
+        self.select: Callable[[NDArray[Any]], NDArray[np.intp]] | None = None
 
     def on_state(self, sample: zenoh.Sample) -> None:
         """Zenoh callback thread: one State on its own key."""
@@ -194,6 +207,49 @@ class StateGate:
             self.log.add(sender, "malformed", None)
             return
         self.take(state, wall, t_now)
+
+    def on_batch(self, sample: zenoh.Sample) -> None:
+        """Zenoh callback thread: a host's batch (docs/protocol.md, "Batches"): the host's
+        budget before decoding, every state one of its UAVs, then the records
+        :attr:`select` keeps, each as if it came alone (:meth:`take_records`)."""
+        wall = time.time()
+        t_now = (wall - self.epoch) * self.speedup
+        key = str(sample.key_expr)
+        host = proto.uav_of_key(key)
+        if self.batch_budget is not None and not self.batch_budget.take(host, wall):
+            self.log.add(host, RATE_LIMITED, None)
+            return
+        try:
+            batch = proto.StateRecords.decode(sample.payload.to_bytes())
+            proto.check_batch_sender(batch, key, self.members)
+        except FleetError:
+            self.inbox.malformed()
+            self.log.add(host, "malformed", None)
+            return
+        rows = None if self.select is None else self.select(batch.rec)
+        self.take_records(batch, rows, wall, t_now)
+
+    def take_records(
+        self, batch: proto.StateRecords, rows: NDArray[np.intp] | None, wall: float, t_now: float
+    ) -> None:
+        """Records ``rows`` of a checked batch (None: all): each UAV's budget, the checks of
+        :meth:`take` on the arrays (``check_records``), then the plausible ones into the inbox
+        as State objects."""
+        rec = batch.rec if rows is None else batch.rec[rows]
+        uavs = list(map(bytes.decode, rec["uav"].tolist()))
+        fine = np.asarray(self.budget.take_each(uavs, wall), dtype=bool)
+        for n in np.flatnonzero(~fine).tolist():
+            self.log.add(uavs[n], RATE_LIMITED, None)
+        keep = np.flatnonzero(fine)
+        if self.bounds is not None:
+            codes = check_records(rec[keep], t_now, self.bounds)
+            for n in np.flatnonzero(codes >= 0).tolist():
+                self.log.add(uavs[keep[n]], RECORD_REASONS[codes[n]], float(rec["t"][keep[n]]))
+            keep = keep[codes < 0]
+        for state in proto.StateRecords(batch.host, rec).states(keep):
+            if state.uav not in self.own and len(self.latency) < MAX_LATENCIES:
+                self.latency.append(wall - state.wall)
+            self.inbox.put(state, t_now, wall)
 
     def take(self, state: proto.State, wall: float, t_now: float) -> None:
         """A decoded state from its rightful sender: plausible, then into the inbox."""
