@@ -45,6 +45,7 @@ from agents.pilot_use import AgentPilot
 from agents.statistics import LoopStats
 from agents.vehicle import SimulatedVehicle, Vehicle
 from utm.control.kernel import warm_up
+from utm.control.vehicle import filtered_position
 from utm.errors import FleetError, UTMError
 from utm.fleet.run.processes import freeze_loaded
 from utm.fleet.uav.neighbours import LANDED, NeighbourTable
@@ -332,7 +333,7 @@ class Agent:
                 repeats = min(repeats, n + 2)  # asked to exit: one more, then go
             at = max(t, math.floor(self.now() / h) * h)
             p, v = self.vehicle.state(at)
-            xi = p + v / self.cfg.l
+            xi = filtered_position(p, v, self.cfg.l)
             tube = self.route[self.leg].id if 0 <= self.leg < len(self.route) else ""
             self._publish_state(at, p, v, xi, np.zeros(2), tube, LANDED)
 

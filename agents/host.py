@@ -68,6 +68,7 @@ from agents.link import (
 from agents.statistics import LoopStats
 from utm.control import Area
 from utm.control.kernel import warm_up
+from utm.control.vehicle import filtered_position
 from utm.control.vehicle import step as vehicle_step
 from utm.errors import FleetError, UTMError
 from utm.fleet.run.processes import StopSignals, freeze_loaded, stall_on_signal
@@ -356,7 +357,7 @@ class Host:
         left = np.flatnonzero((self.phase == WAITING) | (self.phase == FLYING))
         for k in map(int, np.flatnonzero(self.phase == FLYING)):  # it lands where it is
             self._declare_done(k)
-            xi = self.p[k] + self.v[k] / self.l[k]
+            xi = filtered_position(self.p[k], self.v[k], self.l[k])
             self._publish(k, t, self.p[k], self.v[k], xi, np.zeros(2), LANDED)
         self._send()
         for row in left:
@@ -728,7 +729,7 @@ class Host:
         ``landed``), then their token goes."""
         for k in map(int, np.flatnonzero(self.phase == LANDING)):
             self._declare_done(k)
-            xi = self.p[k] + self.v[k] / self.l[k]
+            xi = filtered_position(self.p[k], self.v[k], self.l[k])
             self._publish(k, t, self.p[k], self.v[k], xi, np.zeros(2), LANDED)
             self.goodbyes[k] += 1
             if self.goodbyes[k] >= GOODBYE_PERIODS:

@@ -9,6 +9,22 @@ from utm.control.smooth import Array
 from utm.errors import ParameterError
 
 
+def filtered_position(p: ArrayLike, v: ArrayLike, l: ArrayLike) -> Array:  # noqa: E741
+    """The filtered position ``xi = p + v / l`` (eq. ``FilteredPosition``), the point the law
+    steers and every state carries.
+
+    Parameters
+    ----------
+    p, v : (2,) or (M, 2) float
+        Positions (m) and velocities (m/s).
+    l : float or (M,) float
+        Autopilot gains l_i (1/s), one per row of ``p``.
+    """
+    p = np.asarray(p, dtype=float)
+    gain = np.asarray(l, dtype=float)
+    return p + np.asarray(v, dtype=float) / (gain[:, None] if gain.ndim == 1 else gain)
+
+
 def step(
     p: ArrayLike,
     v: ArrayLike,

@@ -240,14 +240,14 @@ def _run_trial(controller: Controller, p: FloatArray, v: FloatArray, fleet: Flee
     t_pass: float | None = None
     steps = 0
     for k in range(n_steps):
-        xi = p + v / fleet.l
+        xi = vehicle.filtered_position(p, v, fleet.l)
         t0, c0 = time.perf_counter(), time.thread_time()
         v_c = controller(xi, p, flying)
         times[k], cpu[k] = time.perf_counter() - t0, time.thread_time() - c0
         steps = k + 1
         rows = np.flatnonzero(flying)
         p[rows], v[rows] = vehicle.step(p[rows], v[rows], v_c[rows], fleet.l, fleet.period)
-        xi_f = p[rows] + v[rows] / fleet.l
+        xi_f = vehicle.filtered_position(p[rows], v[rows], fleet.l)
         max_lateral = max(max_lateral, float(np.max(np.abs((xi_f - fleet.p_t1) @ normal))))
         if len(rows) > 1:
             min_xi = min(min_xi, _nearest(xi_f))

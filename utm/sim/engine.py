@@ -31,6 +31,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from utm.control import arrived
+from utm.control.vehicle import filtered_position
 from utm.report.metrics import MetricsAccumulator
 from utm.report.trajectories import Trajectories, TrajectoryRecorder, UAVRecord
 from utm.routing.inflight import InFlightRerouter, ReroutePolicy
@@ -171,7 +172,7 @@ def simulate(
                 if moved.size:
                     q1, q2, rt, _ = legs.current(rows[moved], state.leg[rows[moved]])
                     p1[moved], p2[moved], r_t[moved] = q1, q2, rt
-        xi = state.p[rows] + state.v[rows] / state.l[rows, None]
+        xi = filtered_position(state.p[rows], state.v[rows], state.l[rows])
         acc.update_rows(t, rows, state.p[rows], xi, p1, p2, r_t, state.leg[rows])
 
     def step(k: int) -> EndReason | None:
@@ -187,7 +188,7 @@ def simulate(
             v_max = np.minimum(state.v_max[rows], limit)
             walls = None
             if rule is not None:
-                xi_rows = state.p[rows] + state.v[rows] / state.l[rows, None]
+                xi_rows = filtered_position(state.p[rows], state.v[rows], state.l[rows])
                 walls = rule.walls(t, rows, state.leg[rows], xi_rows).pairs()
             if aged is None:
                 p, v, area = control_step(
@@ -315,7 +316,7 @@ def _depart(
     if due.size == 0:
         return
     flying = state.flying
-    xi_flying = state.p[flying] + state.v[flying] / state.l[flying, None]
+    xi_flying = filtered_position(state.p[flying], state.v[flying], state.l[flying])
     enter = due[clear_to_enter(starts[due], xi_flying, r_s)]
     state.p[enter] = starts[enter]
     state.v[enter] = v0[enter]

@@ -8,6 +8,7 @@ from enum import IntEnum
 import numpy as np
 from numpy.typing import NDArray
 
+from utm.control.vehicle import filtered_position
 from utm.scenario import Scenario
 
 
@@ -68,7 +69,7 @@ class FleetState:
     @property
     def xi(self) -> NDArray[np.float64]:
         """``(N, 2) float``: filtered positions xi = p + v / l (eq. FilteredPosition)."""
-        return self.p + self.v / self.l[:, None]
+        return filtered_position(self.p, self.v, self.l)
 
     @property
     def flying(self) -> NDArray[np.bool_]:

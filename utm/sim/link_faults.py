@@ -33,6 +33,7 @@ from scipy.spatial import cKDTree
 
 from utm.control import ControlParams, fleet_commands
 from utm.control.remedy import AgedPairs, floor_from, reach_of
+from utm.control.vehicle import filtered_position
 from utm.control.vehicle import step as vehicle_step
 from utm.errors import ParameterError
 from utm.fleet.uav.neighbours import DEFAULT_TIMEOUT_PERIODS
@@ -259,7 +260,7 @@ class AgedLinks:
         """``utm.sim.step.control_step`` on the states heard: the law (with the remedy for
         ``period`` unless None) on the aged neighbours, the exact vehicle step over h, and
         the rows' states published for the next steps."""
-        xi = p + v / l[:, None]
+        xi = filtered_position(p, v, l)
         owner, xi_j, aged = self.heard(k, rows, xi, p, params.r_a + params.r_s, r_d, params)
         if walls is not None:  # fixed points, known exactly
             owner = np.concatenate([owner, walls[0]])

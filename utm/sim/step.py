@@ -9,6 +9,7 @@ from numpy.typing import NDArray
 
 from utm.control import ControlParams, fleet_commands
 from utm.control.remedy import AgedPairs
+from utm.control.vehicle import filtered_position
 from utm.control.vehicle import step as vehicle_step
 from utm.sim.neighbour_pairs import mutual_pairs
 
@@ -69,7 +70,7 @@ def commands(
     v_c : (M, 2) float
     area : (M,) int
     """
-    xi = p + v / l[:, None]
+    xi = filtered_position(p, v, l)
     if heard is not None:
         owner, near, aged = heard
         if walls is not None:  # fixed points, known exactly

@@ -25,6 +25,7 @@ from scipy.spatial import cKDTree
 from utm.airspace.junctions import JunctionGeometry, compile_junctions
 from utm.control import ControlParams, arrived
 from utm.control.remedy import AgedPairs, floor_from
+from utm.control.vehicle import filtered_position
 from utm.sim.departures import clear_to_enter
 from utm.sim.junction_rule import TRUSTED_PERIODS, cluster_regions, junction_walls
 from utm.sim.legs import Legs
@@ -443,7 +444,7 @@ class Pilot:
         if rows.size == 0:
             return Commands(rows, np.zeros((0, 2)), np.zeros(0, dtype=np.int_), np.zeros((0, 2)))
         p, v, l = p[rows], v[rows], self.l[rows]  # noqa: E741
-        xi = p + v / l[:, None]
+        xi = filtered_position(p, v, l)
         self_row = np.fromiter(map(self.own.get, heard.uavs, repeat(-1)), np.intp, len(heard.uavs))
         # heard_pairs works on the flying rows: own indices mapped to positions in ``rows``.
         pos = np.full(len(self.names), -1, dtype=np.intp)

@@ -38,6 +38,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from utm.control.vehicle import filtered_position
 from utm.fleet.wire import protocol
 from utm.fleet.wire.protocol import Event, State, TubeSpec
 
@@ -209,7 +210,7 @@ def check_records(rec: NDArray[Any], t_now: float, bounds: Bounds) -> NDArray[np
         return (bounds.x_min <= x) & (x <= bounds.x_max) & (bounds.y_min <= y) & (y <= bounds.y_max)
 
     with np.errstate(divide="ignore", invalid="ignore"):  # l = 0 is refused before its use
-        expected = p + v / gain[:, None]
+        expected = filtered_position(p, v, gain)
     failed = (
         ~np.isin(rec["area"], _AREA_BYTES),
         ~((seq >= 0) & (seq < MAX_SEQ)),
