@@ -23,10 +23,8 @@ from __future__ import annotations
 
 import argparse
 import gc
-import importlib.util
 import json
 import os
-import subprocess
 import sys
 import tempfile
 import time
@@ -35,12 +33,12 @@ from types import ModuleType
 from typing import Any
 
 import numpy as np
+from git_baseline import module_at  # this script's directory is on sys.path
 
 from utm.fleet.manager import service
 from utm.fleet.wire import protocol as proto
 from utm.scenario import load_scenario
 
-ROOT = Path(__file__).resolve().parent.parent
 BASE = "ec4acf7"
 """The last revision whose manager made a State object per batch record."""
 
@@ -93,30 +91,14 @@ def _scenario(directory: Path, n_uav: int, n_tubes: int = 50) -> Path:
     return path
 
 
-def _git_module(base: str, path: str, name: str) -> ModuleType:
-    """The module at ``path`` as it was at git revision ``base``, loaded as ``name``."""
-    source = subprocess.run(
-        ["git", "-C", str(ROOT), "show", f"{base}:{path}"],
-        capture_output=True,
-        text=True,
-        check=True,
-    ).stdout
-    spec = importlib.util.spec_from_loader(name, loader=None)
-    assert spec is not None
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[name] = module
-    exec(compile(source, f"{base}:{path}", "exec"), module.__dict__)
-    return module
-
-
 def _old_service(base: str) -> ModuleType:
     """``utm.fleet.manager.service`` as it was at ``base``, on the recorder of ``base`` (its
     StateRow was a frozen dataclass)."""
-    recorder = _git_module(base, "utm/fleet/manager/recorder.py", "bench_old_recorder")
+    recorder = module_at(base, "utm/fleet/manager/recorder.py", "bench_old_recorder")
     current = sys.modules["utm.fleet.manager.recorder"]
     sys.modules["utm.fleet.manager.recorder"] = recorder  # what the old service imports
     try:
-        return _git_module(base, "utm/fleet/manager/service.py", "bench_old_service")
+        return module_at(base, "utm/fleet/manager/service.py", "bench_old_service")
     finally:
         sys.modules["utm.fleet.manager.recorder"] = current
 

@@ -22,10 +22,8 @@ from __future__ import annotations
 
 import argparse
 import gc
-import importlib.util
 import json
 import os
-import subprocess
 import sys
 import tempfile
 import time
@@ -34,6 +32,8 @@ from types import ModuleType
 from typing import Any
 
 import numpy as np
+from bench_hosts import generate  # this script's directory is on sys.path
+from git_baseline import module_at
 
 from utm.fleet.run.runner import partition
 from utm.fleet.uav import pilot as new_pilot
@@ -41,36 +41,8 @@ from utm.fleet.uav.neighbours import Heard
 from utm.scenario import Scenario, load_scenario
 from utm.sim import simulate
 
-ROOT = Path(__file__).resolve().parent.parent
-UTM = Path(sys.executable).parent / "utm"
-CITY = ROOT / "airspaces" / "cities" / "city_voronoi.yaml"
 BASE = "db18ae0"
 """The last revision whose pilot looped in Python over rows and states for its walls."""
-
-
-def _old_pilot(base: str) -> ModuleType:
-    source = subprocess.run(
-        ["git", "-C", str(ROOT), "show", f"{base}:utm/fleet/uav/pilot.py"],
-        capture_output=True,
-        text=True,
-        check=True,
-    ).stdout
-    spec = importlib.util.spec_from_loader("bench_old_pilot", loader=None)
-    assert spec is not None
-    module = importlib.util.module_from_spec(spec)
-    sys.modules["bench_old_pilot"] = module
-    exec(compile(source, f"{base}:pilot.py", "exec"), module.__dict__)
-    return module
-
-
-def _city(n: int, directory: Path) -> Path:
-    path = directory / f"city_{n}.yaml"
-    subprocess.run(
-        [str(UTM), "generate", "demand", str(CITY), "--uavs", str(n), "--seed", "1",
-         "--poisson", repr(n / 60.0), "--out", str(path)],
-        check=True, capture_output=True,
-    )  # fmt: skip
-    return path
 
 
 def _host(module: ModuleType, sc: Scenario, rows: list[int]) -> Any:
@@ -96,9 +68,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--at", type=float, default=300.0, help="scenario s to fly to first")
     ap.add_argument("--repeats", type=int, default=40)
     args = ap.parse_args(argv)
-    old_module = _old_pilot(args.base)
+    old_module = module_at(args.base, "utm/fleet/uav/pilot.py", "bench_old_pilot")
     with tempfile.TemporaryDirectory() as tmp:
-        path = args.scenario or _city(args.uavs, Path(tmp))
+        path = args.scenario or generate(args.uavs, Path(tmp))
         sc = load_scenario(path)
     steps = round(args.at / sc.period)
     st = simulate(sc, max_steps=steps, junctions=True).state
