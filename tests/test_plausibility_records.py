@@ -2,10 +2,18 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
-from tests.test_plausibility import BOUNDS, state
-from utm.fleet.wire.plausibility import RECORD_REASONS, SenderBudget, check_records, check_state
+from tests.test_plausibility import BOUNDS, TUBE, state
+from utm.fleet.wire.plausibility import (
+    RECORD_REASONS,
+    Bounds,
+    SenderBudget,
+    check_records,
+    check_state,
+)
 from utm.fleet.wire.protocol import StateRecords
 
 
@@ -69,3 +77,16 @@ def test_a_batch_budget_spends_as_one_take_per_sender() -> None:
     senders = ["a", "b", "a", "a", "a", "b", "c"]
     assert batched.take_each(senders, 100.0) == [alone.take(s, 100.0) for s in senders]
     assert batched.take_each(["a"], 100.0) == [False]
+
+
+def test_a_fleets_bounds_keep_the_detection_radius_and_twice_r_a_plus_r_s() -> None:
+    def fleet(r_d: float) -> Bounds:
+        return Bounds.of_fleet([TUBE], [(-2.0, 0.0)], r_a=0.5, r_s=0.25, r_d=r_d, v_max=1.0,
+                               timeout=0.25, period=0.05)  # fmt: skip
+
+    def margin(m: float) -> Bounds:
+        return Bounds.of_tubes([TUBE], [(-2.0, 0.0)], margin=m, v_max=1.0, timeout=0.25,
+                               period=0.05)  # fmt: skip
+
+    assert fleet(4.0) == margin(4.0)
+    assert fleet(1.0) == margin(1.5) == fleet(math.inf)  # at least 2 (r_a + r_s)

@@ -198,15 +198,16 @@ class Manager:
         )
         self.reroute_policy = ReroutePolicy()  # re-routes in flight (RouteRequest.rest)
         uavs = scenario.uavs
-        self.bounds = Bounds.of_tubes(
+        self.bounds = Bounds.of_fleet(
             [TubeSpec.from_tube(t) for t in scenario.airspace.tubes.values()],
             [u.start for u in uavs],
-            margin=max(2.0 * (scenario.params.r_a + scenario.params.r_s),
-                       scenario.r_d if math.isfinite(scenario.r_d) else 0.0),
+            r_a=scenario.params.r_a,
+            r_s=scenario.params.r_s,
+            r_d=scenario.r_d,
             v_max=max((u.v_max for u in uavs), default=0.0),
             timeout=max(5 * scenario.period, LATE_STATE_WALL * config.speedup),
             period=scenario.period,
-        )  # fmt: skip
+        )
         self._replay()
         self.recorder.set_meta(
             {

@@ -128,6 +128,27 @@ class Bounds:
                 points += [(x - w, y - w), (x + w, y + w)]
         return cls.around(points, margin, v_max, timeout, period)
 
+    @classmethod
+    def of_fleet(
+        cls,
+        tubes: Iterable[TubeSpec],
+        starts: Iterable[Sequence[float]],
+        *,
+        r_a: float,
+        r_s: float,
+        r_d: float,
+        v_max: float,
+        timeout: float,
+        period: float,
+    ) -> Bounds:
+        """:meth:`of_tubes` with the margin every fleet process uses: the detection radius
+        ``r_d`` (if finite), at least 2 (r_a + r_s), so that no neighbour that matters to a UAV
+        flying inside the tubes is ever refused."""
+        margin = max(2.0 * (r_a + r_s), r_d if math.isfinite(r_d) else 0.0)
+        return cls.of_tubes(
+            tubes, starts, margin=margin, v_max=v_max, timeout=timeout, period=period
+        )
+
     def inside(self, p: Sequence[float]) -> bool:
         """Whether ``p`` lies in the box."""
         return self.x_min <= p[0] <= self.x_max and self.y_min <= p[1] <= self.y_max
