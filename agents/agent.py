@@ -275,13 +275,12 @@ class Agent:
         starts, plus a margin of the detection radius (at least 2 (r_a + r_s)): a neighbour
         that matters to this UAV, which flies inside these bounds, is never refused."""
         cfg = self.cfg
-        margin = 2.0 * (cfg.params.r_a + cfg.params.r_s)
-        if math.isfinite(cfg.r_d):
-            margin = max(margin, cfg.r_d)
-        return Bounds.of_tubes(
+        return Bounds.of_fleet(
             cfg.airspace or self.route,
             [cfg.start, *cfg.starts],
-            margin=margin,
+            r_a=cfg.params.r_a,
+            r_s=cfg.params.r_s,
+            r_d=cfg.r_d,
             v_max=max(cfg.fleet_v_max or cfg.v_max, cfg.v_max),
             timeout=cfg.neighbour_timeout,
             period=cfg.period,

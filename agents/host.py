@@ -57,13 +57,15 @@ from agents.config import (
     ROUTE_TIMEOUT,
 )
 from agents.link import (
+    CellPublisher,
+    EventQueue,
     LastStates,
     RejectionLog,
     StateGate,
     TokenNews,
     check_route_against,
-    matched,
     open_session,
+    route_of_reply,
 )
 from agents.statistics import LoopStats
 from utm.control import Area
@@ -76,7 +78,7 @@ from utm.fleet.uav.neighbours import DEFAULT_TIMEOUT_PERIODS, LANDED, Heard, Inb
 from utm.fleet.uav.pilot import DONE, FLYING, LANDING, WAITING, Pilot, PilotUAV, junctions_of
 from utm.fleet.wire import protocol as proto
 from utm.fleet.wire.last_states import ASK_SILENT_EVERY, SilentQuestions, ask_last
-from utm.fleet.wire.plausibility import RATE_LIMITED, Bounds, Rejections, SenderBudget
+from utm.fleet.wire.plausibility import Bounds, Rejections, SenderBudget
 from utm.fleet.wire.zenoh_config import DEFAULT_ENDPOINT, DEFAULT_LEASE, Security
 from utm.scenario import Scenario, load_scenario
 from utm.sim.junction_rule import listen_region
@@ -262,30 +264,32 @@ class Host:
         self._batch_pubs: dict[tuple[int, int], list[Any]] = {}  # cell -> [publisher, last]
         self._sends = 0
         uavs = scenario.uavs
-        self.bounds = Bounds.of_tubes(
+        self.bounds = Bounds.of_fleet(
             [proto.TubeSpec.from_tube(t) for t in scenario.airspace.tubes.values()],
             [u.start for u in uavs],
-            margin=max(2.0 * (self.params.r_a + self.params.r_s),
-                       self.r_d if math.isfinite(self.r_d) else 0.0),
+            r_a=self.params.r_a,
+            r_s=self.params.r_s,
+            r_d=self.r_d,
             v_max=fastest,
             timeout=self.timeout,
             period=self.h,
-        )  # fmt: skip
+        )
         self.stats = LoopStats()
         self.clock = Clock(config.epoch, config.speedup, self.h)
         # The agent's checks of every state heard, then the inbox (agents.link).
         self.gate = StateGate(config.epoch, config.speedup, self.inbox, self.budget, self.log,
-                              self.stats.latency, own=self.own)  # fmt: skip
+                              self.stats.latency, own=self.own, batch_budget=self.batch_budget,
+                              members=self.groups)  # fmt: skip
         self.gate.bounds = self.bounds
+        self.gate.select = self._in_listened_cells
         self.last = LastStates(self.gate, self.own)  # the manager's answers, for the loop
         self.session: zenoh.Session | None = None
         self._tokens: list[Any] = []
         self._subs_tokens: list[Any] = []
         self._done: dict[int, Any] = {}  # done/<uav> tokens of UAVs that landed
-        self._event_pubs: list[zenoh.Publisher] = []
-        self._state_pubs: dict[int, tuple[tuple[int, int], zenoh.Publisher]] = {}
+        self._events = [EventQueue(stop) for _ in self.names]  # each UAV's
+        self._state_pubs: dict[int, CellPublisher] = {}  # with --single-states
         self._subs: dict[tuple[int, int] | None, zenoh.Subscriber] = {}
-        self._pending: dict[int, list[proto.Event]] = {}
         self._asks = 0
         self._cells_of: dict[tuple[tuple[int, int], int], frozenset[tuple[int, int]]] = {}
         self._region_cells: dict[str, frozenset[tuple[int, int]]] = {}
@@ -309,22 +313,20 @@ class Host:
         session = open_session(cfg.mode, cfg.connect, cfg.lease, cfg.security)
         self.session = session
         try:
-            for name in self.names:
+            for name, events in zip(self.names, self._events, strict=True):
                 self._tokens.append(
                     session.liveliness().declare_token(proto.alive_key(cfg.fleet, name))
                 )
-                self._event_pubs.append(
-                    session.declare_publisher(
-                        proto.event_key(cfg.fleet, name),
-                        encoding=proto.ENCODING,
-                        congestion_control=zenoh.CongestionControl.BLOCK,
-                    )
+                events.publisher = session.declare_publisher(
+                    proto.event_key(cfg.fleet, name),
+                    encoding=proto.ENCODING,
+                    congestion_control=zenoh.CongestionControl.BLOCK,
                 )
             for key in (proto.alive_wildcard(cfg.fleet), proto.done_wildcard(cfg.fleet)):
                 self._subs_tokens.append(
                     session.liveliness().declare_subscriber(key, self.tokens.on_token, history=True)
                 )
-            self._wait_matching(0, HANDSHAKE_TIMEOUT)
+            self._events[0].wait_matching(HANDSHAKE_TIMEOUT)
             return self._fly()
         finally:
             for sub in [*self._subs.values(), *self._subs_tokens]:
@@ -399,15 +401,9 @@ class Host:
                 # one answer: a query can reach a queryable by two routes of a router mesh.
                 if not answers:
                     continue
-                reply = answers[0]
-                if reply.ok is None:
-                    assert reply.err is not None
-                    try:  # the manager's refusal; anything else (a time-out): ask again
-                        message = proto.ErrorReply.decode(reply.err.payload.to_bytes()).message
-                    except FleetError:
-                        continue
-                    raise FleetError(f"the route service refused {u.name}'s mission: {message}")
-                route = proto.RouteReply.decode(reply.ok.payload.to_bytes()).tubes
+                route = route_of_reply(answers[0], f"{u.name}'s mission")
+                if route is None:  # not the manager's refusal (a time-out): ask again
+                    continue
                 if tuple(t.id for t in route) != tuple(u.route):
                     raise FleetError(f"the route service served {u.name} another route")
                 check_route_against(route, specs)
@@ -497,35 +493,15 @@ class Host:
 
     # -- Zenoh -----------------------------------------------------------------------------
 
-    def _on_batch(self, sample: zenoh.Sample) -> None:
-        """Zenoh callback thread: a host's batch (its budget before decoding; every state one
-        of its UAVs), then the states in the cells we listen to, each as if it came alone
-        (its UAV's budget and the agent's checks)."""
-        wall = time.time()
-        t_now = (wall - self.cfg.epoch) * self.cfg.speedup
-        key = str(sample.key_expr)
-        host = proto.uav_of_key(key)
-        if not self.batch_budget.take(host, wall):
-            self.log.add(host, RATE_LIMITED, None)
-            return
-        try:
-            batch = proto.StateRecords.decode(sample.payload.to_bytes())
-            proto.check_batch_sender(batch, key, self.groups)
-        except FleetError:
-            self.inbox.malformed()
-            self.log.add(host, "malformed", None)
-            return
+    def _in_listened_cells(self, rec: NDArray[Any]) -> NDArray[np.intp]:
+        """Zenoh callback thread: the records of a batch in the cells our UAVs listen to
+        (a batch cell holds many more), found on the array before any work per state."""
         listening = self._listening
-        rows = None
-        if listening is not None:
-            codes = _cell_codes(np.floor(batch.rec["p"] / self.cell_side).astype(np.int64))
-            at = np.minimum(np.searchsorted(listening, codes), listening.size - 1)
-            rows = np.flatnonzero(listening[at] == codes)
-        for state in batch.states(rows):
-            if self.budget.take(state.uav, wall):
-                self.gate.take(state, wall, t_now)
-            else:
-                self.log.add(state.uav, RATE_LIMITED, None)
+        if listening is None:
+            return np.arange(len(rec), dtype=np.intp)
+        codes = _cell_codes(np.floor(rec["p"] / self.cell_side).astype(np.int64))
+        at = np.minimum(np.searchsorted(listening, codes), listening.size - 1)
+        return np.flatnonzero(listening[at] == codes)
 
     def _wanted_cells(self) -> set[tuple[int, int] | None]:
         """The cells within r_d of every UAV in the air or about to depart, and the junction
@@ -612,7 +588,7 @@ class Host:
                     if cell is None
                     else proto.cell_key(fleet, cell) + "/*"
                 )
-            callback = self._on_batch if self.cfg.batch else self.gate.on_state
+            callback = self.gate.on_batch if self.cfg.batch else self.gate.on_state
             # Direct (not indirect): no Python thread per subscriber, the callback runs on
             # Zenoh's own receive thread (a host declares a few cells every step).
             self._subs[cell] = self.session.declare_subscriber(
@@ -712,17 +688,9 @@ class Host:
         """UAV k's state alone on its own key (JSON, as an agent's)."""
         assert self.session is not None
         held = self._state_pubs.get(k)
-        if held is None or held[0] != cell:
-            if held is not None:
-                held[1].undeclare()
-            pub = self.session.declare_publisher(
-                proto.state_key(self.cfg.fleet, cell, self.names[k]),
-                encoding=proto.ENCODING,
-                express=True,
-            )
-            held = (cell, pub)
-            self._state_pubs[k] = held
-        held[1].put(proto.encode(state))
+        if held is None:
+            held = self._state_pubs[k] = CellPublisher(self.cfg.fleet, self.names[k])
+        held.put(self.session, cell, proto.encode(state))
 
     def _goodbye(self, t: float) -> None:
         """Landed UAVs say so in ``GOODBYE_PERIODS`` states a period apart (area
@@ -740,7 +708,7 @@ class Host:
                     self._tokens[k] = None
                 held = self._state_pubs.pop(k, None)
                 if held is not None:
-                    held[1].undeclare()
+                    held.undeclare()
 
     def _declare_done(self, k: int) -> None:
         """UAV k landed for good: its ``done`` token, declared before its ``alive`` token
@@ -761,7 +729,7 @@ class Host:
         where = self.p[k] if p is None else p
         started = self.phase[k] != WAITING
         tube = self.tube_ids[k][int(self.leg[k])] if started else None
-        self._pending.setdefault(k, []).append(
+        self._events[k].pending.append(
             proto.Event(
                 uav=self.names[k],
                 kind=kind,
@@ -774,25 +742,13 @@ class Host:
             )
         )
 
-    def _matching(self, k: int) -> bool:
-        return matched(self._event_pubs[k])
-
-    def _wait_matching(self, k: int, timeout: float) -> bool:
-        deadline = time.time() + timeout
-        while not self._matching(k):
-            if time.time() >= deadline or self.stop.wait(0.01):
-                return False
-        return True
-
     def _flush(self, timeout: float) -> None:
         """Send queued events (BLOCK) of the UAVs whose event key someone listens to (waiting
         up to ``timeout`` s in all for listeners)."""
         deadline = time.time() + timeout
-        for k in list(self._pending):
-            if not self._wait_matching(k, max(0.0, deadline - time.time())):
-                continue
-            for event in self._pending.pop(k):
-                self._event_pubs[k].put(proto.encode(event))
+        for events in self._events:
+            if events.pending:
+                events.flush(max(0.0, deadline - time.time()))
 
     def _summary(self) -> dict[str, Any]:
         info = self.stats.summary(self.inbox, self.table, self.rejections)

@@ -298,6 +298,83 @@ class LastStates:
         return states
 
 
+class EventQueue:
+    """One UAV's events, queued and put (BLOCK) once someone listens to its event key, so
+    that they survive a manager outage.
+
+    Parameters
+    ----------
+    stop : threading.Event
+        Set to give up waiting for a listener.
+    """
+
+    def __init__(self, stop: threading.Event) -> None:
+        self.stop = stop
+        self.publisher: zenoh.Publisher | None = None  # declared once the session is open
+        self.pending: list[proto.Event] = []
+
+    def wait_matching(self, timeout: float) -> bool:
+        """Wait up to ``timeout`` wall s for a subscriber of the events."""
+        deadline = time.time() + timeout
+        while not matched(self.publisher):
+            if time.time() >= deadline or self.stop.wait(0.01):
+                return False
+        return True
+
+    def flush(self, timeout: float) -> None:
+        """Put the queued events if someone listens (waiting up to ``timeout`` s for one)."""
+        if not self.pending or not self.wait_matching(timeout):
+            return
+        assert self.publisher is not None
+        for event in self.pending:
+            self.publisher.put(proto.encode(event))
+        self.pending.clear()
+
+
+class CellPublisher:
+    """A UAV's state publisher on the key of the cell it is in (DROP, express: a lost state
+    is superseded one period later, docs/protocol.md), declared anew when it changes cell."""
+
+    def __init__(self, fleet: str, uav: str) -> None:
+        self.fleet, self.uav = fleet, uav
+        self.cell: tuple[int, int] | None = None
+        self.publisher: zenoh.Publisher | None = None
+
+    def put(self, session: zenoh.Session, cell: tuple[int, int], payload: bytes) -> None:
+        """Put ``payload`` on the state key of ``cell``."""
+        if self.publisher is None or self.cell != cell:
+            self.undeclare()
+            self.publisher = session.declare_publisher(
+                proto.state_key(self.fleet, cell, self.uav), encoding=proto.ENCODING, express=True
+            )
+            self.cell = cell
+        self.publisher.put(payload)
+
+    def heard(self) -> bool:
+        """Someone (the manager, a neighbour) subscribes to the current state key."""
+        return matched(self.publisher)
+
+    def undeclare(self) -> None:
+        if self.publisher is not None:
+            self.publisher.undeclare()
+        self.publisher = None
+
+
+def route_of_reply(reply: zenoh.Reply, who: str) -> tuple[proto.TubeSpec, ...] | None:
+    """The route in one reply of the route service; None for an error reply that is not the
+    service's refusal (Zenoh's own, a time-out of a busy manager: ask again); FleetError for
+    a refusal (``who``: whose mission, for the message)."""
+    if reply.ok is not None:
+        return proto.RouteReply.decode(reply.ok.payload.to_bytes()).tubes
+    err = reply.err
+    assert err is not None  # a reply is either ok or err
+    try:
+        message = proto.ErrorReply.decode(err.payload.to_bytes()).message
+    except FleetError:
+        return None
+    raise FleetError(f"the route service refused {who}: {message}")
+
+
 def check_route_against(
     route: Sequence[proto.TubeSpec], airspace: Sequence[proto.TubeSpec] | None
 ) -> None:
@@ -359,9 +436,8 @@ class AgentLink:
         self._alive: zenoh.LivelinessToken | None = None
         self._done: zenoh.LivelinessToken | None = None
         self._subs: dict[tuple[int, int] | str | None, zenoh.Subscriber] = {}
-        self._state_pub: tuple[tuple[int, int], zenoh.Publisher] | None = None
-        self._event_pub: zenoh.Publisher | None = None
-        self.pending: list[proto.Event] = []
+        self._state = CellPublisher(config.fleet, config.uav)
+        self.events = EventQueue(stop)
 
     @property
     def rejections(self) -> Rejections:
@@ -389,12 +465,12 @@ class AgentLink:
             self._subs[key] = session.liveliness().declare_subscriber(
                 key, self.tokens.on_token, history=True
             )
-        self._event_pub = session.declare_publisher(
+        self.events.publisher = session.declare_publisher(
             proto.event_key(cfg.fleet, cfg.uav),
             encoding=proto.ENCODING,
             congestion_control=zenoh.CongestionControl.BLOCK,
         )
-        self.wait_matching(HANDSHAKE_TIMEOUT)
+        self.events.wait_matching(HANDSHAKE_TIMEOUT)
 
     def close(self) -> None:
         """Undeclare everything and close the session (whatever was opened)."""
@@ -434,18 +510,10 @@ class AgentLink:
                 raise FleetError(
                     f"{len(replies)} answers to one route request on {key}: refusing them all"
                 )
-            for reply in replies:
-                if reply.ok is not None:
-                    return proto.RouteReply.decode(reply.ok.payload.to_bytes()).tubes
-                err = reply.err
-                assert err is not None  # a reply is either ok or err
-                try:
-                    message = proto.ErrorReply.decode(err.payload.to_bytes()).message
-                except FleetError:
-                    # Not the route service's refusal (Zenoh's own error, a time-out of a
-                    # busy manager): ask again, as a host does, until ROUTE_TIMEOUT.
-                    continue
-                raise FleetError(f"the route service refused the mission: {message}")
+            for reply in replies:  # an error that is not a refusal: ask again, as a host
+                route = route_of_reply(reply, "the mission")
+                if route is not None:
+                    return route
             self.stop.wait(0.2)
         if self.stop.is_set():
             return ()
@@ -503,21 +571,11 @@ class AgentLink:
         """Put our state on the key of the cell of ``p`` (DROP: a lost state is superseded
         one period later, docs/protocol.md)."""
         assert self.session is not None
-        cell = proto.cell_of(p, self.cfg.cell_side)
-        if self._state_pub is None or self._state_pub[0] != cell:
-            if self._state_pub is not None:
-                self._state_pub[1].undeclare()
-            pub = self.session.declare_publisher(
-                proto.state_key(self.cfg.fleet, cell, self.cfg.uav),
-                encoding=proto.ENCODING,
-                express=True,
-            )
-            self._state_pub = (cell, pub)
-        self._state_pub[1].put(proto.encode(state))
+        self._state.put(self.session, proto.cell_of(p, self.cfg.cell_side), proto.encode(state))
 
     def state_heard(self) -> bool:
         """Someone (the manager, a neighbour) subscribes to our current state key."""
-        return matched(None if self._state_pub is None else self._state_pub[1])
+        return self._state.heard()
 
     def declare_done(self) -> None:
         """Landed for good: the ``done`` token, for neighbours that miss the goodbyes."""
@@ -526,24 +584,16 @@ class AgentLink:
                 proto.done_key(self.cfg.fleet, self.cfg.uav)
             )
 
+    @property
+    def pending(self) -> list[proto.Event]:
+        """Events not sent yet."""
+        return self.events.pending
+
     def send_event(self, event: proto.Event) -> None:
         """Queue an event; it is sent at once if a subscriber is there, else when one is."""
-        self.pending.append(event)
-        self.flush(0.0)
-
-    def wait_matching(self, timeout: float) -> bool:
-        """Wait up to ``timeout`` wall s for a subscriber of our events."""
-        deadline = time.time() + timeout
-        while not matched(self._event_pub):
-            if time.time() >= deadline or self.stop.wait(0.01):
-                return False
-        return True
+        self.events.pending.append(event)
+        self.events.flush(0.0)
 
     def flush(self, timeout: float) -> None:
         """Send queued events (BLOCK) once someone listens: events survive a manager outage."""
-        if not self.pending or not self.wait_matching(timeout):
-            return
-        assert self._event_pub is not None
-        for event in self.pending:
-            self._event_pub.put(proto.encode(event))
-        self.pending.clear()
+        self.events.flush(timeout)

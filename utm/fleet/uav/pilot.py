@@ -410,10 +410,9 @@ class Pilot:
                 self.margin + float(np.max(heard.reach, initial=0.0))
             )
             ok = clear_to_enter(self.starts[later], heard.xi, r_enter)
-            heard_now = set(heard.uavs)
-            unheard = [k for k in np.flatnonzero(self.phase == FLYING)
-                       if self.names[k] not in heard_now]  # fmt: skip
-            if unheard:
+            flying = np.flatnonzero(self.phase == FLYING)
+            unheard = flying[~np.isin(flying, self._own_rows(heard))]
+            if unheard.size:
                 gap = np.linalg.norm(
                     self.starts[later][:, None, :] - self.starts[unheard][None, :, :], axis=2
                 )
@@ -445,7 +444,7 @@ class Pilot:
             return Commands(rows, np.zeros((0, 2)), np.zeros(0, dtype=np.int_), np.zeros((0, 2)))
         p, v, l = p[rows], v[rows], self.l[rows]  # noqa: E741
         xi = filtered_position(p, v, l)
-        self_row = np.fromiter(map(self.own.get, heard.uavs, repeat(-1)), np.intp, len(heard.uavs))
+        self_row = self._own_rows(heard)
         # heard_pairs works on the flying rows: own indices mapped to positions in ``rows``.
         pos = np.full(len(self.names), -1, dtype=np.intp)
         pos[rows] = np.arange(rows.size)
@@ -465,6 +464,10 @@ class Pilot:
         )  # fmt: skip
         self.history.keep(k, rows, xi)
         return Commands(rows, v_c, area, xi)
+
+    def _own_rows(self, heard: Heard) -> IntArray:
+        """The own row each state heard is of (a UAV of ours heard back), -1 for others'."""
+        return np.fromiter(map(self.own.get, heard.uavs, repeat(-1)), np.intp, len(heard.uavs))
 
     def _walls(
         self,
