@@ -54,8 +54,19 @@ def _utm(*args: str) -> list[str]:
     return [sys.executable, "-c", "import sys; from utm.cli import main; sys.exit(main())", *args]
 
 
+def flown(directory: Path, scenario: Scenario) -> Scenario:
+    """``scenario`` with the routes the run flew (``routes.json``: detours and re-routes)."""
+    from dataclasses import replace
+
+    doc = json.loads((directory / "run" / "routes.json").read_text())
+    routes = {u["name"]: tuple(u["route"]) for u in doc["uavs"]}
+    uavs = tuple(replace(u, route=routes.get(u.name, u.route)) for u in scenario.uavs)
+    return replace(scenario, uavs=uavs)
+
+
 def report(directory: Path, scenario: Scenario) -> dict[str, float | int | str]:
-    """The run's figures: the metrics' own accounting and the time lost against free flight."""
+    """The run's figures: the metrics' own accounting and the time lost against free flight
+    (of the route flown)."""
     metrics = json.loads((directory / "run" / "metrics.json").read_text())
     tubes = scenario.airspace.tubes
     lost = []
@@ -66,6 +77,7 @@ def report(directory: Path, scenario: Scenario) -> dict[str, float | int | str]:
             tubes[t].length / min(uav.v_max, tubes[t].max_speed or math.inf) for t in uav.route
         )
         lost.append(done - uav.departure - free)
+    detours = metrics.get("detours", {})
     lost_s = np.array(lost)
     return {
         "uavs": metrics["n_uav"],
@@ -82,6 +94,8 @@ def report(directory: Path, scenario: Scenario) -> dict[str, float | int | str]:
         "lost_median_s": float(np.median(lost_s)) if lost else math.nan,
         "lost_max_s": float(lost_s.max()) if lost else math.nan,
         "sim_wall_s": metrics["wall_s"],
+        "detours": detours.get("detours", 0),
+        "uavs_detoured": detours.get("uavs_detoured", 0),
     }
 
 
@@ -146,7 +160,7 @@ def main() -> None:
         print(f"utm sim: {wall:.0f} s wall, {cpu:.0f} s CPU; load average {os.getloadavg()}")
     from utm.scenario import load_scenario
 
-    scenario = load_scenario(directory / "demand.yaml")  # routes 1,000 missions: minutes
+    scenario = flown(directory, load_scenario(directory / "demand.yaml"))  # routes: minutes
     figures = {**report(directory, scenario), **junction_figures(directory, scenario)}
     for key, value in figures.items():
         print(f"{key}: {value:.1f}" if isinstance(value, float) else f"{key}: {value}")

@@ -13,6 +13,7 @@ from utm.cli.airspace_commands import print_junction_warnings
 from utm.cli.app import app, err, out, report_errors
 from utm.cli.fleet_commands import _delay, _fraction
 from utm.cli.options import SEED_MIN, RoutingChoice, output_directory
+from utm.routing.detour import DETOUR_AFTER_S
 from utm.routing.inflight import ReroutePolicy
 from utm.routing.replan import replan_capacity
 from utm.scenario import Scenario, load_scenario
@@ -83,6 +84,16 @@ def sim(
             "faster (README, 'Re-routing in flight'); each re-route is listed in metrics.json."
         ),
     ] = False,
+    detour_after: Annotated[
+        float,
+        typer.Option(
+            help="A mission held by the junction rule this long (s) because its exit is full "
+            "leaves by another exit of that junction that has room and flies the shortest way "
+            "on (docs/junctions.md, 'Detours out of a full exit'); 0: never. Each detour is "
+            "listed in metrics.json.",
+            min=0.0,
+        ),
+    ] = DETOUR_AFTER_S,
     drop_rate: Annotated[
         float,
         typer.Option(
@@ -122,6 +133,7 @@ def sim(
         result = simulate(
             sc, law=law.value, progress=progress, junctions=junction_rule, links=links,
             reroute=ReroutePolicy() if reroute else None,
+            detour_after=detour_after if detour_after > 0 else None,
         )  # fmt: skip
     write_report(result, out_dir, figures=figures)
     _summary(result.metrics, out_dir, junction_rule)
@@ -186,6 +198,13 @@ def _summary(m: dict[str, Any], out_dir: Path, junction_rule: bool = True) -> No
             f"in-flight re-routing: {rerouting['reroutes']} re-routes of "
             f"{rerouting['uavs_rerouted']} missions ({rerouting['saturated']} of "
             f"{rerouting['junction_decisions']} junction looks saw the tubes ahead saturated)",
+            highlight=False,
+        )
+    detours = m.get("detours")
+    if detours is not None and detours["detours"]:
+        out.print(
+            f"detours out of full exits: {detours['detours']} of {detours['uavs_detoured']} "
+            f"missions (held {detours['after_s']:g} s for room)",
             highlight=False,
         )
     faults = m.get("link_faults")

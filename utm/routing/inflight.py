@@ -39,6 +39,7 @@ the author's and are never changed. Each re-route is an event in ``metrics.json`
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass, fields, replace
 from typing import TYPE_CHECKING, Any
 
@@ -273,16 +274,28 @@ class SeenRouter(CapacityRouter):
 
 
 def _rebind(rule: JunctionRule, routes: list[list[Tube]], i: int) -> JunctionRule:
-    """``rule`` with UAV ``i`` bound to its route ``routes[i]``: its rows of every per-leg
-    array (``leg_*``) from ``JunctionRule.of`` for that route alone, in place; a whole new
-    rule if the route is longer than the arrays."""
+    """``rule`` with UAV ``i`` bound to its route ``routes[i]`` (:func:`rebind`)."""
+    return rebind(rule, [x.id for x in routes[i]], i, lambda: [[x.id for x in r] for r in routes])
+
+
+def rebind(
+    rule: JunctionRule,
+    route: Sequence[str],
+    i: int,
+    every_route: Callable[[], Sequence[Sequence[str]]],
+) -> JunctionRule:
+    """``rule`` with UAV ``i`` bound to its new ``route`` (tube ids): its rows of every
+    per-leg array (``leg_*``) from ``JunctionRule.of`` for that route alone, in place; a whole
+    new rule, bound to ``every_route()`` (every UAV's route, ``route`` among them), if the
+    route is longer than the arrays."""
     from utm.sim.junction_rule import JunctionRule  # as Status in refresh
 
-    ids = [tuple(x.id for x in r) for r in routes]
-    one = JunctionRule.of(rule.geometry, [ids[i]])
     width = rule.leg_arm.shape[1]
-    if len(ids[i]) > width:
-        return JunctionRule.of(rule.geometry, ids, rule.settle)
+    if len(route) > width:
+        # Room for more growth: rebinding every route each time one grows costs seconds.
+        every = [tuple(r) for r in every_route()]
+        return JunctionRule.of(rule.geometry, every, rule.settle, width=2 * len(route))
+    one = JunctionRule.of(rule.geometry, [tuple(route)])
     for f in fields(rule):
         if f.name.startswith("leg_"):
             row = getattr(rule, f.name)[i]
@@ -296,4 +309,11 @@ def _speed(tube: Tube, speed: float) -> float:
     return speed if tube.max_speed is None else min(speed, tube.max_speed)
 
 
-__all__ = ["SPEED_FLOOR", "InFlightRerouter", "Reroute", "ReroutePolicy", "SeenRouter"]
+__all__ = [
+    "SPEED_FLOOR",
+    "InFlightRerouter",
+    "Reroute",
+    "ReroutePolicy",
+    "SeenRouter",
+    "rebind",
+]

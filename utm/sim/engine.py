@@ -34,9 +34,11 @@ from utm.control import arrived
 from utm.control.vehicle import filtered_position
 from utm.report.metrics import MetricsAccumulator
 from utm.report.trajectories import Trajectories, TrajectoryRecorder, UAVRecord
+from utm.routing.detour import DETOUR_AFTER_S
 from utm.routing.inflight import InFlightRerouter, ReroutePolicy
 from utm.scenario import Scenario
 from utm.sim.departures import clear_to_enter
+from utm.sim.detours import Detours
 from utm.sim.fleet import FleetState, Status
 from utm.sim.junction_rule import JunctionRule
 from utm.sim.legs import Legs
@@ -97,6 +99,7 @@ def simulate(
     junctions: bool = True,
     links: LinkFaults | None = None,
     reroute: ReroutePolicy | None = None,
+    detour_after: float | None = DETOUR_AFTER_S,
 ) -> SimResult:
     """Fly every UAV of ``scenario`` until all complete, gridlock, the time limit or Ctrl-C.
 
@@ -121,6 +124,11 @@ def simulate(
         Re-route origin/destination missions in flight at their junctions when the tubes
         ahead saturate (``utm.routing.inflight``, ``utm sim --reroute``); None: routes are
         flown as given. The result's scenario then has the routes flown.
+    detour_after : float or None
+        A UAV of an origin/destination mission that the junction rule has held for room in
+        its exit this long (s) leaves by another exit of that cluster with room and flies the
+        shortest way on from there (``utm.sim.detours``, ``utm sim --detour-after``; default
+        ``DETOUR_AFTER_S``); None: never (only with the junction rule).
 
     Returns
     -------
@@ -147,6 +155,9 @@ def simulate(
     if rule is not None and not rule.active:
         rule = None
     rerouter = None if reroute is None else InFlightRerouter(scenario, legs, rule, reroute)
+    detours = None
+    if rule is not None and detour_after is not None:
+        detours = Detours(scenario, legs, rule, detour_after)
     aged, r_enter = None, params.r_s
     if links is not None and links.active:
         aged = AgedLinks(links, n, h, state.v_max)
@@ -189,7 +200,10 @@ def simulate(
             walls = None
             if rule is not None:
                 xi_rows = filtered_position(state.p[rows], state.v[rows], state.l[rows])
-                walls = rule.walls(t, rows, state.leg[rows], xi_rows).pairs()
+                decided = rule.walls(t, rows, state.leg[rows], xi_rows)
+                walls = decided.pairs()
+                if detours is not None:  # may change the routes after the current legs
+                    rule = detours.step(t, rows, state.leg[rows], decided, rule, rerouter)
             if aged is None:
                 p, v, area = control_step(
                     state.p[rows], state.v[rows], state.l[rows], v_max, p1, p2, r_t,
@@ -263,7 +277,10 @@ def simulate(
             "states_lost": aged.lost,
             "neighbour_timeout_s": aged.timeout,
         }
-    if rerouter is not None:
+    if detours is not None and detours.events:  # only then, as utm run's keys are sim's
+        metrics["detours"] = detours.summary()
+        scenario = detours.flown(scenario)
+    if rerouter is not None:  # after: its routes have the detours too
         metrics["rerouting"] = rerouter.summary()
         scenario = rerouter.flown(scenario)
     return SimResult(

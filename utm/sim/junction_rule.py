@@ -47,12 +47,16 @@ class Walls:
         The wall point of each holder (NaN where not holding).
     committed, candidate : (M,) bool
         Past its commit line (goes on whatever happens); in the claim region, uncommitted.
+    no_room : (M,) bool, optional
+        Candidates whose exit has no room for them (whatever else holds them); None when
+        no exit was checked. ``utm.sim.detours`` times how long each waits for room.
     """
 
     hold: NDArray[np.bool_]
     point: FloatArray
     committed: NDArray[np.bool_]
     candidate: NDArray[np.bool_]
+    no_room: NDArray[np.bool_] | None = None
 
     def pairs(self) -> tuple[IntArray, FloatArray]:
         """``(pair_i, xi_j)`` rows to append to the law's neighbour pairs."""
@@ -145,13 +149,18 @@ def junction_walls(
         go = free & _on_top(g, ca, cc, t)
         if settle > 0.0:
             go &= _on_top(g, ca, cc, t - settle)
-        if on_exit is not None and next_exit is not None and go.any():
-            go &= _room(g, on_exit, next_exit[on_arm[cand]], ca, own,
-                        s[cand] - g.arm_wall[ca])  # fmt: skip
+        no_room = None
+        if on_exit is not None and next_exit is not None:
+            room = _room(g, on_exit, next_exit[on_arm[cand]], ca, own,
+                         s[cand] - g.arm_wall[ca])  # fmt: skip
+            go &= room
+            no_room = np.zeros(m, dtype=bool)
+            no_room[on_arm[cand][~room]] = True
         rows = on_arm[cand][~go]
         hold[rows] = True
         stop = s[cand][~go] - g.arm_wall[ca[~go]]
         point[rows] = xi[rows] + stop[:, None] * g.arm_u[ca[~go]]
+        return Walls(hold, point, committed, candidate, no_room)
     return Walls(hold, point, committed, candidate)
 
 
@@ -319,10 +328,15 @@ class JunctionRule:
 
     @classmethod
     def of(
-        cls, geometry: JunctionGeometry, routes: list[tuple[str, ...]], settle: float = 0.0
+        cls,
+        geometry: JunctionGeometry,
+        routes: list[tuple[str, ...]],
+        settle: float = 0.0,
+        width: int = 0,
     ) -> JunctionRule:
-        """Bind ``geometry`` to routes (tube ids per UAV)."""
-        width = max(len(r) for r in routes)
+        """Bind ``geometry`` to routes (tube ids per UAV), in arrays of at least ``width``
+        legs (room for routes that grow in flight)."""
+        width = max([width, *(len(r) for r in routes)])
         leg_arm = np.full((len(routes), width), -1, dtype=np.intp)
         leg_interior = np.full((len(routes), width), -1, dtype=np.intp)
         leg_on_exit = np.full((len(routes), width), -1, dtype=np.intp)
