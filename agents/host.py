@@ -80,6 +80,7 @@ from utm.fleet.wire import protocol as proto
 from utm.fleet.wire.last_states import ASK_SILENT_EVERY, SilentQuestions, ask_last
 from utm.fleet.wire.plausibility import Bounds, Rejections, SenderBudget
 from utm.fleet.wire.zenoh_config import DEFAULT_ENDPOINT, DEFAULT_LEASE, Security
+from utm.routing.detour import DetourPlanner
 from utm.scenario import Scenario, load_scenario
 from utm.sim.junction_rule import listen_region
 from utm.sim.link_faults import LinkFaults, entry_margin
@@ -199,15 +200,18 @@ class Host:
         faults = LinkFaults(config.drop_rate, config.delay)
         # The mission logic of our UAVs around the law (utm.fleet.uav.pilot): only our own
         # routes are resolved; the junctions are the airspace's.
+        geometry = junctions_of(scenario) if config.junction_rule else None
         self.pilot = Pilot(
             [PilotUAV.of_scenario(scenario, i) for i in config.indices],
             self.params,
             self.r_d,
             self.h,
             entry_margin(faults, self.h, fastest),
-            junctions_of(scenario) if config.junction_rule else None,
+            geometry,
             2 + math.ceil(self.timeout / self.h),
             neighbour_timeout=self.timeout,  # a state older is of a hung, braked neighbour
+            # Detours out of full exits, as utm sim (utm.routing.detour).
+            detours=None if geometry is None else DetourPlanner(scenario.airspace, geometry),
         )
         # The pilot's arrays, updated in place by it (phase, leg) or read only.
         self.phase, self.leg = self.pilot.phase, self.pilot.leg

@@ -18,6 +18,7 @@ import pytest
 from utm.control import vehicle
 from utm.fleet.uav.neighbours import Heard
 from utm.fleet.uav.pilot import DONE, FLYING, LANDING, Pilot, PilotUAV, junctions_of
+from utm.routing.detour import DETOUR_AFTER_S, DetourPlanner
 from utm.scenario import Scenario, load_scenario
 from utm.sim import SimResult, simulate
 
@@ -35,14 +36,17 @@ def _heard(pilot: Pilot, rows: np.ndarray, xi: np.ndarray, p: np.ndarray) -> Hea
 
 
 def fly_over_a_perfect_bus(
-    scenario: Scenario, steps: int, every: int
+    scenario: Scenario, steps: int, every: int, detour_after: float | None = DETOUR_AFTER_S
 ) -> tuple[np.ndarray, np.ndarray]:
     """Completion times (NaN: not completed) and filtered positions every ``every`` steps
-    (NaN where not flying), the frames ``simulate`` records."""
+    (NaN where not flying), the frames ``simulate`` records (``detour_after`` as there)."""
     n, h = scenario.n_uav, scenario.period
+    geometry = junctions_of(scenario)
+    detours = None if detour_after is None else DetourPlanner(scenario.airspace, geometry)
     pilot = Pilot(
         [PilotUAV.of_scenario(scenario, i) for i in range(n)], scenario.params, scenario.r_d,
-        h, margin=0.0, junctions=junctions_of(scenario), history_steps=4,
+        h, margin=0.0, junctions=geometry, history_steps=4, detours=detours,
+        detour_after=DETOUR_AFTER_S if detour_after is None else detour_after,
     )  # fmt: skip
     p, v = np.full((n, 2), np.nan), np.zeros((n, 2))
     heard = _heard(pilot, np.zeros(0, np.intp), np.zeros((0, 2)), np.zeros((0, 2)))

@@ -26,6 +26,7 @@ from utm.airspace.junctions import JunctionGeometry, compile_junctions
 from utm.control import ControlParams, arrived
 from utm.control.remedy import AgedPairs, floor_from
 from utm.control.vehicle import filtered_position
+from utm.routing.detour import DETOUR_AFTER_S, DetourPlanner, ExitRoom, due_for_detour
 from utm.sim.departures import clear_to_enter
 from utm.sim.junction_rule import TRUSTED_PERIODS, cluster_regions, junction_walls
 from utm.sim.legs import Legs
@@ -193,6 +194,9 @@ class PilotUAV:
         Autopilot gain (1/s) and maximum speed (m/s).
     departure : float
         Scenario time it is due, s (<= 0: in the air at t = 0, no clear-start check).
+    destination : str or None
+        The node its origin/destination mission ends at; None for a route given as tubes
+        (never detoured).
     """
 
     name: str
@@ -202,6 +206,7 @@ class PilotUAV:
     l: float  # noqa: E741 (the paper's l_i)
     v_max: float
     departure: float
+    destination: str | None = None
 
     @classmethod
     def of_scenario(cls, scenario: Scenario, index: int) -> PilotUAV:
@@ -210,7 +215,8 @@ class PilotUAV:
         tubes = tuple(scenario.airspace.tube(t) for t in u.route)
         start = (float(u.start[0]), float(u.start[1]))
         velocity = (float(u.velocity[0]), float(u.velocity[1]))
-        return cls(u.name, tubes, start, velocity, u.l, u.v_max, u.departure)
+        destination = None if u.od is None else u.od[1]
+        return cls(u.name, tubes, start, velocity, u.l, u.v_max, u.departure, destination)
 
 
 @dataclass(frozen=True)
@@ -282,6 +288,12 @@ class Pilot:
         the junction rule takes where it stands; one between ``TRUSTED_PERIODS`` periods and
         it is late, and keeps every cluster it may be near from admitting anyone (inf: every
         state older than ``TRUSTED_PERIODS`` periods is late).
+    detours : DetourPlanner or None
+        Detours out of full exits (``utm.routing.detour``, as ``utm sim``): a row of an
+        origin/destination mission held for room ``detour_after`` s takes another exit with
+        room (its route changes as by :meth:`reroute`); None: never.
+    detour_after : float
+        s (``utm sim --detour-after``).
     """
 
     def __init__(
@@ -294,6 +306,8 @@ class Pilot:
         junctions: JunctionGeometry | None,
         history_steps: int,
         neighbour_timeout: float = math.inf,
+        detours: DetourPlanner | None = None,
+        detour_after: float = DETOUR_AFTER_S,
     ) -> None:
         if not uavs:
             raise ValueError("a pilot needs at least one UAV")
@@ -323,6 +337,9 @@ class Pilot:
             self.core_tree = cKDTree(core if len(core) else np.zeros((0, 2)))
             self.regions = cluster_regions(self.geometry)
         self.neighbour_timeout = float(neighbour_timeout)
+        self.detours, self.detour_after = detours, float(detour_after)
+        self.held_since = np.full(m, np.nan)  # since when each row has waited for room
+        self.detour_count = np.zeros(m, dtype=np.int64)
         self.history = OwnHistory(m, history_steps)
         # The junction rule's codes on arrays: every tube the geometry knows and every own
         # route's tube gets an index; the codes' last entry (index -1) is an unknown tube's.
@@ -528,7 +545,33 @@ class Pilot:
         )  # fmt: skip
         hold = w.hold[where]
         n_hold = np.flatnonzero(hold).astype(np.intp)
-        return n_hold, w.point[where[n_hold]]
+        point = w.point[where[n_hold]]
+        if self.detours is not None and w.no_room is not None:  # after: routes may change
+            self._detour(t, rows, w.no_room[where], on_exit)
+        return n_hold, point
+
+    def _detour(
+        self, t: float, rows: IntArray, no_room: NDArray[np.bool_], on_exit: IntArray
+    ) -> None:
+        """Rows held for room ``detour_after`` s take another exit (``utm.sim.detours``,
+        the same decision on the states heard: ``on_exit`` of every state in view)."""
+        assert self.detours is not None and self.geometry is not None
+        due = due_for_detour(self.held_since, self.detour_count, rows, no_room, t,
+                             self.detour_after)  # fmt: skip
+        if not due.size:
+            return
+        room = ExitRoom(self.geometry, on_exit)
+        avoid = self._exits_after(due)
+        for k, e in zip(due.tolist(), avoid.tolist(), strict=True):
+            destination = self.uavs[k].destination
+            if destination is None:
+                continue
+            d = self.detours.plan(self.tube_ids[k], int(self.leg[k]), destination, room.free, e)
+            if d is None:
+                continue
+            self.reroute(k, [self.detours.airspace.tube(x) for x in d.rest[1:]])
+            room.take(d.exit)
+            self.detour_count[k] += 1
 
     def _index_tubes(self, names: Sequence[str]) -> None:
         """Give each new tube id of ``names`` an index and its junction codes (arm, interior
