@@ -27,6 +27,7 @@ import os
 import sys
 import tempfile
 import time
+from inspect import signature
 from pathlib import Path
 from types import ModuleType
 from typing import Any
@@ -73,7 +74,10 @@ def main(argv: list[str] | None = None) -> int:
         path = args.scenario or generate(args.uavs, Path(tmp))
         sc = load_scenario(path)
     steps = round(args.at / sc.period)
-    st = simulate(sc, max_steps=steps, junctions=True).state
+    # The fleet on its own routes (no detours, where the simulator has them): the pilots
+    # are built on the scenario's routes.
+    plain = {"detour_after": None} if "detour_after" in signature(simulate).parameters else {}
+    st = simulate(sc, max_steps=steps, junctions=True, **plain).state
     t = steps * sc.period
     flying = np.flatnonzero(st.flying)
     hosts = partition(sc, args.host, "region")
