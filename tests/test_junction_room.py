@@ -3,12 +3,11 @@
 from __future__ import annotations
 
 import numpy as np
-import pytest
 
 from utm.airspace import parse_airspace
 from utm.airspace.junctions import MAX_CLUSTER_NODES, UNLIMITED, compile_junctions
 from utm.generate.grid import grid_airspace
-from utm.sim.junction_rule import agent_wall, junction_walls
+from utm.sim.junction_rule import junction_walls
 
 # A + junction at C whose exit CD (160 m) ends at the merge D; D's exit DE ends at E, where
 # nothing leaves (every UAV on it lands there). r_t 10, r_s 5, r_a 10: both cores 25 m, D's
@@ -77,15 +76,6 @@ def test_a_candidate_waits_while_its_exit_is_full() -> None:
     assert not full.committed[1:].any() and not full.hold[1:5].any()
     assert not _walls(5, cd).hold[0]  # one place left: it goes
     assert not _walls(6, None).hold[0]  # without its route: the old rule, no room check
-
-
-def test_the_agents_decision_checks_room_too() -> None:
-    g = _geometry()
-    queued = np.array([[x, 0.0] for x in (30.0, 45.0, 60.0, 75.0, 90.0, 100.0)])
-    me = np.array([-50.0, 0.0])
-    wall = agent_wall(g, 0.1, me, "WC", queued, ["CD"] * 6, ahead=["CD"])
-    assert wall is not None and wall == pytest.approx([-35.0, 0.0])
-    assert agent_wall(g, 0.1, me, "WC", queued, ["CD"] * 6, ahead=["CN"]) is None  # room
 
 
 def test_close_junctions_merge_into_clusters_of_at_most_the_cap() -> None:

@@ -15,7 +15,7 @@ from utm.control import ControlParams, fleet_commands
 from utm.control.vehicle import step as vehicle_step
 from utm.scenario import load_scenario
 from utm.sim import simulate
-from utm.sim.junction_rule import JunctionRule, agent_wall, junction_walls, listen_region
+from utm.sim.junction_rule import JunctionRule, junction_walls, listen_region
 
 ROOT = Path(__file__).resolve().parent.parent
 GALLERY = sorted((ROOT / "scenarios" / "junctions").glob("*.yaml"))
@@ -96,27 +96,8 @@ def test_occupants_hold_other_arms_but_not_their_own() -> None:
     assert w.hold.tolist() == [False, True, True]
 
 
-def test_agent_wall_is_the_simulators_decision() -> None:
-    sc = load_scenario(ROOT / "scenarios/junctions/t_head_on.yaml")
-    r = simulate(sc, max_steps=600)
-    st, rule = r.state, JunctionRule.for_scenario(sc)
-    rows = np.flatnonzero(st.flying)
-    xi = st.p[rows] + st.v[rows] / st.l[rows, None]
-    t = 600 * sc.period
-    w = rule.walls(t, rows, st.leg[rows], xi)
-    assert 0 < w.hold.sum() < len(rows)
-    tubes = [sc.uavs[i].route[min(st.leg[i], len(sc.uavs[i].route) - 1)] for i in rows]
-    for k in range(len(rows)):
-        others = [j for j in range(len(rows)) if j != k]
-        route = sc.uavs[rows[k]].route
-        ahead = route[min(st.leg[rows[k]], len(route) - 1) + 1 :]
-        p = agent_wall(
-            rule.geometry, t, xi[k], tubes[k], xi[others], [tubes[j] for j in others],
-            ahead=ahead,
-        )  # fmt: skip
-        assert (p is not None) == bool(w.hold[k])
-        if p is not None:
-            assert p == pytest.approx(w.point[k])
+def test_the_listen_region_covers_the_claim_region() -> None:
+    rule = JunctionRule.for_scenario(load_scenario(ROOT / "scenarios/junctions/t_head_on.yaml"))
     region = listen_region(rule.geometry, "WJ")
     assert region is not None
     radius = region[1]

@@ -15,7 +15,6 @@ from the airspace and r_s, r_a) and the time. No identities, no messages, no cen
 
 from __future__ import annotations
 
-from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -370,65 +369,6 @@ class JunctionRule:
             next_exit=self.leg_next_exit[rows, k],
             settle=self.settle,
         )
-
-
-def agent_wall(
-    geometry: JunctionGeometry,
-    t: float,
-    xi: FloatArray,
-    tube: str,
-    xi_heard: FloatArray,
-    tubes_heard: list[str],
-    core_tree: cKDTree | None = None,
-    ahead: Sequence[str] | None = None,
-) -> FloatArray | None:
-    """The junction rule for one agent: its wall point this step, or None (no hold).
-
-    The same decision as ``utm sim`` (:func:`junction_walls`) with the agent as row 0 and the
-    UAVs it hears after it. The agent must hear every UAV in the region of the cluster its
-    current tube leads into (:func:`listen_region`), not only those within r_a + r_s, and
-    append the returned point to the neighbours it passes to ``fleet_commands``.
-
-    Parameters
-    ----------
-    geometry : JunctionGeometry
-        ``compile_junctions(airspace, r_s, r_a, v_ref=..., period=h)``, with the same
-        arguments in every agent of the fleet (as ``JunctionRule.for_scenario`` does).
-    t : float
-        Scenario time of the step, s (every agent's clock is the scenario clock).
-    xi : (2,) float
-        The agent's filtered position.
-    tube : str
-        Id of the agent's current tube.
-    xi_heard : (P, 2) float
-        Filtered positions of the UAVs it hears (their latest states).
-    tubes_heard : list of str
-        Their current tubes (``State.tube``), in the same order.
-    core_tree : cKDTree, optional
-        ``cKDTree(geometry.core_xy)``, built once (built here if not given).
-    ahead : sequence of str, optional
-        The tubes of its route after ``tube``: with them it enters a junction only when its
-        exit has room ("don't block the box"); None: no room check.
-
-    Returns
-    -------
-    (2,) float or None
-    """
-    if geometry.n_clusters == 0:
-        return None
-    names = [tube, *tubes_heard]
-    arm = np.array([geometry.arm_of_tube.get(n, -1) for n in names], dtype=np.intp)
-    interior = np.array([geometry.interior_of_tube.get(n, -1) for n in names], dtype=np.intp)
-    if arm[0] < 0:
-        return None
-    xi_all = np.vstack([np.asarray(xi, dtype=float).reshape(1, 2), np.reshape(xi_heard, (-1, 2))])
-    on_exit = next_exit = None
-    if ahead is not None:
-        on_exit = np.array([geometry.exit_of_tube.get(n, -1) for n in names], dtype=np.intp)
-        next_exit = np.full(len(names), -1, dtype=np.intp)
-        next_exit[0] = geometry.exit_after(tube, ahead)
-    w = junction_walls(geometry, t, xi_all, arm, interior, core_tree, on_exit, next_exit)
-    return w.point[0].copy() if w.hold[0] else None
 
 
 def listen_region(geometry: JunctionGeometry, tube: str) -> tuple[FloatArray, float] | None:
