@@ -69,6 +69,37 @@ class ExitRoom:
         self.free[e] = self.queued[e] < self.capacity[e]
 
 
+def first_exits(geometry: JunctionGeometry, routes: Sequence[Sequence[str]]) -> NDArray[np.intp]:
+    """The exit each route leaves its first cluster by, if it starts inside one (on an exit
+    or interior tube of it: a departure from a cluster node); -1 for the others."""
+    out = np.full(len(routes), -1, dtype=np.intp)
+    for i, route in enumerate(routes):
+        for tube in route:
+            e = geometry.exit_of_tube.get(tube)
+            if e is not None:
+                out[i] = e
+                break
+            if tube not in geometry.interior_of_tube:
+                break
+    return out
+
+
+def room_to_depart(first_exit: NDArray[np.intp], room: ExitRoom) -> NDArray[np.bool_]:
+    """Which of K departures (in order) fit in the exit they leave their cluster by: a UAV
+    departing from a cluster node appears in the core, on an exit, without passing a stop
+    line, so it waits on the ground until that exit has room (taken at once, for the next
+    in the list). -1 (not from a cluster node): always."""
+    ok = np.ones(len(first_exit), dtype=bool)
+    for j, e in enumerate(first_exit.tolist()):
+        if e < 0:
+            continue
+        if room.free[e]:
+            room.take(e)
+        else:
+            ok[j] = False
+    return ok
+
+
 def due_for_detour(
     since: NDArray[np.float64],
     count: NDArray[np.int64],
@@ -250,4 +281,6 @@ __all__ = [
     "DetourPlanner",
     "ExitRoom",
     "due_for_detour",
+    "first_exits",
+    "room_to_depart",
 ]

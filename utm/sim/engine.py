@@ -34,7 +34,7 @@ from utm.control import arrived
 from utm.control.vehicle import filtered_position
 from utm.report.metrics import MetricsAccumulator
 from utm.report.trajectories import Trajectories, TrajectoryRecorder, UAVRecord
-from utm.routing.detour import DETOUR_AFTER_S
+from utm.routing.detour import DETOUR_AFTER_S, ExitRoom, first_exits, room_to_depart
 from utm.routing.inflight import InFlightRerouter, ReroutePolicy
 from utm.scenario import Scenario
 from utm.sim.departures import clear_to_enter
@@ -158,6 +158,11 @@ def simulate(
     detours = None
     if rule is not None and detour_after is not None:
         detours = Detours(scenario, legs, rule, detour_after)
+    # Departures from a cluster node wait for room in their first exit (with the detours:
+    # the same flow control, utm.routing.detour.room_to_depart).
+    first_exit = None
+    if detours is not None:
+        first_exit = first_exits(detours.planner.geometry, [u.route for u in scenario.uavs])
     aged, r_enter = None, params.r_s
     if links is not None and links.active:
         aged = AgedLinks(links, n, h, state.v_max)
@@ -190,7 +195,10 @@ def simulate(
         """Control step k (from t = k h to (k + 1) h); a reason if the run ends after it."""
         nonlocal rule
         t = k * h
-        _depart(state, t, departure, starts, v0, r_enter)
+        gate = None
+        if first_exit is not None and rule is not None:
+            gate = _exit_gate(rule, state, first_exit, departure)
+        _depart(state, t, departure, starts, v0, r_enter, gate)
         if k == 0:
             measure(t)
         rows = np.flatnonzero(state.flying)
@@ -327,17 +335,40 @@ def _depart(
     starts: NDArray[np.float64],
     v0: NDArray[np.float64],
     r_s: float,
+    gate: Callable[[NDArray[np.intp]], NDArray[np.bool_]] | None = None,
 ) -> None:
-    """Let due, clear UAVs enter (in place)."""
+    """Let due, clear UAVs enter (in place); ``gate`` may hold some of them back."""
     due = np.flatnonzero((state.status == Status.WAITING) & (departure <= t + 1e-9))
     if due.size == 0:
         return
     flying = state.flying
     xi_flying = filtered_position(state.p[flying], state.v[flying], state.l[flying])
     enter = due[clear_to_enter(starts[due], xi_flying, r_s)]
+    if gate is not None and enter.size:
+        enter = enter[gate(enter)]
     state.p[enter] = starts[enter]
     state.v[enter] = v0[enter]
     state.status[enter] = Status.FLYING
+
+
+def _exit_gate(
+    rule: JunctionRule,
+    state: FleetState,
+    first_exit: NDArray[np.intp],
+    departure: NDArray[np.float64],
+) -> Callable[[NDArray[np.intp]], NDArray[np.bool_]]:
+    """The departures of UAVs ``enter`` that fit in their first exit, counted on the flying
+    (those due at t <= 0 are in the air at once, as in the fleet's pilot)."""
+
+    def gate(enter: NDArray[np.intp]) -> NDArray[np.bool_]:
+        e = np.where(departure[enter] > 0.0, first_exit[enter], -1)
+        if not (e >= 0).any():
+            return np.ones(len(enter), dtype=bool)
+        rows = np.flatnonzero(state.flying)
+        k = np.minimum(state.leg[rows], rule.leg_on_exit.shape[1] - 1)
+        return room_to_depart(e, ExitRoom(rule.geometry, rule.leg_on_exit[rows, k]))
+
+    return gate
 
 
 def _trajectories(scenario: Scenario, recorder: TrajectoryRecorder) -> Trajectories:
