@@ -26,7 +26,14 @@ from utm.airspace.junctions import JunctionGeometry, compile_junctions
 from utm.control import ControlParams, arrived
 from utm.control.remedy import AgedPairs, floor_from
 from utm.control.vehicle import filtered_position
-from utm.routing.detour import DETOUR_AFTER_S, DetourPlanner, ExitRoom, due_for_detour
+from utm.routing.detour import (
+    DETOUR_AFTER_S,
+    DetourPlanner,
+    ExitRoom,
+    due_for_detour,
+    first_exits,
+    room_to_depart,
+)
 from utm.sim.departures import clear_to_enter
 from utm.sim.junction_rule import TRUSTED_PERIODS, cluster_regions, junction_walls
 from utm.sim.legs import Legs
@@ -291,7 +298,8 @@ class Pilot:
     detours : DetourPlanner or None
         Detours out of full exits (``utm.routing.detour``, as ``utm sim``): a row of an
         origin/destination mission held for room ``detour_after`` s takes another exit with
-        room (its route changes as by :meth:`reroute`); None: never.
+        room (its route changes as by :meth:`reroute`), and a row departing from a cluster
+        node waits for room in its first exit; None: neither.
     detour_after : float
         s (``utm sim --detour-after``).
     """
@@ -339,6 +347,9 @@ class Pilot:
         self.neighbour_timeout = float(neighbour_timeout)
         self.detours, self.detour_after = detours, float(detour_after)
         self.held_since = np.full(m, np.nan)  # since when each row has waited for room
+        self._first_exit = np.full(m, -1, dtype=np.intp)
+        if detours is not None:
+            self._first_exit = first_exits(detours.geometry, self.tube_ids)
         self.detour_count = np.zeros(m, dtype=np.int64)
         self.history = OwnHistory(m, history_steps)
         # The junction rule's codes on arrays: every tube the geometry knows and every own
@@ -434,10 +445,25 @@ class Pilot:
                     self.starts[later][:, None, :] - self.starts[unheard][None, :, :], axis=2
                 )
                 ok &= ~np.any(gap < 2.0 * r_enter, axis=1)
-            go = np.concatenate([now, later[ok]])
+            clear = later[ok]
+            if clear.size and self.detours is not None and self.geometry is not None:
+                # As utm sim: a departure from a cluster node waits for room in its exit.
+                clear = clear[room_to_depart(self._first_exit[clear], self._exit_room(heard))]
+            go = np.concatenate([now, clear])
         self.phase[go] = FLYING
         self.leg[go] = 0
         return go
+
+    def _exit_room(self, heard: Heard) -> ExitRoom:
+        """The exits' room: the others' as their states heard show it, own flying rows' on
+        their current tubes (known here, not a period late)."""
+        assert self.geometry is not None
+        others = self._own_rows(heard) < 0
+        tube = np.fromiter(map(self._tube_index.get, heard.tubes, repeat(-1)), np.intp,
+                           len(heard.tubes))[others]  # fmt: skip
+        flying = np.flatnonzero(self.phase == FLYING)
+        tube = np.concatenate([tube, self._leg_tube[flying, self.leg[flying]]])
+        return ExitRoom(self.geometry, self._codes[tube][:, 2])
 
     # -- the law's step -------------------------------------------------------------------
 
