@@ -297,6 +297,7 @@ class Host:
         self._asks = 0
         self._cells_of: dict[tuple[tuple[int, int], int], frozenset[tuple[int, int]]] = {}
         self._region_cells: dict[str, frozenset[tuple[int, int]]] = {}
+        self._region_disks: dict[str, tuple[tuple[float, float], float] | None] = {}
 
     # -- clock -----------------------------------------------------------------------------
 
@@ -477,12 +478,28 @@ class Host:
 
     def _heard(self, t: float) -> Heard:
         """The table's neighbours now; it listens within r_d of each of our UAVs in the air
-        (or about to depart): a silent neighbour is let go once it may have left earshot of
-        all of them, as an agent lets it go once it may have left its own."""
+        (or about to depart) and to the junction regions of their current tubes: a silent
+        neighbour is let go once it may have left earshot of all of them, as an agent lets
+        it go once it may have left its own."""
         air = (self.phase == FLYING) | (self.phase == LANDING)
         soon = (self.phase == WAITING) & (self.departure <= t + SUBSCRIBE_AHEAD)
-        self.table.listen(self.p[air | soon], self.r_d)
+        live = np.flatnonzero(air | soon)
+        disks = [self._region_disk(self.tube_ids[k][self.leg[k]]) for k in live.tolist()]
+        found = list({(d[0][0], d[0][1], d[1]) for d in disks if d is not None})
+        regions = (np.array([d[:2] for d in found]), np.array([d[2] for d in found]))
+        self.table.listen(self.p[live], self.r_d, regions if found else None)
         return self.table.heard(t)
+
+    def _region_disk(self, tube: str) -> tuple[tuple[float, float], float] | None:
+        """The junction rule's listen region of ``tube`` (centre, radius), if any (cached)."""
+        if tube not in self._region_disks:
+            got = None
+            if self.pilot.geometry is not None:
+                region = listen_region(self.pilot.geometry, tube)
+                if region is not None:
+                    got = ((float(region[0][0]), float(region[0][1])), float(region[1]))
+            self._region_disks[tube] = got
+        return self._region_disks[tube]
 
     def _arrivals(self, t: float) -> None:
         done = self.pilot.arrivals(self.p)

@@ -96,9 +96,12 @@ class AgentPilot:
         return -1 if self.pilot.phase[0] == WAITING else int(self.pilot.leg[0])
 
     def heard(self, t: float, p: Vec) -> Heard:
-        """Every state the table holds at ``t``, listening within r_d of ``p`` (a silent
-        neighbour is let go once it may have left earshot)."""
-        self.table.listen(p, self.cfg.r_d)  # within r_d of p every cell is subscribed
+        """Every state the table holds at ``t``, listening within r_d of ``p`` and to the
+        junction region of its tube (a silent neighbour is let go once it may have left
+        earshot)."""
+        region = self.listen_region()  # subscribed too: the junction rule needs it whole
+        regions = None if region is None else ([region[0]], [region[1]])
+        self.table.listen(p, self.cfg.r_d, regions)  # within r_d of p every cell is subscribed
         heard = self.table.heard(t)
         self.stats.max_neighbours = max(self.stats.max_neighbours, len(heard.xi))
         self.stats.max_silent = max(self.stats.max_silent, self.table.silent)

@@ -76,6 +76,40 @@ def test_a_starved_neighbour_is_still_held_after_the_time_out():
     assert heard.uavs == [STALLED.uav]
 
 
+# uav658 of host-0 in the second 1,000-UAV flight (log, t = 530.40 s): committed on the west arm
+# of junction n-172-m33, its host lagging; host-1's held UAV on the east arm 48 m away.
+WEST = replace(
+    STALLED, uav="uav658", seq=10608, t=530.4, p=(1587.6, 307.9), xi=(1587.68, 308.03),
+    v=(0.4, 0.7), v_c=(9.56, 2.95), tube="n-253-m182_n-172-m33",
+)  # fmt: skip
+EAST_P = (1636.6, 320.5)
+REGION = ((1609.456, 316.629), 51.772)  # the cluster's listen_region, which host-1 subscribes to
+
+
+def _east_table(region: bool) -> NeighbourTable:
+    table = NeighbourTable(TIMEOUT, period=PERIOD, hold_silent=True)
+    table.token("alive", WEST.uav, True, 500.0)
+    assert table.offer(WEST, 530.4)
+    table.listen(EAST_P, R_D, ([REGION[0]], [REGION[1]]) if region else None)
+    return table
+
+
+def test_a_silent_neighbour_in_a_junction_region_we_hear_is_held():
+    # 0.30 s of silence, 48 m from every UAV of the host: out of every r_d disk, but inside
+    # the cluster region the junction rule reads. Let go there, the rule saw the arm empty
+    # and released the opposite arm head-on into the core (the flight's gridlock).
+    assert _east_table(region=False).heard(530.7).uavs == []
+    assert _east_table(region=True).heard(530.7).uavs == [WEST.uav]
+
+
+def test_a_neighbour_let_go_is_recalled_when_a_region_we_hear_covers_it():
+    table = _east_table(region=False)
+    assert table.heard(530.7).uavs == []
+    table.listen(EAST_P, R_D, ([REGION[0]], [REGION[1]]))  # the host's UAV now approaches it
+    assert table.heard(530.75).uavs == [WEST.uav]
+    assert table.recalled == 1
+
+
 # -- how a held silent neighbour is let go: only on positive news ---------------------------
 
 FAR_P = (600.0, 857.0)  # where a neighbour that really left is, by the manager's newer word

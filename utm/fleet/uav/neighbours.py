@@ -207,6 +207,7 @@ class NeighbourTable:
         self._silent: set[str] = set()
         self._landed: dict[str, tuple[float, int]] = {}  # newest landed (t, seq) per sender
         self._here: NDArray[np.float64] | None = None  # (N, 2): where it listens
+        self._regions: tuple[NDArray[np.float64], NDArray[np.float64]] | None = None
         self._radius = np.inf
         self.duplicates = 0
         self.expired = 0
@@ -306,15 +307,42 @@ class NeighbourTable:
         self.from_manager += 1
         return True
 
-    def listen(self, here: ArrayLike, radius: float) -> None:
+    def listen(
+        self,
+        here: ArrayLike,
+        radius: float,
+        regions: tuple[ArrayLike, ArrayLike] | None = None,
+    ) -> None:
         """This UAV now hears every state published within ``radius`` of ``here`` (its
         detection radius r_d around its position; inf: everything).
 
         ``here`` may also be ``(N, 2)``: the positions of the N UAVs of a host sharing this
         table; a silent neighbour is then let go once it may have left earshot of all of
-        them (none of those disks holds all of where it may be)."""
+        them (none of those disks holds all of where it may be).
+
+        ``regions``, ``((R, 2) centres, (R,) radii)``: further disks heard whole, the junction
+        rule's cluster regions this UAV subscribes to (``utm.sim.junction_rule.listen_region``):
+        the rule needs everyone in them, so a silent neighbour that may be in one is held."""
         xy = np.asarray(here, dtype=float).reshape(-1, 2)
         self._here, self._radius = xy, float(radius)
+        self._regions = None
+        if regions is not None:
+            centres = np.asarray(regions[0], dtype=float).reshape(-1, 2)
+            radii = np.asarray(regions[1], dtype=float).reshape(-1)
+            self._regions = (centres, radii) if radii.size else None
+
+    def _in_regions(
+        self, where: NDArray[np.float64], cap: NDArray[np.float64]
+    ) -> NDArray[np.bool_]:
+        """Per point of ``where`` (K, 2): may a neighbour within ``cap`` (K,) of it be inside
+        a region disk this table listens to?"""
+        if self._regions is None:
+            return np.zeros(len(where), dtype=bool)
+        centres, radii = self._regions
+        gap = np.hypot(
+            where[:, None, 0] - centres[None, :, 0], where[:, None, 1] - centres[None, :, 1]
+        )
+        return np.any(gap - radii[None, :] <= cap[:, None], axis=1)
 
     def expire(self, t_now: float) -> int:
         """Apply the time-out at ``t_now`` (see ``hold_silent``); how many were dropped.
@@ -340,7 +368,11 @@ class NeighbourTable:
                 # moves it on). A session that ended unannounced keeps it here (token()).
                 gaps = np.hypot(s.p[0] - self._here[:, 0], s.p[1] - self._here[:, 1])
                 far = float(gaps.min()) if gaps.size else math.inf
-                if far - self._cap(s) > self._radius:
+                cap = self._cap(s)
+                if (
+                    far - cap > self._radius
+                    and not self._in_regions(np.reshape(s.p, (1, 2)), np.array([cap]))[0]
+                ):
                     gone.append(k)
                     self.left += 1
                     self._release(s, t_now)
@@ -423,7 +455,7 @@ class NeighbourTable:
                             where[:, None, 1] - self._here[None, :, 1]).min(axis=1)  # fmt: skip
         else:  # a host's hundreds of UAVs: a tree
             gaps, _ = cKDTree(self._here).query(where, distance_upper_bound=float(reach.max()))
-        for k in np.flatnonzero(gaps <= reach):
+        for k in np.flatnonzero((gaps <= reach) | self._in_regions(where, cap)):
             s = states[int(k)]
             if len(self._latest) >= self.max_size:
                 break
