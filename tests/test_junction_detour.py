@@ -9,7 +9,7 @@ import yaml
 
 from utm.airspace import parse_airspace
 from utm.airspace.junctions import compile_junctions
-from utm.routing.detour import DetourPlanner
+from utm.routing.detour import DetourPlanner, due_for_detour
 from utm.scenario import load_scenario
 from utm.sim import simulate
 from utm.sim.junction_rule import junction_walls
@@ -77,6 +77,37 @@ def test_walls_say_who_has_no_room() -> None:
     assert full.no_room is not None and free.no_room is not None
     assert full.no_room[0] and full.hold[0]
     assert not free.no_room.any() and not free.hold[0]
+    # Room alone holds it (its arm has the turn, the cluster is free), nobody before it.
+    assert full.room_only is not None and full.room_only[0]
+    assert full.before is not None and full.before[0] == 0
+
+
+def test_a_detour_is_due_only_when_room_alone_holds() -> None:
+    _, g = _geometry()
+    cd = g.exit_of_tube["CD"]
+    wc, sc = g.arm_of_tube["WC"], g.arm_of_tube["SC"]
+    # W's head wants the full CD; S has a candidate too. Find a time when S has the turn.
+    xs = [30.0, 45.0, 60.0, 75.0, 90.0, 100.0]
+    xi = np.array([[-50.0, 0.0], [0.0, -50.0]] + [[x, 0.0] for x in xs])
+    arm = np.array([wc, sc] + [g.arm_of_tube["CD"]] * 6)
+    on_exit = np.array([-1, -1] + [cd] * 6)
+    nxt = np.array([cd, g.exit_of_tube["CN"]] + [-1] * 6)
+    interior = np.full(len(xi), -1)
+    times = np.arange(0.1, 60.0, 0.5)
+    decided = [junction_walls(g, t, xi, arm, interior, None, on_exit, nxt) for t in times]
+    assert all(w.no_room is not None and w.no_room[0] for w in decided)
+    mine = [bool(w.room_only[0]) for w in decided if w.room_only is not None]
+    assert any(mine) and not all(mine)  # W's turn and S's turn
+    rows = np.arange(len(xi))
+    since = np.full(len(xi), np.nan)
+    count = np.zeros(len(xi), dtype=np.int64)
+    due_at = []
+    for t, w in zip(times, decided, strict=True):
+        assert w.no_room is not None and w.room_only is not None
+        if due_for_detour(since, count, rows, w.no_room, t, 3.0, w.room_only).size:
+            due_at.append((t, bool(w.room_only[0])))
+    # Due only at steps where room alone holds it, and waited at least 3 s since the first.
+    assert due_at and all(ready for _, ready in due_at) and due_at[0][0] >= times[0] + 3.0
 
 
 def _crowded(tmp_path: Path) -> Path:

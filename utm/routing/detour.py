@@ -68,6 +68,12 @@ class ExitRoom:
         self.queued[e] += 1
         self.free[e] = self.queued[e] < self.capacity[e]
 
+    def free_for(self, before: int) -> NDArray[np.bool_]:
+        """The exits with room for a UAV that has ``before`` UAVs counted ahead of it
+        (``Walls.before``: the junction rule's own count, so that the exit a detour takes
+        lets it in at once)."""
+        return self.queued + before < self.capacity
+
 
 def first_exits(geometry: JunctionGeometry, routes: Sequence[Sequence[str]]) -> NDArray[np.intp]:
     """The exit each route leaves its first cluster by, if it starts inside one (on an exit
@@ -107,10 +113,17 @@ def due_for_detour(
     no_room: NDArray[np.bool_],
     t: float,
     after: float,
+    ready: NDArray[np.bool_] | None = None,
 ) -> NDArray[np.intp]:
     """The rows that have now held for room ``after`` s on end (in place: ``since`` is when
     each row's wait for room began, NaN if it has room; a row due starts again at ``t``, so
     that it asks again only after another ``after`` s if no detour is found).
+
+    With ``ready`` (``Walls.room_only``), a row is due only at a step where room alone
+    holds it (it has the turn and its cluster is free for it): a detour taken then goes in
+    at once. Taken while another arm had the turn, the exit it chose filled again before
+    its own turn came, and it detoured back, up to the cap (measured on the imported city:
+    132 of 584 detoured missions flipped between two exits 10 times).
 
     Parameters
     ----------
@@ -122,10 +135,14 @@ def due_for_detour(
     no_room : (M,) bool
         Of those, the ones whose exit has no room (``Walls.no_room``).
     t, after : float
+    ready : (M,) bool, optional
+        Of those, the ones room alone holds now (``Walls.room_only``).
     """
     since[rows[~no_room]] = np.nan
+    held_at = no_room if ready is None else no_room & ready
     held = rows[no_room]
     since[held[np.isnan(since[held])]] = t
+    held = rows[held_at]
     due = held[(t - since[held] >= after - 1e-9) & (count[held] < MAX_DETOURS)]
     since[due] = t
     return due

@@ -2,12 +2,14 @@
 
 Every step the junction rule says which candidates have no room in their exit
 (``Walls.no_room``). A UAV that has had none for ``after`` s on end, on an
-origin/destination mission, asks :class:`utm.routing.detour.DetourPlanner` for the shortest
-way to its destination through another exit of the same cluster that has room now (an exit
-has room while fewer UAVs are on it than its ``exit_capacity``), and flies it: its route
-changes from its current leg on, as with in-flight re-routing (``utm.routing.inflight``:
-the legs, the junction rule's rows), and it waits at the stop line like any candidate until
-the rule lets it in. Why this unwinds a cycle of full exits: ``utm.routing.detour``.
+origin/destination mission, at the first step where room alone holds it (it has the turn and
+its cluster is free for it, ``Walls.room_only``), asks
+:class:`utm.routing.detour.DetourPlanner` for the shortest way to its destination through
+another exit of the same cluster that has room for it now (counted as the rule counts:
+``ExitRoom.free_for(Walls.before)``), and flies it: its route changes from its current leg
+on, as with in-flight re-routing (``utm.routing.inflight``: the legs, the junction rule's
+rows), and the rule lets it in at the next step. Why this unwinds a cycle of full exits:
+``utm.routing.detour``.
 """
 
 from __future__ import annotations
@@ -54,13 +56,16 @@ class Detours:
     ) -> JunctionRule:
         """After the rule decided ``walls`` for flying ``rows`` on legs ``leg`` at ``t``:
         detour those held for room ``after`` s. Returns the rule to use from now on."""
-        no_room = np.zeros(len(rows), dtype=bool) if walls.no_room is None else walls.no_room
-        due = due_for_detour(self.since, self.count, rows, no_room, t, self.after)
+        if walls.no_room is None or walls.before is None:
+            return rule
+        due = due_for_detour(self.since, self.count, rows, walls.no_room, t, self.after,
+                             walls.room_only)  # fmt: skip
         if not due.size:
             return rule
         k_all = np.minimum(leg, rule.leg_arm.shape[1] - 1)
         room = ExitRoom(rule.geometry, rule.leg_on_exit[rows, k_all])
         at = dict(zip(rows.tolist(), leg.tolist(), strict=True))
+        before = dict(zip(rows.tolist(), walls.before.tolist(), strict=True))
         for i in due.tolist():
             destination = self.destination[i]
             if destination is None:
@@ -68,7 +73,7 @@ class Detours:
             k = int(at[i])
             route = self._route(i, rerouter)
             avoid = int(rule.leg_next_exit[i, min(k, rule.leg_next_exit.shape[1] - 1)])
-            d = self.planner.plan(route, k, destination, room.free, avoid)
+            d = self.planner.plan(route, k, destination, room.free_for(before[i]), avoid)
             if d is None:
                 self.none_found += 1
                 continue

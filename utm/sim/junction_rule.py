@@ -49,6 +49,13 @@ class Walls:
     no_room : (M,) bool, optional
         Candidates whose exit has no room for them (whatever else holds them); None when
         no exit was checked. ``utm.sim.detours`` times how long each waits for room.
+    room_only : (M,) bool, optional
+        Of those, the ones room alone holds: they have the turn and their cluster is free
+        for them, so with room in another exit they would go now (a detour is taken then).
+    before : (M,) int, optional
+        Per candidate, the UAVs counted before it against any exit's room (its arm's
+        committed UAVs and its arm's candidates nearer the line): an exit with ``queued``
+        UAVs has room for it if ``queued + before < exit_capacity``.
     """
 
     hold: NDArray[np.bool_]
@@ -56,6 +63,8 @@ class Walls:
     committed: NDArray[np.bool_]
     candidate: NDArray[np.bool_]
     no_room: NDArray[np.bool_] | None = None
+    room_only: NDArray[np.bool_] | None = None
+    before: IntArray | None = None
 
     def pairs(self) -> tuple[IntArray, FloatArray]:
         """``(pair_i, xi_j)`` rows to append to the law's neighbour pairs."""
@@ -148,18 +157,22 @@ def junction_walls(
         go = free & _on_top(g, ca, cc, t)
         if settle > 0.0:
             go &= _on_top(g, ca, cc, t - settle)
-        no_room = None
+        no_room = room_only = before = None
         if on_exit is not None and next_exit is not None:
-            room = _room(g, on_exit, next_exit[on_arm[cand]], ca, own,
-                         s[cand] - g.arm_wall[ca])  # fmt: skip
-            go &= room
+            room, ahead = _room(g, on_exit, next_exit[on_arm[cand]], ca, own,
+                                s[cand] - g.arm_wall[ca])  # fmt: skip
             no_room = np.zeros(m, dtype=bool)
             no_room[on_arm[cand][~room]] = True
+            room_only = np.zeros(m, dtype=bool)
+            room_only[on_arm[cand][go & ~room]] = True
+            before = np.zeros(m, dtype=np.intp)
+            before[on_arm[cand]] = own + ahead
+            go &= room
         rows = on_arm[cand][~go]
         hold[rows] = True
         stop = s[cand][~go] - g.arm_wall[ca[~go]]
         point[rows] = xi[rows] + stop[:, None] * g.arm_u[ca[~go]]
-        return Walls(hold, point, committed, candidate, no_room)
+        return Walls(hold, point, committed, candidate, no_room, room_only, before)
     return Walls(hold, point, committed, candidate)
 
 
@@ -263,8 +276,9 @@ def _room(
     arm_c: IntArray,
     own: IntArray,
     to_line: FloatArray,
-) -> NDArray[np.bool_]:
+) -> tuple[NDArray[np.bool_], IntArray]:
     """Per candidate: does its exit have room for it? (True where its exit is unknown.)
+    And how many of its arm's candidates are nearer the stop line.
 
     Counted on the exit: every UAV on it (also those committed at the next junction: on an
     exit shorter than that junction's stop line needs, every UAV is committed there at
@@ -284,7 +298,7 @@ def _room(
     e = np.where(known, exit_c, 0)
     need = queued[e] + own + ahead + 1 if n_e else np.zeros(len(e), dtype=np.intp)
     cap = g.exit_capacity[e] if n_e else np.zeros(len(e), dtype=np.intp)
-    return ~known | (need <= cap)
+    return ~known | (need <= cap), ahead
 
 
 @dataclass(frozen=True)

@@ -35,7 +35,7 @@ from utm.routing.detour import (
     room_to_depart,
 )
 from utm.sim.departures import clear_to_enter
-from utm.sim.junction_rule import TRUSTED_PERIODS, cluster_regions, junction_walls
+from utm.sim.junction_rule import TRUSTED_PERIODS, Walls, cluster_regions, junction_walls
 from utm.sim.legs import Legs
 from utm.sim.step import commands
 
@@ -573,26 +573,29 @@ class Pilot:
         n_hold = np.flatnonzero(hold).astype(np.intp)
         point = w.point[where[n_hold]]
         if self.detours is not None and w.no_room is not None:  # after: routes may change
-            self._detour(t, rows, w.no_room[where], on_exit)
+            self._detour(t, rows, w, where, on_exit)
         return n_hold, point
 
     def _detour(
-        self, t: float, rows: IntArray, no_room: NDArray[np.bool_], on_exit: IntArray
+        self, t: float, rows: IntArray, w: Walls, where: IntArray, on_exit: IntArray
     ) -> None:
         """Rows held for room ``detour_after`` s take another exit (``utm.sim.detours``,
         the same decision on the states heard: ``on_exit`` of every state in view)."""
         assert self.detours is not None and self.geometry is not None
-        due = due_for_detour(self.held_since, self.detour_count, rows, no_room, t,
-                             self.detour_after)  # fmt: skip
+        assert w.no_room is not None and w.room_only is not None and w.before is not None
+        due = due_for_detour(self.held_since, self.detour_count, rows, w.no_room[where], t,
+                             self.detour_after, w.room_only[where])  # fmt: skip
         if not due.size:
             return
         room = ExitRoom(self.geometry, on_exit)
         avoid = self._exits_after(due)
+        before = dict(zip(rows.tolist(), w.before[where].tolist(), strict=True))
         for k, e in zip(due.tolist(), avoid.tolist(), strict=True):
             destination = self.uavs[k].destination
             if destination is None:
                 continue
-            d = self.detours.plan(self.tube_ids[k], int(self.leg[k]), destination, room.free, e)
+            free = room.free_for(before[k])
+            d = self.detours.plan(self.tube_ids[k], int(self.leg[k]), destination, free, e)
             if d is None:
                 continue
             self.reroute(k, [self.detours.airspace.tube(x) for x in d.rest[1:]])
