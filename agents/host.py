@@ -80,7 +80,7 @@ from utm.fleet.wire import protocol as proto
 from utm.fleet.wire.last_states import ASK_SILENT_EVERY, SilentQuestions, ask_last
 from utm.fleet.wire.plausibility import Bounds, Rejections, SenderBudget
 from utm.fleet.wire.zenoh_config import DEFAULT_ENDPOINT, DEFAULT_LEASE, Security
-from utm.routing.detour import DetourPlanner
+from utm.routing.detour import DETOUR_AFTER_S, DetourPlanner
 from utm.scenario import Scenario, load_scenario
 from utm.sim.junction_rule import listen_region
 from utm.sim.link_faults import LinkFaults, entry_margin
@@ -129,6 +129,9 @@ class HostConfig:
     lease : float
     security : Security or None
     junction_rule : bool
+    detour_after : float
+        A UAV held for room in its exit this long (s) takes another exit, and departures
+        from a cluster node wait for room, as ``utm sim --detour-after``; 0: neither.
     local_route : bool
         Take the routes' geometry from the scenario instead of asking the route service.
     print_stats : bool
@@ -157,6 +160,7 @@ class HostConfig:
     lease: float = DEFAULT_LEASE
     security: Security | None = None
     junction_rule: bool = True
+    detour_after: float = DETOUR_AFTER_S
     local_route: bool = False
     print_stats: bool = False
     cell_side: float | None = None
@@ -211,7 +215,12 @@ class Host:
             2 + math.ceil(self.timeout / self.h),
             neighbour_timeout=self.timeout,  # a state older is of a hung, braked neighbour
             # Detours out of full exits, as utm sim (utm.routing.detour).
-            detours=None if geometry is None else DetourPlanner(scenario.airspace, geometry),
+            detours=(
+                None
+                if geometry is None or config.detour_after <= 0
+                else DetourPlanner(scenario.airspace, geometry)
+            ),
+            detour_after=config.detour_after if config.detour_after > 0 else DETOUR_AFTER_S,
         )
         # The pilot's arrays, updated in place by it (phase, leg) or read only.
         self.phase, self.leg = self.pilot.phase, self.pilot.leg
@@ -828,6 +837,13 @@ def build_parser() -> argparse.ArgumentParser:
         help="one state message per UAV on its own key (as agents), not a batch per cell",
     )
     ap.add_argument("--no-junction-rule", action="store_true")
+    ap.add_argument(
+        "--detour-after",
+        type=float,
+        default=DETOUR_AFTER_S,
+        metavar="S",
+        help=f"held for room S s: take another exit ({DETOUR_AFTER_S:g}; 0: never), as utm sim",
+    )
     ap.add_argument("--local-route", action="store_true", help="do not ask the route service")
     ap.add_argument("--exit-with-parent", type=int, metavar="PID")
     ap.add_argument("--print-stats", action="store_true", help="print loop statistics at exit")
@@ -850,6 +866,8 @@ def config_from_args(args: argparse.Namespace) -> HostConfig:
         raise FleetError(f"--cell-size must be a finite number > 0, got {args.cell_size}")
     if not (args.delay_ms >= 0 and math.isfinite(args.delay_ms)):
         raise FleetError(f"--delay-ms must be a finite number >= 0, got {args.delay_ms}")
+    if not (args.detour_after >= 0 and math.isfinite(args.detour_after)):
+        raise FleetError(f"--detour-after must be a finite number >= 0, got {args.detour_after}")
     default = DEFAULT_ENDPOINT if args.credentials is not None else PLAIN_ENDPOINT
     return HostConfig(
         name=args.name,
@@ -871,6 +889,7 @@ def config_from_args(args: argparse.Namespace) -> HostConfig:
             else Security.load(args.credentials, args.name, args.fleet)
         ),
         junction_rule=not args.no_junction_rule,
+        detour_after=args.detour_after,
         local_route=args.local_route,
         print_stats=bool(args.print_stats),
         cell_side=args.cell_size,

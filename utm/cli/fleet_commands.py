@@ -32,6 +32,7 @@ from utm.fleet.run.runner import (
 )
 from utm.fleet.wire import credentials
 from utm.fleet.wire.zenoh_config import DEFAULT_ENDPOINT, is_loopback, split_endpoint
+from utm.routing.detour import DETOUR_AFTER_S
 from utm.scenario import load_scenario
 from utm.shipped import shipped_file
 
@@ -475,6 +476,17 @@ def run(
             "(the rule of utm sim --reroute; README 'Re-routing in flight'). One agent per UAV.",
         ),
     ] = False,
+    detour_after: Annotated[
+        float | None,
+        typer.Option(
+            help="A mission held by the junction rule this long (s) because its exit is full "
+            "leaves by another exit of that junction that has room, and departures from a "
+            "junction node wait for room in their first exit, as utm sim --detour-after "
+            f"(default {DETOUR_AFTER_S:g}); 0: neither. Hosts only (--uavs-per-process > 1): "
+            "agents started one per UAV do not detour.",
+            min=0.0,
+        ),
+    ] = None,
 ) -> None:
     """Fly a scenario as one process per UAV over Zenoh, with the manager; write the report.
 
@@ -485,6 +497,11 @@ def run(
     if reroute and uavs_per_process > 1:
         raise typer.BadParameter(
             "needs one agent process per UAV (hosts do not re-route)", param_hint="--reroute"
+        )
+    if detour_after is not None and detour_after > 0 and uavs_per_process == 1:
+        raise typer.BadParameter(
+            "needs --uavs-per-process > 1 (agents started one per UAV do not detour)",
+            param_hint="--detour-after",
         )
     options = RunOptions(
         scenario=scenario,
@@ -503,6 +520,7 @@ def run(
         partition=partition.value,
         cell_size=cell_size,
         reroute=reroute,
+        detour_after=DETOUR_AFTER_S if detour_after is None else detour_after,
     )
     _run(options)
 

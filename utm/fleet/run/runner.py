@@ -58,6 +58,7 @@ from utm.fleet.wire.zenoh_config import (
     session_config,
     split_endpoint,
 )
+from utm.routing.detour import DETOUR_AFTER_S
 from utm.scenario import Scenario, load_scenario
 
 MANAGER_READY_TIMEOUT = 20.0
@@ -190,6 +191,10 @@ class RunOptions:
         Every origin/destination mission asks the route service again at each leg and may
         be re-routed in flight (``agents.agent --reroute``, utm.fleet.uav.reroute); one agent
         process per UAV only (hosts do not re-route).
+    detour_after : float
+        Hosts' UAVs held for room in their exit this long (s) take another exit, and their
+        departures from a cluster node wait for room (``agents.host --detour-after``, as
+        ``utm sim --detour-after``); 0: neither. Agents started one per UAV do not detour.
     """
 
     scenario: Path
@@ -210,6 +215,7 @@ class RunOptions:
     partition: str = "index"
     cell_size: float | None = None
     reroute: bool = False
+    detour_after: float = DETOUR_AFTER_S
 
 
 PARTITIONS = ("index", "region")
@@ -621,7 +627,8 @@ class FleetRun:
         for i, (name, group) in enumerate(self.groups.items()):
             args = [
                 name, "--indices", ",".join(map(str, group)), "--seed", str(i),
-                "--print-stats", *common, *self._connect_args(i),
+                "--print-stats", "--detour-after", repr(self.options.detour_after),
+                *common, *self._connect_args(i),
             ]  # fmt: skip
             self.agents[name] = processes.spawn(
                 f"host {name}", "agents.host", args, log=self.logs / f"{name}.log"
@@ -778,6 +785,7 @@ class FleetRun:
             "delay_ms": o.delay_ms,
             "junction_rule": o.junction_rule,
             "reroute": o.reroute,
+            "detour_after_s": o.detour_after if self.groups else None,
             "time_limit_s": self.t_limit,
             "epoch_wall": self.epoch,
             "process_start_s": self.process_start_s,
