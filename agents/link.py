@@ -246,10 +246,12 @@ class StateGate:
             for n in np.flatnonzero(codes >= 0).tolist():
                 self.log.add(uavs[keep[n]], RECORD_REASONS[codes[n]], float(rec["t"][keep[n]]))
             keep = keep[codes < 0]
-        for state in proto.StateRecords(batch.host, rec).states(keep):
-            if state.uav not in self.own and len(self.latency) < MAX_LATENCIES:
-                self.latency.append(wall - state.wall)
-            self.inbox.put(state, t_now, wall)
+        states = proto.StateRecords(batch.host, rec).states(keep)
+        room = MAX_LATENCIES - len(self.latency)
+        if room > 0:
+            others = [n for n, s in enumerate(states) if s.uav not in self.own]
+            self.latency += (wall - rec["wall"][keep[others]]).tolist()[:room]
+        self.inbox.put_many(states, t_now, wall)  # one lock and one queue item a batch
 
     def take(self, state: proto.State, wall: float, t_now: float) -> None:
         """A decoded state from its rightful sender: plausible, then into the inbox."""

@@ -71,7 +71,8 @@ class Inbox:
         self._rng = np.random.default_rng(seed)
         self._lock = threading.Lock()
         self._order = itertools.count()  # tie-breaker: the heap never compares States
-        self._due: list[tuple[float, int, State, float]] = []
+        # (due, order, a State or the list of one message's States, wall received)
+        self._due: list[tuple[float, int, State | list[State], float]] = []
 
     def put(self, state: State, t_received: float, wall_received: float) -> bool:
         """Accept one state received at scenario time ``t_received``; False if dropped."""
@@ -84,6 +85,24 @@ class Inbox:
             heapq.heappush(self._due, item)
             return True
 
+    def put_many(self, states: list[State], t_received: float, wall_received: float) -> int:
+        """Accept the states of one message (a host's batch), all received at scenario time
+        ``t_received``: as :meth:`put` of each in turn (the same loss draws, the same order),
+        under one lock and as one item of the queue; how many were kept."""
+        if not states:
+            return 0
+        with self._lock:
+            self.counts.received += len(states)
+            if self.drop_rate > 0.0:
+                lost = self._rng.random(len(states)) < self.drop_rate
+                self.counts.dropped += int(np.count_nonzero(lost))
+                states = [s for s, gone in zip(states, lost.tolist(), strict=True) if not gone]
+                if not states:
+                    return 0
+            item = (t_received + self.delay, next(self._order), states, wall_received)
+            heapq.heappush(self._due, item)
+            return len(states)
+
     def malformed(self) -> None:
         """Count a message that could not be decoded."""
         with self._lock:
@@ -91,11 +110,14 @@ class Inbox:
 
     def take(self, t_now: float) -> list[tuple[State, float]]:
         """Every state due by scenario time ``t_now``, with its wall receive time, in order."""
-        out = []
+        out: list[tuple[State, float]] = []
         with self._lock:
             while self._due and self._due[0][0] <= t_now:
-                _, _, state, wall = heapq.heappop(self._due)
-                out.append((state, wall))
+                _, _, got, wall = heapq.heappop(self._due)
+                if isinstance(got, list):
+                    out += zip(got, itertools.repeat(wall))
+                else:
+                    out.append((got, wall))
         return out
 
 
@@ -209,6 +231,7 @@ class NeighbourTable:
         self._here: NDArray[np.float64] | None = None  # (N, 2): where it listens
         self._regions: tuple[NDArray[np.float64], NDArray[np.float64]] | None = None
         self._radius = np.inf
+        self._here_tree: cKDTree | None = None  # of _here, built when first needed
         self.duplicates = 0
         self.expired = 0
         self.refused = 0
@@ -325,6 +348,7 @@ class NeighbourTable:
         the rule needs everyone in them, so a silent neighbour that may be in one is held."""
         xy = np.asarray(here, dtype=float).reshape(-1, 2)
         self._here, self._radius = xy, float(radius)
+        self._here_tree = None
         self._regions = None
         if regions is not None:
             centres = np.asarray(regions[0], dtype=float).reshape(-1, 2)
@@ -353,34 +377,52 @@ class NeighbourTable:
         if self.hold_silent:
             self._recall()
         old = [k for k, s in self._latest.items() if t_now - s.t > self.timeout]
-        gone = []
+        gone: list[str] = []
         for k in old:
             if k not in self._silent:
                 self._silent.add(k)
                 self.expired += 1
-            if not self.hold_silent:
-                gone.append(k)
-            elif self._here is not None and np.isfinite(self._radius) and self._alive.get(k, True):
-                s = self._latest[k]
-                # Silent and alive: starved of CPU (braked, within _cap of s) or gone where we
-                # do not hear it. Let it go only once all of where it may be is out of every
-                # disk we listen to; else hold it (a newer state, heard or the manager's,
-                # moves it on). A session that ended unannounced keeps it here (token()).
-                gaps = np.hypot(s.p[0] - self._here[:, 0], s.p[1] - self._here[:, 1])
-                far = float(gaps.min()) if gaps.size else math.inf
-                cap = self._cap(s)
-                if (
-                    far - cap > self._radius
-                    and not self._in_regions(np.reshape(s.p, (1, 2)), np.array([cap]))[0]
-                ):
-                    gone.append(k)
+        if not self.hold_silent:
+            gone = old
+        elif self._here is not None and np.isfinite(self._radius):
+            # Silent and alive: starved of CPU (braked, within _cap of s) or gone where we do
+            # not hear it. Let it go only once all of where it may be is out of every disk we
+            # listen to; else hold it (a newer state, heard or the manager's, moves it on). A
+            # session that ended unannounced keeps it here (token()). On arrays: a host may
+            # hold hundreds of silent neighbours and listen around hundreds of UAVs.
+            held = [self._latest[k] for k in old if self._alive.get(k, True)]
+            if held:
+                where = np.array([s.p for s in held], dtype=float).reshape(-1, 2)
+                cap = np.array([self._cap(s) for s in held])
+                far = self._nearest_gap(where)
+                out = (far - cap > self._radius) & ~self._in_regions(where, cap)
+                for n in np.flatnonzero(out).tolist():
+                    gone.append(held[n].uav)
                     self.left += 1
-                    self._release(s, t_now)
+                    self._release(held[n], t_now)
         for k in gone:
             del self._latest[k]
             self._silent.discard(k)
             self._asked.pop(k, None)
         return len(gone)
+
+    def _nearest_gap(self, where: NDArray[np.float64]) -> NDArray[np.float64]:
+        """Per point of ``where`` (K, 2), its distance to the nearest point this table listens
+        around (inf if none)."""
+        here = self._here
+        if here is None or not len(here):
+            return np.full(len(where), np.inf)
+        if len(where) * len(here) <= 50_000:
+            return np.hypot(where[:, None, 0] - here[None, :, 0],
+                            where[:, None, 1] - here[None, :, 1]).min(axis=1)  # fmt: skip
+        _, nearest = self._tree().query(where)  # a host's hundreds of UAVs: a tree
+        return np.hypot(where[:, 0] - here[nearest, 0], where[:, 1] - here[nearest, 1])
+
+    def _tree(self) -> cKDTree:
+        """A KD-tree of the points this table listens around (one per :meth:`listen`)."""
+        if self._here_tree is None:
+            self._here_tree = cKDTree(self._here)
+        return self._here_tree
 
     def asking(self, t_now: float, most: int = 128) -> list[str]:
         """The silent neighbours held now to ask the manager about by name (docs/protocol.md,
@@ -450,11 +492,7 @@ class NeighbourTable:
             self._dormant = states, where, np.array([self._cap(s) for s in states])
         states, where, cap = self._dormant
         reach = self._radius + cap
-        if len(states) * len(self._here) <= 50_000:
-            gaps = np.hypot(where[:, None, 0] - self._here[None, :, 0],
-                            where[:, None, 1] - self._here[None, :, 1]).min(axis=1)  # fmt: skip
-        else:  # a host's hundreds of UAVs: a tree
-            gaps, _ = cKDTree(self._here).query(where, distance_upper_bound=float(reach.max()))
+        gaps = self._nearest_gap(where)
         for k in np.flatnonzero((gaps <= reach) | self._in_regions(where, cap)):
             s = states[int(k)]
             if len(self._latest) >= self.max_size:
