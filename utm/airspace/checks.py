@@ -9,6 +9,7 @@ import shapely
 from numpy.typing import NDArray
 
 from utm.airspace.model import Tube
+from utm.tube_frame import tube_axes
 
 # Bands that only touch along an edge (parallel tubes exactly 2 r_t apart) overlap by a
 # rounding error's area; only an overlap larger than this fraction of a band counts.
@@ -91,8 +92,7 @@ def bands(tubes: Sequence[Tube]) -> NDArray[np.object_]:
     s = np.array([t.start for t in tubes], dtype=float)
     e = np.array([t.end for t in tubes], dtype=float)
     half_width = np.array([t.half_width for t in tubes], dtype=float)
-    d = e - s
-    d = d / np.hypot(d[:, 0], d[:, 1])[:, None]
-    w = half_width[:, None] * np.stack([-d[:, 1], d[:, 0]], axis=1)
+    _, normal, _ = tube_axes(s, e)
+    w = half_width[:, None] * normal
     corners = np.stack([s - w, e - w, e + w, s + w], axis=1)
     return np.asarray(shapely.polygons(corners))

@@ -28,6 +28,7 @@ from utm import yamlcompose
 from utm.airspace.model import Airspace, Tube
 from utm.errors import Problem
 from utm.gcpause import gc_paused
+from utm.tube_frame import tube_axes
 from utm.yamlsource import MAX_DEPTH
 
 MAX_CLUSTER_NODES = 12
@@ -265,8 +266,7 @@ class _Network:
                 at[:] = _grouped(at, [t.to_node for t in at])
         start = np.array([t.start for t in tubes.values()], dtype=float).reshape(-1, 2)
         end = np.array([t.end for t in tubes.values()], dtype=float).reshape(-1, 2)
-        delta = end - start
-        unit = delta / np.hypot(delta[:, 0], delta[:, 1])[:, None]
+        unit = tube_axes(start, end)[0]
         self.direction: dict[str, tuple[float, float]] = dict(
             zip(tubes, map(tuple, unit.tolist()), strict=True)
         )

@@ -19,6 +19,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from utm.airspace.geo import GeoOrigin
 from utm.errors import UnknownNameError
+from utm.tube_frame import to_tube_frame, tube_axes
 
 
 @dataclass(frozen=True, slots=True)
@@ -77,15 +78,14 @@ class Tube:
 
     @property
     def direction(self) -> NDArray[np.float64]:
-        """``(2,) float``: unit vector along the centreline, from start to end."""
-        d = np.subtract(self.end, self.start, dtype=float)
-        return d / np.hypot(d[0], d[1])
+        """``(2,) float``: unit vector along the centreline, from start to end (the law's
+        tube frame, ``utm.tube_frame.tube_axes``)."""
+        return tube_axes(self.start, self.end)[0]
 
     @property
     def normal(self) -> NDArray[np.float64]:
         """``(2,) float``: unit vector to the left of the direction (the tube frame's y axis)."""
-        d = self.direction
-        return np.array([-d[1], d[0]])
+        return tube_axes(self.start, self.end)[1]
 
     @property
     def polygon(self) -> shapely.Polygon:
@@ -93,7 +93,8 @@ class Tube:
         return _band(self)
 
     def frame(self, points: ArrayLike) -> NDArray[np.float64]:
-        """Tube-frame coordinates of points (specification §4).
+        """Tube-frame coordinates of points (specification §4): the law's frame
+        (``utm.tube_frame.to_tube_frame``).
 
         Parameters
         ----------
@@ -105,8 +106,7 @@ class Tube:
         (2,) or (N, 2) float
             (x, y): x along the centreline from ``start`` towards ``end``, y to its left, m.
         """
-        p = np.asarray(points, dtype=float) - np.asarray(self.start, dtype=float)
-        return np.stack([p @ self.direction, p @ self.normal], axis=-1)
+        return to_tube_frame(points, self.start, self.end)
 
     def contains(self, points: ArrayLike) -> NDArray[np.bool_]:
         """Whether points lie in the band (0 <= x <= L and |y| <= r_t, closed).

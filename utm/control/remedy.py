@@ -37,10 +37,11 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
-from utm.control.geometry import dot, unit
+from utm.control.geometry import dot, norm, unit
 from utm.control.params import ControlParams
 from utm.control.smooth import Array
 from utm.control.tube import PairGeometry, lateral, scatter_min
+from utm.control.vehicle import along_held_command
 from utm.errors import ParameterError
 
 
@@ -143,6 +144,46 @@ def reach_of(age: ArrayLike, v_max: ArrayLike, period: float) -> Array:
     """
     unseen = np.maximum(np.asarray(age, dtype=float) - period, 0.0)
     return np.asarray(v_max, dtype=float) * unseen
+
+
+def heard_now(
+    xi: ArrayLike,
+    v_c: ArrayLike,
+    v_max: ArrayLike,
+    age: ArrayLike,
+    period: float,
+    timeout: float = np.inf,
+) -> tuple[Array, Array]:
+    """What a neighbour's state, ``age`` s old, says of where its filtered position is now:
+    its xi moved on along its held command for one period (exact,
+    ``utm.control.vehicle.along_held_command``) and how far the truth may be from that
+    (:func:`reach_of`, at the larger of its ``v_max`` and its command's speed, growing until
+    the neighbour time-out: a sender silent longer is hung and braked by its command time-out).
+
+    The one prediction of late neighbours: ``NeighbourTable.heard`` (agents and hosts) and
+    ``utm sim``'s aged links (``utm.sim.link_faults``).
+
+    Parameters
+    ----------
+    xi, v_c : (E, 2) float
+        The states' filtered positions (m) and commands (m/s).
+    v_max, age : (E,) float
+        The states' maximum speeds (m/s) and ages (s).
+    period : float
+        Control period h, s (inf: no period, reach 0).
+    timeout : float
+        Neighbour time-out, s.
+
+    Returns
+    -------
+    centre : (E, 2) float
+    reach : (E,) float
+    """
+    v_c = np.asarray(v_c, dtype=float).reshape(-1, 2)
+    age = np.asarray(age, dtype=float)
+    fastest = np.maximum(np.asarray(v_max, dtype=float), norm(v_c))
+    centre = along_held_command(xi, v_c, age, period)
+    return centre, reach_of(np.minimum(age, timeout), fastest, period)
 
 
 def remedy_factor(

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numpy.typing import ArrayLike
 
@@ -23,6 +25,32 @@ def filtered_position(p: ArrayLike, v: ArrayLike, l: ArrayLike) -> Array:  # noq
     p = np.asarray(p, dtype=float)
     gain = np.asarray(l, dtype=float)
     return p + np.asarray(v, dtype=float) / (gain[:, None] if gain.ndim == 1 else gain)
+
+
+def along_held_command(
+    xi: ArrayLike, v_c: ArrayLike, age: ArrayLike, held_for: ArrayLike = math.inf
+) -> Array:
+    """A state's filtered position ``age`` s after its stamp, moved on along the command it
+    carries: ``xi + v_c min(max(age, 0), held_for)`` (d(xi)/dt = v_c exactly while v_c is held,
+    eq. ``positionmodel_ab_con_i``).
+
+    The one prediction of xi along a held command: the neighbour table and ``utm sim``'s
+    aged links (held one period, ``held_for = h``: after it the sender flies commands not
+    seen, ``utm.control.remedy.heard_now``), the manager's conflict check and the fleet log's
+    frames all call it.
+
+    Parameters
+    ----------
+    xi, v_c : (2,) or (M, 2) float
+        The state's filtered position (m) and command (m/s).
+    age : float or (M,) float
+        Time since the state's stamp, s (negative: none yet).
+    held_for : float or (M,) float
+        How long the command is known to be held, s (inf: flown on for the whole age).
+    """
+    held = np.minimum(np.maximum(np.asarray(age, dtype=float), 0.0), held_for)
+    v_c = np.asarray(v_c, dtype=float)
+    return np.asarray(xi, dtype=float) + v_c * (held[..., None] if held.ndim else held)
 
 
 def step(

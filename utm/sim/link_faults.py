@@ -32,7 +32,7 @@ from numpy.typing import NDArray
 from scipy.spatial import cKDTree
 
 from utm.control import ControlParams, fleet_commands
-from utm.control.remedy import AgedPairs, floor_from, reach_of
+from utm.control.remedy import AgedPairs, floor_from, heard_now
 from utm.control.vehicle import filtered_position
 from utm.control.vehicle import step as vehicle_step
 from utm.errors import ParameterError
@@ -223,9 +223,10 @@ class AgedLinks:
         slot = slots[0, first]
         age = ages[first] * self.h
         # Every age is at least one period: the held command moved xi on by exactly v_c h.
-        centre = self._xi[slot, sender] + self._v_c[slot, sender] * self.h
-        speed = np.maximum(self.v_max[sender], np.linalg.norm(self._v_c[slot, sender], axis=1))
-        reach = reach_of(np.minimum(age, self.timeout), speed, self.h)
+        centre, reach = heard_now(
+            self._xi[slot, sender], self._v_c[slot, sender], self.v_max[sender], age, self.h,
+            self.timeout,
+        )  # fmt: skip
         gap = centre - xi[owner]
         keep = np.sum(gap**2, axis=1) <= (radius + reach) ** 2
         # Our own xi when j's state was last exact (step m + 1): the pair's gap then.

@@ -30,6 +30,7 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from utm.airspace import Tube
+from utm.control.vehicle import along_held_command
 from utm.fleet.manager.recorder import EventRow, StateRow
 from utm.fleet.wire.protocol import LANDED, Event
 
@@ -211,10 +212,11 @@ class Monitor:
             return events
         t_now = max(r.t for r in rows)
         fresh = [r for r in rows if t_now - r.t <= self.stale_after]
-        xi = np.array(
-            [(r.xi_x + r.vc_x * (t_now - r.t), r.xi_y + r.vc_y * (t_now - r.t)) for r in fresh],
-            dtype=float,
-        ).reshape(-1, 2)
+        xi = along_held_command(
+            np.array([(r.xi_x, r.xi_y) for r in fresh], dtype=float).reshape(-1, 2),
+            np.array([(r.vc_x, r.vc_y) for r in fresh], dtype=float).reshape(-1, 2),
+            np.array([t_now - r.t for r in fresh], dtype=float),
+        )  # each flies on: its newer states are on their way
         now: dict[tuple[str, str], float] = {}
         if len(fresh) >= 2:
             for i, j in cKDTree(xi).query_pairs(2.0 * self.r_s):

@@ -38,6 +38,7 @@ from typing import Any
 import numpy as np
 
 from utm.control import Area
+from utm.control.vehicle import along_held_command
 from utm.errors import FleetError
 from utm.fleet.manager import recorder
 from utm.fleet.manager.recorder import EventRow, StateRow
@@ -138,16 +139,16 @@ def frames(
         vel = np.array([(r.vx, r.vy) for r in rows])[kk]
         fil = np.array([(r.xi_x, r.xi_y) for r in rows])[kk]
         com = np.array([(r.vc_x, r.vc_y) for r in rows])[kk]
-        dt = np.where(shown, age, 0.0)[:, None]
+        dt = np.where(shown, age, 0.0)
         # The next logged state numbered right after this one: the agent sent nothing in
         # between, so it skipped steps and its vehicle held the command one period, then
         # braked (xi stops). A hole in the numbers is states lost on the way: it flew on.
         seq = np.array([r.seq for r in rows])
-        skipped = np.append(seq[1:] == seq[:-1] + 1, False)[kk][:, None]
-        p[shown, i] = (pos + vel * dt)[shown]
+        skipped = np.append(seq[1:] == seq[:-1] + 1, False)[kk]
+        p[shown, i] = (pos + vel * dt[:, None])[shown]
         v[shown, i] = vel[shown]
-        xi[shown, i] = (fil + com * np.where(skipped, np.minimum(dt, h), dt))[shown]
-        stop = fil + com * np.minimum(np.where(held, age, 0.0), h)[:, None]
+        xi[shown, i] = along_held_command(fil, com, dt, np.where(skipped, h, np.inf))[shown]
+        stop = along_held_command(fil, com, np.where(held, age, 0.0), h)
         xi[held, i] = stop[held]
         p[held, i] = stop[held]  # braked: the position settles on xi
         v[held, i] = 0.0

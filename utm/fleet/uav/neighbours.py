@@ -19,7 +19,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.spatial import cKDTree
 
-from utm.control.remedy import reach_of
+from utm.control.remedy import heard_now
 from utm.errors import FleetError
 from utm.fleet.wire.protocol import LANDED, State
 
@@ -534,15 +534,11 @@ class NeighbourTable:
         xi = np.array([s.xi for s in states], dtype=float).reshape(-1, 2)
         v_c = np.array([s.v_c for s in states], dtype=float).reshape(-1, 2)
         age = np.array([t_now - s.t for s in states], dtype=float)
-        # A neighbour's command is at most its v_max; the larger of the two is what it can do.
-        fastest = np.maximum([s.v_max for s in states], np.sqrt(np.sum(v_c**2, axis=1)))
-        held = np.clip(age, 0.0, self.period)
-        # A sender silent for longer than the time-out is hung and braked: reach stops growing.
-        capped = np.minimum(age, self.timeout)
-        reach = reach_of(capped, fastest, self.period) if np.isfinite(self.period) else 0 * age
+        v_max = np.array([s.v_max for s in states], dtype=float)
+        centre, reach = heard_now(xi, v_c, v_max, age, self.period, self.timeout)
         p = np.array([s.p for s in states], dtype=float).reshape(-1, 2)
         tubes, uavs = [s.tube for s in states], [s.uav for s in states]
-        return Heard(xi + v_c * held[:, None], reach, age, p, tubes, uavs)
+        return Heard(centre, reach, age, p, tubes, uavs)
 
     def arrays(self, t_now: float) -> tuple[NDArray[np.float64], NDArray[np.float64], list[str]]:
         """``xi``, ``p`` and ``tubes`` of :meth:`heard`."""
