@@ -39,12 +39,23 @@ def test_a_real_state_passes() -> None:
     assert check_state(state(t=10.04), 10.0, BOUNDS) is None  # less than a period ahead
 
 
+def test_a_late_state_is_not_a_wrong_one() -> None:
+    """Older than the neighbour time-out (a host whose step took longer) is late, not wrong:
+    it passes up to 40 periods (2 s at 20 Hz), beyond it is too old."""
+    assert BOUNDS.oldest == pytest.approx(2.0)
+    assert check_state(state(), 10.0 + 0.4, BOUNDS) is None
+    assert check_state(state(), 10.0 + 1.99, BOUNDS) is None
+    assert check_state(state(), 10.0 + 2.01, BOUNDS) == "time stamp too old"
+    long = dataclasses.replace(BOUNDS, timeout=3.0)  # the time-out itself, if longer
+    assert long.oldest == 3.0 and check_state(state(), 12.5, long) is None
+
+
 @pytest.mark.parametrize(
     ("change", "reason"),
     [
         ({"t": 10.5}, "time stamp in the future"),  # the phantom wall of issue 12
         ({"t": 1e9}, "time stamp in the future"),
-        ({"t": 9.0}, "time stamp too old"),
+        ({"t": 7.9}, "time stamp too old"),
         ({"p": (1.0, 50.0), "xi": (1.1, 50.0)}, "position outside the airspace"),
         ({"p": (1e308, 0.0), "xi": (1e308, 0.0)}, "position outside the airspace"),
         ({"v": (3.0, 0.0), "xi": (1.6, 0.0)}, "speed above the fleet's v_max"),

@@ -31,7 +31,7 @@ def test_each_lie_gets_check_states_reason() -> None:
         state(seq=-1),
         state(leg=10_000),
         state(t=11.0),  # future
-        state(t=9.0),  # too old
+        state(t=7.9),  # too old (beyond 40 periods)
         state(p=(50.0, 0.0), xi=(50.1, 0.0)),  # outside
         state(v_max=5.0),
         state(v=(3.0, 0.0), xi=(1.6, 0.0)),
@@ -53,7 +53,7 @@ def test_random_records_match_check_state_one_by_one() -> None:
     rng = np.random.default_rng(7)
     n = 4000
     good = StateRecords.of_states("h", [state()] * n).rec.copy()
-    good["t"] = 10.0 + rng.normal(0.0, 0.2, n)
+    good["t"] = 10.0 + rng.normal(0.0, 0.2, n) - rng.choice([0.0, 0.0, 0.0, 1.9], n)  # some late
     good["p"] = rng.uniform([-4.0, -3.0], [13.0, 3.0], (n, 2))
     good["v"] = rng.normal(0.0, 0.7, (n, 2))
     good["l"] = rng.choice([0.0, 5.0, 5.0, 5.0, 1500.0], n)

@@ -74,7 +74,7 @@ def test_expire_lets_go_exactly_the_silent_ones_out_of_every_disk(
     ]  # fmt: skip
     fresh = [replace(BASE, uav=f"f{k}", t=10.3, p=tuple(rng.uniform(0, 400, 2))) for k in range(50)]
     for s in silent + fresh:
-        assert table.offer(s, 10.3)
+        assert table.offer(s, s.t)  # each heard when sent: the silent ones then fell silent
     table.token("alive", "s0", False, 10.3)  # ended unannounced: held wherever it is
     here = rng.uniform(0, 400, (listeners, 2))
     regions = ([(100.0, 100.0), (300.0, 250.0)], [40.0, 25.0]) if with_regions else None

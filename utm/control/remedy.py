@@ -152,7 +152,7 @@ def heard_now(
     v_max: ArrayLike,
     age: ArrayLike,
     period: float,
-    timeout: float = np.inf,
+    timeout: ArrayLike = np.inf,
 ) -> tuple[Array, Array]:
     """What a neighbour's state, ``age`` s old, says of where its filtered position is now:
     its xi moved on along its held command for one period (exact,
@@ -171,8 +171,9 @@ def heard_now(
         The states' maximum speeds (m/s) and ages (s).
     period : float
         Control period h, s (inf: no period, reach 0).
-    timeout : float
-        Neighbour time-out, s.
+    timeout : float or (E,) float
+        Neighbour time-out, s: the age at which each sender is taken to be hung (a fleet's
+        table gives each its own, the time-out after its last state arrived).
 
     Returns
     -------

@@ -3,8 +3,8 @@
 Two pieces, split by thread. :class:`Inbox` is fed from Zenoh's callback threads; it applies the
 injected faults (seeded message loss and delay, docs/agents.md) and hands states over to the
 control loop when they are due. :class:`NeighbourTable` belongs to the control loop alone: it
-keeps the latest state per sender and forgets a sender whose latest state is older than the
-time-out, all in scenario time.
+keeps the latest state per sender, and takes a sender from which nothing has arrived for the
+time-out to be silent (held or forgotten), all in scenario time.
 """
 
 from __future__ import annotations
@@ -21,10 +21,15 @@ from scipy.spatial import cKDTree
 
 from utm.control.remedy import heard_now
 from utm.errors import FleetError
+from utm.fleet.wire.plausibility import oldest_age
 from utm.fleet.wire.protocol import LANDED, State
 
 DEFAULT_TIMEOUT_PERIODS = 5
 """Default neighbour time-out in control periods (docs/protocol.md, "Neighbour time-out")."""
+
+LAG_MEMORY_TIMEOUTS = 4
+"""A sender's lag (:meth:`NeighbourTable.lag`) is the largest of its states' over this many
+time-outs (1 s at 20 Hz): a host's step times vary from one step to the next."""
 
 
 @dataclass
@@ -140,6 +145,11 @@ class Heard:
     tubes : list of str
         Each neighbour's current tube (``State.tube``; the junction rule reads them).
     uavs : list of str
+    braked : (P,) bool or None
+        Each neighbour is taken to be hung and braked: nothing has arrived from it for the
+        time-out, so its reach no longer grows (:meth:`NeighbourTable.heard`). A late state
+        of a sender whose states still arrive is not braked, however old. None: not known
+        (the age alone then says it, against the time-out).
     """
 
     xi: NDArray[np.float64]
@@ -148,6 +158,7 @@ class Heard:
     p: NDArray[np.float64]
     tubes: list[str]
     uavs: list[str]
+    braked: NDArray[np.bool_] | None = None
 
     def where(self, keep: NDArray[np.bool_]) -> Heard:
         """The rows where ``keep`` is true."""
@@ -159,17 +170,29 @@ class Heard:
             self.p[rows],
             [self.tubes[k] for k in rows],
             [self.uavs[k] for k in rows],
+            None if self.braked is None else self.braked[rows],
         )
 
 
 class NeighbourTable:
-    """The latest state of each neighbour, forgotten after ``timeout`` s of scenario time.
+    """The latest state of each neighbour, silent once nothing arrived from it for ``timeout``
+    s of scenario time.
+
+    A state is taken if it is newer, by (t, seq), than the one held of its sender and younger
+    than ``oldest``, even if older than the time-out: a host whose step takes longer than the
+    time-out publishes nothing younger, and a receiver whose callbacks wait behind its own step
+    hears nothing younger. Its *lag*, how old it was when it came (:meth:`lag`), moves the
+    time-out on: a sender is silent (hung, or out of earshot) once its latest state is older
+    than ``timeout`` plus its lag, i.e. once nothing arrived from it for the time-out; until
+    then its reach grows from the stamp (:meth:`heard`), after it stops there, as a braked
+    vehicle's (docs/protocol.md, "Late states").
 
     Parameters
     ----------
     timeout : float
-        A neighbour whose latest state was measured more than ``timeout`` s before now is
-        dropped (s, scenario time, > 0).
+        A neighbour from which no state has arrived for ``timeout`` s (its latest state older
+        than ``timeout`` plus its lag) is silent: dropped, or held (``hold_silent``)
+        (s, scenario time, > 0).
     max_size : int
         Most senders held at once: a state of a new sender beyond that is refused (counted in
         ``refused``), so that a flood of made-up senders cannot grow the table or the law's
@@ -196,6 +219,9 @@ class NeighbourTable:
     ask_every : float
         Scenario s between two questions to the manager about one silent neighbour
         (:meth:`asking`); inf: never ask.
+    oldest : float, optional
+        A state older than this (s, scenario time) when it is offered is refused; default
+        ``plausibility.oldest_age(timeout, period)``: the time-out, and at least 40 periods.
     """
 
     def __init__(
@@ -206,6 +232,7 @@ class NeighbourTable:
         hold_silent: bool = False,
         lost_within: float = 0.0,
         ask_every: float = math.inf,
+        oldest: float | None = None,
     ) -> None:
         if not timeout > 0:
             raise FleetError(f"the neighbour time-out must be > 0 s, got {timeout}")
@@ -221,6 +248,12 @@ class NeighbourTable:
         if not ask_every > 0:
             raise FleetError(f"the interval between questions must be > 0 s, got {ask_every}")
         self.ask_every = float(ask_every)
+        self.oldest = oldest_age(self.timeout, self.period) if oldest is None else float(oldest)
+        if not self.oldest >= self.timeout:
+            raise FleetError(f"the oldest state taken must be >= the time-out, got {oldest}")
+        # Per sender: the largest lag of its recent states (arrival - stamp, s) and when it
+        # was measured (LAG_MEMORY_TIMEOUTS).
+        self._lag: dict[str, tuple[float, float]] = {}
         self._asked: dict[str, float] = {}  # silent neighbour -> when we last asked about it
         self._latest: dict[str, State] = {}
         self._released: dict[str, State] = {}  # let go as out of earshot, while alive
@@ -241,21 +274,35 @@ class NeighbourTable:
         self.from_manager = 0
         self.news = 0
         self.recalled = 0
+        self.late = 0
 
     def __len__(self) -> int:
         return len(self._latest)
 
     def offer(self, state: State, t_now: float) -> bool:
-        """Keep ``state`` if it is newer than what is held for its sender and not stale.
+        """Keep ``state``, heard at ``t_now``, if it is newer than what is held for its sender
+        and not older than ``oldest``; a state older than the time-out is late (counted in
+        ``late``) and its age on arrival becomes its sender's lag (:meth:`lag`).
 
         Returns
         -------
         bool
-            True if kept; False for a stale, duplicate or out-of-order state, or a new
-            sender while the table is full.
+            True if kept; False for a state older than ``oldest``, a duplicate or
+            out-of-order state, or a new sender while the table is full.
         """
-        if t_now - state.t > self.timeout and not self.hold_silent:
+        age = t_now - state.t
+        if age > self.oldest:
             return False
+        if not self._take(state, t_now):
+            return False
+        if state.area != LANDED:
+            self._note_lag(state.uav, age, t_now)
+            if age > self.timeout:
+                self.late += 1
+        return True
+
+    def _take(self, state: State, t_now: float) -> bool:
+        """:meth:`offer` but for its age: heard, or the manager's newer word."""
         gone = self._landed.get(state.uav)
         if gone is not None and (state.t, state.seq) <= gone:
             return False  # older than its landing (a late message): it must not come back
@@ -275,6 +322,34 @@ class NeighbourTable:
         self._latest[state.uav] = state
         self._silent.discard(state.uav)
         return True
+
+    def _note_lag(self, uav: str, age: float, t_now: float) -> None:
+        """A state of ``uav`` came ``age`` s after its stamp, at ``t_now``: its lag is the
+        largest such age over the last ``LAG_MEMORY_TIMEOUTS`` time-outs."""
+        lag = max(age, 0.0)
+        held = self._lag.get(uav)
+        if held is not None and held[0] >= lag and t_now - held[1] <= self._lag_memory:
+            return
+        self._lag.pop(uav, None)
+        self._lag[uav] = (lag, t_now)
+        if len(self._lag) > 2 * self.max_size:  # bounded: forget senders no longer known
+            for k in [k for k in self._lag if k not in self._latest and k not in self._released]:
+                del self._lag[k]
+
+    @property
+    def _lag_memory(self) -> float:
+        return LAG_MEMORY_TIMEOUTS * self.timeout
+
+    def lag(self, uav: str) -> float:
+        """How late ``uav``'s states arrive: the largest age on arrival of its states heard
+        over the last second or so (s; 0 if none was heard, e.g. a state the manager gave)."""
+        held = self._lag.get(uav)
+        return 0.0 if held is None else held[0]
+
+    def _horizon(self, uav: str) -> float:
+        """The age of ``uav``'s latest state at which it turns silent: the time-out after its
+        arrival (its lag), s."""
+        return self.timeout + self.lag(uav)
 
     def _gone(self, uav: str, last: tuple[float, int]) -> None:
         """``uav`` landed (``last``: its landing's (t, seq); nothing older is taken again)."""
@@ -376,7 +451,7 @@ class NeighbourTable:
         """
         if self.hold_silent:
             self._recall()
-        old = [k for k, s in self._latest.items() if t_now - s.t > self.timeout]
+        old = [k for k, s in self._latest.items() if t_now - s.t > self._horizon(k)]
         gone: list[str] = []
         for k in old:
             if k not in self._silent:
@@ -448,7 +523,7 @@ class NeighbourTable:
         if (state.t, state.seq) <= (held.t, held.seq):
             return False  # no news: still where we last heard it
         silent = state.uav in self._silent
-        if not self.offer(state, t_now):
+        if not self._take(state, t_now):  # however old: it is newer than what we hold
             return False
         if silent:
             self._silent.add(state.uav)
@@ -503,9 +578,9 @@ class NeighbourTable:
             self.recalled += 1
 
     def _cap(self, s: State) -> float:
-        """The largest reach a held state gets: ``v_max (timeout - h)``."""
+        """The largest reach a held state gets: ``v_max (timeout + lag - h)``."""
         speed = max(s.v_max, math.hypot(*s.v_c))
-        return speed * max(self.timeout - min(self.period, self.timeout), 0.0)
+        return speed * max(self._horizon(s.uav) - min(self.period, self.timeout), 0.0)
 
     @property
     def silent(self) -> int:
@@ -528,17 +603,22 @@ class NeighbourTable:
         A neighbour's filtered position moves at exactly its held command (d(xi)/dt = v_c,
         specification §5), so ``xi + v_c (t_now - t)`` is exact while the neighbour is still on
         the step it published (one period); after that (a lost or late message) it may have
-        flown anywhere within ``v_max`` times the rest of the age.
+        flown anywhere within ``v_max`` times the rest of the age, until it turns silent
+        (nothing arrived from it for the time-out: its age passed the time-out plus its lag,
+        :meth:`lag`), hung and braked: its reach stops growing there (:attr:`Heard.braked`).
         """
         states = self.states(t_now)
         xi = np.array([s.xi for s in states], dtype=float).reshape(-1, 2)
         v_c = np.array([s.v_c for s in states], dtype=float).reshape(-1, 2)
         age = np.array([t_now - s.t for s in states], dtype=float)
         v_max = np.array([s.v_max for s in states], dtype=float)
-        centre, reach = heard_now(xi, v_c, v_max, age, self.period, self.timeout)
+        # A sender from which nothing arrived for the time-out is hung and braked: its reach
+        # stops growing. One whose states arrive late is not: its age is its lag.
+        horizon = self.timeout + np.array([self.lag(s.uav) for s in states], dtype=float)
+        centre, reach = heard_now(xi, v_c, v_max, age, self.period, horizon)
         p = np.array([s.p for s in states], dtype=float).reshape(-1, 2)
         tubes, uavs = [s.tube for s in states], [s.uav for s in states]
-        return Heard(centre, reach, age, p, tubes, uavs)
+        return Heard(centre, reach, age, p, tubes, uavs, age > horizon)
 
     def arrays(self, t_now: float) -> tuple[NDArray[np.float64], NDArray[np.float64], list[str]]:
         """``xi``, ``p`` and ``tubes`` of :meth:`heard`."""

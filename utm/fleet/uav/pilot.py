@@ -294,7 +294,10 @@ class Pilot:
         The neighbour table's time-out, s: a state older than it is a braked sender's, which
         the junction rule takes where it stands; one between ``TRUSTED_PERIODS`` periods and
         it is late, and keeps every cluster it may be near from admitting anyone (inf: every
-        state older than ``TRUSTED_PERIODS`` periods is late).
+        state older than ``TRUSTED_PERIODS`` periods is late). Where the states heard say
+        which senders are braked (``Heard.braked``: nothing arrived from them for the
+        time-out), that decides instead: a late state of a sender whose states still arrive
+        is late, however old.
     detours : DetourPlanner or None
         Detours out of full exits (``utm.routing.detour``, as ``utm sim``): a row of an
         origin/destination mission held for room ``detour_after`` s takes another exit with
@@ -555,7 +558,10 @@ class Pilot:
         xi_all[blanked] = FAR
         # States older than the rule trusts, not yet a braked sender's (see junction_walls).
         trusted = (TRUSTED_PERIODS + 0.5) * self.h  # ages are whole periods (+ jitter)
-        late = (heard.age > trusted) & (heard.age <= self.neighbour_timeout)
+        # Braked: nothing arrived from it for the time-out (Heard.braked; a late state of a
+        # sender whose states still arrive is not), else by its age alone.
+        braked = heard.age > self.neighbour_timeout if heard.braked is None else heard.braked
+        late = (heard.age > trusted) & ~braked
         late_reach = np.full(tube.size, np.nan)
         late_reach[:n_heard] = np.where(late, heard.reach, np.nan)
         late_reach[blanked] = np.nan

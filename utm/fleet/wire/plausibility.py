@@ -3,8 +3,13 @@
 Authentication (docs/protocol.md, "Security") says *who* sent a message; this module says
 whether its content can be true. A state is refused, with a reason, when
 
-- its time stamp ``t`` lies outside ``[now - timeout, now + period]`` (scenario time): a
-  future-dated state would otherwise never expire and hide every later real one;
+- its time stamp ``t`` lies outside ``[now - oldest, now + period]`` (scenario time;
+  :attr:`Bounds.oldest`, at least :data:`LATE_PERIODS` periods): a future-dated state would
+  otherwise never expire and hide every later real one, and one from the far past says
+  nothing of now. A state older than the neighbour time-out but younger than that is *late*,
+  not wrong (a sender whose step took longer than the time-out, a receiver whose callbacks
+  waited): the neighbour table takes it if it is newer than what it holds
+  (``utm.fleet.uav.neighbours.NeighbourTable``), and counts its reach from its stamp;
 - its position ``p`` or filtered position ``xi`` is outside the airspace's bounding box plus a
   margin (at least the detection radius, so that no neighbour that matters is refused);
 - its speed ``|v|``, its command ``|v_c|`` or its claimed ``v_max`` exceed the fleet's fastest
@@ -62,7 +67,14 @@ AREAS = frozenset(
 )  # fmt: skip
 
 TOO_OLD = "time stamp too old"
-"""The one reason that is no sign of an attack: a state delayed past the time-out."""
+"""The one reason that is no sign of an attack: a state delayed past :attr:`Bounds.oldest`."""
+
+LATE_PERIODS = 40
+"""The oldest state any receiver takes is at least this many control periods old (2 s at
+20 Hz): a late state still says where its sender was (its reach grows from its stamp), and a
+host whose step takes longer than the neighbour time-out publishes nothing younger. Replays
+gain nothing from it: a receiver keeps a sender's newest state by (t, seq), and only the
+sender's certificate may publish under its key."""
 
 LOG_FIRST = 5
 """Rejections of one (sender, reason) logged in full before thinning out."""
@@ -82,7 +94,8 @@ class Bounds:
     v_max : float
         The fleet's largest maximum speed, m/s.
     timeout : float
-        Oldest acceptable state age, s of scenario time (the neighbour time-out).
+        The neighbour time-out, s of scenario time; the oldest acceptable state age is
+        :attr:`oldest`, at least this.
     period : float
         Control period, s: the newest acceptable state is one period ahead of now.
     """
@@ -149,9 +162,24 @@ class Bounds:
             tubes, starts, margin=margin, v_max=v_max, timeout=timeout, period=period
         )
 
+    @property
+    def oldest(self) -> float:
+        """Oldest acceptable state age, s of scenario time: the time-out, and at least
+        :data:`LATE_PERIODS` periods (a late state is not a wrong one)."""
+        return oldest_age(self.timeout, self.period)
+
     def inside(self, p: Sequence[float]) -> bool:
         """Whether ``p`` lies in the box."""
         return self.x_min <= p[0] <= self.x_max and self.y_min <= p[1] <= self.y_max
+
+
+def oldest_age(timeout: float, period: float) -> float:
+    """The oldest state age a receiver with neighbour time-out ``timeout`` and control period
+    ``period`` takes (s): ``max(timeout, LATE_PERIODS * period)``; the time-out alone if the
+    period is not finite."""
+    if not math.isfinite(period):
+        return float(timeout)
+    return max(float(timeout), LATE_PERIODS * float(period))
 
 
 def _name_problem(value: str, what: str) -> str | None:
@@ -176,7 +204,7 @@ def check_state(state: State, t_now: float, bounds: Bounds) -> str | None:
         return "leg out of range"
     if state.t > t_now + bounds.period:
         return "time stamp in the future"
-    if state.t < t_now - bounds.timeout:
+    if state.t < t_now - bounds.oldest:
         return TOO_OLD
     if not (bounds.inside(state.p) and bounds.inside(state.xi)):
         return "position outside the airspace"
@@ -237,7 +265,7 @@ def check_records(rec: NDArray[Any], t_now: float, bounds: Bounds) -> NDArray[np
         ~((seq >= 0) & (seq < MAX_SEQ)),
         ~((leg >= 0) & (leg < MAX_LEG)),
         t > t_now + bounds.period,
-        t < t_now - bounds.timeout,
+        t < t_now - bounds.oldest,
         ~(inside(p) & inside(xi)),
         rec["v_max"] > limit,
         (np.hypot(v[:, 0], v[:, 1]) > limit) | (np.hypot(v_c[:, 0], v_c[:, 1]) > limit),
@@ -354,6 +382,7 @@ class SenderBudget:
 
 
 __all__ = [
+    "LATE_PERIODS",
     "RATE_LIMITED",
     "RECORD_REASONS",
     "Bounds",
@@ -362,4 +391,5 @@ __all__ = [
     "check_event",
     "check_records",
     "check_state",
+    "oldest_age",
 ]
