@@ -61,6 +61,14 @@ def test_the_gate_takes_a_late_state_and_refuses_one_from_the_far_past() -> None
     assert inbox.take(math.inf) == [] and log.rejections.summary() == {"time stamp too old": 1}
 
 
+def test_a_receiver_that_stalled_takes_the_backlog_it_missed() -> None:
+    # The manager in the first flights: host-0's first 2 s of states came at once, and a
+    # burst of one second's worth refused half of each UAV's. Now 2 wall s worth pass at once.
+    budget = SenderBudget.for_states(20.0, 1.0)
+    assert all(budget.take_each(["uav3"] * 40, 100.0))
+    assert not budget.take("uav3", 100.0)  # beyond it, a flood is cut to twice the rate
+
+
 def _lagging(lag: float, until: float) -> NeighbourTable:
     """A table that heard WEST's sender every period up to ``until``, each state ``lag`` s
     after its stamp."""

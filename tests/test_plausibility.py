@@ -109,9 +109,9 @@ def test_a_sender_budget_cuts_a_flood_to_the_senders_rate() -> None:
     from utm.fleet.wire.plausibility import SenderBudget
 
     budget = SenderBudget.for_states(20.0, 3.0)  # 60 states a wall second: 120 allowed
-    assert budget.burst == 60.0 and budget.rate == 120.0
+    assert budget.burst == 120.0 and budget.rate == 120.0  # 2 wall s at once: a backlog
     flood = sum(budget.take("uav1", 100.0 + k * 1e-4) for k in range(10_000))  # 1 s
-    assert 60 <= flood <= 60 + 120 + 1
+    assert 120 <= flood <= 120 + 120 + 1
     # another sender is untouched by uav1's flood
     assert all(budget.take("uav2", 101.0 + k / 60.0) for k in range(600))
     # uav1's own rate goes through again once it stops flooding

@@ -330,6 +330,13 @@ class Rejections:
 RATE_LIMITED = "rate limit"
 """Rejection reason of a message beyond its sender's budget (:class:`SenderBudget`)."""
 
+BACKLOG_WALL = 2.0
+"""Wall seconds of one sender's states a receiver takes at once (:meth:`SenderBudget.for_states`):
+as much as a stall of its own callbacks may have queued before the states turn too old (40
+periods at 1x, the manager's 2 wall s). In the first 1,000-UAV flights the manager took host-0's
+first 2 s of states at once and refused half of each UAV's, over a burst of one second's worth
+(1,836 'rate limit'), and the report carried those UAVs forward, braked."""
+
 
 class SenderBudget:
     """Token buckets, one per sender, in wall time: ``rate`` messages per second on average,
@@ -357,9 +364,11 @@ class SenderBudget:
     @classmethod
     def for_states(cls, rate_hz: float, speedup: float) -> SenderBudget:
         """The budget of one UAV's states: it publishes ``rate_hz * speedup`` a wall second;
-        twice that on average, and a second's worth at once, are allowed."""
+        twice that on average, and :data:`BACKLOG_WALL` seconds' worth at once, are allowed:
+        a receiver whose callbacks stalled takes the backlog it missed at once (a late
+        state is not a wrong one), up to where its states turn too old anyway."""
         per_second = rate_hz * speedup
-        return cls(2.0 * per_second, max(20.0, per_second))
+        return cls(2.0 * per_second, max(20.0, BACKLOG_WALL * per_second))
 
     def take_each(self, senders: Sequence[str], wall: float) -> list[bool]:
         """:meth:`take` for each of ``senders`` in turn (a batch's, under one lock)."""
@@ -382,6 +391,7 @@ class SenderBudget:
 
 
 __all__ = [
+    "BACKLOG_WALL",
     "LATE_PERIODS",
     "RATE_LIMITED",
     "RECORD_REASONS",
