@@ -86,6 +86,8 @@ class LoopStats:
             "neighbours_from_manager": table.from_manager,
             "neighbours_recalled": table.recalled,
             "neighbours_news": table.news,
+            "neighbours_asked": table.asked,
+            "states_late": table.late,
             "max_neighbours": self.max_neighbours,
             "neighbours_refused": table.refused,
             "states_rejected": rejections.summary() if rejections is not None else {},

@@ -13,6 +13,7 @@ import heapq
 import itertools
 import math
 import threading
+from collections.abc import Iterable
 from dataclasses import dataclass
 
 import numpy as np
@@ -26,6 +27,12 @@ from utm.fleet.wire.protocol import LANDED, State
 
 DEFAULT_TIMEOUT_PERIODS = 5
 """Default neighbour time-out in control periods (docs/protocol.md, "Neighbour time-out")."""
+
+ASK_BACKOFF = 8
+"""A silent neighbour the manager had no news of is asked about again after twice the
+interval, up to this many times ``ask_every`` (:meth:`NeighbourTable.no_news`): when a host
+stalls, its neighbours' tables hold all its UAVs silent, and the manager, which hears it no
+more than they do, has nothing newer to say about any of them."""
 
 LAG_MEMORY_TIMEOUTS = 4
 """A sender's lag (:meth:`NeighbourTable.lag`) is the largest of its states' over this many
@@ -255,6 +262,7 @@ class NeighbourTable:
         # was measured (LAG_MEMORY_TIMEOUTS).
         self._lag: dict[str, tuple[float, float]] = {}
         self._asked: dict[str, float] = {}  # silent neighbour -> when we last asked about it
+        self._ask_interval: dict[str, float] = {}  # longer than ask_every after no news
         self._latest: dict[str, State] = {}
         self._released: dict[str, State] = {}  # let go as out of earshot, while alive
         self._dormant: tuple[list[State], NDArray[np.float64], NDArray[np.float64]] | None = None
@@ -275,6 +283,7 @@ class NeighbourTable:
         self.news = 0
         self.recalled = 0
         self.late = 0
+        self.asked = 0
 
     def __len__(self) -> int:
         return len(self._latest)
@@ -501,17 +510,30 @@ class NeighbourTable:
 
     def asking(self, t_now: float, most: int = 128) -> list[str]:
         """The silent neighbours held now to ask the manager about by name (docs/protocol.md,
-        "Last states"), each at most once per ``ask_every``; at most ``most`` of them, the
-        longest unasked first. Asking is the way out for one that left unheard."""
+        "Last states"), each at most once per ``ask_every`` (longer after answers without
+        news: :meth:`no_news`); at most ``most`` of them, the longest unasked first. Asking
+        is the way out for one that left unheard. Counted in ``asked``."""
         if not math.isfinite(self.ask_every):
             return []
         for k in [k for k in self._asked if k not in self._silent]:
             del self._asked[k]
-        due = [k for k in self._silent if t_now - self._asked.get(k, -math.inf) >= self.ask_every]
-        due.sort(key=lambda k: self._asked.get(k, -math.inf))
+            self._ask_interval.pop(k, None)
+        every, interval, asked = self.ask_every, self._ask_interval, self._asked
+        due = [k for k in self._silent if t_now - asked.get(k, -math.inf) >= interval.get(k, every)]
+        due.sort(key=lambda k: asked.get(k, -math.inf))
         for k in due[:most]:
-            self._asked[k] = t_now
+            asked[k] = t_now
+        self.asked += len(due[:most])
         return due[:most]
+
+    def no_news(self, uavs: Iterable[str]) -> None:
+        """The manager answered about ``uavs`` (asked by :meth:`asking`) with nothing newer
+        than we hold: each still silent is asked about again only after twice as long as
+        before (up to :data:`ASK_BACKOFF` times ``ask_every``); news resets it."""
+        top = ASK_BACKOFF * self.ask_every
+        for k in uavs:
+            if k in self._silent:
+                self._ask_interval[k] = min(2.0 * self._ask_interval.get(k, self.ask_every), top)
 
     def offer_news(self, state: State, t_now: float) -> bool:
         """The manager's last state of a silent neighbour we asked about (:meth:`asking`):
@@ -527,6 +549,7 @@ class NeighbourTable:
             return False
         if silent:
             self._silent.add(state.uav)
+        self._ask_interval.pop(state.uav, None)  # news: ask as often as ever
         self.news += 1
         return True
 

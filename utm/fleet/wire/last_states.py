@@ -131,8 +131,7 @@ class SilentQuestions:
         self.fleet = fleet
         self.asked = 0
         self._lock = threading.Lock()
-        self._answers: list[proto.LastReply] = []
-        self._names: dict[str, float] = {}  # asked about -> wall time of the question
+        self._answers: list[tuple[proto.LastReply, frozenset[str]]] = []  # with what we asked
         self._last_ask = -math.inf
 
     def step(
@@ -144,16 +143,20 @@ class SilentQuestions:
         bounds: Bounds | None,
     ) -> None:
         """On the loop: the answers received since the last step into ``table`` (a newer
-        state, checked like any state but for its age; or its landing), then a question
-        about the silent neighbours due (``table.asking``), in the name of UAV ``asker``."""
+        state, checked like any state but for its age; or its landing; names it had nothing
+        newer on are asked about less often, ``table.no_news``), then a question about the
+        silent neighbours due (``table.asking``), in the name of UAV ``asker``."""
         with self._lock:
             answers, self._answers = self._answers, []
-        for answer in answers:
-            states, down = plausible_news(answer, self._names, t_now, bounds)
+        for answer, asked in answers:
+            states, down = plausible_news(answer, asked, t_now, bounds)
+            news = set(down)
             for state in states:
-                table.offer_news(state, t_now)
+                if table.offer_news(state, t_now):
+                    news.add(state.uav)
             for uav in down:
                 table.landed_news(uav)
+            table.no_news(asked - news)
         wall = time.time()
         if session is None or wall - self._last_ask < ASK_GAP:
             return
@@ -161,16 +164,15 @@ class SilentQuestions:
         if not names:
             return
         self._last_ask = wall
-        for k in [k for k, w in self._names.items() if wall - w > 2.0 * LAST_TIMEOUT]:
-            del self._names[k]
-        self._names.update(dict.fromkeys(names, wall))
         self.asked += 1
-        ask_about(session, self.fleet, asker, names, self._on_news)
+        asked = frozenset(names)
+        ask_about(session, self.fleet, asker, names, lambda a: self._on_news(a, asked))
 
-    def _on_news(self, answer: proto.LastReply | None) -> None:
-        """Zenoh callback thread: one answer (None, malformed: nothing learnt)."""
+    def _on_news(self, answer: proto.LastReply | None, asked: frozenset[str]) -> None:
+        """Zenoh callback thread: one answer to the question about ``asked`` (None,
+        malformed: nothing learnt)."""
         if answer is None:
             return
         with self._lock:
             if len(self._answers) < 100:  # bounded even if the loop is stalled
-                self._answers.append(answer)
+                self._answers.append((answer, asked))
