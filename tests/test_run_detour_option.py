@@ -5,6 +5,7 @@ from __future__ import annotations
 import threading
 from pathlib import Path
 
+import numpy as np
 import pytest
 from typer.testing import CliRunner
 
@@ -42,3 +43,24 @@ def test_utm_run_refuses_detours_for_one_agent_per_uav(tmp_path: Path) -> None:
     assert result.exit_code == 2
     assert "--uavs-per-process" in result.output
     assert not (tmp_path / "r").exists()
+
+
+def test_a_host_publishes_the_tubes_of_a_detoured_route() -> None:
+    # A detour may lengthen a route past every route the host started with, and always
+    # changes the tubes after the current leg: the published tube is the new route's.
+    host = _host()
+    airspace = host.scenario.airspace
+    k = 0
+    first = host.pilot.tube_ids[k][0]
+    longer = [airspace.tube(x) for x in host.pilot.tube_ids[k][1:]] * 40  # any tube list
+    width = host._tube_bytes.shape[1]
+    host.pilot.reroute(k, longer)
+    assert len(host.pilot.tube_ids[k]) > width
+    rows = np.array([k, 1], dtype=np.intp)
+    last = len(host.pilot.tube_ids[k]) - 1
+    host.pilot.leg[k] = last
+    z = np.zeros((2, 2))
+    host._publish_rows(rows, 0.0, z, z, z, z, np.zeros(2, dtype=np.intp))
+    rec = host._outbox[-1]
+    assert rec["tube"][0].decode() == host.pilot.tube_ids[k][last] != first
+    assert rec["tube"][1].decode() == host.pilot.tube_ids[1][int(host.pilot.leg[1])]

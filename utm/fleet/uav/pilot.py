@@ -354,6 +354,7 @@ class Pilot:
         if detours is not None:
             self._first_exit = first_exits(detours.geometry, self.tube_ids)
         self.detour_count = np.zeros(m, dtype=np.int64)
+        self.route_changes = np.zeros(m, dtype=np.int64)  # reroutes of each row so far
         self.history = OwnHistory(m, history_steps)
         # The junction rule's codes on arrays: every tube the geometry knows and every own
         # route's tube gets an index; the codes' last entry (index -1) is an unknown tube's.
@@ -384,6 +385,7 @@ class Pilot:
         route = [*list(self.uavs[k].route)[: leg + 1], *rest]
         self.uavs = (*self.uavs[:k], replace(self.uavs[k], route=tuple(route)), *self.uavs[k + 1 :])
         self.tube_ids[k] = [t.id for t in route]
+        self.route_changes[k] += 1
         self.legs.set_route(k, route)  # type: ignore[arg-type]
         self.n_legs = self.legs.n_legs
         if self.geometry is not None:
