@@ -26,7 +26,7 @@ import pytest
 
 from agents.link import RejectionLog, StateGate
 from utm.control import vehicle
-from utm.fleet.uav.neighbours import Inbox, NeighbourTable
+from utm.fleet.uav.neighbours import Heard, Inbox, NeighbourTable
 from utm.fleet.uav.pilot import DONE, FLYING, LANDING, Pilot, PilotUAV, junctions_of
 from utm.fleet.wire.plausibility import Bounds, SenderBudget, check_state
 from utm.fleet.wire.protocol import LANDED, State, TubeSpec
@@ -135,6 +135,27 @@ def test_a_state_from_the_far_past_is_not_taken() -> None:
     table = NeighbourTable(TIMEOUT, period=PERIOD, hold_silent=True)
     assert not table.offer(WEST, WEST.t + 2.01)
     assert table.offer(WEST, WEST.t + 1.99)
+
+
+def test_a_late_neighbour_far_off_does_not_hold_a_start() -> None:
+    # Departures: each aged neighbour anywhere within its own reach. Before, every start was
+    # kept clear of every neighbour by the largest reach heard: one state 1.4 s late (the
+    # flights' worst, reach 13.5 m) 100 m away held a start 10 m from a fresh neighbour.
+    scenario = load_scenario(SCENARIOS / "junctions" / "t_head_on.yaml")
+    scenario = replace(scenario, uavs=(replace(scenario.uavs[0], departure=1.0),))
+    pilot = Pilot([PilotUAV.of_scenario(scenario, 0)], scenario.params, scenario.r_d,
+                  PERIOD, margin=0.0, junctions=None, history_steps=7)  # fmt: skip
+    start = pilot.starts[0]
+    near = (start[0] + 2 * scenario.params.r_s + 1.0, start[1])  # fresh, just clear of it
+
+    def heard(reach_far: float, reach_near: float = 0.0) -> Heard:
+        xi = np.array([near, (start[0] + 100.0, start[1])])
+        return Heard(xi, np.array([reach_near, reach_far]), np.array([PERIOD, 1.4]), xi.copy(),
+                     ["WJ", "WJ"], ["fresh", "late"])  # fmt: skip
+
+    assert pilot.departures(1.0, heard(13.5)).tolist() == [0]
+    pilot.phase[0] = 0  # WAITING again
+    assert pilot.departures(1.0, heard(0.0, reach_near=1.5)).tolist() == []  # its own: held
 
 
 # -- two hosts in-process, one heard late: the law and the junction rule on late views --------

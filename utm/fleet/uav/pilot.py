@@ -439,10 +439,13 @@ class Pilot:
         later = due[self.departure[due] > 0.0]
         go = now
         if later.size:
-            r_enter = self.params.r_s + 0.5 * (
-                self.margin + float(np.max(heard.reach, initial=0.0))
-            )
+            r_enter = self.params.r_s + 0.5 * self.margin
             ok = clear_to_enter(self.starts[later], heard.xi, r_enter)
+            if heard.reach.size and float(heard.reach.max()) > 0.0:
+                # Each aged neighbour anywhere within its own reach: a late one far off
+                # must not hold every start (reaches grow with lag: docs/protocol.md).
+                gap = np.linalg.norm(self.starts[later][:, None, :] - heard.xi[None, :, :], axis=2)
+                ok &= ~np.any(gap - heard.reach[None, :] < 2.0 * r_enter, axis=1)
             flying = np.flatnonzero(self.phase == FLYING)
             unheard = flying[~np.isin(flying, self._own_rows(heard))]
             if unheard.size:
