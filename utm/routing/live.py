@@ -62,6 +62,7 @@ class LiveTraffic:
         self.model = model
         self.plans: dict[str, PlannedRoute] = {}
         self.reroutes: dict[str, int] = {}  # re-routes taken per UAV
+        self._free: CapacityRouter | None = None  # no bookings: built once (see planned)
 
     def bookings(
         self,
@@ -137,9 +138,15 @@ class LiveTraffic:
             self.plans[uav] = planned
 
     def planned(self, tubes: list[Tube], departure: float, speed: float) -> PlannedRoute:
-        """A route given as tubes, planned at its free times from ``departure``."""
-        router = CapacityRouter(self.airspace, self.model, Bookings())
-        return PlannedRoute(tubes, chain(router, tubes, departure, speed), free_time(tubes, speed))
+        """A route given as tubes, planned at its free times from ``departure``.
+
+        One router without bookings serves every such plan: built per request, its tube
+        capacities cost about 2 ms on the 1,000-UAV city, which the manager paid for each of
+        its 1,000 route requests at start-up while the hosts waited."""
+        if self._free is None:
+            self._free = CapacityRouter(self.airspace, self.model, Bookings())
+        times = chain(self._free, tubes, departure, speed)
+        return PlannedRoute(tubes, times, free_time(tubes, speed))
 
     def reroute(
         self,
