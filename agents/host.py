@@ -310,6 +310,9 @@ class Host:
         self._cells_of: dict[tuple[tuple[int, int], int], frozenset[tuple[int, int]]] = {}
         self._region_cells: dict[str, frozenset[tuple[int, int]]] = {}
         self._region_disks: dict[str, tuple[tuple[float, float], float] | None] = {}
+        # Each row's route as its last event said it (reroutes counted: Pilot.route_changes).
+        self._routes_said = self.pilot.route_changes.copy()
+        self._route_said = [list(r) for r in self.tube_ids]
 
     # -- clock -----------------------------------------------------------------------------
 
@@ -481,12 +484,35 @@ class Host:
         self.stats.max_neighbours = max(self.stats.max_neighbours, len(heard.xi))
         self.stats.max_silent = max(self.stats.max_silent, self.table.silent)
         got = self.pilot.commands(k, t, self.p, self.v, heard)
+        self._say_detours(t)
         self.v_c[got.rows] = got.v_c
         rows = got.rows
         self._publish_rows(rows, t, self.p[rows], self.v[rows], got.xi, got.v_c, got.area)
         self._send()
         self._subscribe()
         self._flush(0.0)
+
+    def _say_detours(self, t: float) -> None:
+        """A ``rerouted`` event for each row whose route the pilot changed since the last
+        step (a detour out of a full exit, ``Pilot._detour``), as an agent says a re-route
+        taken: the whole new route, the node at the end of the current leg, the rests before
+        and after. The log report measures a UAV against the route of its latest one."""
+        changed = np.flatnonzero(self.pilot.route_changes != self._routes_said)
+        for k in changed.tolist():
+            old, new = self._route_said[k], list(self.tube_ids[k])
+            leg = int(self.leg[k])
+            info = {
+                "route": new,
+                "node": self.scenario.airspace.tube(new[leg]).to_node,
+                "old_rest": old[leg + 1 :],
+                "new_rest": new[leg + 1 :],
+                "expected_old_s": None,
+                "expected_new_s": None,
+                "detour": True,  # the junction rule's (utm sim's detours), not the manager's
+            }
+            self._event(k, "rerouted", t, info=info)
+            self._route_said[k] = new
+        self._routes_said[changed] = self.pilot.route_changes[changed]
 
     def _heard(self, t: float) -> Heard:
         """The table's neighbours now; it listens within r_d of each of our UAVs in the air

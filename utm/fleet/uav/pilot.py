@@ -393,7 +393,8 @@ class Pilot:
             width = len(route)
             if width > self._leg_tube.shape[1]:  # a longer route than any so far
                 grow = ((0, 0), (0, width - self._leg_tube.shape[1]))
-                self._leg_tube = np.pad(self._leg_tube, grow)
+                # Other rows' new columns repeat their last leg's tube, as _set_legs pads.
+                self._leg_tube = np.pad(self._leg_tube, grow, mode="edge")
                 self._leg_exit = np.pad(self._leg_exit, grow, constant_values=-2)
             self._set_legs(k)
 
