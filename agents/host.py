@@ -542,11 +542,16 @@ class Host:
     def _arrivals(self, t: float) -> None:
         done = self.pilot.arrivals(self.p)
         completed = set(map(int, done.completed))
+        # The quantiles of the loop's timings only in the host's last completion (and at
+        # exit): computed for each UAV's, they made a step miss each time.
+        busy = np.any((self.phase == WAITING) | (self.phase == FLYING))
+        last = -1 if busy else max(completed, default=-1)
         for k in map(int, done.arrived):
             self._event(k, "arrived", t, p=self.p[k])
             if k in completed:
                 self.v_c[k] = 0.0
-                self._event(k, "completed", t, p=self.p[k], info=self._summary())
+                info = self._summary(timings=k == last)
+                self._event(k, "completed", t, p=self.p[k], info=info)
             else:
                 self._event(k, "leg", t, p=self.p[k])
 
@@ -825,8 +830,9 @@ class Host:
             if events.pending:
                 events.flush(max(0.0, deadline - time.time()))
 
-    def _summary(self) -> dict[str, Any]:
-        info = self.stats.summary(self.inbox, self.table, self.rejections)
+    def _summary(self, timings: bool = True) -> dict[str, Any]:
+        """The host's loop statistics (``LoopStats.summary``), for all its UAVs."""
+        info = self.stats.summary(self.inbox, self.table, self.rejections, timings)
         info["host"] = self.cfg.name
         info["host_uavs"] = len(self.names)
         return info

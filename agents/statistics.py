@@ -53,27 +53,41 @@ class LoopStats:
         return k
 
     def summary(
-        self, inbox: Inbox, table: NeighbourTable, rejections: Rejections | None = None
+        self,
+        inbox: Inbox,
+        table: NeighbourTable,
+        rejections: Rejections | None = None,
+        timings: bool = True,
     ) -> dict[str, Any]:
-        """The statistics as a JSON-ready dict (the ``info`` of a completed/stopped event)."""
+        """The statistics as a JSON-ready dict (the ``info`` of a completed/stopped event).
+
+        ``timings=False`` leaves out the quantiles of jitter, work and latency: over a long
+        flight they are quantiles of up to a million samples, 40-50 ms of a host's step, too
+        much to compute for each of its UAVs' completions (the counts are what the log report
+        reads, ``utm.fleet.run.logreport.loop_metrics``)."""
 
         def ms(values: list[float], q: float) -> float | None:
             values = list(values)  # the latency list grows on Zenoh's threads
             return round(float(np.quantile(values, q)) * 1e3, 4) if values else None
 
         due = self.steps + self.skipped
-        return {
+        counts: dict[str, Any] = {
             "steps": self.steps,
             "missed_deadlines": self.missed + self.skipped,
             "skipped_steps": self.skipped,
             "missed_fraction": (self.missed + self.skipped) / due if due else 0.0,
-            "jitter_p50_ms": ms(self.lateness, 0.5),
-            "jitter_p99_ms": ms(self.lateness, 0.99),
-            "jitter_max_ms": ms(self.lateness, 1.0),
-            "work_p50_ms": ms(self.work, 0.5),
-            "work_p99_ms": ms(self.work, 0.99),
-            "latency_p50_ms": ms(self.latency, 0.5),
-            "latency_p99_ms": ms(self.latency, 0.99),
+        }
+        if timings:
+            counts |= {
+                "jitter_p50_ms": ms(self.lateness, 0.5),
+                "jitter_p99_ms": ms(self.lateness, 0.99),
+                "jitter_max_ms": ms(self.lateness, 1.0),
+                "work_p50_ms": ms(self.work, 0.5),
+                "work_p99_ms": ms(self.work, 0.99),
+                "latency_p50_ms": ms(self.latency, 0.5),
+                "latency_p99_ms": ms(self.latency, 0.99),
+            }
+        return counts | {
             "states_received": inbox.counts.received,
             "states_dropped": inbox.counts.dropped,
             "states_malformed": inbox.counts.malformed,
