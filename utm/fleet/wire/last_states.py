@@ -76,7 +76,10 @@ def _ask(
     try:
         session.get(
             proto.last_key(fleet, asker),
-            on_reply,
+            # Direct: on Zenoh's thread. A plain callable gets a Python thread of its own per
+            # query (indirect), which a host asking about a few cells every step paid for:
+            # ~1 ms of its step to start each, and thousands of threads over a flight.
+            zenoh.handlers.Callback(on_reply, indirect=False),
             payload=proto.encode(request),
             encoding=proto.ENCODING,
             timeout=LAST_TIMEOUT,
