@@ -168,3 +168,21 @@ def test_an_unclean_close_is_an_outage_for_the_next_session(tmp_path: Path) -> N
     kinds = [e.kind for e in recorder.read_events(reader)]
     reader.close()
     assert kinds == ["manager_start", "outage", "manager_start", "manager_stop"]
+
+
+def test_a_new_log_keeps_no_index_on_states_and_an_old_one_keeps_its_own(tmp_path: Path) -> None:
+    # every state heard is inserted (20,000 a second at 1,000 UAVs): no index to keep up
+    with Recorder(tmp_path / "new.sqlite") as rec:
+        rec.states([_state("a", 1.0, 100.0), _state("b", 0.5, 100.1)])
+    db = sqlite3.connect(tmp_path / "new.sqlite")
+    assert db.execute("PRAGMA index_list(states)").fetchall() == []
+    assert [r.uav for r in recorder.iter_states(db)] == ["b", "a"]  # in t order still
+    db.execute("CREATE INDEX states_by_uav_t ON states (uav, t)")  # a log of before
+    db.commit()
+    db.close()
+    with Recorder(tmp_path / "new.sqlite") as rec:  # appended to, the index kept
+        rec.states([_state("a", 2.0, 101.0)])
+    db = sqlite3.connect(tmp_path / "new.sqlite")
+    assert [r[1] for r in db.execute("PRAGMA index_list(states)")] == ["states_by_uav_t"]
+    assert db.execute("SELECT count(*) FROM states").fetchone() == (3,)
+    db.close()

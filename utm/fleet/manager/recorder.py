@@ -24,6 +24,12 @@ Schema (version 1; wall times are Unix seconds, ``t`` is scenario time in s, len
     events(id INTEGER PRIMARY KEY, session, wall, t, kind, uav, detail)
                                                     -- detail: JSON object, kind-specific;
                                                     -- agents' own events keep their kind
+
+``states`` has no index but its key: the manager inserts every state it hears (20,000 a
+second at 1,000 UAVs), and an index on ``(uav, t)`` tripled the CPU of each (10.1 against
+3.1 us a state over a minute of such a fleet, ``benchmarks/bench_fleet_log.py``) for no
+reader in the code (the report reads in ``t`` order). Run ``CREATE INDEX states_by_uav_t ON
+states (uav, t)`` on a log for ad-hoc queries by UAV; a log written before keeps its index.
 """
 
 from __future__ import annotations
@@ -75,7 +81,6 @@ CREATE TABLE IF NOT EXISTS states (
     tube TEXT NOT NULL,
     area TEXT NOT NULL
 );
-CREATE INDEX IF NOT EXISTS states_by_uav_t ON states (uav, t);
 CREATE TABLE IF NOT EXISTS events (
     id INTEGER PRIMARY KEY,
     session INTEGER NOT NULL,
