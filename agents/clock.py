@@ -4,18 +4,28 @@ Scenario time is ``(wall - epoch) * K`` (K the speed-up); step k is due at wall 
 ``epoch + k h / K``. :func:`fixed_rate` runs the steps on that grid, counts each one's
 deadline (``LoopStats.timed``) and skips the steps it fell more than a period behind on
 (``LoopStats.catch_up``): the same loop for every fleet process, so that their loop
-statistics mean the same thing (docs/agents.md).
+statistics mean the same thing (docs/agents.md). While it runs, the loop's thread keeps the
+GIL through a step (:data:`LOOP_SWITCH_INTERVAL`).
 """
 
 from __future__ import annotations
 
 import math
+import sys
 import threading
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
 
 from agents.statistics import LoopStats
+
+LOOP_SWITCH_INTERVAL = 0.05
+"""The interpreter's thread switch interval while :func:`fixed_rate` runs, s (Python's
+default: 5 ms). Zenoh's threads run our callbacks (states heard, the manager's answers) in
+Python; at the default, each of them waiting for the GIL takes it from the loop every 5 ms, and
+a host's step of about 5 ms of CPU took 20-25 ms of wall time at 1,000 UAVs (py-spy of a
+host of 500). With 50 ms the loop keeps the GIL through its step (a callback still gets it as
+soon as the loop waits for its next step, or calls into Zenoh)."""
 
 
 @dataclass(frozen=True)
@@ -61,6 +71,22 @@ def fixed_rate(
     (``completed``), ``stop`` is set (``signal``) or t passes ``time_limit``
     (``time_limit``); the outcome. Steps the loop fell more than a period behind on are
     skipped (counted in ``stats``)."""
+    previous = sys.getswitchinterval()
+    sys.setswitchinterval(LOOP_SWITCH_INTERVAL)
+    try:
+        return _steps(clock, stop, stats, time_limit, step)
+    finally:
+        sys.setswitchinterval(previous)
+
+
+def _steps(
+    clock: Clock,
+    stop: threading.Event,
+    stats: LoopStats,
+    time_limit: float,
+    step: Callable[[int, float], bool],
+) -> str:
+    """:func:`fixed_rate`'s loop."""
     h_wall = clock.h_wall
     k = max(0, math.ceil(clock.now() / clock.period))
     while not stop.is_set():
