@@ -218,7 +218,29 @@ class Agent:
         c = pilot.command(t, p, v, heard)
         self.vehicle.command(t, c.v_c)
         self._publish_state(t, p, v, c.xi, c.v_c, self.route[self.leg].id, c.area)
+        self._say_detour(t, p)
         return False
+
+    def _say_detour(self, t: float, p: Vec) -> None:
+        """A ``rerouted`` event if the pilot took a detour this step (as a host says one:
+        the whole new route, the node ending the current leg, the rests before and after)."""
+        assert self.pilot is not None
+        old = [x.id for x in self.route]
+        new = self.pilot.detoured()
+        if new is None:
+            return
+        self.route = new
+        leg = self.leg
+        info = {
+            "route": [x.id for x in new],
+            "node": new[leg].to_node,
+            "old_rest": old[leg + 1 :],
+            "new_rest": [x.id for x in new[leg + 1 :]],
+            "expected_old_s": None,
+            "expected_new_s": None,
+            "detour": True,  # the junction rule's (utm sim's detours), not the manager's
+        }
+        self._event("rerouted", t, p=p, info=info)
 
     def _arrival(self, t: float, p: Vec) -> bool:
         """Leg switching on Assumption 4 (one leg per step, as ``utm sim``); True if completed."""

@@ -33,6 +33,7 @@ from utm.fleet.run.processes import stall_on_signal
 from utm.fleet.uav.neighbours import DEFAULT_TIMEOUT_PERIODS
 from utm.fleet.wire import protocol as proto
 from utm.fleet.wire.zenoh_config import DEFAULT_ENDPOINT, Security
+from utm.routing.detour import DETOUR_AFTER_S, DetourPlanner
 
 
 def config_from_args(args: argparse.Namespace) -> AgentConfig:
@@ -89,6 +90,11 @@ def _from_scenario(args: argparse.Namespace, epoch: float, connect: tuple[str, .
             f"{scenario.n_uav} UAVs (0..{scenario.n_uav - 1})"
         )
     spec = scenario.uavs[args.index]
+    geometry = None if args.no_junction_rule else JunctionRule.for_scenario(scenario).geometry
+    detour_after = getattr(args, "detour_after", DETOUR_AFTER_S)
+    detours = None
+    if geometry is not None and spec.od is not None and detour_after > 0:
+        detours = DetourPlanner(scenario.airspace, geometry)  # as utm sim's and the hosts'
     route = None
     if args.local_route:
         route = tuple(proto.TubeSpec.from_tube(scenario.airspace.tube(t)) for t in spec.route)
@@ -114,8 +120,11 @@ def _from_scenario(args: argparse.Namespace, epoch: float, connect: tuple[str, .
         starts=tuple(u.start for u in scenario.uavs),
         fleet_v_max=max(u.v_max for u in scenario.uavs),
         fleet_size=scenario.n_uav,
-        junctions=None if args.no_junction_rule else JunctionRule.for_scenario(scenario).geometry,
+        junctions=geometry,
         reroute_to=spec.od[1] if args.reroute and spec.od is not None else None,
+        detours=detours,
+        destination=None if spec.od is None else spec.od[1],
+        detour_after=detour_after if detour_after > 0 else DETOUR_AFTER_S,
     )
 
 

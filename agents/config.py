@@ -14,6 +14,7 @@ from utm.control import ControlParams
 from utm.fleet.uav.neighbours import DEFAULT_TIMEOUT_PERIODS
 from utm.fleet.wire import protocol as proto
 from utm.fleet.wire.zenoh_config import DEFAULT_LEASE, Security
+from utm.routing.detour import DETOUR_AFTER_S, DetourPlanner
 
 PLAIN_ENDPOINT = "tcp/127.0.0.1:7447"
 """The manager's endpoint for an agent without credentials (a plain, loopback-only fleet)."""
@@ -107,6 +108,13 @@ class AgentConfig:
     reroute_to : str or None
         The mission's destination node, to be re-routed in flight: the agent asks the route
         service again at each leg (``--reroute``, utm.fleet.uav.reroute). None: it keeps its route.
+    detours : DetourPlanner or None
+        Detours out of full exits and departures waiting for room, as ``utm sim`` (an
+        origin/destination mission of a scenario, with the junction rule); None: neither.
+    destination : str or None
+        The mission's destination node (for the detours).
+    detour_after : float
+        s held for room before a detour (``--detour-after``).
     """
 
     uav: str
@@ -139,6 +147,9 @@ class AgentConfig:
     fleet_size: int | None = None
     junctions: JunctionGeometry | None = None
     reroute_to: str | None = None
+    detours: DetourPlanner | None = None
+    destination: str | None = None
+    detour_after: float = DETOUR_AFTER_S
 
     @property
     def period(self) -> float:

@@ -78,6 +78,7 @@ class AgentPilot:
             config.l,
             config.v_max,
             config.departure,
+            destination=config.destination if config.detours is not None else None,
         )
         self.pilot = Pilot(
             [uav],
@@ -88,7 +89,10 @@ class AgentPilot:
             junctions=config.junctions,
             history_steps=2 + math.ceil(config.neighbour_timeout / config.period),
             neighbour_timeout=config.neighbour_timeout,
+            detours=config.detours,  # as utm sim's and the hosts' (utm.routing.detour)
+            detour_after=config.detour_after,
         )
+        self._routes_seen = 0  # Pilot.route_changes of the route we last gave out
 
     @property
     def leg(self) -> int:
@@ -130,6 +134,17 @@ class AgentPilot:
         it (re-routing in flight, ``utm.fleet.uav.reroute``)."""
         self.pilot.reroute(0, route[self.leg + 1 :])
         self.route = route
+        self._routes_seen = int(self.pilot.route_changes[0])
+
+    def detoured(self) -> tuple[proto.TubeSpec, ...] | None:
+        """The whole new route if the pilot took a detour out of a full exit since the last
+        call (``Pilot._detour``, as ``utm sim``), else None."""
+        changes = int(self.pilot.route_changes[0])
+        if changes == self._routes_seen:
+            return None
+        self._routes_seen = changes
+        self.route = tuple(proto.TubeSpec.from_tube(t) for t in self.pilot.uavs[0].route)
+        return self.route
 
     def listen_region(self) -> tuple[np.ndarray, float] | None:
         """The disk the junction rule needs heard for the current (or first) tube, if any."""

@@ -24,6 +24,7 @@ import typer
 from utm.cli.app import app
 from utm.fleet.uav.neighbours import DEFAULT_TIMEOUT_PERIODS
 from utm.fleet.wire.zenoh_config import DEFAULT_ENDPOINT, DEFAULT_LEASE
+from utm.routing.detour import DETOUR_AFTER_S
 
 agent_app = typer.Typer(add_completion=False, pretty_exceptions_enable=False)
 """``utm agent`` alone: ``python -m agents.agent`` runs it."""
@@ -270,6 +271,16 @@ def agent(
             rich_help_panel=RUN,
         ),
     ] = False,
+    detour_after: Annotated[
+        float,
+        typer.Option(
+            callback=_nonnegative,
+            help="With --scenario, an origin/destination mission held for room in its exit "
+            "this long (s) takes another exit, and a departure from a junction node waits for "
+            "room, as utm sim --detour-after; 0: neither.",
+            rich_help_panel=RUN,
+        ),
+    ] = DETOUR_AFTER_S,
     seed: Annotated[int, typer.Option(help="Seed of the injected loss.", rich_help_panel=RUN)] = 0,
     time_limit: Annotated[
         float | None,

@@ -477,16 +477,15 @@ def run(
         ),
     ] = False,
     detour_after: Annotated[
-        float | None,
+        float,
         typer.Option(
             help="A mission held by the junction rule this long (s) because its exit is full "
             "leaves by another exit of that junction that has room, and departures from a "
             "junction node wait for room in their first exit, as utm sim --detour-after "
-            f"(default {DETOUR_AFTER_S:g}); 0: neither. Hosts only (--uavs-per-process > 1): "
-            "agents started one per UAV do not detour.",
+            f"(default {DETOUR_AFTER_S:g}); 0: neither. Agents and hosts alike.",
             min=0.0,
         ),
-    ] = None,
+    ] = DETOUR_AFTER_S,
 ) -> None:
     """Fly a scenario as one process per UAV over Zenoh, with the manager; write the report.
 
@@ -497,11 +496,6 @@ def run(
     if reroute and uavs_per_process > 1:
         raise typer.BadParameter(
             "needs one agent process per UAV (hosts do not re-route)", param_hint="--reroute"
-        )
-    if detour_after is not None and detour_after > 0 and uavs_per_process == 1:
-        raise typer.BadParameter(
-            "needs --uavs-per-process > 1 (agents started one per UAV do not detour)",
-            param_hint="--detour-after",
         )
     options = RunOptions(
         scenario=scenario,
@@ -520,7 +514,7 @@ def run(
         partition=partition.value,
         cell_size=cell_size,
         reroute=reroute,
-        detour_after=DETOUR_AFTER_S if detour_after is None else detour_after,
+        detour_after=detour_after,
     )
     _run(options)
 

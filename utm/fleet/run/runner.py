@@ -192,9 +192,9 @@ class RunOptions:
         be re-routed in flight (``agents.agent --reroute``, utm.fleet.uav.reroute); one agent
         process per UAV only (hosts do not re-route).
     detour_after : float
-        Hosts' UAVs held for room in their exit this long (s) take another exit, and their
-        departures from a cluster node wait for room (``agents.host --detour-after``, as
-        ``utm sim --detour-after``); 0: neither. Agents started one per UAV do not detour.
+        A UAV held for room in its exit this long (s) takes another exit, and departures
+        from a cluster node wait for room (``--detour-after`` of every agent and host, as
+        ``utm sim --detour-after``); 0: neither.
     """
 
     scenario: Path
@@ -598,6 +598,7 @@ class FleetRun:
             common.append("--no-junction-rule")
         if o.reroute:
             common.append("--reroute")
+        common += ["--detour-after", repr(o.detour_after)]
         if o.cell_size is not None:
             common += ["--cell-size", repr(o.cell_size)]
         if self.groups:
@@ -627,8 +628,7 @@ class FleetRun:
         for i, (name, group) in enumerate(self.groups.items()):
             args = [
                 name, "--indices", ",".join(map(str, group)), "--seed", str(i),
-                "--print-stats", "--detour-after", repr(self.options.detour_after),
-                *common, *self._connect_args(i),
+                "--print-stats", *common, *self._connect_args(i),
             ]  # fmt: skip
             self.agents[name] = processes.spawn(
                 f"host {name}", "agents.host", args, log=self.logs / f"{name}.log"
@@ -785,7 +785,7 @@ class FleetRun:
             "delay_ms": o.delay_ms,
             "junction_rule": o.junction_rule,
             "reroute": o.reroute,
-            "detour_after_s": o.detour_after if self.groups else None,
+            "detour_after_s": o.detour_after,
             "time_limit_s": self.t_limit,
             "epoch_wall": self.epoch,
             "process_start_s": self.process_start_s,
