@@ -32,10 +32,12 @@ import math
 import sqlite3
 from collections import defaultdict
 from collections.abc import Mapping, Sequence
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
 
 from utm.control import Area
 from utm.control.vehicle import along_held_command
@@ -85,7 +87,26 @@ def frames(
     t_end: float | None,
     blind: Sequence[tuple[float, float]] = (),
 ) -> Trajectories:
-    """Time-aligned frames of a logged run (see the module docstring).
+    """Time-aligned frames of a logged run (see the module docstring); :func:`frames_and_gaps`
+    without the gaps."""
+    return frames_and_gaps(scenario, states, events, t_end=t_end, blind=blind)[0]
+
+
+def frames_and_gaps(
+    scenario: Scenario,
+    states: list[StateRow],
+    events: list[EventRow],
+    *,
+    t_end: float | None,
+    blind: Sequence[tuple[float, float]] = (),
+) -> tuple[Trajectories, NDArray[np.bool_]]:
+    """Time-aligned frames of a logged run (see the module docstring), and ``unlogged``
+    ((T, N) bool): the frames in which a UAV is held where it was last heard although it was
+    not silent: the next state logged of it is numbered more than one after the one held, so
+    it published states the log lacks (the manager refused or lost them) and flew on. Those
+    frames are carried forward, braked, and say nothing true of where it was. Also unlogged:
+    the frames after a UAV's ``departed`` event and before its first state logged, if that
+    state is not among its first two (it flew unseen).
 
     Parameters
     ----------
@@ -104,10 +125,13 @@ def frames(
     n = len(names)
     h = scenario.period
     completed_at = np.full(n, np.inf)
+    departed_at = np.full(n, np.inf)
     for e in events:
         if e.kind == "completed" and e.uav in index and e.t is not None:
             i = index[e.uav]
             completed_at[i] = min(completed_at[i], e.t)
+        if e.kind == "departed" and e.uav in index and e.t is not None:
+            departed_at[index[e.uav]] = min(departed_at[index[e.uav]], e.t)
     last_t = max([s.t for s in states] + [c for c in completed_at if np.isfinite(c)], default=0.0)
     end = last_t if t_end is None else t_end
     step = h
@@ -121,6 +145,7 @@ def frames(
     leg = np.full((T, n), -1, dtype=np.int16)
     area = np.full((T, n), -1, dtype=np.int8)
     status = np.zeros((T, n), dtype=np.int8)
+    unlogged = np.zeros((T, n), dtype=bool)
     by_uav: dict[int, list[StateRow]] = defaultdict(list)
     for s in states:
         if s.uav in index:
@@ -145,6 +170,9 @@ def frames(
         # braked (xi stops). A hole in the numbers is states lost on the way: it flew on.
         seq = np.array([r.seq for r in rows])
         skipped = np.append(seq[1:] == seq[:-1] + 1, False)[kk]
+        unlogged[:, i] = held & np.append(seq[1:] > seq[:-1] + 1, False)[kk]
+        if seq[0] > 1:  # its first states are not in the log: it flew unseen until then
+            unlogged[:, i] |= ~has & (t >= departed_at[i]) & (t < completed_at[i])
         p[shown, i] = (pos + vel * dt[:, None])[shown]
         v[shown, i] = vel[shown]
         xi[shown, i] = along_held_command(fil, com, dt, np.where(skipped, h, np.inf))[shown]
@@ -162,7 +190,7 @@ def frames(
     status[done] = _COMPLETED
     for i, u in enumerate(scenario.uavs):
         leg[done[:, i], i] = len(u.route)
-    return Trajectories(
+    traj = Trajectories(
         t=t,
         p=p.astype(np.float32),
         v=v.astype(np.float32),
@@ -177,6 +205,7 @@ def frames(
         control_period_s=h,
         record_period_s=step,
     )
+    return traj, unlogged
 
 
 def _within(t: np.ndarray, windows: Sequence[tuple[float, float]]) -> np.ndarray:
@@ -387,7 +416,7 @@ def write_log_report(directory: Path, *, figures: bool = True) -> dict[str, Any]
     t_end = run.get("t_end_s")
     states, events, out_of_time = within_run(scenario, states, events, t_end)
     blind = [(o["from_t_s"], o["to_t_s"]) for o in outages(meta, events)]
-    traj = frames(scenario, states, events, t_end=t_end, blind=blind)
+    traj, unlogged = frames_and_gaps(scenario, states, events, t_end=t_end, blind=blind)
     acc = replay_metrics(traj, scenario.airspace, scenario)
     # Exact completion times from the agents' events, not rounded to the frame period.
     for e in events:
@@ -408,6 +437,7 @@ def write_log_report(directory: Path, *, figures: bool = True) -> dict[str, Any]
     }
     metrics.update(fleet_metrics(scenario, meta, states, events, run))
     metrics["log_rows_out_of_time"] = out_of_time
+    metrics.update(unlogged_metrics(traj, unlogged, metrics, scenario))
     rerouting = rerouting_summary(events)
     if rerouting is not None:
         metrics["rerouting"] = rerouting
@@ -416,6 +446,44 @@ def write_log_report(directory: Path, *, figures: bool = True) -> dict[str, Any]
     if figures:
         write_figures(traj, scenario.airspace, directory)
     return metrics
+
+
+def unlogged_metrics(
+    traj: Trajectories,
+    unlogged: NDArray[np.bool_],
+    metrics: Mapping[str, Any],
+    scenario: Scenario,
+) -> dict[str, Any]:
+    """What the report's violations rest on: ``unlogged_uav_frames`` (frames of
+    :func:`frames_and_gaps` in which a UAV that flew on is carried forward, braked, its
+    published states missing from the log) and the scenario times of the first and last; if
+    there are such frames and violations, the violations counted again without them
+    (``separation_violations_logged``, ``tube_violations_logged``: those that rest on logged
+    states and true silences alone) and their difference
+    (``violations_on_unlogged_frames``). Neither count is the truth where the log lacks
+    states: the first may invent a violation, the second miss one; both are said."""
+    rows = np.flatnonzero(unlogged.any(axis=1))
+    out: dict[str, Any] = {
+        "unlogged_uav_frames": int(unlogged.sum()),
+        "unlogged_first_s": float(traj.t[rows[0]]) if rows.size else None,
+        "unlogged_last_s": float(traj.t[rows[-1]]) if rows.size else None,
+    }
+    counted = {k: int(metrics.get(k) or 0) for k in ("separation_violations", "tube_violations")}
+    if not rows.size or not any(counted.values()):
+        return out
+    status = traj.status.copy()
+    status[unlogged] = 0  # not shown: where it was is not in the log
+    again = replay_metrics(replace(traj, status=status), scenario.airspace, scenario).result(
+        steps=len(traj.t), wall_s=0.0
+    )
+    logged = {k: int(again.get(k) or 0) for k in counted}
+    out["separation_violations_logged"] = logged["separation_violations"]
+    out["tube_violations_logged"] = logged["tube_violations"]
+    out["violations_on_unlogged_frames"] = {
+        "separation": counted["separation_violations"] - logged["separation_violations"],
+        "tube": counted["tube_violations"] - logged["tube_violations"],
+    }
+    return out
 
 
 def within_run(
