@@ -20,7 +20,6 @@ unreachable, time limit passed); 2 wrong usage.
 
 from __future__ import annotations
 
-import math
 import sys
 import threading
 import time
@@ -33,14 +32,14 @@ from agents.clock import Clock, fixed_rate
 from agents.config import (
     FLUSH_TIMEOUT,
     GOODBYE_PERIODS,
-    GOODBYE_WAIT,
     HANDSHAKE_TIMEOUT,
     LOST_SLACK,
     PLAIN_ENDPOINT,
     ROUTE_TIMEOUT,
     AgentConfig,
 )
-from agents.link import AgentLink, check_route_against
+from agents.goodbye import Goodbyes
+from agents.link import AgentLink, check_route_against, uav_event
 from agents.pilot_use import AgentPilot
 from agents.statistics import LoopStats
 from agents.vehicle import SimulatedVehicle, Vehicle
@@ -104,6 +103,7 @@ class Agent:
                                        lambda r: check_route_against(r, config.airspace),
                                        config.params.r_s)  # fmt: skip
         self.vehicle: Vehicle | None = None
+        self.goodbyes = Goodbyes(1)  # its landed states (agents.goodbye, as a host's)
         self.seq = 0
         self._last_p = np.asarray(config.start, dtype=float)
 
@@ -162,9 +162,9 @@ class Agent:
             raise
         t = self.now()
         if self.vehicle is not None and outcome != "completed":
-            self.vehicle.land(t)
+            self._land(t)  # where it is
         if self.vehicle is not None:
-            self._goodbye(t, repeats=2 if outcome == "signal" else GOODBYE_PERIODS)
+            self.goodbyes.finish(self.clock, self.stop, self._say_landed, self.link.state_heard)
         info = self.summary()
         if outcome == "completed":
             self.link.flush(FLUSH_TIMEOUT)
@@ -245,15 +245,14 @@ class Agent:
     def _arrival(self, t: float, p: Vec) -> bool:
         """Leg switching on Assumption 4 (one leg per step, as ``utm sim``); True if completed."""
         assert self.pilot is not None
-        before = self.leg
-        arrived, completed = self.pilot.arrives(p)
-        if not arrived:
+        left, completed = self.pilot.arrives(p)
+        if left is None:
             return False
-        self._event("arrived", t, p=p, leg=before)
+        self._event("arrived", t, p=p, leg=left)
         if completed:
-            if self.vehicle is not None:
-                self.vehicle.land(t)
             self._event("completed", t, p=p, info=self.summary())
+            self._land(t)
+            self.goodbyes.step(t, self._say_landed, self.link.state_heard())
             return True
         self._event("leg", t, p=p)
         return False
@@ -338,25 +337,21 @@ class Agent:
         self.seq += 1
         self.link.publish_state(state, p)
 
-    def _goodbye(self, t: float, repeats: int) -> None:
-        """Landed: say so in ``repeats`` states a period apart (area ``LANDED``), so that the
-        neighbours stop holding this UAV as a silent obstacle; several, as any may be lost."""
+    def _land(self, t: float) -> None:
+        """The vehicle lands at t: its goodbyes begin (``agents.goodbye``, so that the
+        neighbours stop holding this UAV as a silent obstacle)."""
         assert self.vehicle is not None
-        h = self.cfg.period
+        self.vehicle.land(t)
         self.link.declare_done()  # landed for good: neighbours that miss the goodbye know
-        # A goodbye nobody hears leaves a ghost its neighbours hold for ever: after a link
-        # outage, wait (a little) for a listener of our state key first.
-        deadline = time.time() + GOODBYE_WAIT
-        while not self.link.state_heard() and time.time() < deadline and not self.stop.wait(0.05):
-            pass
-        for n in range(repeats):
-            if n and self.stop.wait(h / self.cfg.speedup):
-                repeats = min(repeats, n + 2)  # asked to exit: one more, then go
-            at = max(t, math.floor(self.now() / h) * h)
-            p, v = self.vehicle.state(at)
-            xi = filtered_position(p, v, self.cfg.l)
-            tube = self.route[self.leg].id if 0 <= self.leg < len(self.route) else ""
-            self._publish_state(at, p, v, xi, np.zeros(2), tube, LANDED)
+        self.goodbyes.land(np.zeros(1, dtype=np.intp), time.time())
+
+    def _say_landed(self, t: float, _rows: np.ndarray) -> None:
+        """One landed state at t (area ``LANDED``, ``v_c = 0``)."""
+        assert self.vehicle is not None
+        p, v = self.vehicle.state(t)
+        xi = filtered_position(p, v, self.cfg.l)
+        tube = self.route[self.leg].id if 0 <= self.leg < len(self.route) else ""
+        self._publish_state(t, p, v, xi, np.zeros(2), tube, LANDED)
 
     def _event(
         self,
@@ -371,19 +366,8 @@ class Agent:
         is there, else when one is."""
         where = self._last_p if p is None else p
         leg = self.leg if leg is None else leg
-        tube = self.route[leg].id if 0 <= leg < len(self.route) else None
-        self.link.send_event(
-            proto.Event(
-                uav=self.cfg.uav,
-                kind=kind,
-                t=t,
-                wall=time.time(),
-                leg=leg,
-                tube=tube,
-                p=(float(where[0]), float(where[1])),
-                info=info or {},
-            )
-        )
+        tubes = [tube.id for tube in self.route]
+        self.link.send_event(uav_event(self.cfg.uav, kind, t, leg, tubes, where, info))
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -50,12 +50,12 @@ from numpy.typing import NDArray
 from agents.clock import Clock, fixed_rate
 from agents.config import (
     FLUSH_TIMEOUT,
-    GOODBYE_PERIODS,
     HANDSHAKE_TIMEOUT,
     LOST_SLACK,
     PLAIN_ENDPOINT,
     ROUTE_TIMEOUT,
 )
+from agents.goodbye import Goodbyes
 from agents.link import (
     CellPublisher,
     EventQueue,
@@ -64,8 +64,10 @@ from agents.link import (
     StateGate,
     TokenNews,
     check_route_against,
+    one_answer,
     open_session,
     route_of_reply,
+    uav_event,
 )
 from agents.statistics import LoopStats
 from utm.control import Area
@@ -229,7 +231,7 @@ class Host:
         self.p = self.pilot.starts.copy()
         self.v = self.pilot.v0.copy()
         self.v_c = np.zeros((m, 2))
-        self.goodbyes = np.zeros(m, dtype=np.int64)
+        self.goodbyes = Goodbyes(m)  # landed UAVs' landed states (agents.goodbye)
         self.seq = np.zeros(m, dtype=np.int64)
         seed = (config.seed * 1_000_003 + zlib.crc32(config.name.encode())) % 2**32
         self.inbox = Inbox(config.drop_rate, config.delay, seed)
@@ -377,11 +379,13 @@ class Host:
         t = self.now()
         info = self._summary()
         left = np.flatnonzero((self.phase == WAITING) | (self.phase == FLYING))
-        for k in map(int, np.flatnonzero(self.phase == FLYING)):  # it lands where it is
+        flying = np.flatnonzero(self.phase == FLYING)
+        for k in map(int, flying):  # it lands where it is
             self._declare_done(k)
-            xi = filtered_position(self.p[k], self.v[k], self.l[k])
-            self._publish(k, t, self.p[k], self.v[k], xi, np.zeros(2), LANDED)
-        self._send()
+        self.v_c[flying] = 0.0
+        self.phase[flying] = LANDING
+        self.goodbyes.land(flying, time.time())
+        self.goodbyes.finish(self.clock, self.stop, self._say_and_send)  # as an agent's
         for row in left:
             self._event(int(row), "stopped", t, info={**info, "reason": outcome})
         self._flush(FLUSH_TIMEOUT if outcome != "signal" else 0.2)
@@ -414,14 +418,10 @@ class Host:
                 )
                 asked.append((k, u, replies))
             for k, u, replies in asked:
-                answers = list(replies)
-                if len({a.ok.payload.to_bytes() if a.ok else b"" for a in answers}) > 1:
-                    raise FleetError(f"{len(answers)} answers to one route request of {u.name}")
-                # The same answer twice (only the manager may answer: the access rules) is
-                # one answer: a query can reach a queryable by two routes of a router mesh.
-                if not answers:
+                answer = one_answer(list(replies), u.name)
+                if answer is None:
                     continue
-                route = route_of_reply(answers[0], f"{u.name}'s mission")
+                route = route_of_reply(answer, f"{u.name}'s mission")
                 if route is None:  # not the manager's refusal (a time-out): ask again
                     continue
                 if tuple(t.id for t in route) != tuple(u.route):
@@ -474,8 +474,8 @@ class Host:
         self.silent.step(self.table, self.session, self.names[k % len(self.names)], t, self.bounds)
         for info in self.log.drain():  # logged as events (thinned out: RejectionLog)
             self._event(0, "rejected", t, info=info)
-        self._goodbye(t)
         self._arrivals(t)
+        self._goodbye(t)  # from the step it lands in, as an agent
         heard = self._heard(t)
         for row in map(int, self.pilot.departures(t, heard)):
             self.p[row] = self.pilot.starts[row]
@@ -522,7 +522,7 @@ class Host:
         air = (self.phase == FLYING) | (self.phase == LANDING)
         soon = (self.phase == WAITING) & (self.departure <= t + SUBSCRIBE_AHEAD)
         live = np.flatnonzero(air | soon)
-        disks = [self._region_disk(self.tube_ids[k][self.leg[k]]) for k in live.tolist()]
+        disks = [self._region_disk(tube) for tube in self.pilot.tubes(live)]  # landing: last
         found = list({(d[0][0], d[0][1], d[1]) for d in disks if d is not None})
         regions = (np.array([d[:2] for d in found]), np.array([d[2] for d in found]))
         self.table.listen(self.p[live], self.r_d, regions if found else None)
@@ -546,14 +546,16 @@ class Host:
         # exit): computed for each UAV's, they made a step miss each time.
         busy = np.any((self.phase == WAITING) | (self.phase == FLYING))
         last = -1 if busy else max(completed, default=-1)
-        for k in map(int, done.arrived):
-            self._event(k, "arrived", t, p=self.p[k])
+        for k, left in zip(map(int, done.arrived), map(int, done.left), strict=True):
+            self._event(k, "arrived", t, p=self.p[k], leg=left)  # the leg it finished
             if k in completed:
                 self.v_c[k] = 0.0
                 info = self._summary(timings=k == last)
                 self._event(k, "completed", t, p=self.p[k], info=info)
+                self._declare_done(k)
             else:
                 self._event(k, "leg", t, p=self.p[k])
+        self.goodbyes.land(done.completed, time.time())
 
     # -- Zenoh -----------------------------------------------------------------------------
 
@@ -585,7 +587,7 @@ class Host:
             return set(self._wanted)
         for code in codes.tolist():
             wanted |= self._cells_near(_cell_of_code(code))
-        for tube in {self.tube_ids[k][self.leg[k]] for k in live.tolist()}:
+        for tube in set(self.pilot.tubes(live)):
             wanted |= self._region(tube)
         self._wanted_signature, self._wanted = signature, frozenset(wanted)
         return wanted
@@ -674,15 +676,6 @@ class Host:
             ask_last(self.session, self.cfg.fleet, asker, centre, side / math.sqrt(2.0),
                      self.last.on_last)  # fmt: skip
 
-    def _publish(
-        self, k: int, t: float, p: FloatArray, v: FloatArray, xi: FloatArray, v_c: FloatArray,
-        area: str,
-    ) -> None:  # fmt: skip
-        """UAV k's state now (one row of :meth:`_publish_rows`)."""
-        code = np.array([AREA_CODES[area]], dtype=np.intp)
-        one = np.array([k], dtype=np.intp)
-        self._publish_rows(one, t, p[None], v[None], xi[None], v_c[None], code)
-
     def _publish_rows(
         self, rows: NDArray[np.intp], t: float, p: FloatArray, v: FloatArray, xi: FloatArray,
         v_c: FloatArray, area: NDArray[np.intp],
@@ -700,11 +693,11 @@ class Host:
         rec["p"], rec["v"], rec["xi"], rec["v_c"] = p, v, xi, v_c
         rec["l"] = self.l[rows]
         rec["v_max"] = self.pilot.v_max[rows]
-        rec["leg"] = self.leg[rows]
+        rec["leg"] = named = self.pilot.named_legs(rows)  # a landing UAV's: its last
         stale = rows[self.pilot.route_changes[rows] != self._tube_bytes_of[rows]]
         if stale.size:
             self._renew_tube_bytes(stale)
-        rec["tube"] = self._tube_bytes[rows, self.leg[rows]]
+        rec["tube"] = self._tube_bytes[rows, named]
         rec["area"] = AREA_BYTES[area]
         self._outbox.append(rec)
 
@@ -773,22 +766,29 @@ class Host:
         held.put(self.session, cell, proto.encode(state))
 
     def _goodbye(self, t: float) -> None:
-        """Landed UAVs say so in ``GOODBYE_PERIODS`` states a period apart (area
-        ``landed``), then their token goes."""
-        for k in map(int, np.flatnonzero(self.phase == LANDING)):
-            self._declare_done(k)
-            xi = filtered_position(self.p[k], self.v[k], self.l[k])
-            self._publish(k, t, self.p[k], self.v[k], xi, np.zeros(2), LANDED)
-            self.goodbyes[k] += 1
-            if self.goodbyes[k] >= GOODBYE_PERIODS:
-                self.phase[k] = DONE
-                token = self._tokens[k]
-                if token is not None:
-                    token.undeclare()
-                    self._tokens[k] = None
-                held = self._state_pubs.pop(k, None)
-                if held is not None:
-                    held.undeclare()
+        """This step's goodbyes of landed UAVs (``agents.goodbye``, as an agent's); a UAV
+        done with them is DONE: its token goes."""
+        for k in map(int, self.goodbyes.step(t, self._say_landed)):
+            self.phase[k] = DONE
+            token = self._tokens[k]
+            if token is not None:
+                token.undeclare()
+                self._tokens[k] = None
+            held = self._state_pubs.pop(k, None)
+            if held is not None:
+                held.undeclare()
+
+    def _say_landed(self, t: float, rows: NDArray[np.intp]) -> None:
+        """The landed states of ``rows`` at t (``v_c = 0``), sent with this step's."""
+        xi = filtered_position(self.p[rows], self.v[rows], self.l[rows])
+        landed = np.full(rows.size, AREA_CODES[LANDED], dtype=np.intp)
+        self._publish_rows(rows, t, self.p[rows], self.v[rows], xi, np.zeros((rows.size, 2)),
+                           landed)  # fmt: skip
+
+    def _say_and_send(self, t: float, rows: NDArray[np.intp]) -> None:
+        """:meth:`_say_landed`, sent at once (after the control loop)."""
+        self._say_landed(t, rows)
+        self._send()
 
     def _declare_done(self, k: int) -> None:
         """UAV k landed for good: its ``done`` token, declared before its ``alive`` token
@@ -805,22 +805,15 @@ class Host:
         *,
         p: FloatArray | None = None,
         info: dict[str, Any] | None = None,
+        leg: int | None = None,
     ) -> None:
+        """Queue UAV k's event (on its current leg, or ``leg``)."""
         where = self.p[k] if p is None else p
-        started = self.phase[k] != WAITING
-        tube = self.tube_ids[k][int(self.leg[k])] if started else None
-        self._events[k].pending.append(
-            proto.Event(
-                uav=self.names[k],
-                kind=kind,
-                t=t,
-                wall=time.time(),
-                leg=int(self.leg[k]) if started else -1,
-                tube=tube,
-                p=(float(where[0]), float(where[1])),
-                info=info or {},
-            )
-        )
+        if leg is None:
+            started = self.phase[k] != WAITING
+            leg = int(self.pilot.named_legs(np.array([k]))[0]) if started else -1
+        event = uav_event(self.names[k], kind, t, leg, self.tube_ids[k], where, info)
+        self._events[k].pending.append(event)
 
     def _flush(self, timeout: float) -> None:
         """Send queued events (BLOCK) of the UAVs whose event key someone listens to (waiting

@@ -27,7 +27,7 @@ from typing import Any
 
 import numpy as np
 import zenoh
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from agents.config import HANDSHAKE_TIMEOUT, ROUTE_TIMEOUT, AgentConfig
 from utm.errors import FleetError
@@ -300,6 +300,23 @@ class LastStates:
         return states
 
 
+def uav_event(
+    uav: str,
+    kind: str,
+    t: float,
+    leg: int,
+    tubes: Sequence[str],
+    where: ArrayLike,
+    info: Mapping[str, Any] | None = None,
+) -> proto.Event:
+    """UAV ``uav``'s event ``kind`` at t on leg ``leg`` of its route ``tubes`` (tube ids; -1:
+    before departure, no tube), at position ``where``: an agent's and a host's."""
+    tube = tubes[leg] if 0 <= leg < len(tubes) else None
+    x, y = np.asarray(where, dtype=float).reshape(2)
+    return proto.Event(uav=uav, kind=kind, t=t, wall=time.time(), leg=leg, tube=tube,
+                       p=(float(x), float(y)), info=dict(info or {}))  # fmt: skip
+
+
 class EventQueue:
     """One UAV's events, queued and put (BLOCK) once someone listens to its event key, so
     that they survive a manager outage.
@@ -360,6 +377,29 @@ class CellPublisher:
         if self.publisher is not None:
             self.publisher.undeclare()
         self.publisher = None
+
+
+def one_answer(replies: Sequence[zenoh.Reply], who: str) -> zenoh.Reply | None:
+    """The one answer among all the ``replies`` to one route request (None: none came).
+
+    The access rules let only the manager answer. The same answer more than once is one
+    answer (a query may reach the route queryable by two routes of a router mesh); answers
+    that differ mean someone else answered too, so none is believed: FleetError (``who``:
+    whose request, for the message). An agent and a host both read their replies here.
+    """
+    if len({_reply_bytes(r) for r in replies}) > 1:
+        raise FleetError(
+            f"{len(replies)} different answers to one route request of {who}: refusing them all"
+        )
+    return replies[0] if replies else None
+
+
+def _reply_bytes(reply: zenoh.Reply) -> tuple[bool, bytes]:
+    """A reply as compared by :func:`one_answer`: ok or error, and its payload."""
+    if reply.ok is not None:
+        return True, reply.ok.payload.to_bytes()
+    assert reply.err is not None  # a reply is either ok or err
+    return False, reply.err.payload.to_bytes()
 
 
 def route_of_reply(reply: zenoh.Reply, who: str) -> tuple[proto.TubeSpec, ...] | None:
@@ -496,8 +536,7 @@ class AgentLink:
         deadline = time.time() + ROUTE_TIMEOUT
         while time.time() < deadline and not self.stop.is_set():
             # Every answer is read (the query ends once each route queryable has replied):
-            # the ACL lets only the manager answer, and more than one answer means someone
-            # else did, so none is believed.
+            # one_answer believes none if they differ.
             replies = list(
                 self.session.get(
                     key,
@@ -508,12 +547,9 @@ class AgentLink:
                     consolidation=zenoh.ConsolidationMode.NONE,
                 )
             )
-            if len(replies) > 1:
-                raise FleetError(
-                    f"{len(replies)} answers to one route request on {key}: refusing them all"
-                )
-            for reply in replies:  # an error that is not a refusal: ask again, as a host
-                route = route_of_reply(reply, "the mission")
+            answer = one_answer(replies, self.cfg.uav)
+            if answer is not None:  # an error that is not a refusal: ask again, as a host
+                route = route_of_reply(answer, "the mission")
                 if route is not None:
                     return route
             self.stop.wait(0.2)

@@ -96,8 +96,11 @@ class AgentPilot:
 
     @property
     def leg(self) -> int:
-        """The current leg (-1 before departure)."""
-        return -1 if self.pilot.phase[0] == WAITING else int(self.pilot.leg[0])
+        """The current leg as states and events name it (-1 before departure, the last once
+        completed: ``Pilot.named_legs``)."""
+        if self.pilot.phase[0] == WAITING:
+            return -1
+        return int(self.pilot.named_legs(np.zeros(1, dtype=np.intp))[0])
 
     def heard(self, t: float, p: Vec) -> Heard:
         """Every state the table holds at ``t``, listening within r_d of ``p`` and to the
@@ -116,11 +119,12 @@ class AgentPilot:
         neighbour heard: it is flying from now on."""
         return bool(self.pilot.departures(t, heard).size)
 
-    def arrives(self, p: Vec) -> tuple[bool, bool]:
-        """Leg switching on Assumption 4 at position ``p``: (arrived at the end of the leg,
-        and it was the last: completed)."""
+    def arrives(self, p: Vec) -> tuple[int | None, bool]:
+        """Leg switching on Assumption 4 at position ``p``: the leg it arrived at the end of
+        (None: not arrived), and whether it was the last (completed)."""
         done = self.pilot.arrivals(p[None])
-        return bool(done.arrived.size), bool(done.completed.size)
+        left = int(done.left[0]) if done.left.size else None
+        return left, bool(done.completed.size)
 
     def command(self, t: float, p: Vec, v: Vec, heard: Heard) -> Command:
         """The command at ``t`` (a step of the control period) from position and velocity."""

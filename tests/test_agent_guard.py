@@ -125,22 +125,25 @@ def test_served_routes_are_checked_against_the_airspace(tmp_path: Path) -> None:
             check_route_against(route, airspace)
 
 
-def test_two_answers_to_a_route_request_are_both_refused(tmp_path: Path) -> None:
+def test_two_different_answers_to_a_route_request_are_both_refused(tmp_path: Path) -> None:
+    # agents.link.one_answer, as a host reads its answers: the same answer twice is one (a
+    # router mesh), two different ones mean someone else answered too.
     endpoint = f"tcp/127.0.0.1:{free_port()}"
     agent = agent_from_scenario(tmp_path, "--connect", endpoint)
-    reply = proto.encode(proto.RouteReply(tuple(agent.cfg.airspace or ())[:1]))
+    tubes = sorted(agent.cfg.airspace or (), key=lambda t: t.id)
+    replies = [proto.encode(proto.RouteReply((tube,))) for tube in tubes[:2]]
     with contextlib.ExitStack() as stack:
         router = stack.enter_context(zenoh.open(session_config("router", listen=[endpoint])))
         other = stack.enter_context(
             zenoh.open(session_config("peer", connect=[endpoint], listen=["tcp/127.0.0.1:0"]))
         )
-        for session in (router, other):
-            session.declare_queryable("utm/utm/route/*", lambda q: q.reply(q.key_expr, reply))
+        for session, reply in zip((router, other), replies, strict=True):
+            session.declare_queryable("utm/utm/route/*", lambda q, r=reply: q.reply(q.key_expr, r))
         agent.link.session = stack.enter_context(
             zenoh.open(session_config("peer", connect=[endpoint], listen=["tcp/127.0.0.1:0"]))
         )
         time.sleep(0.5)
-        with pytest.raises(FleetError, match="2 answers to one route request"):
+        with pytest.raises(FleetError, match="2 different answers to one route request"):
             agent.link.ask_route()
 
 

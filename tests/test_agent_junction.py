@@ -85,8 +85,7 @@ def test_the_agents_pilot_gives_the_simulators_commands(
     p, v, l = st.p[rows], st.v[rows], st.l[rows]  # noqa: E741
     xi = p + v / l[:, None]
     legs = Legs.of(sc)
-    p1, p2, r_t, limit = legs.current(rows, st.leg[rows])
-    v_max = np.minimum(st.v_max[rows], limit)
+    p1, p2, r_t, v_max = legs.flown(rows, st.leg[rows], st.v_max[rows])
     walls = None
     if rule_on:
         rule = JunctionRule.for_scenario(sc)

@@ -36,10 +36,15 @@ def _heard(pilot: Pilot, rows: np.ndarray, xi: np.ndarray, p: np.ndarray) -> Hea
 
 
 def fly_over_a_perfect_bus(
-    scenario: Scenario, steps: int, every: int, detour_after: float | None = DETOUR_AFTER_S
+    scenario: Scenario,
+    steps: int,
+    every: int,
+    detour_after: float | None = DETOUR_AFTER_S,
+    flown: list[Pilot] | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Completion times (NaN: not completed) and filtered positions every ``every`` steps
-    (NaN where not flying), the frames ``simulate`` records (``detour_after`` as there)."""
+    (NaN where not flying), the frames ``simulate`` records (``detour_after`` as there);
+    the pilot is appended to ``flown`` if given."""
     n, h = scenario.n_uav, scenario.period
     geometry = junctions_of(scenario)
     detours = None if detour_after is None else DetourPlanner(scenario.airspace, geometry)
@@ -48,6 +53,8 @@ def fly_over_a_perfect_bus(
         h, margin=0.0, junctions=geometry, history_steps=4, detours=detours,
         detour_after=DETOUR_AFTER_S if detour_after is None else detour_after,
     )  # fmt: skip
+    if flown is not None:
+        flown.append(pilot)
     p, v = np.full((n, 2), np.nan), np.zeros((n, 2))
     heard = _heard(pilot, np.zeros(0, np.intp), np.zeros((0, 2)), np.zeros((0, 2)))
     completed = np.full(n, np.nan)
@@ -75,14 +82,16 @@ def fly_over_a_perfect_bus(
     return completed, np.array(frames)
 
 
-def _both(name: str) -> tuple[SimResult, np.ndarray, np.ndarray, np.ndarray]:
-    """``simulate``'s result and times, and the pilot's times and frames, for one scenario."""
+def _both(name: str) -> tuple[SimResult, np.ndarray, np.ndarray, np.ndarray, Pilot]:
+    """``simulate``'s result and times, and the pilot's times, frames and end, for one
+    scenario."""
     scenario = load_scenario(SCENARIOS / name)
     sim = simulate(scenario)
     every = round(sim.trajectories.record_period_s / scenario.period)
-    times, frames = fly_over_a_perfect_bus(scenario, sim.metrics["steps"] + 5, every)
+    flown: list[Pilot] = []
+    times, frames = fly_over_a_perfect_bus(scenario, sim.metrics["steps"] + 5, every, flown=flown)
     sim_times = np.array(sim.metrics["completion_times_s"], dtype=float)
-    return sim, sim_times, times, frames
+    return sim, sim_times, times, frames, flown[0]
 
 
 def _sim_frames(sim: SimResult, m: int) -> np.ndarray:
@@ -92,9 +101,14 @@ def _sim_frames(sim: SimResult, m: int) -> np.ndarray:
 
 def test_three_tubes_flies_as_utm_sim_step_for_step():
     # Flight experiment 2: legs, leg switching, the law and the remedy on every lap.
-    sim, sim_times, times, frames = _both("three_tubes.yaml")
+    sim, sim_times, times, frames, pilot = _both("three_tubes.yaml")
     assert sim.metrics["all_completed"]
     np.testing.assert_allclose(times, sim_times, rtol=0, atol=1e-9)
+    # One convention after the last leg (utm.sim.legs.Legs.switch): the number of legs, in
+    # the simulator's fleet state and the pilot alike; the states still name the last leg.
+    np.testing.assert_array_equal(pilot.leg, sim.state.leg)
+    np.testing.assert_array_equal(pilot.leg, [len(u.route) for u in sim.scenario.uavs])
+    assert pilot.tubes(np.arange(len(pilot.names))) == [u.route[-1] for u in sim.scenario.uavs]
     m = len(sim.trajectories.t)
     assert len(frames) >= m - 1
     m = min(m, len(frames))
@@ -105,7 +119,7 @@ def test_three_tubes_flies_as_utm_sim_step_for_step():
 def test_paper_40_uavs_complete_when_they_do_in_utm_sim():
     # Initial conflicts, 40 neighbours in one band: the pairs are found one way (heard) in
     # the pilot and mutually in the simulator, so only rounding may differ.
-    sim, sim_times, times, _ = _both("paper_40_uavs.yaml")
+    sim, sim_times, times, _, _ = _both("paper_40_uavs.yaml")
     assert sim.metrics["all_completed"]
     np.testing.assert_allclose(times, sim_times, rtol=0, atol=1e-9)
 
@@ -115,7 +129,7 @@ def test_a_head_on_t_junction_is_decided_as_utm_sim_decides_it():
     # runs agree until the rounding of the pair sums (see above) moves a decision; then
     # both still complete every UAV, none closer than 2 r_s.
     scenario = load_scenario(SCENARIOS / "junctions" / "t_head_on.yaml")
-    sim, _, times, frames = _both("junctions/t_head_on.yaml")
+    sim, _, times, frames, _ = _both("junctions/t_head_on.yaml")
     assert sim.metrics["all_completed"] and np.isfinite(times).all()
     first = round(5.0 / sim.trajectories.record_period_s)  # the first 5 s: the queues form
     np.testing.assert_allclose(frames[:first], _sim_frames(sim, first), rtol=0, atol=1e-4)

@@ -9,6 +9,8 @@ caller would not follow it and the test fails.
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -16,23 +18,130 @@ from utm.airspace import Tube
 from utm.airspace import junctions as junction_module
 from utm.airspace.checks import bands
 from utm.control import vehicle
-from utm.control.remedy import heard_now
+from utm.control.remedy import OwnHistory, aged_pairs, heard_now
 from utm.fleet.manager import monitor as monitor_module
 from utm.fleet.manager.monitor import Monitor
-from utm.fleet.manager.recorder import StateRow
+from utm.fleet.manager.recorder import EventRow, StateRow
 from utm.fleet.run import logreport
 from utm.fleet.uav import neighbours as neighbours_module
-from utm.fleet.uav.neighbours import NeighbourTable
+from utm.fleet.uav import pilot as pilot_module
+from utm.fleet.uav.neighbours import Heard, NeighbourTable
+from utm.fleet.uav.pilot import Pilot, PilotUAV
 from utm.fleet.wire.protocol import State
 from utm.scenario import Scenario, load_scenario
 from utm.shipped import shipped_file
-from utm.sim import link_faults
+from utm.sim import engine, link_faults, simulate
+from utm.sim.legs import Legs
 from utm.sim.link_faults import AgedLinks, LinkFaults
 from utm.tube_frame import to_tube_frame, tube_axes
 
 
 def _three_tubes() -> Scenario:
     return load_scenario(shipped_file("scenarios", "three_tubes.yaml"))
+
+
+def _nobody() -> Heard:
+    return Heard(np.zeros((0, 2)), np.zeros(0), np.zeros(0), np.zeros((0, 2)), [], [])
+
+
+# -- the per-leg speed cap: Legs.flown ----------------------------------------------------
+
+
+def test_the_speed_cap_is_the_smaller_of_the_uavs_and_the_tubes() -> None:
+    sc = _three_tubes()  # tube AB has a limit of 0.2 m/s, BC and CA none
+    legs = Legs.of(sc)
+    rows = np.arange(sc.n_uav)
+    v_max = np.array([u.v_max for u in sc.uavs]) * 3.0  # 0.3 and 0.6: above AB's limit
+    for leg in range(legs.width):
+        _, _, _, cap = legs.flown(rows, np.full(sc.n_uav, leg), v_max)
+        limit = [sc.airspace.tube(u.route[leg]).max_speed or np.inf for u in sc.uavs]
+        np.testing.assert_array_equal(cap, np.minimum(v_max, limit))
+    assert any(sc.airspace.tube(u.route[0]).max_speed == 0.2 for u in sc.uavs)
+
+
+def test_simulate_and_the_pilot_cap_speeds_by_legs_flown(monkeypatch: pytest.MonkeyPatch) -> None:
+    flown = Legs.flown
+
+    def quarter(self: Legs, rows: np.ndarray, leg: np.ndarray, v_max: np.ndarray) -> tuple:
+        p1, p2, r_t, cap = flown(self, rows, leg, v_max)
+        return p1, p2, r_t, 0.25 * cap
+
+    seen: dict[str, list[np.ndarray]] = {"sim": [], "pilot": []}
+
+    def spy(name: str, real):  # v_max is the 4th argument of control_step and commands
+        def call(*args, **kwargs):
+            seen[name].append(np.array(args[3]))
+            return real(*args, **kwargs)
+
+        return call
+
+    sc = _three_tubes()
+    rows = np.arange(sc.n_uav)
+    legs = Legs.of(sc)
+    v_max = np.array([u.v_max for u in sc.uavs])
+    expected = 0.25 * legs.flown(rows, np.zeros(sc.n_uav, dtype=np.int64), v_max)[3]
+    monkeypatch.setattr(Legs, "flown", quarter)
+    monkeypatch.setattr(engine, "control_step", spy("sim", engine.control_step))
+    monkeypatch.setattr(pilot_module, "commands", spy("pilot", pilot_module.commands))
+    simulate(sc, max_steps=1, junctions=False, detour_after=None)
+    pilot = Pilot([PilotUAV.of_scenario(sc, i) for i in rows], sc.params, sc.r_d, sc.period,
+                  margin=0.0, junctions=None, history_steps=4)  # fmt: skip
+    go = pilot.departures(0.0, _nobody())
+    assert go.size == sc.n_uav
+    pilot.commands(0, 0.0, pilot.starts.copy(), pilot.v0.copy(), _nobody())
+    np.testing.assert_array_equal(seen["sim"][0], expected)
+    np.testing.assert_array_equal(seen["pilot"][0], expected)
+
+
+# -- leg switching and the leg after the last: Legs.switch, recorded_legs -----------------
+
+
+def test_the_leg_after_the_last_is_one_convention_in_sim_and_report() -> None:
+    # The simulator's fleet state and trajectories, and a fleet log's frames of the very same
+    # flight (its states: the simulator's recorded frames), give every UAV the same leg:
+    # -1 before departure, its leg in flight, the number of its legs once completed.
+    sc = _three_tubes()
+    late = dataclasses.replace(sc.uavs[0], departure=5.0)
+    sc = dataclasses.replace(sc, uavs=(late, *sc.uavs[1:]))
+    sim = simulate(sc)
+    assert sim.metrics["all_completed"]
+    n_legs = np.array([len(u.route) for u in sc.uavs])
+    np.testing.assert_array_equal(sim.state.leg, n_legs)
+    tr = sim.trajectories
+    np.testing.assert_array_equal(tr.leg[-1], n_legs)
+    assert (tr.leg[tr.t < 5.0, 0] == -1).all() and (tr.leg[tr.t > 5.5, 0] >= 0).all()
+    states = []
+    for k, t in enumerate(tr.t.tolist()):
+        for i in np.flatnonzero(tr.status[k] == 1).tolist():
+            p, v, xi, leg = tr.p[k, i], tr.v[k, i], tr.xi[k, i], int(tr.leg[k, i])
+            states.append(StateRow(
+                sc.uavs[i].name, k, t, t, t, float(p[0]), float(p[1]), float(v[0]), float(v[1]),
+                float(xi[0]), float(xi[1]), 0.0, 0.0, sc.uavs[i].l, sc.uavs[i].v_max, leg,
+                sc.uavs[i].route[leg], "tube",
+            ))  # fmt: skip
+    done = sim.metrics["completion_times_s"]
+    events = [EventRow(0.0, "completed", t, u.name) for u, t in zip(sc.uavs, done, strict=True)]
+    report = logreport.frames(sc, states, events, t_end=float(tr.t[-1]))
+    at = np.searchsorted(report.t, tr.t - 1e-9)
+    assert np.allclose(report.t[at], tr.t)
+    same = report.status[at] == tr.status  # frame times on a completion may round apart
+    assert same.mean() > 0.99
+    np.testing.assert_array_equal(report.leg[at][same], tr.leg[same])
+    assert (report.leg[at][same & (tr.status == 2)] > 0).any()
+
+
+def test_the_sim_and_the_report_record_legs_by_recorded_legs(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    def marked(leg: np.ndarray, status: np.ndarray, n_legs: np.ndarray) -> np.ndarray:
+        return np.full(np.shape(leg), 77, dtype=np.int64)
+
+    monkeypatch.setattr(engine, "recorded_legs", marked)
+    monkeypatch.setattr(logreport, "recorded_legs", marked)
+    sc = _three_tubes()
+    assert (simulate(sc, max_steps=3).trajectories.leg == 77).all()
+    row = StateRow("uav1", 0, 0.0, 0.0, 0.0, *(0.0,) * 8, 5.0, 0.1, 0, "AB", "tube")
+    assert (logreport.frames(sc, [row], [], t_end=0.2).leg == 77).all()
 
 
 # -- xi along a held command: vehicle.along_held_command, remedy.heard_now ---------------
@@ -70,6 +179,58 @@ def test_the_neighbour_table_and_sim_links_predict_a_late_state_alike() -> None:
     np.testing.assert_array_equal(heard.xi, centre)
     np.testing.assert_array_equal(heard.reach, aged.reach)
     assert heard.reach[0] > 0.0
+
+
+def test_a_late_state_gets_its_gap_floor_by_the_one_rule() -> None:
+    # utm sim's aged links take the remedy's gap floor from aged_pairs, as the fleet's pilot:
+    # from the receiver's own xi at the step after the sender's state, none where the
+    # receiver did not fly then (its own xi there is not known; the links took the zeros of
+    # an unwritten slot, a floor of 100 m for a neighbour 0.5 m away).
+    sc = _three_tubes()
+    h, none = 0.05, np.zeros(0, dtype=np.intp)
+    near = np.array([[100.5, 0.0]])
+    for flying_then, expect_floor in ((False, False), (True, True)):
+        links = AgedLinks(LinkFaults(0.0, 0.0), 2, h, np.array([0.2, 0.2]), timeout=1.0)
+        links.publish(0, np.array([1]), near, np.zeros((1, 2)), near)  # the sender's state
+        if flying_then:
+            links.publish(1, np.array([0]), np.array([[100.0, 0.0]]), np.zeros((1, 2)), near)
+        else:
+            links.publish(1, none, np.zeros((0, 2)), np.zeros((0, 2)), np.zeros((0, 2)))
+        links.publish(2, none, np.zeros((0, 2)), np.zeros((0, 2)), np.zeros((0, 2)))
+        xi = np.array([[100.0, 0.0], [100.5, 0.0]])
+        owner, centre, aged = links.heard(3, np.array([0, 1]), xi, xi, 1.0, np.inf, sc.params)
+        (mine,) = np.flatnonzero(owner == 0)
+        history = OwnHistory(2, 8)
+        if flying_then:
+            history.keep(1, np.array([0]), np.array([[100.0, 0.0]]))
+        want = aged_pairs(
+            3,
+            h,
+            xi[:1],
+            np.array([0]),
+            centre[mine : mine + 1],
+            np.array([3 * h]),
+            aged.reach[mine : mine + 1],
+            history,
+            sc.params,
+        )
+        np.testing.assert_array_equal(aged.floor[mine], want.floor[0])
+        assert (aged.floor[mine] > 0) == expect_floor and aged.floor[mine] < 1.0
+
+
+def test_utm_sim_with_aged_links_steps_as_the_fleets_pilot(monkeypatch: pytest.MonkeyPatch) -> None:
+    # AgedLinks.control_step calls utm.sim.step.commands(heard=), the pilot's step, instead of
+    # its own copy of the walls and the law on the states heard.
+    calls: list[bool] = []
+    real = link_faults.commands
+
+    def spy(*args, **kwargs):
+        calls.append(kwargs.get("heard") is not None)
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(link_faults, "commands", spy)
+    simulate(_three_tubes(), max_steps=3, links=LinkFaults(drop_rate=0.1, delay=0.0))
+    assert calls == [True] * 3
 
 
 def test_every_prediction_along_a_held_command_is_the_one(

@@ -35,7 +35,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from numpy.typing import ArrayLike
+from numpy.typing import ArrayLike, NDArray
 
 from utm.control.geometry import dot, norm, unit
 from utm.control.params import ControlParams
@@ -43,6 +43,9 @@ from utm.control.smooth import Array
 from utm.control.tube import PairGeometry, lateral, scatter_min
 from utm.control.vehicle import along_held_command
 from utm.errors import ParameterError
+
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.intp]
 
 
 def max_period(params: ControlParams, v_max: float) -> float:
@@ -310,3 +313,72 @@ def _aged(
     gap = d - 2.0 * params.r_s
     limit[first:] = 0.5 * params.margin_share * np.maximum(gap - reach, floor)
     return step, limit
+
+
+class OwnHistory:
+    """Own UAVs' filtered positions at the last steps (for the gap floors of aged pairs): a
+    fleet process's rows (``utm.fleet.uav.pilot``) or ``utm sim``'s whole fleet with aged links
+    (``utm.sim.link_faults``). A row not kept at a step (not flying then) is not known there.
+
+    Parameters
+    ----------
+    m : int
+        Own UAVs (rows).
+    steps : int
+        Steps kept (at least the neighbour time-out in periods, plus 2).
+    """
+
+    def __init__(self, m: int, steps: int) -> None:
+        self._xi = np.zeros((steps, m, 2))
+        self._k = np.full(steps, -1, dtype=np.int64)
+
+    def keep(self, k: int, rows: IntArray, xi: FloatArray) -> None:
+        """The filtered positions of own ``rows`` at step k."""
+        slot = k % self._k.size
+        if self._k[slot] != k:
+            self._k[slot] = k
+            self._xi[slot] = np.nan
+        self._xi[slot, rows] = xi
+
+    def at(self, k: IntArray, rows: IntArray) -> FloatArray:
+        """``(E, 2)``: own ``rows[e]``'s xi at step ``k[e]`` (NaN where not kept)."""
+        slot = k % self._k.size
+        out = self._xi[slot, rows]
+        out[self._k[slot] != k] = np.nan
+        return out
+
+
+def aged_pairs(
+    k_now: int,
+    period: float,
+    xi_owner: FloatArray,
+    owner: IntArray,
+    xi_j: FloatArray,
+    age: FloatArray,
+    reach: FloatArray,
+    history: OwnHistory,
+    params: ControlParams,
+) -> AgedPairs:
+    """What the remedy may assume of each pair's neighbour (:class:`AgedPairs`): its reach,
+    and the gap floor (:func:`floor_from`) from the owner's xi at the step the neighbour's
+    state was last exact (none where the owner's xi then is not known). The one rule of the
+    fleet's pilot and of ``utm sim``'s aged links.
+
+    Parameters
+    ----------
+    k_now : int
+        This step.
+    period : float
+        Control period h, s.
+    xi_owner : (E, 2) float
+        Each pair's owner's xi now.
+    owner : (E,) int
+        Own row of each pair's owner.
+    xi_j, age, reach : (E, 2), (E,), (E,) float
+        The neighbour's xi as heard, the age of its state (s) and its reach (m).
+    history : OwnHistory
+    params : ControlParams
+    """
+    steps = np.rint(age / period).astype(np.int64)  # states are stamped on the step grid
+    own = np.where((steps <= 1)[:, None], xi_owner, history.at(k_now - steps + 1, owner))
+    return AgedPairs(reach, floor_from(own, xi_j, np.maximum(steps - 1, 0), params))

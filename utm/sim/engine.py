@@ -41,7 +41,7 @@ from utm.sim.departures import clear_to_enter
 from utm.sim.detours import Detours
 from utm.sim.fleet import FleetState, Status
 from utm.sim.junction_rule import JunctionRule
-from utm.sim.legs import Legs
+from utm.sim.legs import Legs, recorded_legs
 from utm.sim.link_faults import AgedLinks, LinkFaults, entry_margin
 from utm.sim.step import LAWS, Law, control_step
 
@@ -191,6 +191,10 @@ def simulate(
         xi = filtered_position(state.p[rows], state.v[rows], state.l[rows])
         acc.update_rows(t, rows, state.p[rows], xi, p1, p2, r_t, state.leg[rows])
 
+    def record(t: float) -> None:
+        leg = recorded_legs(state.leg, state.status, legs.n_legs)
+        recorder.keep(t, state.p, state.v, state.xi, leg, state.area, state.status)
+
     def step(k: int) -> EndReason | None:
         """Control step k (from t = k h to (k + 1) h); a reason if the run ends after it."""
         nonlocal rule
@@ -202,9 +206,8 @@ def simulate(
         if k == 0:
             measure(t)
         rows = np.flatnonzero(state.flying)
-        p1, p2, r_t, limit = legs.current(rows, state.leg[rows])
+        p1, p2, r_t, v_max = legs.flown(rows, state.leg[rows], state.v_max[rows])
         if rows.size:
-            v_max = np.minimum(state.v_max[rows], limit)
             walls = None
             if rule is not None:
                 xi_rows = filtered_position(state.p[rows], state.v[rows], state.l[rows])
@@ -224,18 +227,16 @@ def simulate(
                 )  # fmt: skip
             state.area[rows] = area
         if recorder.tick():
-            recorder.keep(t, state.p, state.v, state.xi, state.leg, state.area, state.status)
+            record(t)
         t = (k + 1) * h
         if rows.size:
             state.p[rows] = p
             state.v[rows] = v
             done = arrived(p, p1, p2, r_t, params.eps_0)
             if done.any():
-                switched = rows[done]
-                state.leg[switched] += 1
-                if rerouter is not None:  # may change the routes from these legs on
+                switched, finished = legs.switch(state.leg, rows, done)
+                if rerouter is not None:  # may change the routes after these legs
                     rule = rerouter.at_junctions(t, switched, state)
-                finished = switched[state.leg[switched] >= legs.n_legs[switched]]
                 state.status[finished] = Status.COMPLETED
                 state.area[finished] = -1
                 acc.complete(finished, t)
@@ -272,7 +273,7 @@ def simulate(
             reason = "interrupted"
     wall = time.perf_counter() - wall0
     t = steps * h
-    recorder.keep(t, state.p, state.v, state.xi, state.leg, state.area, state.status)
+    record(t)
     if progress is not None and reason != "interrupted":
         progress(t, _n_completed(state), n)
     metrics = {

@@ -10,6 +10,7 @@ from numpy.typing import NDArray
 
 from utm.airspace.model import Tube
 from utm.scenario import Scenario
+from utm.sim.fleet import Status
 
 
 @dataclass
@@ -91,5 +92,75 @@ class Legs:
         p_t1, p_t2 : (K, 2) float
         r_t, speed_limit : (K,) float
         """
-        k = np.minimum(leg, self.n_legs[rows] - 1)
+        k = self.named(rows, leg)
         return self.p_t1[rows, k], self.p_t2[rows, k], self.r_t[rows, k], self.speed_limit[rows, k]
+
+    def named(self, rows: NDArray[np.intp], leg: NDArray[np.int64]) -> NDArray[np.int64]:
+        """The leg UAV ``rows[k]`` is on by its leg index ``leg[k]``: that leg while flying, the
+        last once completed (``leg == n_legs``, :meth:`switch`); what its states name."""
+        return np.minimum(leg, self.n_legs[rows] - 1)
+
+    def flown(
+        self, rows: NDArray[np.intp], leg: NDArray[np.int64], v_max: NDArray[np.float64]
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+        """The current legs' frames (:meth:`current`) and each UAV's speed cap on it: its own
+        maximum speed ``v_max[k]``, at most the tube's limit. The one per-leg speed cap of
+        ``utm sim`` and the fleet's pilot.
+
+        Returns
+        -------
+        p_t1, p_t2 : (K, 2) float
+        r_t, v_cap : (K,) float
+        """
+        p_t1, p_t2, r_t, limit = self.current(rows, leg)
+        return p_t1, p_t2, r_t, np.minimum(v_max, limit)
+
+    def switch(
+        self, leg: NDArray[np.int64], rows: NDArray[np.intp], arrived: NDArray[np.bool_]
+    ) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
+        """Leg switching on Assumption 4 (``utm.control.arrived``), one leg per step, in place:
+        each of ``rows`` that ``arrived`` at the end of its current leg goes to the next; one
+        past its last leg has completed its mission and keeps ``leg == n_legs``. The one leg
+        switching and end-of-route convention of ``utm sim`` (``FleetState.leg``), the fleet's
+        pilot and the trajectories of both (:func:`recorded_legs`).
+
+        Parameters
+        ----------
+        leg : (N,) int
+            Every UAV's current leg index (changed in place).
+        rows : (K,) int
+            The UAVs tested.
+        arrived : (K,) bool
+            Which of them are at the end of their current leg.
+
+        Returns
+        -------
+        switched : (A,) int
+            The rows that arrived (each now on its next leg, or completed).
+        completed : (C,) int
+            Of those, the rows that finished their last leg.
+        """
+        switched = rows[arrived]
+        leg[switched] += 1
+        return switched, switched[leg[switched] >= self.n_legs[switched]]
+
+
+def recorded_legs(
+    leg: NDArray[np.integer], status: NDArray[np.integer], n_legs: NDArray[np.integer]
+) -> NDArray[np.int64]:
+    """The ``leg`` column of a trajectory frame (docs/simulator.md): -1 before departure
+    (``Status.WAITING``), the current leg in flight, ``n_legs`` once completed
+    (``Status.COMPLETED``, the convention of :meth:`Legs.switch`). ``utm sim``'s recorder
+    and a fleet log's frames (``utm.fleet.run.logreport``) both write it.
+
+    Parameters
+    ----------
+    leg, status : (..., N) int
+        Leg indices and ``utm.sim.Status`` values (any leading frame axes).
+    n_legs : (N,) int
+        Each UAV's number of legs.
+    """
+    leg = np.asarray(leg, dtype=np.int64)
+    status = np.asarray(status)
+    done = np.broadcast_to(np.asarray(n_legs, dtype=np.int64), leg.shape)
+    return np.where(status == Status.WAITING, -1, np.where(status == Status.COMPLETED, done, leg))

@@ -17,7 +17,8 @@
 - the law sees j at ``xi_m + v_c,m h`` with reach ``v_max,j (min(age, T) - h)`` (T the
   neighbour time-out, 5 periods plus D as the agents' default: a sender silent for longer is
   taken to be hung and braked by its command time-out) and the gap floor of
-  ``utm.control.remedy.floor_from`` from i's own xi at step m + 1 (``NeighbourTable.heard``).
+  ``utm.control.remedy.aged_pairs`` from i's own xi at step m + 1 (``NeighbourTable.heard``
+  and the fleet's pilot alike; none if i was not flying then).
 
 Metrics are measured on the true states, as for every run.
 """
@@ -31,12 +32,13 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.spatial import cKDTree
 
-from utm.control import ControlParams, fleet_commands
-from utm.control.remedy import AgedPairs, floor_from, heard_now
+from utm.control import ControlParams
+from utm.control.remedy import AgedPairs, OwnHistory, aged_pairs, heard_now
 from utm.control.vehicle import filtered_position
 from utm.control.vehicle import step as vehicle_step
 from utm.errors import ParameterError
 from utm.fleet.uav.neighbours import DEFAULT_TIMEOUT_PERIODS
+from utm.sim.step import commands
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.intp]
@@ -167,6 +169,7 @@ class AgedLinks:
         self._p = np.zeros((slots, n_uav, 2))
         self._sent = np.zeros((slots, n_uav), dtype=bool)
         self._step = np.full(slots, -1, dtype=np.int64)
+        self.history = OwnHistory(n_uav, slots)  # every UAV's own xi, for the gap floors
         self.lost = 0
         self.delivered = 0
 
@@ -179,6 +182,7 @@ class AgedLinks:
         self._sent[slot] = False
         self._sent[slot, rows] = True
         self._xi[slot, rows] = xi
+        self.history.keep(k, rows, xi)
         self._v_c[slot, rows] = v_c
         self._p[slot, rows] = p
 
@@ -229,18 +233,16 @@ class AgedLinks:
         )  # fmt: skip
         gap = centre - xi[owner]
         keep = np.sum(gap**2, axis=1) <= (radius + reach) ** 2
-        # Our own xi when j's state was last exact (step m + 1): the pair's gap then.
-        then = k - ages[first] + 1
-        own = np.where(
-            (then == k)[:, None], xi[owner], self._xi[then % self._step.size, rows[owner]]
-        )
-        known = (then == k) | (self._step[then % self._step.size] == then)
-        floor = floor_from(np.where(known[:, None], own, np.nan), centre, ages[first] - 1, params)
         if math.isfinite(r_d):
             seen = self._p[slot, sender] - p[owner]
             keep &= np.sum(seen**2, axis=1) <= r_d * r_d
         self.delivered += int(np.count_nonzero(keep))
-        return owner[keep], centre[keep], AgedPairs(reach[keep], floor[keep])
+        owner, centre = owner[keep], centre[keep]
+        # The gap floor from our own xi when j's state was last exact (step m + 1), as the
+        # fleet's pilot has it (none where we did not fly then).
+        aged = aged_pairs(k, self.h, xi[owner], rows[owner], centre, age[keep], reach[keep],
+                          self.history, params)  # fmt: skip
+        return owner, centre, aged
 
     def control_step(
         self,
@@ -258,18 +260,15 @@ class AgedLinks:
         period: float | None,
         walls: tuple[IntArray, FloatArray] | None = None,
     ) -> tuple[FloatArray, FloatArray, NDArray[np.int_]]:
-        """``utm.sim.step.control_step`` on the states heard: the law (with the remedy for
-        ``period`` unless None) on the aged neighbours, the exact vehicle step over h, and
-        the rows' states published for the next steps."""
+        """``utm.sim.step.control_step`` on the states heard: ``utm.sim.step.commands(...,
+        heard=)`` (the law with the remedy for ``period`` unless None, on the aged neighbours
+        and the walls, as the fleet's pilot), the exact vehicle step over h, and the rows'
+        states published for the next steps."""
         xi = filtered_position(p, v, l)
-        owner, xi_j, aged = self.heard(k, rows, xi, p, params.r_a + params.r_s, r_d, params)
-        if walls is not None:  # fixed points, known exactly
-            owner = np.concatenate([owner, walls[0]])
-            xi_j = np.concatenate([xi_j, walls[1]])
-            aged = AgedPairs.concat(aged, AgedPairs.exact(walls[0].size))
-        v_c, area = fleet_commands(
-            xi, v_max, p_t1, p_t2, r_t, owner, xi_j, params, period=period, aged=aged
-        )
+        heard = self.heard(k, rows, xi, p, params.r_a + params.r_s, r_d, params)
+        v_c, area = commands(
+            p, v, l, v_max, p_t1, p_t2, r_t, params, r_d, period, walls, heard=heard
+        )  # the fleet's pilot's step on the states heard
         self.publish(k, rows, xi, v_c, p)
         p_new, v_new = vehicle_step(p, v, v_c, l, self.h)
         return p_new, v_new, area

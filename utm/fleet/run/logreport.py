@@ -50,6 +50,8 @@ from utm.report.figures import write_figures
 from utm.report.metrics import MetricsAccumulator, write_metrics
 from utm.report.trajectories import Trajectories, UAVRecord, replay_metrics
 from utm.scenario import Scenario, load_scenario
+from utm.sim.fleet import Status
+from utm.sim.legs import recorded_legs
 
 LOG_FILE = "fleet.sqlite"
 RUN_FILE = "run.json"
@@ -59,7 +61,6 @@ MAX_STATE_AGE_PERIODS = 5
 time-out of docs/protocol.md)."""
 
 _AREA_OF = {a.label: int(a) for a in Area}
-_WAITING, _FLYING, _COMPLETED = 0, 1, 2
 
 
 def read_log(path: Path) -> tuple[dict[str, Any], list[StateRow], list[EventRow]]:
@@ -185,17 +186,15 @@ def frames_and_gaps(
         seen = shown | held
         leg[seen, i] = legs[seen]
         area[seen, i] = areas[seen]
-        status[seen, i] = _FLYING
-    done = t[:, None] >= completed_at[None, :]
-    status[done] = _COMPLETED
-    for i, u in enumerate(scenario.uavs):
-        leg[done[:, i], i] = len(u.route)
+        status[seen, i] = Status.FLYING
+    status[t[:, None] >= completed_at[None, :]] = Status.COMPLETED
+    n_legs = np.array([len(u.route) for u in scenario.uavs], dtype=np.int64)
     traj = Trajectories(
         t=t,
         p=p.astype(np.float32),
         v=v.astype(np.float32),
         xi=xi.astype(np.float32),
-        leg=leg,
+        leg=recorded_legs(leg, status, n_legs).astype(np.int16),  # as utm sim records it
         area=area,
         status=status,
         uavs=tuple(UAVRecord(u.name, u.route, u.l, u.v_max) for u in scenario.uavs),

@@ -4,9 +4,9 @@ A process of a fleet (a host flying M UAVs, ``agents/host.py``; M = 1 is an agen
 the others only from their state messages, its own UAVs' among them: it hears them back from
 Zenoh like anyone else's. :func:`heard_pairs` picks, for each of its M UAVs, the neighbours
 the law must see: xi within r_a + r_s once their reach is counted, position within r_d, never
-its own state. :class:`OwnHistory` and :func:`aged_pairs` give the remedy what it may assume of
-each aged neighbour (``utm.control.remedy.floor_from``). A one-UAV agent (``agents/agent.py``)
-calls the same functions with M = 1. The commands are then
+its own state. ``utm.control.remedy.OwnHistory`` and ``aged_pairs`` give the remedy what it may
+assume of each aged neighbour (as for ``utm sim``'s aged links). A one-UAV agent
+(``agents/agent.py``) calls the same functions with M = 1. The commands are then
 ``utm.sim.step.commands(..., heard=...)``, the simulator's own step.
 """
 
@@ -24,7 +24,7 @@ from scipy.spatial import cKDTree
 
 from utm.airspace.junctions import JunctionGeometry, compile_junctions
 from utm.control import ControlParams, arrived
-from utm.control.remedy import AgedPairs, floor_from
+from utm.control.remedy import OwnHistory, aged_pairs
 from utm.control.vehicle import filtered_position
 from utm.routing.detour import (
     DETOUR_AFTER_S,
@@ -90,71 +90,6 @@ def heard_pairs(
     if math.isfinite(r_d):
         keep &= np.sum((p_heard[j] - p[owner]) ** 2, axis=1) <= r_d * r_d
     return owner[keep], j[keep]
-
-
-class OwnHistory:
-    """Own UAVs' filtered positions at the last steps (for the gap floors of aged pairs).
-
-    Parameters
-    ----------
-    m : int
-        Own UAVs (rows).
-    steps : int
-        Steps kept (at least the neighbour time-out in periods, plus 2).
-    """
-
-    def __init__(self, m: int, steps: int) -> None:
-        self._xi = np.zeros((steps, m, 2))
-        self._k = np.full(steps, -1, dtype=np.int64)
-
-    def keep(self, k: int, rows: IntArray, xi: FloatArray) -> None:
-        """The filtered positions of own ``rows`` at step k."""
-        slot = k % self._k.size
-        if self._k[slot] != k:
-            self._k[slot] = k
-            self._xi[slot] = np.nan
-        self._xi[slot, rows] = xi
-
-    def at(self, k: IntArray, rows: IntArray) -> FloatArray:
-        """``(E, 2)``: own ``rows[e]``'s xi at step ``k[e]`` (NaN where not kept)."""
-        slot = k % self._k.size
-        out = self._xi[slot, rows]
-        out[self._k[slot] != k] = np.nan
-        return out
-
-
-def aged_pairs(
-    k_now: int,
-    period: float,
-    xi_owner: FloatArray,
-    owner: IntArray,
-    xi_j: FloatArray,
-    age: FloatArray,
-    reach: FloatArray,
-    history: OwnHistory,
-    params: ControlParams,
-) -> AgedPairs:
-    """What the remedy may assume of each pair's neighbour (``remedy.AgedPairs``): its reach,
-    and the gap floor from the owner's xi at the step the neighbour's state was last exact.
-
-    Parameters
-    ----------
-    k_now : int
-        This step.
-    period : float
-        Control period h, s.
-    xi_owner : (E, 2) float
-        Each pair's owner's xi now.
-    owner : (E,) int
-        Own row of each pair's owner.
-    xi_j, age, reach : (E, 2), (E,), (E,) float
-        The neighbour's xi as heard, the age of its state (s) and its reach (m).
-    history : OwnHistory
-    params : ControlParams
-    """
-    steps = np.rint(age / period).astype(np.int64)  # states are stamped on the step grid
-    own = np.where((steps <= 1)[:, None], xi_owner, history.at(k_now - steps + 1, owner))
-    return AgedPairs(reach, floor_from(own, xi_j, np.maximum(steps - 1, 0), params))
 
 
 # -- the pilot: M UAVs' mission logic around the law -----------------------------------------
@@ -236,10 +171,13 @@ class Arrivals:
         Rows that finished their current leg (each then either changed legs or completed).
     completed : (C,) int
         Of those, the rows that finished their last leg (now LANDING).
+    left : (A,) int
+        The leg each arrived row finished (its ``arrived`` event's).
     """
 
     arrived: IntArray
     completed: IntArray
+    left: IntArray
 
 
 @dataclass(frozen=True)
@@ -373,8 +311,18 @@ class Pilot:
                 self._set_legs(k)
 
     def tube(self, k: int) -> str:
-        """Row k's current tube id."""
-        return self.tube_ids[k][int(self.leg[k])]
+        """Row k's current tube id (the last one's once its mission is completed)."""
+        return self.tubes(np.array([k], dtype=np.intp))[0]
+
+    def tubes(self, rows: IntArray) -> list[str]:
+        """The tube ids of :meth:`named_legs`."""
+        named = self.named_legs(rows).tolist()
+        return [self.tube_ids[k][n] for k, n in zip(rows.tolist(), named, strict=True)]
+
+    def named_legs(self, rows: IntArray) -> NDArray[np.int64]:
+        """The legs ``rows`` are on, as their states and events name them: the current one,
+        the last once completed (``leg`` is then the number of legs, as ``utm sim``'s)."""
+        return self.legs.named(rows, self.leg[rows])
 
     def reroute(self, k: int, rest: Sequence[Leg]) -> None:
         """Row k flies ``rest`` after its current leg (re-routing in flight): the legs up to
@@ -402,7 +350,8 @@ class Pilot:
 
     def arrivals(self, p: FloatArray) -> Arrivals:
         """Leg switching on Assumption 4 (``utm.control.arrived`` on the current leg, one
-        leg per step, as ``utm sim``); after its last leg a row stays on it and is LANDING.
+        leg per step): ``utm sim``'s ``Legs.switch``; after its last leg a row is LANDING,
+        its ``leg`` the number of its legs (:meth:`named_legs`: the last).
 
         Parameters
         ----------
@@ -411,14 +360,13 @@ class Pilot:
         """
         rows = np.flatnonzero(self.phase == FLYING)
         if rows.size == 0:
-            return Arrivals(rows, rows)
+            return Arrivals(rows, rows, rows)
         p1, p2, r_t, _ = self.legs.current(rows, self.leg[rows])
-        done = rows[arrived(p[rows], p1, p2, r_t, self.params.eps_0)]
-        self.leg[done] += 1
-        last = done[self.leg[done] >= self.n_legs[done]]
-        self.leg[last] = self.n_legs[last] - 1
+        done, last = self.legs.switch(
+            self.leg, rows, arrived(p[rows], p1, p2, r_t, self.params.eps_0)
+        )
         self.phase[last] = LANDING
-        return Arrivals(done, last)
+        return Arrivals(done, last, self.leg[done] - 1)
 
     # -- departures -----------------------------------------------------------------------
 
@@ -508,8 +456,7 @@ class Pilot:
             self.history, self.params,
         )  # fmt: skip
         walls = self._walls(t, rows, xi, heard, self_row)
-        p1, p2, r_t, limit = self.legs.current(rows, self.leg[rows])
-        v_max = np.minimum(self.v_max[rows], limit)
+        p1, p2, r_t, v_max = self.legs.flown(rows, self.leg[rows], self.v_max[rows])
         v_c, area = commands(
             p, v, l, v_max, p1, p2, r_t, self.params, self.r_d, self.h, walls,
             heard=(owner, heard.xi[j], aged),
