@@ -315,6 +315,8 @@ class Host:
         # Each row's route as its last event said it (reroutes counted: Pilot.route_changes).
         self._routes_said = self.pilot.route_changes.copy()
         self._route_said = [list(r) for r in self.tube_ids]
+        self._regions_signature: tuple[bytes, bytes] | None = None  # of _regions_now
+        self._regions_now: tuple[FloatArray, FloatArray] | None = None
 
     # -- clock -----------------------------------------------------------------------------
 
@@ -522,11 +524,24 @@ class Host:
         air = (self.phase == FLYING) | (self.phase == LANDING)
         soon = (self.phase == WAITING) & (self.departure <= t + SUBSCRIBE_AHEAD)
         live = np.flatnonzero(air | soon)
-        disks = [self._region_disk(tube) for tube in self.pilot.tubes(live)]  # landing: last
-        found = list({(d[0][0], d[0][1], d[1]) for d in disks if d is not None})
-        regions = (np.array([d[:2] for d in found]), np.array([d[2] for d in found]))
-        self.table.listen(self.p[live], self.r_d, regions if found else None)
+        self.table.listen(self.p[live], self.r_d, self._listen_regions(live))
         return self.table.heard(t)
+
+    def _listen_regions(self, live: NDArray[np.intp]) -> tuple[FloatArray, FloatArray] | None:
+        """The distinct listen regions of the current tubes of own ``live`` rows, as
+        ``NeighbourTable.listen`` takes them; found again only when those rows or their legs
+        change (a reroute keeps the current leg's tube)."""
+        signature = (live.tobytes(), self.leg[live].tobytes())
+        if signature != self._regions_signature:
+            disks = [self._region_disk(tube) for tube in self.pilot.tubes(live)]
+            found = list(dict.fromkeys((d[0][0], d[0][1], d[1]) for d in disks if d is not None))
+            self._regions_signature = signature
+            self._regions_now = (
+                (np.array([d[:2] for d in found]), np.array([d[2] for d in found]))
+                if found
+                else None
+            )
+        return self._regions_now
 
     def _region_disk(self, tube: str) -> tuple[tuple[float, float], float] | None:
         """The junction rule's listen region of ``tube`` (centre, radius), if any (cached)."""
