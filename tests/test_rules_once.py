@@ -312,3 +312,30 @@ def test_junctions_and_band_checks_take_the_tubes_frame() -> None:
         np.testing.assert_array_equal(
             np.asarray(band.exterior.coords), np.asarray(t.polygon.exterior.coords)
         )
+
+
+# -- a record's metrics: utm.report.trajectories.replay_into ------------------------------
+
+
+def test_the_city_figures_replay_a_record_as_the_report_does(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    import json
+
+    from utm.report import city_figures, trajectories
+
+    sc = _three_tubes()
+    traj = simulate(sc, max_steps=600).trajectories
+    report = trajectories.replay_metrics(traj, sc.airspace).result(steps=1, wall_s=0.0)
+    view = city_figures.city_view(traj, sc.airspace).accumulator.result(steps=1, wall_s=0.0)
+    assert json.dumps(view, sort_keys=True) == json.dumps(report, sort_keys=True)
+    replayed: list[str] = []
+    real = trajectories.replay_into
+
+    def spy(*args, **kwargs):
+        replayed.append("city")
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(city_figures, "replay_into", spy)
+    city_figures.city_view(traj, sc.airspace)
+    assert replayed == ["city"]

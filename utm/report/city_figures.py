@@ -32,7 +32,7 @@ from scipy.spatial import cKDTree
 
 from utm.airspace import Airspace
 from utm.report.metrics import MetricsAccumulator
-from utm.report.trajectories import Trajectories, leg_frames, record_accumulator
+from utm.report.trajectories import Trajectories, leg_frames, record_accumulator, replay_into
 
 CITY_SCALE_UAVS = 60
 """From this many UAVs on, ``write_figures`` draws the motion figure in the city style and adds
@@ -123,36 +123,22 @@ def city_view(
 
     ``progress(k, T)`` is called every few frames of the replay (a progress bar).
     """
-    p_t1, p_t2, r_t = leg_frames(traj, airspace)
-    n_legs = np.array([len(u.route) for u in traj.uavs])
+    p_t1, _, _ = leg_frames(traj, airspace)
     acc = record_accumulator(traj)  # as replay_metrics builds it from a record alone
-    n_frames, n = traj.status.shape
+    n_frames = traj.status.shape[0]
     states = np.where(traj.status == 2, State.COMPLETED, traj.status).astype(np.int8)
     v_max = np.array([u.v_max for u in traj.uavs])
     speed = np.hypot(traj.v[..., 0].astype(float), traj.v[..., 1].astype(float))
     with np.errstate(invalid="ignore"):
         slow = (traj.status == 1) & (speed < SLOW_FRACTION * v_max)
     states[slow] = State.SLOW
-    rows_all = np.arange(n)
-    for k, t in enumerate(traj.t):
-        status = traj.status[k]
-        acc.complete(np.flatnonzero(status == 2), float(t))
-        rows = np.flatnonzero(status == 1)
-        leg = np.clip(traj.leg[k][rows].astype(np.int64), 0, n_legs[rows] - 1)
-        acc.update_rows(
-            float(t),
-            rows_all[rows],
-            traj.p[k][rows].astype(float),
-            traj.xi[k][rows].astype(float),
-            p_t1[rows, leg],
-            p_t2[rows, leg],
-            r_t[rows, leg],
-            leg,
-        )
-        stalled = acc.stalled & (status == 1)
-        states[k, stalled] = State.STALLED
+
+    def each(k: int, status: NDArray[np.int8]) -> None:
+        states[k, acc.stalled & (status == 1)] = State.STALLED
         if progress is not None and k % 200 == 0:
             progress(k, n_frames)
+
+    replay_into(acc, traj, airspace, each)  # the report's own replay
     if progress is not None:
         progress(n_frames, n_frames)
     return CityView(

@@ -26,6 +26,7 @@ holds every frame's time.
 from __future__ import annotations
 
 import json
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -281,11 +282,24 @@ def replay_metrics(
     frames, i.e. at the record rate; ``utm sim``'s own ``metrics.json`` is accumulated every
     control step.
     """
-    p_t1, p_t2, r_t = leg_frames(traj, airspace)
-    n_legs = np.array([len(u.route) for u in traj.uavs])
     acc = (
         record_accumulator(traj) if scenario is None else MetricsAccumulator.for_scenario(scenario)
     )
+    return replay_into(acc, traj, airspace)
+
+
+def replay_into(
+    acc: MetricsAccumulator,
+    traj: Trajectories,
+    airspace: Airspace,
+    each: Callable[[int, NDArray[np.int8]], None] | None = None,
+) -> MetricsAccumulator:
+    """Feed ``acc`` the recorded frames in order: completions from ``status``, the flying
+    UAVs' positions on their legs (the one replay of the report, :func:`replay_metrics`, and of
+    the city figures, ``utm.report.city_figures.city_view``); ``each(k, status)`` after frame
+    k. Returns ``acc``."""
+    p_t1, p_t2, r_t = leg_frames(traj, airspace)
+    n_legs = np.array([len(u.route) for u in traj.uavs])
     rows_all = np.arange(traj.n_uav)
     for k, t in enumerate(traj.t):
         status = traj.status[k]
@@ -297,6 +311,8 @@ def replay_metrics(
             traj.p[k][rows].astype(float), traj.xi[k][rows].astype(float),
             p_t1[rows, leg], p_t2[rows, leg], r_t[rows, leg], leg,
         )  # fmt: skip
+        if each is not None:
+            each(k, status)
     return acc
 
 
