@@ -144,6 +144,21 @@ def test_the_sim_and_the_report_record_legs_by_recorded_legs(
     assert (logreport.frames(sc, [row], [], t_end=0.2).leg == 77).all()
 
 
+def test_a_routes_legs_are_one_padded_table_for_sim_pilot_and_report() -> None:
+    from utm.report.trajectories import leg_frames
+
+    sc = _three_tubes()
+    legs = Legs.of(sc)
+    pilot = Pilot([PilotUAV.of_scenario(sc, i) for i in range(sc.n_uav)], sc.params, sc.r_d,
+                  sc.period, margin=0.0, junctions=None, history_steps=4)  # fmt: skip
+    for name in ("p_t1", "p_t2", "r_t", "speed_limit", "n_legs"):
+        np.testing.assert_array_equal(getattr(pilot.legs, name), getattr(legs, name))
+    traj = simulate(sc, max_steps=2).trajectories
+    for got, want in zip(leg_frames(traj, sc.airspace), (legs.p_t1, legs.p_t2, legs.r_t),
+                         strict=True):  # fmt: skip
+        np.testing.assert_array_equal(got, want)
+
+
 # -- xi along a held command: vehicle.along_held_command, remedy.heard_now ---------------
 
 

@@ -259,16 +259,10 @@ def leg_frames(
     UnknownNameError
         A route names a tube the airspace does not have (wrong airspace for the record).
     """
-    width = max((len(u.route) for u in traj.uavs), default=1)
-    n = traj.n_uav
-    p_t1, p_t2, r_t = np.zeros((n, width, 2)), np.zeros((n, width, 2)), np.ones((n, width))
-    for i, u in enumerate(traj.uavs):
-        tubes = [airspace.tube(t) for t in u.route]
-        tubes += [tubes[-1]] * (width - len(tubes))
-        p_t1[i] = [t.start for t in tubes]
-        p_t2[i] = [t.end for t in tubes]
-        r_t[i] = [t.half_width for t in tubes]
-    return p_t1, p_t2, r_t
+    from utm.sim.legs import Legs  # the simulator's (imported here: utm.sim imports this)
+
+    legs = Legs.of_routes([[airspace.tube(t) for t in u.route] for u in traj.uavs])
+    return legs.p_t1, legs.p_t2, legs.r_t
 
 
 def replay_metrics(

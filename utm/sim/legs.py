@@ -41,8 +41,14 @@ class Legs:
     @classmethod
     def of(cls, scenario: Scenario) -> Legs:
         """The legs of every UAV of ``scenario``."""
-        n = scenario.n_uav
-        width = max(len(u.route) for u in scenario.uavs)
+        return cls.of_routes([[scenario.airspace.tube(t) for t in u.route] for u in scenario.uavs])
+
+    @classmethod
+    def of_routes(cls, routes: Sequence[Sequence[Tube]]) -> Legs:
+        """The legs of N routes (each of at least one tube): ``utm sim``'s, the fleet's
+        pilot's and a record's (``utm.report.trajectories.leg_frames``)."""
+        n = len(routes)
+        width = max((len(r) for r in routes), default=1)
         legs = cls(
             np.zeros((n, width, 2)),
             np.zeros((n, width, 2)),
@@ -50,8 +56,8 @@ class Legs:
             np.full((n, width), np.inf),
             np.zeros(n, dtype=np.int64),
         )
-        for i, u in enumerate(scenario.uavs):
-            legs._fill(i, [scenario.airspace.tube(t) for t in u.route])
+        for i, route in enumerate(routes):
+            legs._fill(i, list(route))
         return legs
 
     @property

@@ -266,10 +266,7 @@ class Pilot:
         self.own = {name: k for k, name in enumerate(self.names)}
         self.params, self.r_d, self.h, self.margin = params, r_d, period, margin
         self.tube_ids = [[t.id for t in u.route] for u in uavs]
-        self.legs = Legs(np.zeros((m, 1, 2)), np.zeros((m, 1, 2)), np.zeros((m, 1)),
-                         np.full((m, 1), np.inf), np.zeros(m, dtype=np.int64))  # fmt: skip
-        for k, u in enumerate(uavs):
-            self.legs.set_route(k, list(u.route))  # type: ignore[arg-type]
+        self.legs = Legs.of_routes([list(u.route) for u in uavs])  # type: ignore[arg-type]
         self.n_legs = self.legs.n_legs
         self.starts = np.array([u.start for u in uavs], dtype=float).reshape(m, 2)
         self.v0 = np.array([u.velocity for u in uavs], dtype=float).reshape(m, 2)
