@@ -110,6 +110,17 @@ class JunctionGeometry:
     exit_capacity : (E,) int
         How many UAVs each exit has room for between its cluster's core and where a queue
         on it stands ("don't block the box", docs/junctions.md).
+    exit_cluster : (E,) int
+        The cluster each exit leaves.
+    exit_feeds : (E,) int
+        The arm (path index) of another cluster each exit is the whole chain of, where it
+        ends at a node of another cluster; -1 elsewhere.
+    exit_tight : (E,) bool
+        Exits that feed an arm whose stop line, commit margin and claim region do not fit
+        on the exit beyond its own cluster's core: the downstream cluster's queue, or its
+        committed UAVs, would stand in this core. The junction rule lets a UAV into such an
+        exit only when the exit it then takes out of the downstream cluster has room too
+        ("Don't block the next box", docs/junctions.md).
     """
 
     r_s: float
@@ -138,23 +149,38 @@ class JunctionGeometry:
     arm_last: NDArray[np.bool_] = field(default_factory=lambda: np.zeros(0, dtype=bool))
     exit_of_tube: dict[str, int] = field(default_factory=dict)
     exit_capacity: NDArray[np.int_] = field(default_factory=lambda: np.zeros(0, dtype=np.int_))
+    exit_cluster: NDArray[np.int_] = field(default_factory=lambda: np.zeros(0, dtype=np.int_))
+    exit_feeds: NDArray[np.int_] = field(default_factory=lambda: np.zeros(0, dtype=np.int_))
+    exit_tight: NDArray[np.bool_] = field(default_factory=lambda: np.zeros(0, dtype=bool))
 
     def exit_after(self, tube: str, ahead: Sequence[str]) -> int:
         """The exit a UAV on arm tube ``tube`` takes out of the cluster it approaches, its
         route going on with ``ahead`` (the tubes after ``tube``); -1: none (not on an arm, or
         the route ends inside the cluster)."""
+        return self.exits_after(tube, ahead)[0]
+
+    def exits_after(self, tube: str, ahead: Sequence[str]) -> tuple[int, int]:
+        """:meth:`exit_after`, and the exit the route then takes out of the cluster that
+        exit feeds (``exit_feeds``; -1 if it feeds none or the route ends there)."""
         k = self.arm_of_tube.get(tube)
         if k is None:
-            return -1
+            return -1, -1
         path, cluster = int(self.arm_path[k]), int(self.arm_cluster[k])
-        for name in ahead:
+        for n, name in enumerate(ahead):
             j = self.arm_of_tube.get(name)
             if j is not None and int(self.arm_path[j]) == path:
                 continue  # further along the same arm
             if self.interior_of_tube.get(name) == cluster:
                 continue
-            return self.exit_of_tube.get(name, -1)
-        return -1
+            e = self.exit_of_tube.get(name, -1)
+            if e < 0 or len(self.exit_feeds) == 0 or self.exit_feeds[e] < 0:
+                return e, -1
+            # The exit's chain is the fed arm: go on from its last tube on the route.
+            last = n
+            while last + 1 < len(ahead) and self.exit_of_tube.get(ahead[last + 1]) == e:
+                last += 1
+            return e, self.exit_after(ahead[last], ahead[last + 1 :])
+        return -1, -1
 
     @property
     def n_paths(self) -> int:
@@ -608,9 +634,20 @@ def _compile(
             )
         turn.append(turn_factor * 2.0 * longest / v_ref)
 
-    exit_of_tube, exit_capacity = _exits(
+    exit_of_tube, exit_capacity, exit_cluster, exit_last, exit_room_length = _exits(
         net, clusters, cluster_of, interior, pass_through, radius, r_s, r_a
     )
+    # An exit that is the whole chain of another cluster's arm feeds that arm; it is tight
+    # when that arm's stop line, commit margin and claim region reach back into this core.
+    arm_index = {t: k for k, t in enumerate(arm_tubes)}
+    exit_feeds: list[int] = []
+    exit_tight: list[bool] = []
+    for last, room_length in zip(exit_last, exit_room_length, strict=True):
+        fed = arm_index.get(last)
+        feeds = arm_path[fed] if fed is not None else -1
+        exit_feeds.append(feeds)
+        reach = wall(airspace.tube(last)) + 2 * r_s + claim
+        exit_tight.append(feeds >= 0 and room_length < reach)
     arms = [airspace.tube(t) for t in arm_tubes]
     q_nodes = [n for m in clusters for n in m]
     paths = np.array(arm_path, dtype=np.int_)
@@ -645,6 +682,9 @@ def _compile(
         arm_last=np.array(arm_last, dtype=bool),
         exit_of_tube=exit_of_tube,
         exit_capacity=np.array(exit_capacity, dtype=np.int_),
+        exit_cluster=np.array(exit_cluster, dtype=np.int_),
+        exit_feeds=np.array(exit_feeds, dtype=np.int_),
+        exit_tight=np.array(exit_tight, dtype=bool),
     )
 
 
@@ -657,8 +697,9 @@ def _exits(
     radius: dict[str, float],
     r_s: float,
     r_a: float,
-) -> tuple[dict[str, int], list[int]]:
-    """The exit chains of every cluster and how many UAVs each has room for.
+) -> tuple[dict[str, int], list[int], list[int], list[str], list[float]]:
+    """The exit chains of every cluster and how many UAVs each has room for; and each
+    exit's cluster, its chain's last tube and its length beyond its node's core.
 
     An **exit** is a tube leaving a cluster node (not interior) and the tubes after it
     through pass-through nodes, up to the next node that is not one. Only the cluster's own
@@ -672,7 +713,10 @@ def _exits(
     gap = r_a + r_s
     exit_of_tube: dict[str, int] = {}
     capacity: list[int] = []
-    for members in clusters:
+    cluster: list[int] = []
+    last: list[str] = []
+    beyond: list[float] = []
+    for c, members in enumerate(clusters):
         for node in members:
             for first in net.outs[node]:
                 if first.id in interior or first.id in exit_of_tube:
@@ -689,6 +733,9 @@ def _exits(
                         break
                     seen.add(nxt)
                     (t,) = net.outs[nxt]
+                cluster.append(c)
+                last.append(t.id)
+                beyond.append(length - radius[node])
                 if not net.outs[nxt]:
                     capacity.append(UNLIMITED)  # a dead end: every UAV on it lands there
                     continue
@@ -696,7 +743,7 @@ def _exits(
                 lanes = math.floor(2 * max(narrowest - r_s, 0.0) / gap) + 1
                 room = lanes * math.floor((length - radius[node] - head) / gap)
                 capacity.append(max(1, room))
-    return exit_of_tube, capacity
+    return exit_of_tube, capacity, cluster, last, beyond
 
 
 def junction_problems(path: str | Path, geometry: JunctionGeometry) -> list[Problem]:

@@ -84,6 +84,7 @@ def junction_walls(
     settle: float = 0.0,
     late_reach: FloatArray | None = None,
     regions: tuple[FloatArray, FloatArray] | None = None,
+    then_exit: IntArray | None = None,
 ) -> Walls:
     """Which of M UAVs hold before their stop line at time ``t``, and their wall points.
 
@@ -125,6 +126,13 @@ def junction_walls(
         no candidate there goes. Needs ``regions``.
     regions : ((C, 2), (C,)) float, optional
         Each cluster's :meth:`JunctionGeometry.region` disk (:func:`cluster_regions`).
+    then_exit : (M,) int, optional
+        Where ``next_exit`` is a tight exit (``JunctionGeometry.exit_tight``: it feeds an
+        arm of another cluster that cannot hold the UAV beyond this core), the exit the
+        route then takes out of that cluster (``geometry.exits_after``); -1 if unknown (not
+        checked). A candidate goes into a tight exit only when that exit too has room for
+        it ("Don't block the next box", docs/junctions.md); without room it holds for room
+        (``Walls.no_room``) and may detour.
 
     Returns
     -------
@@ -159,8 +167,9 @@ def junction_walls(
             go &= _on_top(g, ca, cc, t - settle)
         no_room = room_only = before = None
         if on_exit is not None and next_exit is not None:
-            room, ahead = _room(g, on_exit, next_exit[on_arm[cand]], ca, own,
-                                s[cand] - g.arm_wall[ca])  # fmt: skip
+            nxt = next_exit[on_arm[cand]]
+            room, ahead = _room(g, on_exit, nxt, ca, own, s[cand] - g.arm_wall[ca])
+            room &= _room_beyond(g, nxt, then_exit, on_arm[cand], on_exit, ca, occ_arm)
             no_room = np.zeros(m, dtype=bool)
             no_room[on_arm[cand][~room]] = True
             room_only = np.zeros(m, dtype=bool)
@@ -184,6 +193,38 @@ def _on_top(g: JunctionGeometry, ca: IntArray, cc: IntArray, t: float) -> NDArra
     best = np.full(g.n_clusters, np.iinfo(np.int64).max)
     np.minimum.at(best, cc, prio)
     return prio == best[cc]
+
+
+def _room_beyond(
+    g: JunctionGeometry,
+    nxt: IntArray,
+    then_exit: IntArray | None,
+    rows: IntArray,
+    on_exit: IntArray,
+    ca: IntArray,
+    occ_arm: IntArray,
+) -> NDArray[np.bool_]:
+    """Per candidate (rows ``rows``, next exits ``nxt``): where its exit is tight (it feeds an
+    arm p of another cluster B that cannot hold it beyond this core), has the exit its route
+    then takes out of B room for it, p's committed UAVs and p's candidates? (True elsewhere
+    or where that exit is unknown.) Don't block the next box either."""
+    n = len(nxt)
+    room = np.ones(n, dtype=bool)
+    if then_exit is None or not len(g.exit_tight):
+        return room
+    known = nxt >= 0
+    tight = np.zeros(n, dtype=bool)
+    tight[known] = g.exit_tight[nxt[known]]
+    after = then_exit[rows]
+    j = np.flatnonzero(tight & (after >= 0))
+    if not j.size:
+        return room
+    p = g.exit_feeds[nxt[j]]
+    queued = np.bincount(on_exit[on_exit >= 0], minlength=len(g.exit_capacity))
+    cand_p = np.bincount(g.arm_path[ca], minlength=g.n_paths)
+    e = after[j]
+    room[j] = queued[e] + occ_arm[p] + cand_p[p] + 1 <= g.exit_capacity[e]
+    return room
 
 
 def _late_occupants(
@@ -313,6 +354,8 @@ class JunctionRule:
     leg_on_exit, leg_next_exit : (N, L) int
         Exit the leg's tube is on, and the exit the route takes out of the cluster the
         leg's arm leads into (-1: none).
+    leg_then_exit : (N, L) int
+        Where that exit feeds another cluster, the exit the route then takes out of it.
     settle : float
         How long an arm waits after it gains the turn (``junction_walls``), s.
     """
@@ -324,6 +367,7 @@ class JunctionRule:
     leg_on_exit: NDArray[np.intp]
     leg_next_exit: NDArray[np.intp]
     settle: float = 0.0
+    leg_then_exit: NDArray[np.intp] | None = None
 
     @classmethod
     def for_scenario(cls, scenario: Scenario) -> JunctionRule:
@@ -354,15 +398,21 @@ class JunctionRule:
         leg_interior = np.full((len(routes), width), -1, dtype=np.intp)
         leg_on_exit = np.full((len(routes), width), -1, dtype=np.intp)
         leg_next_exit = np.full((len(routes), width), -1, dtype=np.intp)
+        leg_then_exit = np.full((len(routes), width), -1, dtype=np.intp)
         for i, route in enumerate(routes):
             for k, tube in enumerate(route):
                 leg_arm[i, k] = geometry.arm_of_tube.get(tube, -1)
                 leg_interior[i, k] = geometry.interior_of_tube.get(tube, -1)
                 leg_on_exit[i, k] = geometry.exit_of_tube.get(tube, -1)
                 if leg_arm[i, k] >= 0:
-                    leg_next_exit[i, k] = geometry.exit_after(tube, route[k + 1 :])
+                    leg_next_exit[i, k], leg_then_exit[i, k] = geometry.exits_after(
+                        tube, route[k + 1 :]
+                    )
         tree = cKDTree(geometry.core_xy if len(geometry.core_xy) else np.zeros((0, 2)))
-        return cls(geometry, leg_arm, leg_interior, tree, leg_on_exit, leg_next_exit, settle)
+        return cls(
+            geometry, leg_arm, leg_interior, tree, leg_on_exit, leg_next_exit, settle,
+            leg_then_exit,
+        )  # fmt: skip
 
     @property
     def active(self) -> bool:
@@ -382,6 +432,7 @@ class JunctionRule:
             on_exit=self.leg_on_exit[rows, k],
             next_exit=self.leg_next_exit[rows, k],
             settle=self.settle,
+            then_exit=None if self.leg_then_exit is None else self.leg_then_exit[rows, k],
         )
 
 

@@ -297,6 +297,7 @@ class Pilot:
         self._codes = np.full((1, 3), -1, dtype=np.intp)  # (arm, interior, exit) per index
         self._leg_tube = np.zeros((m, 1), dtype=np.intp)  # each row's legs' tube indices
         self._leg_exit = np.zeros((m, 1), dtype=np.intp)  # exit after each leg, -2: not yet
+        self._leg_then = np.zeros((m, 1), dtype=np.intp)  # the exit after a tight one's
         if self.geometry is not None:
             g = self.geometry
             known = [*g.arm_of_tube, *g.interior_of_tube, *g.exit_of_tube]
@@ -304,6 +305,7 @@ class Pilot:
             width = max(len(route) for route in self.tube_ids)
             self._leg_tube = np.zeros((m, width), dtype=np.intp)
             self._leg_exit = np.full((m, width), -2, dtype=np.intp)
+            self._leg_then = np.full((m, width), -1, dtype=np.intp)
             for k in range(m):
                 self._set_legs(k)
 
@@ -341,6 +343,7 @@ class Pilot:
                 # Other rows' new columns repeat their last leg's tube, as _set_legs pads.
                 self._leg_tube = np.pad(self._leg_tube, grow, mode="edge")
                 self._leg_exit = np.pad(self._leg_exit, grow, constant_values=-2)
+                self._leg_then = np.pad(self._leg_then, grow, constant_values=-1)
             self._set_legs(k)
 
     # -- leg switching and arrival --------------------------------------------------------
@@ -521,9 +524,12 @@ class Pilot:
         # agent does: don't block the box.
         next_exit = np.full(tube.size, -1, dtype=np.intp)
         next_exit[where] = self._exits_after(rows)
+        then_exit = np.full(tube.size, -1, dtype=np.intp)
+        then_exit[where] = self._leg_then[rows, self.leg[rows]]
         w = junction_walls(
             g, t, xi_all, arm, interior, self.core_tree, on_exit, next_exit,
             settle=TRUSTED_PERIODS * self.h, late_reach=late_reach, regions=self.regions,
+            then_exit=then_exit,
         )  # fmt: skip
         hold = w.hold[where]
         n_hold = np.flatnonzero(hold).astype(np.intp)
@@ -584,14 +590,17 @@ class Pilot:
 
     def _exits_after(self, rows: IntArray) -> IntArray:
         """The exit each of ``rows``' routes takes out of the junction its current leg leads
-        into (``JunctionGeometry.exit_after``), -1 if none (found once per row and leg)."""
+        into (``JunctionGeometry.exits_after``, with the exit after it where it is tight in
+        ``_leg_then``), -1 if none (found once per row and leg)."""
         assert self.geometry is not None
         legs = self.leg[rows]
         got = self._leg_exit[rows, legs]
         for n in np.flatnonzero(got == -2).tolist():
             k, leg = int(rows[n]), int(legs[n])
             route = self.tube_ids[k]
-            got[n] = self._leg_exit[k, leg] = self.geometry.exit_after(route[leg], route[leg + 1 :])
+            e, then = self.geometry.exits_after(route[leg], route[leg + 1 :])
+            got[n] = self._leg_exit[k, leg] = e
+            self._leg_then[k, leg] = then
         return got
 
 
