@@ -93,6 +93,24 @@ def test_simulate_and_the_pilot_cap_speeds_by_legs_flown(monkeypatch: pytest.Mon
     np.testing.assert_array_equal(seen["pilot"][0], expected)
 
 
+def test_the_routers_fly_the_tubes_speed_cap(monkeypatch: pytest.MonkeyPatch) -> None:
+    # Tube.top_speed is the scalar form of the cap (Legs.flown's) that route planning, live
+    # decisions and in-flight re-routing take (utm.routing had three copies of it).
+    from utm.routing import capacity, decision
+
+    tube = Tube("t", "a", "b", (0.0, 0.0), (100.0, 0.0), 2.0, max_speed=5.0)
+    free = Tube("f", "b", "c", (100.0, 0.0), (200.0, 0.0), 2.0)
+    assert (tube.top_speed(8.0), tube.top_speed(3.0), free.top_speed(8.0)) == (5.0, 3.0, 8.0)
+    legs = Legs.of_routes([[tube], [free]])
+    cap = legs.flown(np.array([0, 1]), np.zeros(2, dtype=np.int64), np.array([8.0, 8.0]))[3]
+    assert cap.tolist() == [5.0, 8.0]
+    assert capacity.free_time([tube, free], 8.0) == 100.0 / 5.0 + 100.0 / 8.0
+    assert decision.leave_time(tube, 50.0, 0.0, 8.0, None) == 50.0 / 5.0
+    monkeypatch.setattr(Tube, "top_speed", lambda self, v_max: 1.0)
+    assert capacity.free_time([tube, free], 8.0) == 200.0
+    assert decision.leave_time(tube, 50.0, 0.0, 8.0, None) == 50.0
+
+
 # -- leg switching and the leg after the last: Legs.switch, recorded_legs -----------------
 
 

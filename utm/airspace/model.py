@@ -76,6 +76,11 @@ class Tube:
         """Centreline length L, m."""
         return math.hypot(self.end[0] - self.start[0], self.end[1] - self.start[1])
 
+    def top_speed(self, v_max: float) -> float:
+        """The speed a UAV of maximum speed ``v_max`` may fly here: the smaller of it and the
+        tube's limit (the per-leg speed cap; ``utm.sim.legs.Legs.flown`` on arrays)."""
+        return v_max if self.max_speed is None else min(v_max, self.max_speed)
+
     @property
     def direction(self) -> NDArray[np.float64]:
         """``(2,) float``: unit vector along the centreline, from start to end (the law's

@@ -194,7 +194,7 @@ class CapacityRouter:
     def tube_time(self, tube: Tube, t: float, speed: float) -> float:
         """Expected time to fly ``tube`` entered at ``t`` (s) at up to ``speed``: free time plus
         the congestion penalty (module doc)."""
-        free = tube.length / _speed(tube, speed)
+        free = tube.length / tube.top_speed(speed)
         booked = self.bookings.occupancy(tube.id, t, t + free)
         if booked == 0.0:
             return free
@@ -274,7 +274,7 @@ class CapacityRouter:
 
 def free_time(tubes: Iterable[Tube], speed: float) -> float:
     """Time to fly ``tubes`` at up to ``speed`` (each tube's limit kept) with no congestion, s."""
-    return math.fsum(t.length / _speed(t, speed) for t in tubes)
+    return math.fsum(t.length / t.top_speed(speed) for t in tubes)
 
 
 def capacity_route(
@@ -304,7 +304,3 @@ def plan_missions(
         router.bookings.book_route(p)
         planned[k] = p
     return [p for p in planned if p is not None]
-
-
-def _speed(tube: Tube, speed: float) -> float:
-    return speed if tube.max_speed is None else min(speed, tube.max_speed)

@@ -147,7 +147,7 @@ def judge(
         bookings.occupancy(rest[j].id, times[j], times[j + 1]) / cap(rest[j].id) for j in ahead
     )
     congestion = max(
-        (times[j + 1] - times[j]) * _speed(rest[j], v) / rest[j].length - 1.0 for j in ahead
+        (times[j + 1] - times[j]) * rest[j].top_speed(v) / rest[j].length - 1.0 for j in ahead
     )
     old_s = new_s = times[-1] - t
     saturated = congestion >= policy.congestion
@@ -169,10 +169,6 @@ def leave_time(tube: Tube, along: float, now: float, v_max: float, speed: float 
     ``speed`` (at least ``SPEED_FLOOR`` of its free speed: a UAV held before a junction stays
     in its tube), or at its free speed if its speed is not known."""
     left = min(max(tube.length - along, 0.0), tube.length)
-    free = _speed(tube, v_max)
+    free = tube.top_speed(v_max)
     v = free if speed is None else min(free, max(speed, SPEED_FLOOR * free))
     return now + left / v
-
-
-def _speed(tube: Tube, speed: float) -> float:
-    return speed if tube.max_speed is None else min(speed, tube.max_speed)

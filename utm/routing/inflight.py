@@ -151,7 +151,7 @@ class InFlightRerouter:
                 tube = route[k]
                 along = float(np.dot(state.p[i] - tube.start, tube.direction))
                 if self.policy.observed_delay and not math.isnan(self.t_enter[i]):
-                    so_far = t - self.t_enter[i] - along / _speed(tube, float(self.v_max[i]))
+                    so_far = t - self.t_enter[i] - along / tube.top_speed(float(self.v_max[i]))
                     delay[tube.id] = max(delay.get(tube.id, 0.0), so_far)  # its delay here
                 speed = float(np.hypot(*state.v[i]))
                 t_next = leave_time(tube, along, t, float(self.v_max[i]), speed)
@@ -186,7 +186,7 @@ class InFlightRerouter:
             k = int(state.leg[i])
             if not math.isnan(self.t_enter[i]):
                 tube = self.routes[i][k - 1]
-                d = t - self.t_enter[i] - tube.length / _speed(tube, float(self.v_max[i]))
+                d = t - self.t_enter[i] - tube.length / tube.top_speed(float(self.v_max[i]))
                 old = self._exit_delay.get(tube.id)
                 smooth = d if old is None else 0.5 * (old[0] + d)
                 self._exit_delay[tube.id] = (smooth, t)
@@ -303,10 +303,6 @@ def rebind(
             new = getattr(one, f.name)[0]
             row[: new.shape[0]] = new
     return rule
-
-
-def _speed(tube: Tube, speed: float) -> float:
-    return speed if tube.max_speed is None else min(speed, tube.max_speed)
 
 
 __all__ = [
