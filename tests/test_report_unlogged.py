@@ -73,3 +73,14 @@ def test_a_uav_whose_first_states_are_missing_is_unlogged_until_its_first() -> N
     i = [u.name for u in traj.uavs].index("uav6")
     before = (traj.t >= 0.1) & (traj.t < 1.0)
     assert unlogged[before, i].all() and not unlogged[~before, i].any()
+
+
+def test_a_state_brought_on_over_lost_ones_is_unlogged_beyond_its_period() -> None:
+    # The second flight's first "violation" (t = 69.1 s, 3.99996 m against 4): two UAVs held
+    # at the bound by commands that flip each step; one state of each lost (seq 574 and 447),
+    # the report brought both on along their last commands for two periods.
+    sc = load_scenario(shipped_file("scenarios", "three_tubes.yaml"))
+    states = [_row("uav6", 0, 0.0, 1.0, -0.1, 0), _row("uav6", 2, 3 * H, 1.0, -0.1, 0)]
+    traj, unlogged = frames_and_gaps(sc, states, [], t_end=3 * H)
+    i = [u.name for u in traj.uavs].index("uav6")
+    assert unlogged[:, i].tolist() == [False, False, True, False]  # 2 h, 3 h: past the period

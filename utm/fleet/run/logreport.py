@@ -105,7 +105,9 @@ def frames_and_gaps(
     ((T, N) bool): the frames in which a UAV is held where it was last heard although it was
     not silent: the next state logged of it is numbered more than one after the one held, so
     it published states the log lacks (the manager refused or lost them) and flew on. Those
-    frames are carried forward, braked, and say nothing true of where it was. Also unlogged:
+    frames are carried forward, braked, and say nothing true of where it was; so are the
+    frames that bring its state on along its command for more than the one period it is known
+    to hold it, with states lost after it (the UAV took new commands we do not see). Also unlogged:
     the frames after a UAV's ``departed`` event and before its first state logged, if that
     state is not among its first two (it flew unseen).
 
@@ -171,7 +173,10 @@ def frames_and_gaps(
         # braked (xi stops). A hole in the numbers is states lost on the way: it flew on.
         seq = np.array([r.seq for r in rows])
         skipped = np.append(seq[1:] == seq[:-1] + 1, False)[kk]
-        unlogged[:, i] = held & np.append(seq[1:] > seq[:-1] + 1, False)[kk]
+        # States lost after this one (a jump in the numbers): held braked, or brought on along
+        # its command beyond the one period it is known to hold it, the frame is a guess.
+        beyond = shown & (age > h + 1e-9)
+        unlogged[:, i] = (held | beyond) & np.append(seq[1:] > seq[:-1] + 1, False)[kk]
         if seq[0] > 1:  # its first states are not in the log: it flew unseen until then
             unlogged[:, i] |= ~has & (t >= departed_at[i]) & (t < completed_at[i])
         p[shown, i] = (pos + vel * dt[:, None])[shown]
