@@ -20,7 +20,6 @@ both alike. Prints one JSON line at the end.
 
 from __future__ import annotations
 
-import argparse
 import gc
 import json
 import os
@@ -34,7 +33,7 @@ from typing import Any
 
 import numpy as np
 from bench_hosts import generate  # this script's directory is on sys.path
-from git_baseline import module_at
+from git_baseline import host_bench_arguments, module_at
 
 from utm.fleet.run.runner import partition
 from utm.fleet.uav import pilot as new_pilot
@@ -61,12 +60,7 @@ def _host(module: ModuleType, sc: Scenario, rows: list[int]) -> Any:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--base", default=BASE, help=f"git revision of the old pilot ({BASE})")
-    ap.add_argument("--scenario", type=Path, help="a scenario (default: a generated city)")
-    ap.add_argument("--uavs", type=int, default=1000, help="UAVs of the generated city")
-    ap.add_argument("--host", type=int, default=500, help="UAVs of the host timed")
-    ap.add_argument("--at", type=float, default=300.0, help="scenario s to fly to first")
+    ap = host_bench_arguments(__doc__.split("\n\n")[0], BASE, "old pilot")
     ap.add_argument("--repeats", type=int, default=40)
     args = ap.parse_args(argv)
     old_module = module_at(args.base, "utm/fleet/uav/pilot.py", "bench_old_pilot")

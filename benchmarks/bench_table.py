@@ -25,7 +25,6 @@ both alike. Prints one JSON line at the end.
 
 from __future__ import annotations
 
-import argparse
 import gc
 import json
 import os
@@ -38,7 +37,7 @@ from typing import Any
 
 import numpy as np
 from bench_hosts import generate  # this script's directory is on sys.path
-from git_baseline import module_at
+from git_baseline import host_bench_arguments, module_at
 from scipy.spatial import cKDTree
 
 import agents.link as new_link
@@ -101,12 +100,7 @@ def _batches(rec: np.ndarray, hosts: np.ndarray) -> list[tuple[int, np.ndarray]]
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--base", default=BASE, help=f"git revision of the old code ({BASE})")
-    ap.add_argument("--scenario", type=Path, help="a scenario (default: a generated city)")
-    ap.add_argument("--uavs", type=int, default=1000, help="UAVs of the generated city")
-    ap.add_argument("--host", type=int, default=500, help="UAVs of the host timed")
-    ap.add_argument("--at", type=float, default=300.0, help="scenario s to fly to first")
+    ap = host_bench_arguments(__doc__.split("\n\n")[0], BASE, "old code")
     ap.add_argument("--steps", type=int, default=200, help="steps timed, each side")
     ap.add_argument(
         "--quiet-after", type=int, default=20, help="steps before the other host is silent"

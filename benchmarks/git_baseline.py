@@ -3,6 +3,7 @@ time old against new code side by side in one process (bench_manager_batch.py, b
 
 from __future__ import annotations
 
+import argparse
 import importlib.util
 import subprocess
 import sys
@@ -27,3 +28,15 @@ def module_at(base: str, path: str, name: str) -> ModuleType:
     sys.modules[name] = module
     exec(compile(source, f"{base}:{path}", "exec"), module.__dict__)
     return module
+
+
+def host_bench_arguments(description: str, base: str, old: str) -> argparse.ArgumentParser:
+    """The arguments every host benchmark shares: the old code's revision (``old`` names
+    what it times), the scenario, the generated city's size, the host timed, where to start."""
+    ap = argparse.ArgumentParser(description=description)
+    ap.add_argument("--base", default=base, help=f"git revision of the {old} ({base})")
+    ap.add_argument("--scenario", type=Path, help="a scenario (default: a generated city)")
+    ap.add_argument("--uavs", type=int, default=1000, help="UAVs of the generated city")
+    ap.add_argument("--host", type=int, default=500, help="UAVs of the host timed")
+    ap.add_argument("--at", type=float, default=300.0, help="scenario s to fly to first")
+    return ap
