@@ -62,3 +62,17 @@ def test_bad_step_is_a_parameter_error(h):
 def test_bad_gain_is_a_parameter_error():
     with pytest.raises(ParameterError, match="l must be"):
         step(np.zeros((2, 2)), np.zeros((2, 2)), np.zeros((2, 2)), np.array([5.0, 0.0]), 0.1)
+
+
+def test_a_step_per_row_is_each_row_stepped_alone():
+    # The fleet report replays each UAV's frames at their own ages in one call.
+    rng = np.random.default_rng(3)
+    p, v, v_c = (rng.normal(size=(4, 2)) for _ in range(3))
+    l, h = np.array([5.0, 2.0, 5.0, 1.0]), np.array([0.05, 0.3, 1.7, 0.05])  # noqa: E741
+    pa, va = step(p, v, v_c, l, h)
+    for k in range(4):
+        pk, vk = step(p[k : k + 1], v[k : k + 1], v_c[k : k + 1], l[k], float(h[k]))
+        np.testing.assert_array_equal(pa[k], pk[0])
+        np.testing.assert_array_equal(va[k], vk[0])
+    with pytest.raises(ParameterError, match="h must be"):
+        step(p, v, v_c, l, np.array([0.05, 0.0, 0.1, 0.1]))

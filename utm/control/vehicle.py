@@ -72,15 +72,19 @@ def step(
         Positions (m), velocities and commands (m/s).
     l : float or (M,) float
         Autopilot gains l_i (1/s), > 0.
-    h : float
-        Step (s), > 0.
+    h : float or (M,) float
+        Step (s), > 0: one for all rows, or one per row (the fleet report replays each
+        UAV's frames between two logged states, each at its own age).
 
     Returns
     -------
     p, v : (M, 2) float
     """
-    if not (np.isfinite(h) and h > 0):
+    dt = np.asarray(h, dtype=float)
+    if not np.all(np.isfinite(dt) & (dt > 0)):
         raise ParameterError(f"h must be a finite number > 0 s, got {h!r}")
+    if dt.ndim == 1:
+        dt = dt[:, None]
     p = np.asarray(p, dtype=float)
     v = np.asarray(v, dtype=float)
     v_c = np.asarray(v_c, dtype=float)
@@ -89,7 +93,7 @@ def step(
         raise ParameterError(f"l must be finite and > 0, got {gain}")
     if gain.ndim == 1:
         gain = gain[:, None]
-    decay = np.exp(-gain * h)
+    decay = np.exp(-gain * dt)
     lag = v - v_c
     # -expm1 keeps (1 - a) / l accurate when l h is small.
-    return p + v_c * h + lag * (-np.expm1(-gain * h)) / gain, v_c + lag * decay
+    return p + v_c * dt + lag * (-np.expm1(-gain * dt)) / gain, v_c + lag * decay
