@@ -263,14 +263,6 @@ class Host:
         self._uav_bytes = np.array(
             [name.encode() for name in self.names], dtype=f"S{proto.MAX_NAME}"
         )
-        width = max(len(r) for r in self.tube_ids)
-        self._tube_bytes = np.array(
-            [[t.encode() for t in r] + [r[-1].encode()] * (width - len(r)) for r in self.tube_ids],
-            dtype=f"S{proto.MAX_NAME}",
-        )
-        # The route each row of _tube_bytes was written from (Pilot.route_changes): a detour
-        # changes a route after the current leg, and may lengthen it.
-        self._tube_bytes_of = self.pilot.route_changes.copy()
         # The fine cells our UAVs listen to (codes, see _cell_codes), read by the callbacks:
         # a batch cell's states outside them are dropped before any per-state work.
         self._listening: NDArray[np.int64] | None = None
@@ -709,25 +701,9 @@ class Host:
         rec["l"] = self.l[rows]
         rec["v_max"] = self.pilot.v_max[rows]
         rec["leg"] = named = self.pilot.named_legs(rows)  # a landing UAV's: its last
-        stale = rows[self.pilot.route_changes[rows] != self._tube_bytes_of[rows]]
-        if stale.size:
-            self._renew_tube_bytes(stale)
-        rec["tube"] = self._tube_bytes[rows, named]
+        rec["tube"] = self.pilot.encoded_tubes[rows, named]  # renewed by a detour
         rec["area"] = AREA_BYTES[area]
         self._outbox.append(rec)
-
-    def _renew_tube_bytes(self, rows: NDArray[np.intp]) -> None:
-        """Rewrite ``rows`` of the tube names published per leg from their routes now
-        (after a detour), widening the table for a route longer than any before."""
-        width = max(len(self.tube_ids[k]) for k in rows.tolist())
-        if width > self._tube_bytes.shape[1]:
-            grow = ((0, 0), (0, width - self._tube_bytes.shape[1]))
-            self._tube_bytes = np.pad(self._tube_bytes, grow, mode="edge")
-        for k in rows.tolist():
-            names = [x.encode() for x in self.tube_ids[k]]
-            self._tube_bytes[k, : len(names)] = names
-            self._tube_bytes[k, len(names) :] = names[-1]
-        self._tube_bytes_of[rows] = self.pilot.route_changes[rows]
 
     def _send(self) -> None:
         """Publish this step's states: one batch per batch cell (``protocol.BATCH_CELLS``

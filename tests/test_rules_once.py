@@ -10,14 +10,16 @@ caller would not follow it and the test fails.
 from __future__ import annotations
 
 import dataclasses
+import threading
 
 import numpy as np
 import pytest
 
+from agents.host import Host, build_parser, config_from_args
 from utm.airspace import Tube
 from utm.airspace import junctions as junction_module
 from utm.airspace.checks import bands
-from utm.control import vehicle
+from utm.control import remedy, vehicle
 from utm.control.remedy import OwnHistory, aged_pairs, heard_now
 from utm.fleet.manager import monitor as monitor_module
 from utm.fleet.manager.monitor import Monitor
@@ -304,6 +306,97 @@ def test_every_prediction_along_a_held_command_is_the_one(
     row = StateRow("uav1", 0, 0.0, 0.0, 0.0, *(0.0,) * 8, 5.0, 0.1, 0, "AB", "tube")
     frames = logreport.frames(sc, [row], [], t_end=0.1)
     assert frames.xi[0, 0, 0] == np.float32(1e6)
+
+
+def _held(uav: str, t: float, p: tuple[float, float], v_c: tuple[float, float], v_max: float):
+    return State(uav, 0, t, 0.0, p, (0.0, 0.0), p, v_c, 5.0, v_max, 0, "AB", "tube")
+
+
+def test_a_held_silent_state_gets_the_reach_heard_now_gives_at_the_time_out() -> None:
+    # NeighbourTable lets a silent neighbour go (or recalls it) by the most it may have flown,
+    # the reach heard_now gives once it turned silent (remedy.heard_reach), bit for bit: its
+    # own copy (math.hypot per state) differed in the last bit for about 1 state in 18.
+    h, timeout = 0.05, 0.25
+    rng = np.random.default_rng(5)
+    table = NeighbourTable(timeout, 512, period=h, hold_silent=True)
+    states = []
+    for k in range(300):
+        v_c = rng.uniform(-12.0, 12.0, 2)
+        s = _held(f"u{k}", 10.0, (float(k), 0.0), (float(v_c[0]), float(v_c[1])), 10.0)
+        table.token("alive", s.uav, True, 9.0)
+        assert table.offer(s, 10.0 + float(rng.uniform(0.0, 0.5)))  # each its own lag
+        states.append(s)
+    table.listen([s.p for s in states], 11.0)
+    heard = table.heard(20.0)  # all silent and held (heard around each)
+    assert heard.uavs == [s.uav for s in states] and heard.braked.all()
+    horizon = np.array([timeout + table.lag(s.uav) for s in states])
+    assert np.ptp(horizon) > 0.1  # the lags differ
+    np.testing.assert_array_equal(table._caps(states), heard.reach)
+    assert np.all(heard.reach > 0.0)
+
+
+def test_a_silent_neighbour_is_let_go_and_recalled_by_the_one_reach(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    # Both places that use a held state's largest reach (expire's let-go, _recall) take it
+    # from remedy.heard_reach as the table looks it up: a double 100 m longer holds a
+    # neighbour 48 m away that the rule lets go.
+    def table() -> NeighbourTable:
+        t = NeighbourTable(0.25, period=0.05, hold_silent=True)
+        t.token("alive", "w", True, 0.0)
+        assert t.offer(_held("w", 10.0, (0.0, 0.0), (9.5, 3.0), 10.0), 10.0)
+        t.listen((48.0, 0.0), 11.0)
+        return t
+
+    real = table()
+    assert real.heard(10.3).uavs == []  # let go: out of earshot however it flew
+    monkeypatch.setattr(
+        neighbours_module, "heard_reach", lambda *a, **k: remedy.heard_reach(*a, **k) + 100.0
+    )
+    assert table().heard(10.3).uavs == ["w"]
+    real.listen((48.0, 0.0), 11.0)  # listening anew: it is recalled by the double's reach
+    assert real.heard(10.35).uavs == ["w"] and real.recalled == 1
+
+
+# -- a route's tube names as the host's records carry them: Pilot.encoded_tubes -------------
+
+
+def _plus_host() -> Host:
+    path = shipped_file("scenarios", "junctions/plus.yaml")
+    args = build_parser().parse_args(["h0", "--scenario", str(path), "--indices", "0,1"])
+    return Host(config_from_args(args), load_scenario(path), threading.Event())
+
+
+def _published_tubes(host: Host, rows: np.ndarray) -> list[bytes]:
+    n = rows.size
+    zeros = np.zeros((n, 2))
+    host._publish_rows(rows, 1.0, zeros, zeros, zeros, zeros, np.zeros(n, dtype=np.intp))
+    return host._outbox.pop()["tube"].tolist()
+
+
+def test_a_hosts_states_name_the_pilots_route_after_a_reroute() -> None:
+    host = _plus_host()
+    pilot, airspace = host.pilot, host.scenario.airspace
+    rows = np.array([0, 1], dtype=np.intp)
+    longer = [airspace.tube(x) for x in pilot.tube_ids[0][1:]] * 4  # wider than any route
+    pilot.reroute(0, longer)
+    for leg in range(len(pilot.tube_ids[0]) + 1):  # + 1: completed, its last leg named
+        pilot.leg[:] = leg
+        named = pilot.named_legs(rows)
+        want = [pilot.tube_ids[k][n].encode() for k, n in zip(rows, named, strict=True)]
+        assert _published_tubes(host, rows) == want
+    encoded = [[x.decode() for x in row] for row in pilot.encoded_tubes.tolist()]
+    for k, route in enumerate(pilot.tube_ids):
+        assert encoded[k] == route + [route[-1]] * (len(encoded[k]) - len(route))
+
+
+def test_a_host_publishes_the_tube_names_its_pilot_encodes(monkeypatch: pytest.MonkeyPatch) -> None:
+    # One table of a route's encoded tube names, the pilot's (renewed by Pilot.reroute): a
+    # host that kept its own copy would not publish the marked one.
+    host = _plus_host()
+    marked = np.full_like(host.pilot.encoded_tubes, b"marked")
+    monkeypatch.setattr(host.pilot, "encoded_tubes", marked)
+    assert _published_tubes(host, np.array([0, 1], dtype=np.intp)) == [b"marked"] * 2
 
 
 # -- the tube frame: utm.tube_frame, the law's and the airspace model's --------------------

@@ -89,7 +89,7 @@ def test_a_host_publishes_the_tubes_of_a_detoured_route() -> None:
     k = 0
     first = host.pilot.tube_ids[k][0]
     longer = [airspace.tube(x) for x in host.pilot.tube_ids[k][1:]] * 40  # any tube list
-    width = host._tube_bytes.shape[1]
+    width = host.pilot.encoded_tubes.shape[1]
     host.pilot.reroute(k, longer)
     assert len(host.pilot.tube_ids[k]) > width
     rows = np.array([k, 1], dtype=np.intp)

@@ -184,10 +184,21 @@ def heard_now(
     reach : (E,) float
     """
     v_c = np.asarray(v_c, dtype=float).reshape(-1, 2)
-    age = np.asarray(age, dtype=float)
+    centre = along_held_command(xi, v_c, np.asarray(age, dtype=float), period)
+    return centre, heard_reach(v_c, v_max, age, period, timeout)
+
+
+def heard_reach(
+    v_c: ArrayLike, v_max: ArrayLike, age: ArrayLike, period: float, timeout: ArrayLike = np.inf
+) -> Array:
+    """The reach of :func:`heard_now` (same arguments): :func:`reach_of` at the larger of each
+    state's ``v_max`` and its command's speed, for its age up to the time-out. At
+    ``age = timeout`` it is the most a held state is given, which a fleet's table uses to let
+    a silent neighbour go (``NeighbourTable``: where it may be once it turned silent).
+    """
+    v_c = np.asarray(v_c, dtype=float).reshape(-1, 2)
     fastest = np.maximum(np.asarray(v_max, dtype=float), norm(v_c))
-    centre = along_held_command(xi, v_c, age, period)
-    return centre, reach_of(np.minimum(age, timeout), fastest, period)
+    return reach_of(np.minimum(np.asarray(age, dtype=float), timeout), fastest, period)
 
 
 def remedy_factor(

@@ -20,7 +20,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.spatial import cKDTree
 
-from utm.control.remedy import heard_now
+from utm.control.remedy import heard_now, heard_reach
 from utm.errors import FleetError
 from utm.fleet.wire.plausibility import oldest_age
 from utm.fleet.wire.protocol import LANDED, State
@@ -469,7 +469,7 @@ class NeighbourTable:
         if not self.hold_silent:
             gone = old
         elif self._here is not None and np.isfinite(self._radius):
-            # Silent and alive: starved of CPU (braked, within _cap of s) or gone where we do
+            # Silent and alive: starved of CPU (braked, within _caps of s) or gone where we do
             # not hear it. Let it go only once all of where it may be is out of every disk we
             # listen to; else hold it (a newer state, heard or the manager's, moves it on). A
             # session that ended unannounced keeps it here (token()). On arrays: a host may
@@ -477,7 +477,7 @@ class NeighbourTable:
             held = [self._latest[k] for k in old if self._alive.get(k, True)]
             if held:
                 where = np.array([s.p for s in held], dtype=float).reshape(-1, 2)
-                cap = np.array([self._cap(s) for s in held])
+                cap = self._caps(held)
                 far = self._nearest_gap(where)
                 out = (far - cap > self._radius) & ~self._in_regions(where, cap)
                 for n in np.flatnonzero(out).tolist():
@@ -587,7 +587,7 @@ class NeighbourTable:
         if self._dormant is None:  # the arrays change only when the released do
             states = list(self._released.values())
             where = np.array([s.p for s in states], dtype=float).reshape(-1, 2)
-            self._dormant = states, where, np.array([self._cap(s) for s in states])
+            self._dormant = states, where, self._caps(states)
         states, where, cap = self._dormant
         reach = self._radius + cap
         gaps = self._nearest_gap(where)
@@ -600,10 +600,13 @@ class NeighbourTable:
             self._silent.add(s.uav)  # silent all along: counted in expired once
             self.recalled += 1
 
-    def _cap(self, s: State) -> float:
-        """The largest reach a held state gets: ``v_max (timeout + lag - h)``."""
-        speed = max(s.v_max, math.hypot(*s.v_c))
-        return speed * max(self._horizon(s.uav) - min(self.period, self.timeout), 0.0)
+    def _caps(self, states: list[State]) -> NDArray[np.float64]:
+        """The largest reach each held state gets (:meth:`heard`'s at the age it turns silent,
+        ``remedy.heard_reach``: ``v_max (timeout + lag - h)``)."""
+        v_c = np.array([s.v_c for s in states], dtype=float).reshape(-1, 2)
+        v_max = np.array([s.v_max for s in states], dtype=float)
+        horizon = np.array([self._horizon(s.uav) for s in states], dtype=float)
+        return heard_reach(v_c, v_max, horizon, self.period, horizon)
 
     @property
     def silent(self) -> int:

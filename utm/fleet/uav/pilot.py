@@ -26,6 +26,7 @@ from utm.airspace.junctions import JunctionGeometry, compile_junctions
 from utm.control import ControlParams, arrived
 from utm.control.remedy import OwnHistory, aged_pairs
 from utm.control.vehicle import filtered_position
+from utm.fleet.wire.protocol import MAX_NAME
 from utm.routing.detour import (
     DETOUR_AFTER_S,
     DetourPlanner,
@@ -266,6 +267,12 @@ class Pilot:
         self.own = {name: k for k, name in enumerate(self.names)}
         self.params, self.r_d, self.h, self.margin = params, r_d, period, margin
         self.tube_ids = [[t.id for t in u.route] for u in uavs]
+        # The same, encoded as a state record's ``tube`` (``protocol.RECORD``: a host's states)
+        # and padded with each route's last; renewed by reroute. A row's state names
+        # ``encoded_tubes[k, named_legs(k)]``.
+        self.encoded_tubes = np.zeros((m, max(len(r) for r in self.tube_ids)), f"S{MAX_NAME}")
+        for k in range(m):
+            self._encode_route(k)
         self.legs = Legs.of_routes([list(u.route) for u in uavs])  # type: ignore[arg-type]
         self.n_legs = self.legs.n_legs
         self.starts = np.array([u.start for u in uavs], dtype=float).reshape(m, 2)
@@ -332,6 +339,7 @@ class Pilot:
         route = [*list(self.uavs[k].route)[: leg + 1], *rest]
         self.uavs = (*self.uavs[:k], replace(self.uavs[k], route=tuple(route)), *self.uavs[k + 1 :])
         self.tube_ids[k] = [t.id for t in route]
+        self._encode_route(k)
         self.route_changes[k] += 1
         self.legs.set_route(k, route)  # type: ignore[arg-type]
         self.n_legs = self.legs.n_legs
@@ -345,6 +353,16 @@ class Pilot:
                 self._leg_exit = np.pad(self._leg_exit, grow, constant_values=-2)
                 self._leg_then = np.pad(self._leg_then, grow, constant_values=-1)
             self._set_legs(k)
+
+    def _encode_route(self, k: int) -> None:
+        """Row k's :attr:`encoded_tubes` from its route now, widening the table for a route
+        longer than any before (other rows' new columns repeat their last tube)."""
+        names = [t.encode() for t in self.tube_ids[k]]
+        if len(names) > self.encoded_tubes.shape[1]:
+            grow = ((0, 0), (0, len(names) - self.encoded_tubes.shape[1]))
+            self.encoded_tubes = np.pad(self.encoded_tubes, grow, mode="edge")
+        self.encoded_tubes[k, : len(names)] = names
+        self.encoded_tubes[k, len(names) :] = names[-1]
 
     # -- leg switching and arrival --------------------------------------------------------
 
