@@ -528,7 +528,10 @@ def arrived_rows(p: Array, p1: Array, p2: Array, r_t: Array, eps_0: float) -> ND
 
 def warm_up(law_only: bool = False) -> None:
     """Compile (or load from the on-disk cache) every kernel the simulator and agents call;
-    ``law_only``: only what ``fleet_commands`` needs (an agent)."""
+    ``law_only``: only what an agent's or a host's control step calls (the law, arrivals,
+    and the departures' clearance, ``utm.sim.departures.clear_to_enter``). Anything left
+    out is compiled, or loaded, inside the control loop at its first call: with a cold
+    cache (a fresh checkout) seconds of skipped steps."""
     from utm.control import ControlParams, fleet_commands
     from utm.control.areas import active_tube, classify
     from utm.control.barriers import V_m, V_t, dV_m, dV_t
@@ -543,6 +546,7 @@ def warm_up(law_only: bool = False) -> None:
         fleet_commands(xi, 10.0, p1, p2, 5.0, *walls, p, period=period,
                        mutual=(np.array([0]), np.array([1])))  # fmt: skip
     arrived(xi, p1, p2, 5.0, 0.1)
+    nearest_within(xi, xi[:1], 4.0)  # clear_to_enter: flying UAVs near the starts due
     if law_only:
         return
     area = classify(xi, p1, p2, 5.0)
@@ -552,7 +556,6 @@ def warm_up(law_only: bool = False) -> None:
     for g in (V_t, dV_t):
         g(np.array([1.0, 4.0]), 5.0, p)
     nearest_within(xi, None, 8.0)
-    nearest_within(xi, xi[:1], 4.0)
     from utm.report.metrics import MetricsAccumulator
 
     m = len(xi)

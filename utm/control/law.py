@@ -253,11 +253,17 @@ def arrived(
     True where ``|y| <= r_t`` in the tube frame and the along-axis offset from the finishing
     line ``(p - p_t2) . u`` is ``>= -eps_0``.
     """
-    p_a = np.ascontiguousarray(p, dtype=float)
+
+    # Contiguous and writable, whatever the caller passed (a broadcast view is read-only):
+    # numba compiles one kernel per read-only flag, and each one left to the first call is
+    # compiled inside an agent's control loop (tests/test_warm_up.py).
+    def c(a: ArrayLike) -> NDArray[np.float64]:
+        return np.require(a, dtype=float, requirements=("C", "W"))
+
+    p_a = c(p)
     m = p_a.shape[0]
     p1, p2 = _rows("p_t1", p_t1, m), _rows("p_t2", p_t2, m)
     r = np.broadcast_to(np.asarray(r_t, dtype=float), (m,))
-    c = np.ascontiguousarray
     return np.asarray(arrived_rows(p_a, c(p1), c(p2), c(r), float(eps_0)))
 
 
