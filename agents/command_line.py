@@ -23,7 +23,6 @@ import sys
 import threading
 import time
 from dataclasses import replace
-from types import FrameType
 
 from agents.agent import Agent
 from agents.config import EXIT_DEADLINE, PLAIN_ENDPOINT, AgentConfig, default_cell
@@ -34,6 +33,7 @@ from utm.fleet.uav.neighbours import DEFAULT_TIMEOUT_PERIODS
 from utm.fleet.wire import protocol as proto
 from utm.fleet.wire.zenoh_config import DEFAULT_ENDPOINT, Security
 from utm.routing.detour import DETOUR_AFTER_S, DetourPlanner
+from utm.stop_signals import StopSignals
 
 
 def config_from_args(args: argparse.Namespace) -> AgentConfig:
@@ -196,33 +196,15 @@ def _hard_exit(uav: str, running: dict[str, Agent], print_stats: bool) -> None:
     os._exit(1)
 
 
-def _watch_parent(stop: threading.Event, parent: int) -> None:
-    """Set ``stop`` once ``parent`` is no longer this process's parent (as the manager does):
-    the agent then lands and exits as on SIGTERM."""
-
-    def watch() -> None:
-        while os.getppid() == parent:
-            if stop.wait(0.25):
-                return
-        stop.set()
-
-    threading.Thread(target=watch, name="agent-parent-watch", daemon=True).start()
-
-
 def fly(args: argparse.Namespace) -> int:
     """Run one agent of the resolved command line; the process exit code (see the module
     docstring)."""
-    stop = threading.Event()
     running: dict[str, Agent] = {}  # for the watchdog's last statistics
 
-    signalled: list[int] = []
-
-    def on_signal(signum: int, frame: FrameType | None) -> None:
-        if signalled:
-            return
-        signalled.append(signum)
-        # Backstop that needs no Python thread to be scheduled (a starved, overloaded host):
-        # the kernel ends the process with SIGALRM's default action.
+    def exit_backstop(_signum: int) -> None:
+        # In the handler, at the first signal: a backstop that needs no Python thread to be
+        # scheduled (a starved, overloaded host): the kernel ends the process with SIGALRM's
+        # default action; and a watchdog that exits with the last statistics.
         signal.signal(signal.SIGALRM, signal.SIG_DFL)
         signal.setitimer(signal.ITIMER_REAL, EXIT_DEADLINE + 0.08)
         watchdog = threading.Timer(
@@ -230,18 +212,14 @@ def fly(args: argparse.Namespace) -> int:
         )
         watchdog.daemon = True
         watchdog.start()
-        # Never stop.set() here: the handler may run inside stop.wait() while that holds the
-        # event's lock, and set() would wait for it for ever (seen: 1 agent in 50). A thread
-        # sets it as soon as the lock is free.
-        threading.Thread(target=stop.set, daemon=True).start()
 
-    previous = {sig: signal.signal(sig, on_signal) for sig in (signal.SIGTERM, signal.SIGINT)}
+    # SIGTERM, SIGINT or the parent gone (--exit-with-parent): the agent lands and exits.
+    signals = StopSignals(args.exit_with_parent, on_signal=exit_backstop)
+    stop = signals.as_event(poll=0.25)
     # `kill -USR1 PID` prints every thread's stack to stderr, even if the process is stuck.
     with contextlib.suppress(ValueError, OSError):  # stderr without a file descriptor
         faulthandler.register(signal.SIGUSR1, all_threads=True)
     stall_on_signal(stop.is_set)  # fault injection: utm run --fault stall-agent:UAV@T:FOR
-    if args.exit_with_parent is not None:
-        _watch_parent(stop, args.exit_with_parent)
     try:
         config = config_from_args(args)
         agent = Agent(config, stop)
@@ -252,8 +230,7 @@ def fly(args: argparse.Namespace) -> int:
         return 1
     finally:
         signal.setitimer(signal.ITIMER_REAL, 0.0)
-        for sig, handler in previous.items():
-            signal.signal(sig, handler)
+        signals.restore()
     if args.print_stats:
         print(
             json.dumps(

@@ -75,7 +75,7 @@ from utm.control.kernel import warm_up
 from utm.control.vehicle import filtered_position
 from utm.control.vehicle import step as vehicle_step
 from utm.errors import FleetError, UTMError
-from utm.fleet.run.processes import StopSignals, freeze_loaded, stall_on_signal
+from utm.fleet.run.processes import freeze_loaded, stall_on_signal
 from utm.fleet.uav.neighbours import DEFAULT_TIMEOUT_PERIODS, LANDED, Heard, Inbox, NeighbourTable
 from utm.fleet.uav.pilot import DONE, FLYING, LANDING, WAITING, Pilot, PilotUAV, junctions_of
 from utm.fleet.wire import protocol as proto
@@ -86,6 +86,7 @@ from utm.routing.detour import DETOUR_AFTER_S, DetourPlanner
 from utm.scenario import Scenario, load_scenario
 from utm.sim.junction_rule import listen_region
 from utm.sim.link_faults import LinkFaults, entry_margin
+from utm.stop_signals import StopSignals
 
 FloatArray = NDArray[np.float64]
 

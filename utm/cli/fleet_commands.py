@@ -19,7 +19,6 @@ from utm.cli.options import output_directory
 from utm.errors import FleetError
 from utm.fleet.manager.service import ManagerConfig
 from utm.fleet.manager.service import serve as serve_manager
-from utm.fleet.run import processes
 from utm.fleet.run.logreport import write_log_report
 from utm.fleet.run.router import DEFAULT_ROUTER, RouterConfig
 from utm.fleet.run.router import serve as serve_router
@@ -35,6 +34,7 @@ from utm.fleet.wire.zenoh_config import DEFAULT_ENDPOINT, is_loopback, split_end
 from utm.routing.detour import DETOUR_AFTER_S
 from utm.scenario import load_scenario
 from utm.shipped import shipped_file
+from utm.stop_signals import StopSignals
 
 DEMO_SCENARIO = ("scenarios", "three_tubes.yaml")
 DEMO_SPEEDUP = 3.0
@@ -235,7 +235,7 @@ def serve(
     # so does the death of the runner that started this manager (--exit-with-parent; a runner
     # killed with SIGKILL cannot stop it). The handlers only set a flag: an Event set from a
     # handler can deadlock the manager's loop, which waits on that Event in this same thread.
-    stop = processes.StopSignals(exit_with_parent).as_event(poll=0.05)
+    stop = StopSignals(exit_with_parent).as_event(poll=0.05)
     where = f"client of {', '.join(routers)}" if routers else f"on {endpoint}"
     out.print(f"traffic manager {where}, fleet {fleet!r}, log {log} (Ctrl-C to stop)")
     try:
@@ -304,7 +304,7 @@ def router(
             "a router of a secure fleet needs its certificate (or --insecure on loopback)",
             param_hint="--credentials",
         )
-    stop = processes.StopSignals()
+    stop = StopSignals()
     config = RouterConfig(
         name=name,
         listen=tuple(listen),

@@ -20,10 +20,8 @@ The run ends (``end_reason`` in the metrics) when every UAV has completed
 from __future__ import annotations
 
 import signal
-import threading
 import time
-from collections.abc import Callable, Iterator
-from contextlib import contextmanager
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any, Literal
 
@@ -44,6 +42,7 @@ from utm.sim.junction_rule import JunctionRule
 from utm.sim.legs import Legs, recorded_legs
 from utm.sim.link_faults import AgedLinks, LinkFaults, entry_margin
 from utm.sim.step import LAWS, Law, control_step
+from utm.stop_signals import StopSignals
 
 Progress = Callable[[float, int, int], None]
 """``progress(t, completed, n_uav)``: called now and then with the simulated time (s)."""
@@ -254,7 +253,8 @@ def simulate(
     wall0 = time.perf_counter()
     steps = 0
     reason: EndReason = "time_limit"
-    with _sigint_deferred() as interrupted:
+    # SIGINT (Ctrl-C) ends the run after the step in flight, not in the middle of it.
+    with StopSignals(signals=(signal.SIGINT,)) as interrupted:
         try:
             while steps < step_bound:
                 ended = step(steps)
@@ -262,7 +262,7 @@ def simulate(
                 if ended is not None:
                     reason = ended
                     break
-                if interrupted.is_set():
+                if interrupted.requested:
                     reason = "interrupted"
                     break
                 if progress is not None and steps % report_every == 0:
@@ -304,29 +304,6 @@ def simulate(
 
 def _n_completed(state: FleetState) -> int:
     return int((state.status == Status.COMPLETED).sum())
-
-
-@contextmanager
-def _sigint_deferred() -> Iterator[threading.Event]:
-    """SIGINT sets the yielded event instead of raising KeyboardInterrupt mid-step.
-
-    Only in the main thread (the only one Python delivers signals to); elsewhere the event
-    is never set. The previous handler is restored on exit, so a Ctrl-C while the report is
-    written interrupts as usual.
-    """
-    event = threading.Event()
-    if threading.current_thread() is not threading.main_thread():
-        yield event
-        return
-
-    def handler(_signum: int, _frame: object) -> None:
-        event.set()
-
-    previous = signal.signal(signal.SIGINT, handler)
-    try:
-        yield event
-    finally:
-        signal.signal(signal.SIGINT, previous)
 
 
 def _depart(

@@ -10,7 +10,8 @@ one started with ``go=True`` also waits for a word of its parent on a second pip
 in the parent, :func:`wait_for_go` in the child). A line on a pipe is written in one
 ``write`` of less than ``PIPE_BUF`` bytes, so it is read whole or not at all, and a pipe
 closes when either side exits: no file to poll, none half-written, none left behind. A child
-stops on SIGTERM, SIGINT or the death of its parent through :class:`StopSignals`.
+stops on SIGTERM, SIGINT or the death of its parent through
+:class:`~utm.stop_signals.StopSignals` (the one helper for stop signals).
 """
 
 from __future__ import annotations
@@ -22,7 +23,6 @@ import select
 import signal
 import subprocess
 import sys
-import threading
 import time
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
@@ -328,54 +328,6 @@ def stall_on_signal(stopped: Callable[[], bool]) -> None:
         stalled[0] = False
 
     signal.signal(STALL_SIGNAL, on_stall)
-
-
-class StopSignals:
-    """Stop requests of a child process: SIGTERM, SIGINT, or its parent gone.
-
-    The handlers only set a flag (no lock: a handler that takes a lock the interrupted main
-    thread holds deadlocks it). :meth:`wait` polls that flag, and whether the parent that
-    started this process (``exit_with_parent``) still is its parent: a runner killed with
-    SIGKILL cannot stop its children, they notice that they were re-parented.
-    """
-
-    def __init__(self, exit_with_parent: int | None = None) -> None:
-        self.parent = exit_with_parent
-        self.signal: int | None = None
-        for signum in (signal.SIGTERM, signal.SIGINT):
-            signal.signal(signum, self._on_signal)
-
-    def _on_signal(self, signum: int, _frame: FrameType | None) -> None:
-        self.signal = signum
-
-    @property
-    def requested(self) -> bool:
-        """Whether a stop was asked for (a signal, or the parent is gone)."""
-        if self.signal is not None:
-            return True
-        return self.parent is not None and os.getppid() != self.parent
-
-    def as_event(self, poll: float = 0.1) -> threading.Event:
-        """An Event set (by a helper thread, never by the signal handler) once a stop is
-        requested: for code that waits on an Event, such as the manager's loop."""
-        event = threading.Event()
-
-        def watch() -> None:
-            while not self.requested:
-                time.sleep(poll)
-            event.set()
-
-        threading.Thread(target=watch, name="utm-stop-signals", daemon=True).start()
-        return event
-
-    def wait(self, timeout: float | None = None, poll: float = 0.1) -> bool:
-        """Sleep until a stop is requested (True) or ``timeout`` s have passed (False)."""
-        deadline = None if timeout is None else time.monotonic() + timeout
-        while not self.requested:
-            if deadline is not None and time.monotonic() >= deadline:
-                return False
-            time.sleep(poll)
-        return True
 
 
 def stop(children: Iterable[Child], *, grace: float = DEFAULT_GRACE) -> dict[str, int]:

@@ -32,6 +32,7 @@ from utm.errors import FleetError, UTMError
 from utm.fleet.run import processes
 from utm.fleet.wire import protocol
 from utm.fleet.wire.zenoh_config import DEFAULT_LEASE, Security, session_config, split_endpoint
+from utm.stop_signals import StopSignals
 
 DEFAULT_ROUTER = "router-0"
 """Name (certificate CN) of a router when none is given."""
@@ -108,7 +109,7 @@ def serve(
     """Run a router until ``stopped(timeout)`` returns True.
 
     ``stopped`` waits up to ``timeout`` s for a stop request and says whether one came
-    (:meth:`utm.fleet.run.processes.StopSignals.wait`); ``ready_fd`` is told once the router
+    (:meth:`utm.stop_signals.StopSignals.wait`); ``ready_fd`` is told once the router
     listens (:func:`utm.fleet.run.processes.signal_ready`).
     """
     session = open_router(config)
@@ -129,7 +130,7 @@ def endpoint_list(values: Sequence[str] | None) -> tuple[str, ...]:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """``python -m utm.fleet.run.router``: run a router until SIGTERM, SIGINT or parent death."""
-    stop = processes.StopSignals()  # before the session: no signal may find it unhandled
+    stop = StopSignals()  # before the session: no signal may find it unhandled
     parser = argparse.ArgumentParser(prog="python -m utm.fleet.run.router", description=__doc__)
     parser.add_argument("--name", default=DEFAULT_ROUTER, help="router name (certificate CN)")
     parser.add_argument("--listen", action="append", required=True, metavar="ENDPOINT")

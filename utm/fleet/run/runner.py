@@ -33,14 +33,11 @@ import json
 import math
 import os
 import re
-import signal
 import socket
-import threading
 import time
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
-from types import FrameType
 from typing import Any
 
 import zenoh
@@ -60,6 +57,7 @@ from utm.fleet.wire.zenoh_config import (
 )
 from utm.routing.detour import DETOUR_AFTER_S
 from utm.scenario import Scenario, load_scenario
+from utm.stop_signals import StopSignals
 
 MANAGER_READY_TIMEOUT = 20.0
 """Wall seconds the manager gets to start listening."""
@@ -421,7 +419,7 @@ class FleetRun:
         self.applied: list[dict[str, Any]] = []
         self.exited: dict[str, dict[str, Any]] = {}
         self._status: FleetStatus | None = None
-        self._interrupted = threading.Event()
+        self._stop: StopSignals | None = None  # Ctrl-C or SIGTERM, while run() runs
 
     # ------------------------------------------------------------------ public
     def run(self) -> RunResult:
@@ -437,7 +435,8 @@ class FleetRun:
             check_endpoint_free(endpoint)
         self._prepare_out()
         began = time.time()
-        with self._signals():
+        self._stop = StopSignals()  # Ctrl-C and SIGTERM stop the run: report written
+        with self._stop:
             try:
                 self._start_routers()
                 self._start_manager()
@@ -448,7 +447,7 @@ class FleetRun:
                 codes = processes.stop(self._children(), grace=self.options.grace)
                 self._write_run_file(codes, began)
         metrics = write_log_report(self.out, figures=self.options.figures)
-        if self._interrupted.is_set():
+        if self._interrupted():
             raise KeyboardInterrupt
         return RunResult(metrics=metrics, out=self.out, wall_s=time.time() - began)
 
@@ -521,9 +520,7 @@ class FleetRun:
         """Wait for the manager to say ``word`` on its ready pipe; FleetError with its errors
         if it exits first or takes longer than MANAGER_READY_TIMEOUT."""
         try:
-            processes.wait_word(
-                child, word, MANAGER_READY_TIMEOUT, cancelled=self._interrupted.is_set
-            )
+            processes.wait_word(child, word, MANAGER_READY_TIMEOUT, cancelled=self._interrupted)
         except processes.ChildExitedError:
             raise FleetError(f"the manager did not {what}:\n{_errors(child)}") from None
         except FleetError:
@@ -560,7 +557,7 @@ class FleetRun:
     def _start_routers(self) -> None:
         started = [self._spawn_router(i) for i in range(self.options.routers)]
         for child in started:  # they start side by side
-            processes.wait_ready(child, ROUTER_READY_TIMEOUT, cancelled=self._interrupted.is_set)
+            processes.wait_ready(child, ROUTER_READY_TIMEOUT, cancelled=self._interrupted)
 
     def _start_manager(self) -> None:
         # The first manager starts as a standby, which times how long this machine takes to
@@ -642,7 +639,7 @@ class FleetRun:
         restart_at: float | None = None
         router_back: dict[int, float | None] = {}  # router -> wall time to restart it
         deadline = self.epoch + self.t_limit / o.speedup + 2.0 * o.grace
-        while not self._interrupted.is_set():
+        while not self._interrupted():
             now = time.time()
             t = self.scenario_time()
             while pending and t >= pending[0].at:
@@ -747,7 +744,7 @@ class FleetRun:
         old = self.routers[index]
         processes.stop([old], grace=0.0)
         child = self._spawn_router(index)
-        processes.wait_ready(child, ROUTER_READY_TIMEOUT, cancelled=self._interrupted.is_set)
+        processes.wait_ready(child, ROUTER_READY_TIMEOUT, cancelled=self._interrupted)
         t = self.scenario_time()
         self.applied.append({"kind": "router-restarted", "router": index, "wall": time.time(),
                              "t_s": t})  # fmt: skip
@@ -812,7 +809,7 @@ class FleetRun:
             },
             "manager_exit_codes": {k: v for k, v in codes.items() if k.startswith("manager")},
             "router_exit_codes": {k: v for k, v in codes.items() if k.startswith("router")},
-            "interrupted": self._interrupted.is_set(),
+            "interrupted": self._interrupted(),
         }
         try:
             (self.out / RUN_FILE).write_text(json.dumps(document, indent=2) + "\n")
@@ -864,24 +861,9 @@ class FleetRun:
         with contextlib.suppress(FleetError):
             self._status = FleetStatus.decode(sample.payload.to_bytes())
 
-    @contextlib.contextmanager
-    def _signals(self) -> Iterator[None]:
-        """SIGTERM stops the run like Ctrl-C does: processes stopped, report written."""
-        if threading.current_thread() is not threading.main_thread():
-            yield
-            return
-
-        def on_signal(_signum: int, _frame: FrameType | None) -> None:
-            self._interrupted.set()
-
-        previous = {s: signal.getsignal(s) for s in (signal.SIGTERM, signal.SIGINT)}
-        for s in previous:
-            signal.signal(s, on_signal)
-        try:
-            yield
-        finally:
-            for s, handler in previous.items():
-                signal.signal(s, handler)
+    def _interrupted(self) -> bool:
+        """Whether Ctrl-C or SIGTERM asked this run to stop."""
+        return self._stop is not None and self._stop.requested
 
 
 def _errors(child: Child) -> str:
