@@ -7,10 +7,14 @@ steps at start-up."""
 from __future__ import annotations
 
 import json
+import os
 import subprocess
 import sys
 import textwrap
 from pathlib import Path
+from typing import Any
+
+import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -65,12 +69,17 @@ FLY = textwrap.dedent(
         pilot.phase[pilot.phase == LANDING] = DONE
     after = kernels()
     grew = sorted(k for k, m in after.items() if m > before.get(k, 0))
-    print(json.dumps({"grew": grew, "departed": departed}))
+    from numba.core.dispatcher import Dispatcher
+    compiled = sorted({f"{n}.{a}" for n, mod in list(sys.modules.items())
+                       if n.startswith(("utm", "agents"))
+                       for a, d in list(vars(mod).items())
+                       if isinstance(d, Dispatcher) and d.stats.cache_misses})
+    print(json.dumps({"grew": grew, "departed": departed, "compiled": compiled}))
     """
 )
 
 
-def test_the_host_warm_up_leaves_no_kernel_to_its_control_loop(tmp_path: Path) -> None:
+def _scenario(tmp_path: Path) -> Path:
     (tmp_path / "line.yaml").write_text(
         "name: line\nnodes:\n  - {id: a, x: 0, y: 0}\n  - {id: b, x: 30, y: 0}\n"
         "tubes:\n  - {id: ab, from: a, to: b, half_width: 2.0}\n"
@@ -84,11 +93,37 @@ def test_the_host_warm_up_leaves_no_kernel_to_its_control_loop(tmp_path: Path) -
         "name: s\nairspace: line.yaml\nperiod: 0.05\ntime_limit: 100\n"
         f"control: {{r_s: 0.3, r_a: 0.6}}\nvehicle: {{l: 5}}\nuavs:\n{uavs}\n"
     )
+    return tmp_path / "s.yaml"
+
+
+def _fly(scenario: Path, env: dict[str, str] | None = None) -> dict[str, Any]:
+    """FLY in a fresh interpreter: the kernels that grew in the steps, the UAVs departed,
+    the kernels compiled (not found in the disk cache) anywhere in the process."""
     out = subprocess.run(
-        [sys.executable, "-c", FLY, str(tmp_path / "s.yaml"), "400"],
-        capture_output=True, text=True, cwd=ROOT, timeout=300,
+        [sys.executable, "-c", FLY, str(scenario), "400"],
+        capture_output=True, text=True, cwd=ROOT, timeout=300, env=env,
     )  # fmt: skip
     assert out.returncode == 0, out.stderr
-    got = json.loads(out.stdout.strip().splitlines()[-1])
+    got: dict[str, Any] = json.loads(out.stdout.strip().splitlines()[-1])
+    return got
+
+
+def test_the_host_warm_up_leaves_no_kernel_to_its_control_loop(tmp_path: Path) -> None:
+    got = _fly(_scenario(tmp_path))
     assert got["departed"] == 3  # the later two departed while another flew
     assert got["grew"] == [], f"compiled inside the control loop: {got['grew']}"
+
+
+@pytest.mark.slow
+def test_after_the_runners_warm_up_a_host_compiles_nothing(tmp_path: Path) -> None:
+    """``utm run`` warms the kernels up (``warm_up()``) before it starts any process: a host
+    started after it, even on a cache that was empty, loads every kernel it calls (its
+    scenario, pilot, warm-up and steps) from the disk cache and compiles none."""
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "numba")}
+    warm = "from utm.control.kernel import warm_up; warm_up()"  # what FleetRun.run calls
+    out = subprocess.run([sys.executable, "-c", warm], capture_output=True, text=True,
+                         cwd=ROOT, timeout=600, env=env)  # fmt: skip
+    assert out.returncode == 0, out.stderr
+    got = _fly(_scenario(tmp_path), env)
+    assert got["departed"] == 3
+    assert got["compiled"] == [], f"compiled by a host after the run's warm-up: {got['compiled']}"

@@ -42,6 +42,7 @@ from typing import Any
 
 import zenoh
 
+from utm.control.kernel import warm_up
 from utm.errors import FleetError
 from utm.fleet.run import processes
 from utm.fleet.run.logreport import LOG_FILE, RUN_FILE, write_log_report
@@ -433,6 +434,10 @@ class FleetRun:
         """
         for endpoint in self.router_endpoints or [self.options.listen]:
             check_endpoint_free(endpoint)
+        # Every kernel compiled once, here, before any process needs it: with a cold cache
+        # (a fresh checkout) the manager and every host compiled them at once on the same
+        # cores, and started late (flight 2 of stop 18: a host 10 s after the epoch).
+        warm_up()
         self._prepare_out()
         began = time.time()
         self._stop = StopSignals()  # Ctrl-C and SIGTERM stop the run: report written
