@@ -1,4 +1,4 @@
-# The tube of the paper's 40-UAV simulation (Section VI-A; SPEC section 7):
+# The tube of the paper's 40-UAV simulation (Section VI-A; docs/specification.md §7):
 # p_t1 = (0, 0), p_t2 = (500, 0), r_t = 150 m. The paper sets no speed limit in the tube
 # (each UAV has its own v_m,i = 5 + i/4 m/s), so none is given here.
 name: single_tube

@@ -1,5 +1,5 @@
 # Calculation-speed comparison: the paper's law against an optimisation-based planner
-# (paper Section VI-A-2 and Fig. "compare"; SPEC section 7). Format: docs/calc-speed.md.
+# (paper Section VI-A-2 and Fig. "compare"; docs/specification.md §7). Format: docs/calc-speed.md.
 # Run: utm calc-speed scenarios/calc_speed.yaml --out out/calc_speed
 name: calc_speed
 seed: 2022                 # every trial's start positions come from (seed, N, r_s, trial)
@@ -19,7 +19,7 @@ radii:                     # the paper's values; r_s is also swept below
   r_a: 7.5
   r_d: 20
 
-vehicle:                   # not given in the paper; SPEC section 7 (40-UAV run) uses l = 5
+vehicle:                   # not given in the paper; docs/specification.md §7 (40-UAV run) uses l = 5
   v_max: 5                 # m/s, every UAV
   l: 5                     # 1/s, autopilot gain
   others_velocity: [1, 0]  # m/s, UAVs 2..N at the start

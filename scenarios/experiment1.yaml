@@ -1,4 +1,4 @@
-# Flight experiment 1 of Quan et al. (2022), Section VI-B (SPEC section 7): six UAVs pass the
+# Flight experiment 1 of Quan et al. (2022), Section VI-B (docs/specification.md §7): six UAVs pass the
 # tube p_t1 = (1.4, 0) -> p_t2 = (-1.4, 0), r_t = 0.85 m; r_s = 0.16 m, r_a = 0.4 m;
 # v_m = 0.1 m/s for UAVs 1 and 2 and 0.2 m/s for UAVs 3 to 6; at rest at the start; the
 # paper's gains k1 = k2 = k3 = 1, eps = 1e-6, r_b = r_a, r_sr = r_rt = 1e4 m.

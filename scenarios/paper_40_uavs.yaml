@@ -1,4 +1,4 @@
-# The 40-UAV simulation of Quan et al. (2022), Section VI-A (SPEC section 7):
+# The 40-UAV simulation of Quan et al. (2022), Section VI-A (docs/specification.md §7):
 # r_s = 20 m, r_a = 30 m, r_d = 80 m, l_i = 5 1/s, v_m,i = 5 + i/4 m/s, all at rest;
 # tube p_t1 = (0, 0) -> p_t2 = (500, 0), r_t = 150 m; eps = 1e-6, k1 = k2 = k3 = 1,
 # r_b = r_a, r_sr = r_rt = 1e4 m. UAV 1 starts in conflict with the tube edge, UAVs 2 and 3

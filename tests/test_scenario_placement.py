@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import time
 from pathlib import Path
 
 import numpy as np
@@ -11,7 +10,7 @@ from scipy.spatial.distance import pdist
 
 from utm.airspace import load_airspace, parse_airspace
 from utm.errors import ScenarioError
-from utm.scenario import load_scenario
+from utm.scenario import load_scenario, loader, placement
 from utm.scenario.placement import StartRegion, arrives_at_start, capacity, draw_starts
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -55,17 +54,24 @@ def test_drawn_starts_avoid_the_arrival_zone_of_the_first_tube(tmp_path: Path) -
     assert np.array_equal(sc.starts(), load_scenario(f).starts())  # the seed alone decides
 
 
-def test_capacity_is_refused_up_front_within_a_second(tmp_path: Path) -> None:
+def test_capacity_is_refused_up_front_without_drawing(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
     f = _scenario(
         tmp_path,
         "  - count: 1000000\n"
         "    start: {x: [-550, 650], y: [-420, 420], min_spacing: 50}\n"
         "    route: [tube]\n",
     )
-    t0 = time.perf_counter()
+
+    # Up front: from the capacity bound alone, before a single candidate is drawn (dart
+    # throwing would try MAX_ROUNDS batches of 4,000,000 points first).
+    def no_draw(*_args: object, **_kwargs: object) -> None:
+        raise AssertionError("starts drawn for a count the region cannot hold")
+
+    monkeypatch.setattr(loader, "draw_starts", no_draw)
     with pytest.raises(ScenarioError, match=r"cannot place 1000000 starts 50 m apart .* at most"):
         load_scenario(f)
-    assert time.perf_counter() - t0 < 1.0
 
 
 def test_capacity_is_an_upper_bound() -> None:
@@ -77,12 +83,23 @@ def test_capacity_is_an_upper_bound() -> None:
     assert draw_starts(rng, most + 1, region, load_airspace(SINGLE), np.zeros((0, 2))) is None
 
 
-def test_ten_thousand_starts_in_a_large_region_take_seconds() -> None:
+def test_ten_thousand_starts_in_a_large_region_are_drawn_in_a_few_batches(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    # "Seconds, not minutes" (0.2 s on an idle machine; 45 s before the grid): every test
+    # runs on whole batches of candidates, and a few batches hold them all.
     region = StartRegion((-1000.0, -3000.0, 11000.0, 3000.0), None, 50.0, 20.0)
     taken = np.array([[0.0, 0.0], [0.1, 0.0]])  # hand-placed, closer than min_spacing
-    t0 = time.perf_counter()
+    batches: list[int] = []
+    free = placement._Occupancy.free
+
+    def counted(self: placement._Occupancy, cand: np.ndarray) -> np.ndarray:
+        batches.append(len(cand))
+        return free(self, cand)
+
+    monkeypatch.setattr(placement._Occupancy, "free", counted)
     pts = draw_starts(np.random.default_rng(1), 10_000, region, WIDE, taken)
-    assert time.perf_counter() - t0 < 10.0  # 0.2 s on an idle machine; 45 s before
+    assert 1 <= len(batches) <= 5 and min(batches) > 1_000
     assert pts is not None and pts.shape == (10_000, 2)
     assert pdist(pts).min() >= 50
     assert np.linalg.norm(pts[:, None] - taken[None], axis=-1).min() >= 50
