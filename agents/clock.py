@@ -98,7 +98,7 @@ def _steps(
         if t > time_limit:
             return "time_limit"
         done = step(k, t)
-        stats.timed(due, begin, time.time(), h_wall)
+        stats.timed(due, begin, time.time(), h_wall, k)
         if done:
             return "completed"
         k = stats.catch_up(k + 1, clock.epoch, h_wall)

@@ -16,6 +16,9 @@ import numpy as np
 from utm.fleet.uav.neighbours import Inbox, NeighbourTable
 from utm.fleet.wire.plausibility import Rejections
 
+WINDOW_STEPS = 200
+"""Steps per window of the deadline counts per window (10 s at 20 Hz)."""
+
 
 @dataclass
 class LoopStats:
@@ -33,15 +36,24 @@ class LoopStats:
     latency: list[float] = field(default_factory=list)
     max_neighbours: int = 0
     max_silent: int = 0
+    window_steps: int = WINDOW_STEPS
+    windows: dict[int, list[int]] = field(default_factory=dict)
+    """Window w (steps ``w * window_steps`` on) -> [steps due, missed] in it."""
 
-    def timed(self, due: float, begin: float, end: float, h_wall: float) -> None:
-        """Count one step due at wall time ``due`` that ran from ``begin`` to ``end``: its
-        lateness, its work, and a miss if it ended after the next step was due."""
+    def timed(
+        self, due: float, begin: float, end: float, h_wall: float, k: int | None = None
+    ) -> None:
+        """Count one step (step ``k`` of the run, if given: counted in its window) due at
+        wall time ``due`` that ran from ``begin`` to ``end``: its lateness, its work, and a
+        miss if it ended after the next step was due."""
         self.steps += 1
         self.lateness.append(begin - due)
         self.work.append(end - begin)
-        if end > due + h_wall:
+        missed = end > due + h_wall
+        if missed:
             self.missed += 1
+        if k is not None:
+            self._count(k, k + 1, missed)
 
     def catch_up(self, k: int, epoch: float, h_wall: float) -> int:
         """The step to run after step ``k - 1``: ``k``, or, more than a whole period late, the
@@ -49,8 +61,30 @@ class LoopStats:
         behind = math.floor((time.time() - epoch) / h_wall)
         if behind > k:
             self.skipped += behind - k
+            self._count(k, behind, True)
             return behind
         return k
+
+    def _count(self, first: int, end: int, missed: bool) -> None:
+        """Steps ``first`` to ``end - 1`` due, and missed if ``missed``, in their windows."""
+        n = self.window_steps
+        while first < end:
+            w = first // n
+            upto = min(end, (w + 1) * n)
+            counts = self.windows.setdefault(w, [0, 0])
+            counts[0] += upto - first
+            if missed:
+                counts[1] += upto - first
+            first = upto
+
+    def by_window(self) -> dict[str, Any]:
+        """The steps due and missed per window of ``window_steps`` steps (``[first step,
+        due, missed]``, windows with steps only): where in the run the misses were (the
+        start-up, a peak), which the run's totals hide."""
+        return {
+            "window_steps": self.window_steps,
+            "windows": [[w * self.window_steps, *self.windows[w]] for w in sorted(self.windows)],
+        }
 
     def summary(
         self,
@@ -79,6 +113,7 @@ class LoopStats:
         }
         if timings:
             counts |= {
+                "missed_by_window": self.by_window(),
                 "jitter_p50_ms": ms(self.lateness, 0.5),
                 "jitter_p99_ms": ms(self.lateness, 0.99),
                 "jitter_max_ms": ms(self.lateness, 1.0),

@@ -2,7 +2,7 @@
 
 Run: ``.venv/bin/python benchmarks/bench_hosts.py [--fleets 100 300 1000] [--uavs-per-process
 50 [K ...]] [--routers 0] [--seconds 90] [--full 100] [--partition region] [--cell-size 44]
-[--out DIR]``
+[--trees DIR ...] [--rounds 1] [--warm-cache] [--startup-s 30] [--out DIR]``
 
 For each fleet size N, a city scenario is generated on the shipped Voronoi city
 (``utm generate demand airspaces/cities/city_voronoi.yaml --uavs N --seed 1 --poisson N/60``:
@@ -26,6 +26,20 @@ With ``--full N``: that fleet is also flown to its end (no time limit) and compa
 ``utm sim`` on the same file: completed, separation and tube violations.
 
 A size is sustained when fewer than 1 % of the steps miss their deadline.
+
+**Start-up.** Each run starts as a first run after a checkout does: on an empty numba cache of
+its own (``NUMBA_CACHE_DIR`` in the run's directory; ``--warm-cache``: the user's), since the
+lead's fleet flights fly fresh worktrees. The missed-deadline fraction is also given over the
+first ``--startup-s`` (30) scenario seconds of each host's loop and over the rest (the hosts'
+``missed_by_window``), with ``late_start_max_s`` of the report (how long after its departure
+the latest UAV was ready). Flight 2 of stop 18 missed 17-25 % of its steps there and 0.2 % after
+t = 350 s; a 100-s run on a warm cache showed none of it.
+
+**Which code flies.** ``--trees DIR [DIR ...]`` flies each fleet with the code of each tree in
+turn (``--rounds`` times, alternating: an A/B side by side at the same load); default: this
+checkout. Every process of a run imports that tree: it runs in DIR with DIR first on
+``PYTHONPATH`` (``python -m`` puts the working directory first on ``sys.path``; run elsewhere,
+hosts and manager imported the working directory's tree whatever ``PYTHONPATH`` said).
 """
 
 from __future__ import annotations
@@ -33,6 +47,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -46,7 +61,11 @@ from utm.fleet.run.processes import descendants
 
 ROOT = Path(__file__).resolve().parent.parent
 CITY = ROOT / "airspaces" / "cities" / "city_voronoi.yaml"
-UTM = Path(sys.executable).parent / "utm"
+UTM_MAIN = "import sys; from utm.cli import main; sys.argv[0] = 'utm'; sys.exit(main())"
+"""``utm`` as the tree on ``sys.path`` has it (not the console script's installed copy)."""
+STARTUP_S = 30.0
+PERIOD = 0.05
+"""The control period of the generated cities (the scenario default: 20 Hz), s."""
 TICKS = os.sysconf("SC_CLK_TCK")
 PAGE = os.sysconf("SC_PAGE_SIZE")
 
@@ -77,21 +96,63 @@ def uptime() -> str:
     return " ".join(Path("/proc/loadavg").read_text().split()[:3])
 
 
+def utm_command(tree: Path, *args: str) -> tuple[list[str], dict[str, str]]:
+    """A ``utm`` command line run on ``tree``'s code, and its environment (run it in
+    ``tree``: its processes' ``python -m`` import the working directory first)."""
+    env = dict(os.environ)
+    env["PYTHONPATH"] = os.pathsep.join([str(tree), *filter(None, [env.get("PYTHONPATH")])])
+    return [sys.executable, "-c", UTM_MAIN, *args], env
+
+
+def tree_commit(tree: Path) -> str:
+    """The tree's commit, ``+`` if it has uncommitted changes to tracked files."""
+    head = subprocess.run(["git", "-C", str(tree), "rev-parse", "--short", "HEAD"],
+                          capture_output=True, text=True).stdout.strip()  # fmt: skip
+    dirty = subprocess.run(["git", "-C", str(tree), "diff", "--quiet", "HEAD"]).returncode
+    return (head or "?") + ("+" if dirty else "")
+
+
 def generate(n: int, directory: Path) -> Path:
     path = directory / f"city_{n}.yaml"
-    subprocess.run(
-        [str(UTM), "generate", "demand", str(CITY), "--uavs", str(n), "--seed", "1",
-         "--poisson", repr(n / 60.0), "--out", str(path)],
-        check=True, capture_output=True,
+    command, env = utm_command(
+        ROOT, "generate", "demand", str(CITY), "--uavs", str(n), "--seed", "1",
+        "--poisson", repr(n / 60.0), "--out", str(path),
     )  # fmt: skip
+    subprocess.run(command, check=True, capture_output=True, cwd=ROOT, env=env)
     return path
 
 
+def startup_split(stats: list[dict[str, Any]], startup_s: float, period: float) -> dict[str, Any]:
+    """Missed deadlines over the first ``startup_s`` of each host's loop and over the rest,
+    from the hosts' ``missed_by_window`` (None where a host has none: an older tree)."""
+    due = {"start": 0, "after": 0}
+    missed = {"start": 0, "after": 0}
+    for s in stats:
+        windows = (s.get("missed_by_window") or {}).get("windows")
+        if not windows:
+            return {"startup_missed": None, "after_startup_missed": None}
+        first = windows[0][0]
+        for step, n_due, n_missed in windows:
+            part = "start" if (step - first) * period < startup_s else "after"
+            due[part] += n_due
+            missed[part] += n_missed
+    return {
+        "startup_missed": missed["start"] / due["start"] if due["start"] else None,
+        "after_startup_missed": missed["after"] / due["after"] if due["after"] else None,
+    }
+
+
 def fly(
-    scenario: Path, out: Path, options: argparse.Namespace, seconds: float | None, k: int
+    scenario: Path,
+    out: Path,
+    options: argparse.Namespace,
+    seconds: float | None,
+    k: int,
+    tree: Path = ROOT,
 ) -> dict[str, Any]:
-    """One ``utm run`` with hosts of ``k`` UAVs, sampled from /proc; the figures of the run."""
-    args = [str(UTM), "run", str(scenario), "--out", str(out),
+    """One ``utm run`` of ``tree``'s code with hosts of ``k`` UAVs, sampled from /proc; the
+    figures of the run."""
+    args = ["run", str(scenario), "--out", str(out),
             "--uavs-per-process", str(k), "--partition", options.partition,
             "--no-figures", "--listen", f"tls/127.0.0.1:{options.port}"]  # fmt: skip
     if options.routers:
@@ -100,9 +161,14 @@ def fly(
         args += ["--cell-size", repr(options.cell_size)]
     if seconds is not None:
         args += ["--time-limit", repr(seconds)]
+    command, env = utm_command(tree, *args)
+    if not options.warm_cache:  # a first run after a checkout: nothing compiled yet
+        env["NUMBA_CACHE_DIR"] = str(out.parent / f"{out.name}.numba")
+        shutil.rmtree(env["NUMBA_CACHE_DIR"], ignore_errors=True)
     load_before = uptime()
     began = time.time()
-    child = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
+    child = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                             cwd=tree, env=env)  # fmt: skip
     cpu: dict[int, tuple[str, float]] = {}
     first: dict[int, float] = {}
     rss_peak = {"hosts": 0.0, "manager": 0.0, "all": 0.0}
@@ -147,10 +213,16 @@ def fly(
     metrics = (
         json.loads((out / "metrics.json").read_text()) if (out / "metrics.json").is_file() else {}
     )
+    period = PERIOD
     return {
+        "tree": str(tree),
+        "commit": tree_commit(tree),
+        "cache": "warm" if options.warm_cache else "cold",
         "hosts": len(stats),
         "steps": steps,
         "missed_fraction": missed / steps if steps else None,
+        **startup_split(stats, options.startup_s, period),
+        "late_start_max_s": metrics.get("late_start_max_s"),
         "worst_host_missed": max((s["missed_fraction"] for s in stats), default=None),
         "latency_p50_ms": float(np.median(p50)) if p50 else None,
         "latency_p99_ms": max(p99) if p99 else None,
@@ -180,8 +252,8 @@ def fly(
 
 
 def sim(scenario: Path, out: Path) -> dict[str, Any]:
-    subprocess.run([str(UTM), "sim", str(scenario), "--out", str(out), "--no-figures"],
-                   check=True, capture_output=True)  # fmt: skip
+    command, env = utm_command(ROOT, "sim", str(scenario), "--out", str(out), "--no-figures")
+    subprocess.run(command, check=True, capture_output=True, cwd=ROOT, env=env)
     m = json.loads((out / "metrics.json").read_text())
     keys = ("completed", "n_uav", "all_completed", "t_all_completed_s",
             "separation_violations", "tube_violations", "min_filtered_separation_m")  # fmt: skip
@@ -200,38 +272,69 @@ def main() -> None:
     ap.add_argument("--cell-size", type=float, default=44.0, help="utm run --cell-size, m (0: r_d)")
     ap.add_argument("--port", type=int, default=17601, help="the manager's TLS port")
     ap.add_argument("--out", type=Path, help="keep the runs here (default: a temporary dir)")
+    ap.add_argument("--trees", type=Path, nargs="+", default=[ROOT],
+                    help="fly the code of each checkout in turn (default: this one)")  # fmt: skip
+    ap.add_argument("--rounds", type=int, default=1, help="times each tree flies each size")
+    ap.add_argument("--warm-cache", action="store_true",
+                    help="the user's numba cache (default: an empty one per run)")  # fmt: skip
+    ap.add_argument("--startup-s", type=float, default=STARTUP_S,
+                    help=f"the start-up window of each host's loop, s ({STARTUP_S:g})")  # fmt: skip
     args = ap.parse_args()
+    trees = [t.resolve() for t in args.trees]
+    for tree in trees:
+        if not (tree / "agents" / "host.py").is_file():
+            ap.error(f"--trees: {tree} is not a checkout of this project (no agents/host.py)")
     base = args.out or Path(tempfile.mkdtemp(prefix="bench-hosts-"))
     base.mkdir(parents=True, exist_ok=True)
+
+    def name(i: int, r: int) -> str:
+        return (f"_t{i}" if len(trees) > 1 else "") + (f"_r{r}" if args.rounds > 1 else "")
+
     rows = []
     for n in args.fleets:
         scenario = generate(n, base)
         for k in args.uavs_per_process:
-            row = {"n": n, "k": k, "seconds": args.seconds, "cell_size": args.cell_size,
-                   "routers": args.routers}  # fmt: skip
-            row.update(fly(scenario, base / f"run_{n}_{k}", args, args.seconds, k))
-            print(json.dumps(row), flush=True)
-            rows.append(row)
+            for r in range(args.rounds):
+                for i, tree in enumerate(trees):
+                    row = {"n": n, "k": k, "seconds": args.seconds, "cell_size": args.cell_size,
+                           "routers": args.routers}  # fmt: skip
+                    out = base / f"run_{n}_{k}{name(i, r)}"
+                    row.update(fly(scenario, out, args, args.seconds, k, tree))
+                    print(json.dumps(row), flush=True)
+                    rows.append(row)
     for n in args.full:
         scenario = generate(n, base)
         k = args.uavs_per_process[0]
-        row = {"n": n, "k": k, "seconds": None, "full": True, "routers": args.routers}
-        row.update(fly(scenario, base / f"full_{n}", args, None, k))
-        row["sim"] = sim(scenario, base / f"sim_{n}")
-        print(json.dumps(row), flush=True)
-        rows.append(row)
+        for i, tree in enumerate(trees):
+            row = {"n": n, "k": k, "seconds": None, "full": True, "routers": args.routers}
+            row.update(fly(scenario, base / f"full_{n}{name(i, 0)}", args, None, k, tree))
+            row["sim"] = sim(scenario, base / f"sim_{n}")
+            print(json.dumps(row), flush=True)
+            rows.append(row)
     (base / "bench_hosts.json").write_text(json.dumps(rows, indent=2) + "\n")
-    print(f"\n{'N':>5} {'K':>3} {'missed':>8} {'worst':>7} {'lat p50':>8} {'lat p99':>8} "
+    print_table(rows, args.startup_s)
+    print(f"runs in {base}")
+
+
+def print_table(rows: list[dict[str, Any]], startup_s: float) -> None:
+    print(f"\n{'N':>5} {'K':>3} {'commit':>9} {'cache':>5} {'missed':>8} {'worst':>7} "
+          f"{'start':>7} {'after':>7} {'late s':>6} {'lat p50':>8} {'lat p99':>8} "
           f"{'CPU hosts':>9} {'mgr':>5} {'rtr':>5} {'RSS MB':>7} {'done':>9} {'viol':>5} "
           f"{'missing':>8}  load")  # fmt: skip
     nan = float("nan")
+
+    def pct(x: float | None) -> str:
+        return "    n/a" if x is None else f"{100 * x:>6.2f}%"
+
     for r in rows:
         if not r["hosts"]:
             print(f"{r['n']:>5} {r['k']:>3} did not fly: {' '.join(r['output_tail'][-1:])}")
             continue
-        missed, worst = 100 * (r["missed_fraction"] or 0), 100 * (r["worst_host_missed"] or 0)
         print(
-            f"{r['n']:>5} {r['k']:>3} {missed:>7.2f}% {worst:>6.2f}% "
+            f"{r['n']:>5} {r['k']:>3} {r['commit']:>9} {r['cache']:>5} "
+            f"{pct(r['missed_fraction'])} {pct(r['worst_host_missed'])} "
+            f"{pct(r['startup_missed'])} {pct(r['after_startup_missed'])} "
+            f"{r['late_start_max_s'] if r['late_start_max_s'] is not None else nan:>6.2f} "
             f"{r['latency_p50_ms'] or nan:>8.2f} {r['latency_p99_ms'] or nan:>8.2f} "
             f"{r['cpu_hosts_pct']:>8.0f}% {r['cpu_manager_pct']:>4.0f}% "
             f"{r['cpu_router_pct']:>4.0f}% "
@@ -240,7 +343,8 @@ def main() -> None:
             f" {r['states_missing']}/{r['states_logged']}"
             f"  {r['load_before']} -> {r['load_after']}"
         )  # fmt: skip
-    print(f"runs in {base}")
+    print(f"start: missed over the first {startup_s:g} s of each host's loop; after: the rest; "
+          "late s: late_start_max_s")  # fmt: skip
 
 
 if __name__ == "__main__":

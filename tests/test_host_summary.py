@@ -19,7 +19,7 @@ from utm.scenario import load_scenario
 ROOT = Path(__file__).resolve().parent.parent
 SCENARIO = ROOT / "scenarios" / "junctions" / "plus.yaml"
 TIMINGS = {"jitter_p50_ms", "jitter_p99_ms", "jitter_max_ms", "work_p50_ms", "work_p99_ms",
-           "latency_p50_ms", "latency_p99_ms"}  # fmt: skip
+           "latency_p50_ms", "latency_p99_ms", "missed_by_window"}  # fmt: skip
 
 
 def test_the_summary_without_timings_keeps_every_count() -> None:

@@ -1,0 +1,31 @@
+"""The loop's deadlines per window of steps (``LoopStats.by_window``): where in a run the
+misses were. A run's total hides a start-up burst (flight 2 of stop 18: 17-25 % of the steps
+before the first landing, 0.2 % after t = 350 s, 9.5 % in all)."""
+
+from __future__ import annotations
+
+import time
+
+from agents.statistics import LoopStats
+
+
+def test_steps_run_and_skipped_are_counted_in_their_windows() -> None:
+    stats = LoopStats(window_steps=10)
+    for k in range(3, 25):  # a loop that began at step 3; steps 12 and 20 end late
+        due = 100.0 + k
+        stats.timed(due, due, due + (1.5 if k in (12, 20) else 0.1), 1.0, k)
+    # Then more than a period behind: steps 25 to 36 are skipped, 37 is run next.
+    assert stats.catch_up(25, time.time() - 37.5, 1.0) == 37
+    stats.timed(137.0, 137.0, 137.1, 1.0, 37)
+    got = stats.by_window()
+    assert got["window_steps"] == 10
+    assert got["windows"] == [[0, 7, 0], [10, 10, 1], [20, 10, 6], [30, 8, 7]]
+    due = sum(w[1] for w in got["windows"])
+    missed = sum(w[2] for w in got["windows"])
+    assert (due, missed) == (stats.steps + stats.skipped, stats.missed + stats.skipped)
+
+
+def test_steps_without_an_index_count_in_the_totals_only() -> None:
+    stats = LoopStats()
+    stats.timed(0.0, 0.0, 2.0, 1.0)
+    assert stats.missed == 1 and stats.by_window()["windows"] == []
