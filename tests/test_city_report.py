@@ -26,8 +26,8 @@ from utm.generate.output import write_generated_airspace
 from utm.report.animate import MAX_FRAMES, animate, nice_speed, plan_video
 from utm.report.city_figures import (
     CITY_SCALE_UAVS,
+    Activity,
     CityView,
-    State,
     city_view,
     snapshot_frames,
 )
@@ -74,16 +74,18 @@ def test_city_run_writes_the_city_figures(city_run: Path) -> None:
 def test_states_follow_the_record(city: CityView) -> None:
     traj, st = city.traj, city.states
     assert traj.n_uav == N_CITY >= CITY_SCALE_UAVS
-    assert np.array_equal(st == State.WAITING, traj.status == 0)
-    assert np.array_equal(st == State.COMPLETED, traj.status == 2)
-    assert np.array_equal(np.isin(st, [State.FLYING, State.SLOW, State.STALLED]), traj.status == 1)
+    assert np.array_equal(st == Activity.WAITING, traj.status == 0)
+    assert np.array_equal(st == Activity.COMPLETED, traj.status == 2)
+    assert np.array_equal(
+        np.isin(st, [Activity.FLYING, Activity.SLOW, Activity.STALLED]), traj.status == 1
+    )
     end = city.counts(len(traj.t) - 1)
     assert sum(end.values()) == N_CITY
     # A run cut at 60 s of 1,000 missions at 8/s: some of each.
-    assert end[State.WAITING] > 0 and end[State.COMPLETED] > 0 and end[State.FLYING] > 0
-    assert (st == State.SLOW).any()
+    assert end[Activity.WAITING] > 0 and end[Activity.COMPLETED] > 0 and end[Activity.FLYING] > 0
+    assert (st == Activity.SLOW).any()
     speed = np.hypot(traj.v[..., 0], traj.v[..., 1])
-    assert (speed[st == State.SLOW] < 0.25 * 10.0).all()
+    assert (speed[st == Activity.SLOW] < 0.25 * 10.0).all()
 
 
 def test_waiting_uavs_are_drawn_at_their_starts(city: CityView) -> None:
@@ -123,11 +125,11 @@ def test_stalled_uavs_of_a_gridlock(tmp_path: Path, root: Path) -> None:
     assert result.end_reason == "gridlock"
     view = city_view(result.trajectories, sc.airspace)
     last = view.states[-1]
-    names = {result.trajectories.uavs[i].name for i in np.flatnonzero(last == State.STALLED)}
+    names = {result.trajectories.uavs[i].name for i in np.flatnonzero(last == Activity.STALLED)}
     assert names == set(result.metrics["stalled_uavs"]) and names
     assert view.junction is not None
     centre = np.asarray(view.junction.centre)
-    held = np.asarray(result.trajectories.xi[-1], dtype=float)[last == State.STALLED]
+    held = np.asarray(result.trajectories.xi[-1], dtype=float)[last == Activity.STALLED]
     assert np.median(np.hypot(*(held - centre).T)) < 5 * view.junction.radius
 
 

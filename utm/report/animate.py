@@ -30,11 +30,11 @@ from PIL import Image
 
 from utm.errors import UTMError
 from utm.report.city_figures import (
+    ACTIVITY_COLOURS,
     BAND_COLOUR,
-    STATE_COLOURS,
+    Activity,
     CityView,
     Snapshot,
-    State,
     figure_size,
     map_and_zoom,
     snapshot_title,
@@ -142,7 +142,7 @@ def _palette(frame: Image.Image) -> Image.Image:
     """A palette for every frame: the first frame's colours and, whether it shows them or
     not, every state's colour and its blends with the white and band backgrounds."""
     swatches = []
-    for colour in STATE_COLOURS.values():
+    for colour in ACTIVITY_COLOURS.values():
         rgb = np.array(to_rgb(colour))
         for base in (np.ones(3), np.array(to_rgb(BAND_COLOUR)) * 0.1 + 0.9):
             for a in (1.0, 0.85, 0.6, 0.3):
@@ -267,7 +267,7 @@ def _video_figure(view: CityView, dpi: int) -> tuple[Figure, Snapshot, Text]:
     )  # fmt: skip
     # The longest title the video will show, so the layout leaves room for every one.
     n = view.traj.n_uav
-    widest = {s: n for s in State}
+    widest = {s: n for s in Activity}
     title = fig.suptitle(
         snapshot_title(float(view.traj.t[-1]), widest, n) + "   (x1000 real time)", fontsize=10
     )

@@ -33,6 +33,7 @@ from scipy.spatial import cKDTree
 from utm.airspace import Airspace
 from utm.report.metrics import MetricsAccumulator
 from utm.report.trajectories import Trajectories, leg_frames, record_accumulator, replay_into
+from utm.sim.fleet import Status
 
 CITY_SCALE_UAVS = 60
 """From this many UAVs on, ``write_figures`` draws the motion figure in the city style and adds
@@ -46,7 +47,7 @@ ZOOM_WIDTH = 0.42
 """Width of a junction zoom, as a fraction of its map's."""
 
 
-class State(IntEnum):
+class Activity(IntEnum):
     """What a UAV is doing in a frame (the colour it is drawn in)."""
 
     WAITING = 0
@@ -56,19 +57,19 @@ class State(IntEnum):
     COMPLETED = 4
 
 
-STATE_COLOURS = {
-    State.WAITING: "#7f7f7f",
-    State.FLYING: "#1f77b4",
-    State.SLOW: "#ff8c00",
-    State.STALLED: "#d62728",
-    State.COMPLETED: "#2ca02c",
+ACTIVITY_COLOURS = {
+    Activity.WAITING: "#7f7f7f",
+    Activity.FLYING: "#1f77b4",
+    Activity.SLOW: "#ff8c00",
+    Activity.STALLED: "#d62728",
+    Activity.COMPLETED: "#2ca02c",
 }
-STATE_LABELS = {
-    State.WAITING: "waiting to depart (at its start)",
-    State.FLYING: "flying",
-    State.SLOW: f"slow (< {SLOW_FRACTION:.0%} of v_m)",
-    State.STALLED: "stalled (no progress for the stall window)",
-    State.COMPLETED: "completed",
+ACTIVITY_LABELS = {
+    Activity.WAITING: "waiting to depart (at its start)",
+    Activity.FLYING: "flying",
+    Activity.SLOW: f"slow (< {SLOW_FRACTION:.0%} of v_m)",
+    Activity.STALLED: "stalled (no progress for the stall window)",
+    Activity.COMPLETED: "completed",
 }
 
 
@@ -91,7 +92,7 @@ class CityView:
     traj, airspace :
         The record and its airspace.
     states : (T, N) int8
-        :class:`State` of every UAV in every frame.
+        :class:`Activity` of every UAV in every frame.
     starts : (N, 2) float
         Where each UAV starts: its first flying position, or its first tube's start if it
         never flew (a waiting UAV is drawn there).
@@ -108,10 +109,10 @@ class CityView:
     accumulator: MetricsAccumulator
     junction: Junction | None
 
-    def counts(self, k: int) -> dict[State, int]:
+    def counts(self, k: int) -> dict[Activity, int]:
         """Number of UAVs in each state at frame ``k``."""
-        c = np.bincount(self.states[k], minlength=len(State))
-        return {s: int(c[s]) for s in State}
+        c = np.bincount(self.states[k], minlength=len(Activity))
+        return {s: int(c[s]) for s in Activity}
 
 
 def city_view(
@@ -126,15 +127,17 @@ def city_view(
     p_t1, _, _ = leg_frames(traj, airspace)
     acc = record_accumulator(traj)  # as replay_metrics builds it from a record alone
     n_frames = traj.status.shape[0]
-    states = np.where(traj.status == 2, State.COMPLETED, traj.status).astype(np.int8)
+    states = np.full(traj.status.shape, Activity.WAITING, dtype=np.int8)
+    states[traj.status == Status.FLYING] = Activity.FLYING
+    states[traj.status == Status.COMPLETED] = Activity.COMPLETED
     v_max = np.array([u.v_max for u in traj.uavs])
     speed = np.hypot(traj.v[..., 0].astype(float), traj.v[..., 1].astype(float))
     with np.errstate(invalid="ignore"):
-        slow = (traj.status == 1) & (speed < SLOW_FRACTION * v_max)
-    states[slow] = State.SLOW
+        slow = (traj.status == Status.FLYING) & (speed < SLOW_FRACTION * v_max)
+    states[slow] = Activity.SLOW
 
     def each(k: int, status: NDArray[np.int8]) -> None:
-        states[k, acc.stalled & (status == 1)] = State.STALLED
+        states[k, acc.stalled & (status == Status.FLYING)] = Activity.STALLED
         if progress is not None and k % 200 == 0:
             progress(k, n_frames)
 
@@ -147,7 +150,7 @@ def city_view(
 
 
 def _starts(traj: Trajectories, p_t1: NDArray[np.float64]) -> NDArray[np.float64]:
-    flew = traj.status == 1
+    flew = traj.status == Status.FLYING
     first = np.argmax(flew, axis=0)
     starts = np.asarray(traj.p[first, np.arange(traj.n_uav)], dtype=float)
     never = ~flew.any(axis=0)
@@ -266,7 +269,7 @@ class Snapshot:
             s=[],
             facecolor="white",
             zorder=2,
-            edgecolor=STATE_COLOURS[State.WAITING],
+            edgecolor=ACTIVITY_COLOURS[Activity.WAITING],
             linewidths=0.9,
         )
         self.flying.set_animated(animated)
@@ -319,18 +322,20 @@ class Snapshot:
         out = [self.waiting, *self.wait_labels, self.flying]
         return out if self.circles is None else [*out, self.circles]
 
-    def show(self, k: int) -> dict[State, int]:
+    def show(self, k: int) -> dict[Activity, int]:
         """Draw frame ``k``; returns the counts of each state."""
         v = self.view
         st = v.states[k]
-        air = np.flatnonzero((st == State.FLYING) | (st == State.SLOW) | (st == State.STALLED))
+        air = np.flatnonzero(
+            (st == Activity.FLYING) | (st == Activity.SLOW) | (st == Activity.STALLED)
+        )
         # Stalled on top of slow on top of flying.
         air = air[np.argsort(st[air], kind="stable")]
         xy = np.asarray(v.traj.xi[k, air], dtype=float).reshape(-1, 2)
-        colours = [STATE_COLOURS[State(s)] for s in st[air]]
+        colours = [ACTIVITY_COLOURS[Activity(s)] for s in st[air]]
         self.flying.set_offsets(xy)
         self.flying.set_facecolor(colours)
-        self._show_waiting(np.flatnonzero(st == State.WAITING))
+        self._show_waiting(np.flatnonzero(st == Activity.WAITING))
         if self.zoom is not None:
             if self.circles is not None:
                 self.circles.remove()
@@ -377,35 +382,36 @@ class Snapshot:
                 )
 
 
-def state_legend_handles(counts: dict[State, int] | None = None) -> list[Line2D]:
+def state_legend_handles(counts: dict[Activity, int] | None = None) -> list[Line2D]:
     """Legend entries of the states (with their counts when given)."""
     handles = []
-    for s in State:
-        label = STATE_LABELS[s] + ("" if counts is None else f": {counts[s]}")
-        if s == State.WAITING:
+    for s in Activity:
+        label = ACTIVITY_LABELS[s] + ("" if counts is None else f": {counts[s]}")
+        if s == Activity.WAITING:
             h = Line2D(
                 [],
                 [],
                 ls="none",
                 marker="o",
                 markerfacecolor="white",
-                markeredgecolor=STATE_COLOURS[s],
+                markeredgecolor=ACTIVITY_COLOURS[s],
                 label=label + " (number: how many)",
             )
-        elif s == State.COMPLETED:
-            h = Line2D([], [], ls="none", marker="s", color=STATE_COLOURS[s], label=label)
+        elif s == Activity.COMPLETED:
+            h = Line2D([], [], ls="none", marker="s", color=ACTIVITY_COLOURS[s], label=label)
         else:
-            h = Line2D([], [], ls="none", marker="o", color=STATE_COLOURS[s], label=label)
+            h = Line2D([], [], ls="none", marker="o", color=ACTIVITY_COLOURS[s], label=label)
         handles.append(h)
     return handles
 
 
-def snapshot_title(t: float, c: dict[State, int], n_uav: int) -> str:
+def snapshot_title(t: float, c: dict[Activity, int], n_uav: int) -> str:
     """``t = ...: flying (slow, stalled), waiting, done`` of one frame."""
-    air = c[State.FLYING] + c[State.SLOW] + c[State.STALLED]
+    air = c[Activity.FLYING] + c[Activity.SLOW] + c[Activity.STALLED]
     return (
-        f"t = {t:.0f} s: {air} in the air ({c[State.SLOW]} slow, {c[State.STALLED]} stalled), "
-        f"{c[State.WAITING]} waiting, {c[State.COMPLETED]} of {n_uav} done"
+        f"t = {t:.0f} s: {air} in the air "
+        f"({c[Activity.SLOW]} slow, {c[Activity.STALLED]} stalled), "
+        f"{c[Activity.WAITING]} waiting, {c[Activity.COMPLETED]} of {n_uav} done"
     )
 
 
@@ -414,8 +420,8 @@ def snapshot_frames(view: CityView, n: int = 6) -> list[int]:
     peak, 25/50/75 % completed, and the end, or 95 % completed if every UAV completed (the
     end is then an empty sky); gaps filled up to ``n``."""
     st = view.states
-    air = ((st == State.FLYING) | (st == State.SLOW) | (st == State.STALLED)).sum(axis=1)
-    done = (st == State.COMPLETED).sum(axis=1)
+    air = ((st == Activity.FLYING) | (st == Activity.SLOW) | (st == Activity.STALLED)).sum(axis=1)
+    done = (st == Activity.COMPLETED).sum(axis=1)
     n_uav = view.traj.n_uav
     last = len(view.traj.t) - 1
     flying_any = np.flatnonzero(air > 0)
@@ -519,8 +525,8 @@ def density_figure(view: CityView) -> Figure:
     w = _frame_weights(traj.t)
     st = view.states
     xi = np.asarray(traj.xi, dtype=float)
-    air = (st == State.FLYING) | (st == State.SLOW) | (st == State.STALLED)
-    held = (st == State.SLOW) | (st == State.STALLED)
+    air = (st == Activity.FLYING) | (st == Activity.SLOW) | (st == Activity.STALLED)
+    held = (st == Activity.SLOW) | (st == Activity.STALLED)
     weights = np.broadcast_to(w[:, None], st.shape)
     grids = []
     for mask in (air, held):
@@ -586,7 +592,7 @@ def throughput_figure(view: CityView, bin_s: float = 60.0) -> Figure:
     t = traj.t
     times = view.accumulator.completion_times
     done_t = times[np.isfinite(times)]
-    flew = (st != State.WAITING) & (st != State.COMPLETED)
+    flew = (st != Activity.WAITING) & (st != Activity.COMPLETED)
     first = np.argmax(flew, axis=0)
     dep_t = t[first[flew.any(axis=0)]]
     end = float(t[-1]) if t.size else 0.0
@@ -605,7 +611,7 @@ def throughput_figure(view: CityView, bin_s: float = 60.0) -> Figure:
         done_n * per_min,
         width=np.diff(minutes),
         align="edge",
-        color=STATE_COLOURS[State.COMPLETED],
+        color=ACTIVITY_COLOURS[Activity.COMPLETED],
         alpha=0.8,
         label="completions",
     )
@@ -627,13 +633,13 @@ def throughput_figure(view: CityView, bin_s: float = 60.0) -> Figure:
     up.set_ylabel("UAVs per minute")
     up.set_title(f"Completions per minute: {len(done_t)} of {traj.n_uav}; {rate}", fontsize=10)
     up.legend(fontsize=8, loc="upper right")
-    counts = np.stack([(st == s).sum(axis=1) for s in State])
-    order = [State.STALLED, State.SLOW, State.FLYING, State.WAITING, State.COMPLETED]
+    counts = np.stack([(st == s).sum(axis=1) for s in Activity])
+    order = [Activity.STALLED, Activity.SLOW, Activity.FLYING, Activity.WAITING, Activity.COMPLETED]
     low.stackplot(
         t / 60.0,
         counts[order],
-        colors=[STATE_COLOURS[s] for s in order],
-        labels=[STATE_LABELS[s] for s in order],
+        colors=[ACTIVITY_COLOURS[s] for s in order],
+        labels=[ACTIVITY_LABELS[s] for s in order],
         alpha=0.85,
         lw=0,
     )
