@@ -91,9 +91,11 @@ class SimulatedVehicle:
 
     def _advance(self, t: float) -> None:
         expiry = self._t_command + self.hold
-        if self._t < expiry < t - 1e-9 and np.any(self._v_c):
-            self._p, self._v = step(self._p, self._v, self._v_c, self.l, expiry - self._t)
-            self._t = expiry
+        if expiry < t - 1e-9 and np.any(self._v_c):
+            if self._t < expiry:
+                self._p, self._v = step(self._p, self._v, self._v_c, self.l, expiry - self._t)
+                self._t = expiry
+            # Also when last asked exactly at the time-out: the command is over from then on.
             self._v_c = np.zeros((1, 2))
         if t > self._t:
             self._p, self._v = step(self._p, self._v, self._v_c, self.l, t - self._t)

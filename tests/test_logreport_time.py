@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 
+from tests.logged_flight import flight
 from utm.fleet.manager.recorder import EventRow, StateRow
 from utm.fleet.run.logreport import frames, within_run
 from utm.scenario import load_scenario
@@ -37,25 +38,19 @@ def test_rows_dated_after_the_run_are_dropped_and_counted() -> None:
     assert traj.t[-1] == 2.0 and len(traj.t) == 41
 
 
-def _moving(t: float, seq: int) -> StateRow:
-    """uav1 at xi = (t, 0), commanded 1 m/s along x."""
-    return StateRow(
-        uav="uav1", seq=seq, t=t, sent_wall=0.0, recv_wall=0.0, px=t, py=0.0,
-        vx=1.0, vy=0.0, xi_x=t, xi_y=0.0, vc_x=1.0, vc_y=0.0, l=5.0, v_max=1.0, leg=0,
-        tube="AB", area="tube",
-    )  # fmt: skip
-
-
-def test_a_state_is_carried_on_one_period_after_skipped_steps_and_on_over_lost_ones() -> None:
-    """States at t = 0 and 0.05, then the next at 0.2. Numbered 0, 1, 2 the agent skipped
-    two steps (it sent nothing): its vehicle held the command one period, then braked, so xi
-    stops at 0.1. Numbered 0, 1, 4 two states were lost on the way: it flew on."""
+def test_a_state_is_replayed_over_skipped_steps_and_not_guessed_over_lost_ones() -> None:
+    """States at steps 0, 1 and 4. Numbered 0, 1, 2 the agent skipped two steps (it sent
+    nothing): its vehicle held the command one period, then braked, so xi stops at 0.1 and
+    the replay lands on the state at step 4. Numbered 0, 1, 4 two states were lost on the
+    way: after its own command's period (step 2) where it was is not known."""
     sc = load_scenario(shipped_file("scenarios", "three_tubes.yaml"))
     h = sc.period
     assert h == 0.05
-    at = {0.1: 2, 0.15: 3}  # frame times -> frame index (frames every h from 0)
-    skipped = frames(sc, [_moving(0.0, 0), _moving(h, 1), _moving(4 * h, 2)], [], t_end=0.2)
-    lost = frames(sc, [_moving(0.0, 0), _moving(h, 1), _moving(4 * h, 4)], [], t_end=0.2)
-    for t, k in at.items():
+    skipped = frames(sc, flight("uav1", [0, 1, 4], lambda k, p: (1.0, 0.0), p0=(0.0, 0.0)),
+                     [], t_end=0.2)  # fmt: skip
+    lost = frames(sc, flight("uav1", [0, 1, 2, 3, 4], lambda k, p: (1.0, 0.0), p0=(0.0, 0.0),
+                             lost=(2, 3)), [], t_end=0.2)  # fmt: skip
+    for k in (2, 3):
         assert skipped.xi[k, 0, 0] == np.float32(h + h)  # one period past the last state
-        assert lost.xi[k, 0, 0] == np.float32(t)  # on along the command
+    assert lost.xi[2, 0, 0] == np.float32(h + h) and lost.status[2, 0] == 1
+    assert np.isnan(lost.xi[3, 0, 0]) and lost.status[3, 0] == 0

@@ -24,7 +24,7 @@ from utm.control.remedy import OwnHistory, aged_pairs, heard_now
 from utm.fleet.manager import monitor as monitor_module
 from utm.fleet.manager.monitor import Monitor
 from utm.fleet.manager.recorder import EventRow, StateRow
-from utm.fleet.run import logreport
+from utm.fleet.run import gap_replay, logreport
 from utm.fleet.uav import neighbours as neighbours_module
 from utm.fleet.uav import pilot as pilot_module
 from utm.fleet.uav.neighbours import Heard, NeighbourTable
@@ -280,7 +280,7 @@ def test_every_prediction_along_a_held_command_is_the_one(
     monkeypatch.setattr(neighbours_module, "heard_now", far_heard)
     monkeypatch.setattr(link_faults, "heard_now", far_heard)
     monkeypatch.setattr(monitor_module, "along_held_command", far)
-    monkeypatch.setattr(logreport, "along_held_command", far)
+    monkeypatch.setattr(gap_replay, "along_held_command", far)
     # The neighbour table (agents, hosts).
     table = NeighbourTable(0.25, period=0.05)
     table.offer(State("u", 0, 0.0, 0.0, (0.0, 0.0), (0.0, 0.0), (0.0, 0.0), (0.1, 0.0), 5.0,

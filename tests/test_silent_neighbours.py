@@ -18,6 +18,7 @@ import pytest
 import zenoh
 
 from tests.fleet_support import free_port, wait_no_descendants
+from tests.logged_flight import flight
 from tests.test_manager import FLEET, _ask, _stop, manager  # noqa: F401 (manager: a fixture)
 from tests.test_manager import _state as _manager_state
 from utm.errors import FleetError
@@ -182,21 +183,26 @@ def _row(t: float, px: float, area: str = "tube") -> StateRow:
 
 def test_the_report_holds_a_silent_uav_where_it_was_last_heard() -> None:
     sc = load_scenario(shipped_file("scenarios", "three_tubes.yaml"))
-    states = [_row(k * H, k * 0.005) for k in range(21)]  # heard until t = 1 s, then silent
-    states += [_row(3.0, 0.3)]  # heard again at t = 3 s
+    # heard until t = 1 s, then silent (its loop hung: nothing sent), heard again at t = 3 s
+    states = flight("uav1", [*range(21), 60], lambda k, p: (0.1, 0.0), p0=(0.0, 0.0))
     traj = frames(sc, states, [], t_end=4.0)
     i = 0
     at = {round(float(t), 2): k for k, t in enumerate(traj.t)}
-    # silent from t = 1.25 s on: held at its last xi moved on by one period of v_c
+    # silent from t = 1.05 s on: held at its last xi moved on by one period of v_c
+    xi_last = np.array([states[20].xi_x, states[20].xi_y])
     for t in (1.5, 2.0, 2.95):
         assert traj.status[at[t], i] == 1
-        np.testing.assert_allclose(traj.xi[at[t], i], [0.1 + 0.1 * H, 0.0], atol=1e-6)
-    # a manager outage is a gap, not a hold
+        np.testing.assert_allclose(traj.xi[at[t], i], xi_last + np.array([0.1 * H, 0.0]), atol=1e-6)
+    # its numbers say it sent nothing: the same in a manager outage
     blind = frames(sc, states, [], t_end=4.0, blind=[(1.2, 2.5)])
+    assert blind.status[at[2.0], i] == 1
+    # silent to the end in an outage: nobody could tell where it was
+    blind = frames(sc, states[:21], [], t_end=4.0, blind=[(1.2, 2.5)])
     assert np.isnan(blind.xi[at[2.0], i, 0]) and blind.status[at[2.0], i] == 0
     # after it landed it is not held
-    landed = frames(sc, [*states[:21], _row(1.05, 0.1, LANDED)], [], t_end=4.0)
-    assert landed.status[at[2.0], i] == 0
+    landed = flight("uav1", range(22), lambda k, p: (0.1, 0.0), p0=(0.0, 0.0))
+    landed[21] = landed[21]._replace(area=LANDED)
+    assert frames(sc, landed, [], t_end=4.0).status[at[2.0], i] == 0
 
 
 def _agent_pid(uav: str) -> int | None:

@@ -76,3 +76,18 @@ def test_a_step_per_row_is_each_row_stepped_alone():
         np.testing.assert_array_equal(va[k], vk[0])
     with pytest.raises(ParameterError, match="h must be"):
         step(p, v, v_c, l, np.array([0.05, 0.0, 0.1, 0.1]))
+
+
+def test_the_agents_vehicle_brakes_after_its_time_out_however_often_it_is_asked():
+    # Asked exactly at the time-out, it used to keep the command held from then on.
+    from agents.vehicle import SimulatedVehicle
+
+    asked, once = (SimulatedVehicle((0.0, 0.0), (1.0, 0.0), 5.0, 0.0, hold=0.05) for _ in "ab")
+    asked.command(0.0, np.array([1.0, 0.0]))
+    once.command(0.0, np.array([1.0, 0.0]))
+    for k in range(1, 8):
+        asked.state(k * 0.05)
+    np.testing.assert_allclose(asked.state(0.4)[0], once.state(0.4)[0], atol=1e-12)
+    p, v = step(np.zeros((1, 2)), np.array([[1.0, 0.0]]), np.array([[1.0, 0.0]]), 5.0, 0.05)
+    p, _ = step(p, v, np.zeros((1, 2)), 5.0, 0.35)
+    np.testing.assert_allclose(once.state(0.4)[0], p[0], atol=1e-12)

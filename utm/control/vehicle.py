@@ -58,7 +58,7 @@ def step(
     v: ArrayLike,
     v_c: ArrayLike,
     l: ArrayLike,  # noqa: E741 (the paper's l_i)
-    h: float,
+    h: ArrayLike,
 ) -> tuple[Array, Array]:
     """Advance ``dp/dt = v, dv/dt = -l (v - v_c)`` by h with v_c held (zero-order hold).
 

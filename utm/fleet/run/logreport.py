@@ -4,24 +4,27 @@
 
 1. read every state and event of ``DIR/fleet.sqlite`` (:mod:`utm.fleet.manager.recorder`);
 2. build :class:`~utm.report.trajectories.Trajectories` frames at the control period (the rate
-   at which agents publish, and at which ``utm sim`` accumulates its metrics):
-   at frame time t_k each UAV shows its latest state with t <= t_k, brought to t_k (xi exactly,
-   along the command v_c it carries, as d(xi)/dt = v_c, for one period at most when the
-   agent skipped steps, the next state logged being numbered right after it: its vehicle
-   brakes on the command time-out; p along v), and counts
-   as flying while that state is at most :data:`MAX_STATE_AGE_PERIODS` control periods old;
-   a UAV whose states stop while the manager is up (a hung or lost agent) **stays where it was
-   last heard** (its xi held after one period: its vehicle brakes on its command time-out), so
-   flying through a silent UAV's last position counts as a violation, as the agents hold it as
-   an obstacle (docs/agents.md); it is a gap only during a manager outage (nobody was heard)
-   and after it landed (its ``landed`` states, its ``completed`` event);
+   at which agents publish, and at which ``utm sim`` accumulates its metrics) by
+   :mod:`utm.fleet.run.gap_replay`: at frame time t_k each UAV shows its latest state with
+   t <= t_k, brought to t_k by its vehicle model (``utm.control.vehicle.step``: the command it
+   carries for one period, then zero, as the hosts and agents move their vehicles over
+   skipped steps) where that replay lands on the next logged state (**replayed**), or where
+   it is the UAV's last state and it fell silent while the log listened (**held** where its
+   vehicle braked: a hung or lost agent, which its neighbours hold as an obstacle,
+   docs/agents.md); a frame over states the log lacks (a hole in the sequence numbers, a
+   replay that misses, a silence in a manager outage, flight before a first state that is not
+   the UAV's first) is **unverifiable**: not in the frames, bounded apart
+   (:mod:`utm.fleet.run.frame_accounting`); a UAV is gone after it landed (its ``landed``
+   states, its ``completed`` event);
 3. feed them to the simulator's own metrics accumulator, built from the scenario
    (``utm.report.trajectories.replay_metrics``: the same recovery deadlines, physical bound
    and stall window as ``utm sim``), with the exact completion times of the agents'
    ``completed`` events, and the run's end reason (:func:`end_reason`), and draw the
    simulator's figures, so ``utm run`` and ``utm sim`` write the same keys and figures;
 4. add the fleet's own keys (:func:`fleet_metrics`): lost UAVs, manager outages, state loss,
-   fault settings.
+   fault settings; and what the violations rest on (``uav_frames`` of each kind, the headline
+   on logged frames alone, the replays' residuals, the violations unverifiable frames could
+   hide).
 """
 
 from __future__ import annotations
@@ -32,19 +35,17 @@ import math
 import sqlite3
 from collections import defaultdict
 from collections.abc import Mapping, Sequence
-from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
 
 from utm.control import Area
-from utm.control.vehicle import along_held_command
 from utm.errors import FleetError
 from utm.fleet.manager import recorder
 from utm.fleet.manager.recorder import EventRow, StateRow
-from utm.fleet.uav.neighbours import LANDED
+from utm.fleet.run.frame_accounting import accounting_keys
+from utm.fleet.run.gap_replay import Discs, FleetGaps, Residuals, StateArrays, uav_frames
 from utm.fleet.uav.reroute import rerouting_summary, with_flown_routes
 from utm.report.figures import write_figures
 from utm.report.metrics import MetricsAccumulator, write_metrics
@@ -55,10 +56,6 @@ from utm.sim.legs import recorded_legs
 
 LOG_FILE = "fleet.sqlite"
 RUN_FILE = "run.json"
-
-MAX_STATE_AGE_PERIODS = 5
-"""A state older than this many control periods at a frame time is not shown (the neighbour
-time-out of docs/protocol.md)."""
 
 _AREA_OF = {a.label: int(a) for a in Area}
 
@@ -100,16 +97,12 @@ def frames_and_gaps(
     *,
     t_end: float | None,
     blind: Sequence[tuple[float, float]] = (),
-) -> tuple[Trajectories, NDArray[np.bool_]]:
-    """Time-aligned frames of a logged run (see the module docstring), and ``unlogged``
-    ((T, N) bool): the frames in which a UAV is held where it was last heard although it was
-    not silent: the next state logged of it is numbered more than one after the one held, so
-    it published states the log lacks (the manager refused or lost them) and flew on. Those
-    frames are carried forward, braked, and say nothing true of where it was; so are the
-    frames that bring its state on along its command for more than the one period it is known
-    to hold it, with states lost after it (the UAV took new commands we do not see). Also unlogged:
-    the frames after a UAV's ``departed`` event and before its first state logged, if that
-    state is not among its first two (it flew unseen).
+) -> tuple[Trajectories, FleetGaps]:
+    """Time-aligned frames of a logged run (see the module docstring), and what each UAV's
+    frame rests on (``utm.fleet.run.gap_replay``): logged, replayed by the vehicle model
+    between two states, held (silent), or unverifiable. Unverifiable frames are not flying
+    in the frames (status waiting, no position): the metrics are counted without them, and
+    :class:`~utm.fleet.run.gap_replay.Discs` bound where those UAVs may have been.
 
     Parameters
     ----------
@@ -121,7 +114,7 @@ def frames_and_gaps(
         Last frame time, s; None: the last logged state or completion.
     blind : sequence of (from_t, to_t)
         Scenario-time windows the log heard nobody in (manager outages): a UAV silent then is
-        a gap, not held.
+        unverifiable, not held.
     """
     names = [u.name for u in scenario.uavs]
     index = {name: i for i, name in enumerate(names)}
@@ -142,63 +135,44 @@ def frames_and_gaps(
     if t.size == 0 or t[-1] < end:
         t = np.append(t, end)
     T = t.size
-    p = np.full((T, n, 2), np.nan)
-    v = np.full((T, n, 2), np.nan)
-    xi = np.full((T, n, 2), np.nan)
+    p = np.full((T, n, 2), np.nan, dtype=np.float32)
+    v = np.full((T, n, 2), np.nan, dtype=np.float32)
+    xi = np.full((T, n, 2), np.nan, dtype=np.float32)
     leg = np.full((T, n), -1, dtype=np.int16)
     area = np.full((T, n), -1, dtype=np.int8)
     status = np.zeros((T, n), dtype=np.int8)
-    unlogged = np.zeros((T, n), dtype=bool)
+    kind = np.zeros((T, n), dtype=np.int8)
+    blind_t = _within(t, blind)
     by_uav: dict[int, list[StateRow]] = defaultdict(list)
     for s in states:
         if s.uav in index:
             by_uav[index[s.uav]].append(s)
+    discs, residuals = [], []
     for i, rows in by_uav.items():
-        ts = np.array([r.t for r in rows])
-        k = np.searchsorted(ts, t, side="right") - 1  # latest state at or before each frame
-        has = k >= 0
-        kk = np.where(has, k, 0)
-        age = np.where(has, t - ts[kk], np.inf)
-        shown = has & (age <= MAX_STATE_AGE_PERIODS * h + 1e-9) & (t < completed_at[i])
-        # Silent while the log listened, and not landed: held where it was last heard.
-        landed = np.array([r.area == LANDED for r in rows])[kk]
-        held = has & ~shown & (t < completed_at[i]) & ~landed & ~_within(t, blind)
-        pos = np.array([(r.px, r.py) for r in rows])[kk]
-        vel = np.array([(r.vx, r.vy) for r in rows])[kk]
-        fil = np.array([(r.xi_x, r.xi_y) for r in rows])[kk]
-        com = np.array([(r.vc_x, r.vc_y) for r in rows])[kk]
-        dt = np.where(shown, age, 0.0)
-        # The next logged state numbered right after this one: the agent sent nothing in
-        # between, so it skipped steps and its vehicle held the command one period, then
-        # braked (xi stops). A hole in the numbers is states lost on the way: it flew on.
-        seq = np.array([r.seq for r in rows])
-        skipped = np.append(seq[1:] == seq[:-1] + 1, False)[kk]
-        # States lost after this one (a jump in the numbers): held braked, or brought on along
-        # its command beyond the one period it is known to hold it, the frame is a guess.
-        beyond = shown & (age > h + 1e-9)
-        unlogged[:, i] = (held | beyond) & np.append(seq[1:] > seq[:-1] + 1, False)[kk]
-        if seq[0] > 1:  # its first states are not in the log: it flew unseen until then
-            unlogged[:, i] |= ~has & (t >= departed_at[i]) & (t < completed_at[i])
-        p[shown, i] = (pos + vel * dt[:, None])[shown]
-        v[shown, i] = vel[shown]
-        xi[shown, i] = along_held_command(fil, com, dt, np.where(skipped, h, np.inf))[shown]
-        stop = along_held_command(fil, com, np.where(held, age, 0.0), h)
-        xi[held, i] = stop[held]
-        p[held, i] = stop[held]  # braked: the position settles on xi
-        v[held, i] = 0.0
-        legs = np.array([r.leg for r in rows])[kk]
-        areas = np.array([_AREA_OF.get(r.area, -1) for r in rows])[kk]
-        seen = shown | held
-        leg[seen, i] = legs[seen]
-        area[seen, i] = areas[seen]
-        status[seen, i] = Status.FLYING
+        u = scenario.uavs[i]
+        ordered = sorted(rows, key=lambda r: (r.t, r.seq))
+        got = uav_frames(
+            StateArrays.of_rows(ordered), t, h, row=i, completed_at=float(completed_at[i]),
+            flew_from=float(departed_at[i] if np.isfinite(departed_at[i]) else u.departure),
+            blind=blind_t,
+            n_legs=len(u.route),
+        )  # fmt: skip
+        kind[:, i] = got.kind
+        shown = got.state >= 0
+        p[shown, i], v[shown, i], xi[shown, i] = got.p[shown], got.v[shown], got.xi[shown]
+        which = got.state[shown]
+        leg[shown, i] = np.array([r.leg for r in ordered])[which]
+        area[shown, i] = np.array([_AREA_OF.get(r.area, -1) for r in ordered])[which]
+        status[shown, i] = Status.FLYING
+        discs.append(got.discs)
+        residuals.append(got.residuals)
     status[t[:, None] >= completed_at[None, :]] = Status.COMPLETED
     n_legs = np.array([len(u.route) for u in scenario.uavs], dtype=np.int64)
     traj = Trajectories(
         t=t,
-        p=p.astype(np.float32),
-        v=v.astype(np.float32),
-        xi=xi.astype(np.float32),
+        p=p,
+        v=v,
+        xi=xi,
         leg=recorded_legs(leg, status, n_legs).astype(np.int16),  # as utm sim records it
         area=area,
         status=status,
@@ -209,7 +183,7 @@ def frames_and_gaps(
         control_period_s=h,
         record_period_s=step,
     )
-    return traj, unlogged
+    return traj, FleetGaps(kind, Discs.concat(discs), Residuals.concat(residuals))
 
 
 def _within(t: np.ndarray, windows: Sequence[tuple[float, float]]) -> np.ndarray:
@@ -420,7 +394,7 @@ def write_log_report(directory: Path, *, figures: bool = True) -> dict[str, Any]
     t_end = run.get("t_end_s")
     states, events, out_of_time = within_run(scenario, states, events, t_end)
     blind = [(o["from_t_s"], o["to_t_s"]) for o in outages(meta, events)]
-    traj, unlogged = frames_and_gaps(scenario, states, events, t_end=t_end, blind=blind)
+    traj, gaps = frames_and_gaps(scenario, states, events, t_end=t_end, blind=blind)
     acc = replay_metrics(traj, scenario.airspace, scenario)
     # Exact completion times from the agents' events, not rounded to the frame period.
     for e in events:
@@ -441,7 +415,7 @@ def write_log_report(directory: Path, *, figures: bool = True) -> dict[str, Any]
     }
     metrics.update(fleet_metrics(scenario, meta, states, events, run))
     metrics["log_rows_out_of_time"] = out_of_time
-    metrics.update(unlogged_metrics(traj, unlogged, metrics, scenario))
+    metrics.update(accounting_keys(traj, gaps, metrics, scenario))
     rerouting = rerouting_summary(events)
     if rerouting is not None:
         metrics["rerouting"] = rerouting
@@ -450,44 +424,6 @@ def write_log_report(directory: Path, *, figures: bool = True) -> dict[str, Any]
     if figures:
         write_figures(traj, scenario.airspace, directory)
     return metrics
-
-
-def unlogged_metrics(
-    traj: Trajectories,
-    unlogged: NDArray[np.bool_],
-    metrics: Mapping[str, Any],
-    scenario: Scenario,
-) -> dict[str, Any]:
-    """What the report's violations rest on: ``unlogged_uav_frames`` (frames of
-    :func:`frames_and_gaps` in which a UAV that flew on is carried forward, braked, its
-    published states missing from the log) and the scenario times of the first and last; if
-    there are such frames and violations, the violations counted again without them
-    (``separation_violations_logged``, ``tube_violations_logged``: those that rest on logged
-    states and true silences alone) and their difference
-    (``violations_on_unlogged_frames``). Neither count is the truth where the log lacks
-    states: the first may invent a violation, the second miss one; both are said."""
-    rows = np.flatnonzero(unlogged.any(axis=1))
-    out: dict[str, Any] = {
-        "unlogged_uav_frames": int(unlogged.sum()),
-        "unlogged_first_s": float(traj.t[rows[0]]) if rows.size else None,
-        "unlogged_last_s": float(traj.t[rows[-1]]) if rows.size else None,
-    }
-    counted = {k: int(metrics.get(k) or 0) for k in ("separation_violations", "tube_violations")}
-    if not rows.size or not any(counted.values()):
-        return out
-    status = traj.status.copy()
-    status[unlogged] = 0  # not shown: where it was is not in the log
-    again = replay_metrics(replace(traj, status=status), scenario.airspace, scenario).result(
-        steps=len(traj.t), wall_s=0.0
-    )
-    logged = {k: int(again.get(k) or 0) for k in counted}
-    out["separation_violations_logged"] = logged["separation_violations"]
-    out["tube_violations_logged"] = logged["tube_violations"]
-    out["violations_on_unlogged_frames"] = {
-        "separation": counted["separation_violations"] - logged["separation_violations"],
-        "tube": counted["tube_violations"] - logged["tube_violations"],
-    }
-    return out
 
 
 def within_run(
