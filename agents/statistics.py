@@ -6,6 +6,7 @@ An agent (and a host, ``agents/host.py``) reports them in the ``info`` of its ``
 
 from __future__ import annotations
 
+import heapq
 import math
 import time
 from dataclasses import dataclass, field
@@ -18,6 +19,8 @@ from utm.fleet.wire.plausibility import Rejections
 
 WINDOW_STEPS = 200
 """Steps per window of the deadline counts per window (10 s at 20 Hz)."""
+SLOWEST = 10
+"""How many of the longest steps the statistics keep."""
 
 
 @dataclass
@@ -39,6 +42,8 @@ class LoopStats:
     window_steps: int = WINDOW_STEPS
     windows: dict[int, list[int]] = field(default_factory=dict)
     """Window w (steps ``w * window_steps`` on) -> [steps due, missed] in it."""
+    slowest: list[tuple[float, int, float]] = field(default_factory=list)
+    """The ``SLOWEST`` longest steps: a heap of (work, step, lateness), wall s."""
 
     def timed(
         self, due: float, begin: float, end: float, h_wall: float, k: int | None = None
@@ -54,6 +59,11 @@ class LoopStats:
             self.missed += 1
         if k is not None:
             self._count(k, k + 1, missed)
+            entry = (end - begin, k, begin - due)
+            if len(self.slowest) < SLOWEST:
+                heapq.heappush(self.slowest, entry)
+            elif entry > self.slowest[0]:
+                heapq.heapreplace(self.slowest, entry)
 
     def catch_up(self, k: int, epoch: float, h_wall: float) -> int:
         """The step to run after step ``k - 1``: ``k``, or, more than a whole period late, the
@@ -84,6 +94,12 @@ class LoopStats:
         return {
             "window_steps": self.window_steps,
             "windows": [[w * self.window_steps, *self.windows[w]] for w in sorted(self.windows)],
+            # [step, work ms, lateness ms] of the longest steps, in step order: when a loop
+            # stalled, and whether in its own work or before it began.
+            "slowest_steps": [
+                [k, round(work * 1e3, 1), round(late * 1e3, 1)]
+                for work, k, late in sorted(self.slowest, key=lambda e: e[1])
+            ],
         }
 
     def summary(

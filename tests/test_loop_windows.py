@@ -29,3 +29,14 @@ def test_steps_without_an_index_count_in_the_totals_only() -> None:
     stats = LoopStats()
     stats.timed(0.0, 0.0, 2.0, 1.0)
     assert stats.missed == 1 and stats.by_window()["windows"] == []
+
+
+def test_the_longest_steps_are_kept_with_their_index() -> None:
+    stats = LoopStats()
+    for k in range(100):
+        work = 0.5 if k in (7, 40, 93) else 0.001 * (k % 5)
+        stats.timed(float(k), float(k) + 0.002, float(k) + 0.002 + work, 1.0, k)
+    slow = stats.by_window()["slowest_steps"]
+    assert len(slow) == 10 and [s[0] for s in slow] == sorted(s[0] for s in slow)
+    assert {7, 40, 93} <= {s[0] for s in slow}
+    assert [s[1:] for s in slow if s[0] == 40] == [[500.0, 2.0]]
