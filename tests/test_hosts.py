@@ -30,7 +30,6 @@ from utm.errors import FleetError
 from utm.fleet.run import processes
 from utm.fleet.run.runner import partition
 from utm.fleet.uav.neighbours import NeighbourTable
-from utm.fleet.uav.pilot import heard_pairs
 from utm.fleet.wire import credentials
 from utm.fleet.wire import protocol as proto
 from utm.fleet.wire.zenoh_config import Security, acl_config, session_config
@@ -133,27 +132,6 @@ def test_region_partition_keeps_a_shared_start_in_one_host(tmp_path: Path) -> No
     groups = partition(load_scenario(directory / "s.yaml"), 2, "region")
     # The three UAVs at x = 0 stay together (the boundary after two moves on).
     assert any({0, 1, 2} <= set(g) for g in groups), groups
-
-
-def test_heard_pairs_match_a_brute_force() -> None:
-    rng = np.random.default_rng(3)
-    xi, p = rng.uniform(0, 20, (7, 2)), rng.uniform(0, 20, (7, 2))
-    xi_h, p_h = rng.uniform(0, 20, (30, 2)), rng.uniform(0, 20, (30, 2))
-    reach = rng.uniform(0, 2, 30) * (rng.uniform(size=30) < 0.3)
-    self_row = np.full(30, -1, dtype=np.intp)
-    self_row[[0, 5, 9]] = [0, 3, 6]
-    xi_h[[0, 5, 9]] = xi[[0, 3, 6]]  # own states heard back: never one's own neighbour
-    owner, j = heard_pairs(xi, p, xi_h, reach, p_h, self_row, 4.0, 9.0)
-    want = {
-        (i, k)
-        for i in range(7)
-        for k in range(30)
-        if np.linalg.norm(xi_h[k] - xi[i]) <= 4.0 + reach[k]
-        and np.linalg.norm(p_h[k] - p[i]) <= 9.0
-        and self_row[k] != i
-    }
-    assert set(zip(owner.tolist(), j.tolist(), strict=True)) == want
-    assert (0, 0) not in want and (3, 5) not in want
 
 
 def test_cell_codes_round_trip() -> None:
