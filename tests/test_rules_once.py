@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import dataclasses
 import threading
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -20,7 +21,9 @@ from utm.airspace import Tube
 from utm.airspace import junctions as junction_module
 from utm.airspace.checks import bands
 from utm.control import remedy, vehicle
+from utm.control.params import least_detection_radius
 from utm.control.remedy import OwnHistory, aged_pairs, heard_now
+from utm.errors import ScenarioError
 from utm.fleet.manager import monitor as monitor_module
 from utm.fleet.manager.monitor import Monitor
 from utm.fleet.manager.recorder import EventRow, StateRow
@@ -30,7 +33,10 @@ from utm.fleet.uav import pilot as pilot_module
 from utm.fleet.uav.neighbours import Heard, NeighbourTable
 from utm.fleet.uav.pilot import Pilot, PilotUAV
 from utm.fleet.wire.protocol import State
+from utm.planning import sweep_file
+from utm.planning.sweep_file import load_calc_speed
 from utm.scenario import Scenario, load_scenario
+from utm.scenario import loader as scenario_loader
 from utm.shipped import shipped_file
 from utm.sim import engine, link_faults, simulate
 from utm.sim.legs import Legs
@@ -397,6 +403,39 @@ def test_a_host_publishes_the_tube_names_its_pilot_encodes(monkeypatch: pytest.M
     marked = np.full_like(host.pilot.encoded_tubes, b"marked")
     monkeypatch.setattr(host.pilot, "encoded_tubes", marked)
     assert _published_tubes(host, np.array([0, 1], dtype=np.intp)) == [b"marked"] * 2
+
+
+# -- the least detection radius: utm.control.params.least_detection_radius ----------------
+
+
+def _calc_speed_with(tmp_path: Path, r_d: float) -> Path:
+    text = shipped_file("scenarios", "calc_speed.yaml").read_text()
+    assert "  r_d: 20\n" in text
+    path = tmp_path / "calc_speed.yaml"
+    path.write_text(text.replace("  r_d: 20\n", f"  r_d: {r_d!r}\n"))
+    return path
+
+
+def test_scenarios_and_sweep_files_take_the_one_least_detection_radius(tmp_path: Path) -> None:
+    # r_s + r_a + 2 r_v: a scenario's default r_d and the least a sweep file takes (it refused
+    # r_d equal to it while the loader took it as its default).
+    sc = _three_tubes()
+    r_v = max(u.v_max / u.l for u in sc.uavs)
+    assert sc.r_d == least_detection_radius(sc.params.r_s, sc.params.r_a, r_v)
+    least = least_detection_radius(5.0, 7.5, 5.0 / 5.0)  # its largest r_s, v_max / l = 1 m
+    assert load_calc_speed(_calc_speed_with(tmp_path, least)).r_d == least
+    with pytest.raises(ScenarioError, match="must be at least r_s"):
+        load_calc_speed(_calc_speed_with(tmp_path, least - 1e-9))
+
+
+def test_the_loader_and_the_sweep_file_follow_the_least_detection_radius(
+    monkeypatch: pytest.MonkeyPatch, tmp_path: Path
+) -> None:
+    monkeypatch.setattr(scenario_loader, "least_detection_radius", lambda *_: 1234.5)
+    monkeypatch.setattr(sweep_file, "least_detection_radius", lambda *_: 1234.5)
+    assert _three_tubes().r_d == 1234.5
+    with pytest.raises(ScenarioError, match=r"1234\.5"):
+        load_calc_speed(_calc_speed_with(tmp_path, 20.0))
 
 
 # -- the tube frame: utm.tube_frame, the law's and the airspace model's --------------------

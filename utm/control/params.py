@@ -23,6 +23,15 @@ HELPER_HALF_WIDTH = 1.0e4
 """Default half-width r_sr = r_rt of the helper tubes (m), as the paper's simulation uses."""
 
 
+def least_detection_radius(r_s: float, r_a: float, r_v: float) -> float:
+    """The least detection radius r_d that hides no neighbour the law needs, m:
+    ``r_s + r_a + 2 r_v`` (docs/specification.md §1). Two UAVs whose filtered positions are
+    within r_a + r_s are physically within it, each position within ``r_v = v_max / l`` of its
+    filtered position. The scenario loader (its default r_d) and ``utm calc-speed``'s sweep
+    file refuse a smaller one."""
+    return r_s + r_a + 2.0 * r_v
+
+
 @dataclass(frozen=True, slots=True)
 class ControlParams:
     """Parameters of the distributed law (specification §1); SI units.

@@ -13,6 +13,7 @@ from typing import TypeVar
 
 from utm import yamlsource
 from utm.control import ControlParams, max_period
+from utm.control.params import least_detection_radius
 from utm.errors import ScenarioError
 from utm.planning.receding_horizon import COUPLINGS, Coupling
 
@@ -351,9 +352,10 @@ class _Reader:
                         f"(r_s={value:g})"
                     )
                     self.ok = False
-                elif r_d <= value + r_a + 2 * r_v:
+                elif r_d < least_detection_radius(value, r_a, r_v):
                     radii["r_d"].problem(
-                        f"must be > r_s + r_a + 2 r_v = {value + r_a + 2 * r_v:g} m "
+                        "must be at least r_s + r_a + 2 r_v = "
+                        f"{least_detection_radius(value, r_a, r_v):g} m "
                         f"(specification §1; r_s={value:g}, r_v = v_max / l = {r_v:g})"
                     )
                     self.ok = False

@@ -20,7 +20,7 @@ from utm import yamlsource
 from utm.airspace import Airspace, Tube, load_airspace
 from utm.airspace.loader import MAX_COORDINATE, bounded_number
 from utm.control import ControlParams, max_period
-from utm.control.params import DEFAULT_MARGIN_SHARE
+from utm.control.params import DEFAULT_MARGIN_SHARE, least_detection_radius
 from utm.errors import AirspaceError, NoRouteError, ParameterError, ScenarioError, UnknownNameError
 from utm.routing import route as find_route
 from utm.scenario.model import MIN_PERIOD, Scenario, UAVSpec
@@ -294,7 +294,7 @@ class _Reader:
         if params is None or not uavs:
             return None
         r_v = max(u.v_max / u.l for u in uavs)
-        needed = params.r_s + params.r_a + 2.0 * r_v
+        needed = least_detection_radius(params.r_s, params.r_a, r_v)
         if "r_d" not in self.top:
             return needed
         item = self.top["r_d"]
