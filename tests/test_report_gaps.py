@@ -17,7 +17,7 @@ import pytest
 from agents.vehicle import SimulatedVehicle
 from tests.logged_flight import H, flight
 from utm.fleet.manager.recorder import EventRow, StateRow
-from utm.fleet.run.frame_accounting import accounting_keys
+from utm.fleet.run.frame_accounting import accounting_keys, segment_gaps
 from utm.fleet.run.gap_replay import HELD, LOGGED, REPLAYED, UNVERIFIABLE
 from utm.fleet.run.logreport import frames_and_gaps
 from utm.report.trajectories import replay_metrics
@@ -85,10 +85,11 @@ def test_a_hole_in_the_numbers_is_unverifiable_and_bounded_not_guessed() -> None
     assert traj.status[12:20, [SIX, ONE]].max() == 0 and np.isnan(traj.xi[12:20, SIX]).all()
     un = m["unverifiable"]
     assert un["uav_frames"] == 16 and un["first_s"] == pytest.approx(12 * H)
-    # One command unseen, held one period at most: each within 0.2 m/s x 0.05 s = 1 cm.
-    assert un["radius_max_m"] == pytest.approx(0.01)
+    # One command unseen, held one period: xi went straight from where step 10's command
+    # left it to where step 20 found it (1 cm), and the pair was never nearer than 0.38 m.
+    assert un["radius_max_m"] == 0.0 and un["uav_frames_on_segments"] == 16
     assert un["separation_possible"] == 0
-    assert un["min_filtered_separation_bound_m"] == pytest.approx(0.36, abs=1e-6)
+    assert un["min_filtered_separation_bound_m"] == pytest.approx(0.38, abs=1e-6)
     assert un["tube_possible"] == 0
     assert m["replay"]["gaps_over_holes"] == 2
 
@@ -99,8 +100,13 @@ def test_a_long_hole_may_hide_a_violation_and_says_so() -> None:
     m, _, _ = _report(_pair(steps, lost=tuple(range(11, 30))), t_end=40 * H)
     assert m["separation_violations"] == 0
     un = m["unverifiable"]
+    # 0.01 m a period from either end: at most 0.09 m in the middle of the second.
+    assert un["radius_max_m"] == pytest.approx(0.09) and un["uav_frames_on_segments"] == 0
     assert un["separation_possible"] == 1 and un["separation_possible_pairs"] == 1
     assert un["min_filtered_separation_bound_m"] < 0.32
+    (first,) = un["separation_possible_first"]
+    assert first["uavs"] == ["uav1", "uav6"] and first["bound_m"] < 0.32
+    assert 11 * H < first["t_s"] < 30 * H
 
 
 def test_a_violation_on_logged_states_still_counts() -> None:
@@ -149,3 +155,46 @@ def test_a_uav_whose_first_states_are_missing_is_unverifiable_until_its_first() 
     m, _, gaps = _report(six, t_end=40 * H)
     assert (gaps.kind[:10, SIX] == UNVERIFIABLE).all() and (gaps.kind[10:, SIX] == LOGGED).all()
     assert m["unverifiable"]["radius_max_m"] == pytest.approx(0.1)  # 10 commands unseen
+
+
+def test_segment_gaps_are_the_least_distance_between_two_segments() -> None:
+    a1, b1 = np.array([[0.0, 0.0]] * 4), np.array([[2.0, 0.0]] * 4)
+    a2 = np.array([[1.0, -1.0], [3.0, 1.0], [1.0, 0.5], [4.0, 0.0]])
+    b2 = np.array([[1.0, 1.0], [3.0, 2.0], [1.0, 0.5], [5.0, 0.0]])
+    # crossing; apart (corner to corner); a point above; collinear, beyond the end
+    np.testing.assert_allclose(segment_gaps(a1, b1, a2, b2), [0.0, np.sqrt(2.0), 0.5, 2.0])
+    rng = np.random.default_rng(5)
+    p = rng.uniform(-1, 1, (200, 4, 2))
+    s = np.linspace(0.0, 1.0, 201)[:, None, None]
+    for a, b, c, d in p[:20]:
+        one, two = a + s * (b - a), c + s * (d - c)
+        brute = np.linalg.norm(one[:, None] - two[None, :], axis=-1).min()
+        got = segment_gaps(a[None], b[None], c[None], d[None])[0]
+        assert got <= brute + 1e-12 and brute - got < 0.02
+
+
+def test_the_report_says_what_unverifiable_frames_could_hide(capsys, tmp_path) -> None:
+    from utm.cli.fleet_commands import _summary
+
+    m, _, _ = _report(_pair(list(range(41)), lost=tuple(range(11, 30))), t_end=40 * H)
+    _summary(m, tmp_path)
+    said = capsys.readouterr().out
+    assert "violations after recovery: separation 0, tube 0" in said
+    assert "unverifiable (states the log lacks): 36 UAV-frames of 2 UAVs" in said
+    assert "could hide up to 1 separation and 0 tube violations" in said
+
+
+def test_a_long_hole_near_the_tube_edge_may_hide_a_tube_violation() -> None:
+    # 0.65 m off the centreline (r_t - r_s = 0.69 m): in the band; 19 states lost.
+    six = flight("uav6", range(41), lambda k, p: (-0.2, 0.0), p0=(1.0, Y + 0.65), v_max=0.2,
+                 lost=range(11, 30))  # fmt: skip
+    m, _, _ = _report(six, t_end=40 * H)
+    assert m["tube_violations"] == 0
+    un = m["unverifiable"]
+    assert un["tube_possible"] == 1 and un["tube_possible_uavs"] == 1
+    assert un["min_tube_edge_distance_bound_m"] < 0.16
+    assert [e["uavs"] for e in un["tube_possible_first"]] == [["uav6"]]
+    # Two states lost: 2 cm at most, still in the band.
+    six = flight("uav6", range(41), lambda k, p: (-0.2, 0.0), p0=(1.0, Y + 0.65), v_max=0.2,
+                 lost=(11, 12))  # fmt: skip
+    assert _report(six, t_end=40 * H)[0]["unverifiable"]["tube_possible"] == 0

@@ -600,6 +600,16 @@ def _summary(m: dict[str, Any], directory: Path) -> None:
         f"tube {m['tube_violations']}; lost UAVs {m.get('n_lost', 0)}, "
         f"manager outages {m.get('n_outages', 0)}"
     )
+    un = m.get("unverifiable") or {}
+    if un.get("uav_frames"):
+        # Frames over states the log lacks are not counted above: what they could hide.
+        out.print(
+            f"[yellow]unverifiable (states the log lacks): {un['uav_frames']} UAV-frames of "
+            f"{un['uavs']} UAVs, t = {un['first_s']:.2f}-{un['last_s']:.2f} s; they could "
+            f"hide up to {un['separation_possible']} separation and {un['tube_possible']} "
+            f"tube violations (bounds: separation {f(un['min_filtered_separation_bound_m'], 'm')}"
+            f", tube edge {f(un['min_tube_edge_distance_bound_m'], 'm')})[/yellow]"
+        )
     if m.get("failed_uavs"):
         err.print(f"[yellow]agents that could not fly: {', '.join(m['failed_uavs'])}[/yellow]")
     out.print(f"report written to {directory}/ (metrics.json, fleet.sqlite, *.png)")

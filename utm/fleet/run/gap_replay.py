@@ -30,7 +30,7 @@ So each frame of a UAV is one of:
     everything else in flight the log cannot tell: after the held period of a state followed
     by a hole in the numbers, a gap whose replay misses its next state, before a first state
     that is not the UAV's first, and a silence inside a manager outage. No position is made
-    up for it; :class:`Discs` bound where its filtered position xi may have been. xi moves
+    up for it; :class:`Reach` bound where its filtered position xi may have been. xi moves
     only while a command is held (d(xi)/dt = v_c), at most ``v_cap`` (the largest of v_max
     and every |v_c| it logged), and a host or agent holds each command one period at most
     (the time-out) and publishes one state per command. So over a hole of m states xi is
@@ -38,7 +38,9 @@ So each frame of a UAV is one of:
     before (its own command known to that time), and within ``v_cap min(m h, t2 - t)`` of
     the next state's, at t2; of the two discs the smaller, which holds the region in both.
     Where m is unknown (a replay that missed, numbers that restart, a silence in an outage)
-    only the elapsed times bound it.
+    only the elapsed times bound it. Where m = 1 (most holes: one state lost) xi went straight
+    from the one known point to the other in that command's period and stood still before and
+    after it, so it was on the segment between them.
 """
 
 from __future__ import annotations
@@ -158,23 +160,25 @@ class Residuals:
 
 
 @dataclass(frozen=True)
-class Discs:
-    """Where UAVs may have been in their unverifiable frames: frame index, UAV row, centre
-    (K, 2) and radius of a disc of xi, and the legs it may be on (lo..hi)."""
+class Reach:
+    """Where UAVs may have been in their unverifiable frames: frame index, UAV row, and the
+    points within ``radius`` of the segment from ``start`` to ``end`` (K, 2) (a disc where
+    the two coincide), for xi; and the legs it may be on (lo..hi)."""
 
     frame: IntArray
     uav: IntArray
-    centre: FloatArray
+    start: FloatArray
+    end: FloatArray
     radius: FloatArray
     leg_lo: IntArray
     leg_hi: IntArray
 
     @classmethod
-    def concat(cls, parts: Sequence[Discs]) -> Discs:
-        """All UAVs' discs, in frame order."""
+    def concat(cls, parts: Sequence[Reach]) -> Reach:
+        """All UAVs' reaches, in frame order."""
         if not parts:
             z = np.empty(0, dtype=np.int64)
-            return cls(z, z, np.empty((0, 2)), np.empty(0), z, z)
+            return cls(z, z, np.empty((0, 2)), np.empty((0, 2)), np.empty(0), z, z)
         frame = np.concatenate([d.frame for d in parts])
         order = np.argsort(frame, kind="stable")
 
@@ -182,21 +186,22 @@ class Discs:
             return np.concatenate([getattr(d, name) for d in parts])[order]
 
         return cls(
-            frame[order], cat("uav"), cat("centre"), cat("radius"), cat("leg_lo"), cat("leg_hi")
-        )
+            frame[order], cat("uav"), cat("start"), cat("end"), cat("radius"), cat("leg_lo"),
+            cat("leg_hi"),
+        )  # fmt: skip
 
 
 @dataclass(frozen=True)
 class UAVFrames:
     """One UAV's frames: kind (T,), the state each shows (T,; -1 none), p, v, xi (T, 2) where
-    shown (NaN elsewhere), its unverifiable discs and its gaps' residuals."""
+    shown (NaN elsewhere), its unverifiable reach and its gaps' residuals."""
 
     kind: NDArray[np.int8]
     state: IntArray
     p: FloatArray
     v: FloatArray
     xi: FloatArray
-    discs: Discs
+    reach: Reach
     residuals: Residuals
 
 
@@ -222,7 +227,7 @@ def uav_frames(
     h : float
         Control period, s.
     row : int
-        Its row in the frames (for its discs).
+        Its row in the frames (for its reach).
     completed_at : float
         Its ``completed`` event's time (inf: none); no frame flies from then on.
     flew_from : float
@@ -231,7 +236,7 @@ def uav_frames(
     blind : (T,) bool
         Frames inside a manager outage (nobody was logged).
     n_legs : int
-        Legs of its route (the discs' leg range is clipped to it).
+        Legs of its route (the reach's leg range is clipped to it).
     """
     n = s.t.size
     k = np.searchsorted(s.t, t + EXACT, side="right") - 1
@@ -276,17 +281,17 @@ def uav_frames(
     # replay missed (the vehicle did not move as modelled).
     unseen = np.where(s.seq[1:] > s.seq[:-1], s.seq[1:] - s.seq[:-1] - 1, np.inf)
     unseen = np.where(consecutive & ~faithful, np.inf, unseen).astype(float)
-    discs = _discs(s, t, h, kind == UNVERIFIABLE, k, np.append(unseen, np.inf), row, n_legs)
+    reach = _reach(s, t, h, kind == UNVERIFIABLE, k, np.append(unseen, np.inf), row, n_legs)
     residuals = Residuals(
         periods=(span / h)[consecutive],
         p=miss_p[consecutive],
         v=miss_v[consecutive],
         holes=int((~consecutive).sum()),
     )
-    return UAVFrames(kind, np.where(shown, kk, -1), p, v, xi, discs, residuals)
+    return UAVFrames(kind, np.where(shown, kk, -1), p, v, xi, reach, residuals)
 
 
-def _discs(
+def _reach(
     s: StateArrays,
     t: FloatArray,
     h: float,
@@ -295,8 +300,8 @@ def _discs(
     unseen: FloatArray,
     row: int,
     n_legs: int,
-) -> Discs:
-    """The discs of xi of the unknown frames (module docstring): from the state before (its
+) -> Reach:
+    """Where xi may have been in the unknown frames (module docstring): from the state before (its
     xi one period on, its own command being held that long, unless its replay missed the next
     state), and from the next. ``unseen`` (per state: commands the log lacks before the next
     one) caps both radii at ``v_cap h unseen``: xi moves only while a command is held, and a
@@ -305,8 +310,8 @@ def _discs(
     tf = t[f]
     before = k[f]
     n = s.t.size
-    cap = np.where(before >= 0, unseen[np.maximum(before, 0)], float(s.seq[0]) if n else np.inf)
-    cap = s.v_cap * h * cap
+    cap_of = np.where(before >= 0, unseen[np.maximum(before, 0)], float(s.seq[0]) if n else np.inf)
+    cap = s.v_cap * h * cap_of
     inf = np.full(f.size, np.inf)
     c1, r1 = np.full((f.size, 2), np.nan), inf.copy()
     a = before >= 0
@@ -322,14 +327,22 @@ def _discs(
         c2[b] = s.xi[j]
         r2[b] = np.minimum(s.v_cap * np.maximum(s.t[j] - tf[b], 0.0), cap[b])
     second = r2 < r1
+    centre = np.where(second[:, None], c2, c1)
+    end = centre.copy()
+    radius = np.where(second, r2, r1)
+    # One command unseen: xi went straight from one known point to the other, in its one
+    # period, and stood still before and after; it was on that segment.
+    one = a & b & (cap_of == 1)
+    centre[one], end[one], radius[one] = c1[one], c2[one], 0.0
     last_leg = max(n_legs - 1, 0)
     lo = np.where(a, s.leg[np.maximum(before, 0)], 0)
     hi = np.where(b, s.leg[np.minimum(before + 1, n - 1)], last_leg)
-    return Discs(
+    return Reach(
         frame=f.astype(np.int64),
         uav=np.full(f.size, row, dtype=np.int64),
-        centre=np.where(second[:, None], c2, c1),
-        radius=np.where(second, r2, r1),
+        start=centre,
+        end=end,
+        radius=radius,
         leg_lo=np.clip(np.minimum(lo, hi), 0, last_leg),
         leg_hi=np.clip(np.maximum(lo, hi), 0, last_leg),
     )
@@ -337,8 +350,8 @@ def _discs(
 
 @dataclass(frozen=True)
 class FleetGaps:
-    """Every UAV's frame kinds (T, N), its unverifiable discs and its gaps' residuals."""
+    """Every UAV's frame kinds (T, N), its unverifiable reach and its gaps' residuals."""
 
     kind: NDArray[np.int8]
-    discs: Discs
+    reach: Reach
     residuals: Residuals

@@ -45,7 +45,7 @@ from utm.errors import FleetError
 from utm.fleet.manager import recorder
 from utm.fleet.manager.recorder import EventRow, StateRow
 from utm.fleet.run.frame_accounting import accounting_keys
-from utm.fleet.run.gap_replay import Discs, FleetGaps, Residuals, StateArrays, uav_frames
+from utm.fleet.run.gap_replay import FleetGaps, Reach, Residuals, StateArrays, uav_frames
 from utm.fleet.uav.reroute import rerouting_summary, with_flown_routes
 from utm.report.figures import write_figures
 from utm.report.metrics import MetricsAccumulator, write_metrics
@@ -102,7 +102,7 @@ def frames_and_gaps(
     frame rests on (``utm.fleet.run.gap_replay``): logged, replayed by the vehicle model
     between two states, held (silent), or unverifiable. Unverifiable frames are not flying
     in the frames (status waiting, no position): the metrics are counted without them, and
-    :class:`~utm.fleet.run.gap_replay.Discs` bound where those UAVs may have been.
+    :class:`~utm.fleet.run.gap_replay.Reach` bounds where those UAVs may have been.
 
     Parameters
     ----------
@@ -147,7 +147,7 @@ def frames_and_gaps(
     for s in states:
         if s.uav in index:
             by_uav[index[s.uav]].append(s)
-    discs, residuals = [], []
+    reaches, residuals = [], []
     for i, rows in by_uav.items():
         u = scenario.uavs[i]
         ordered = sorted(rows, key=lambda r: (r.t, r.seq))
@@ -164,7 +164,7 @@ def frames_and_gaps(
         leg[shown, i] = np.array([r.leg for r in ordered])[which]
         area[shown, i] = np.array([_AREA_OF.get(r.area, -1) for r in ordered])[which]
         status[shown, i] = Status.FLYING
-        discs.append(got.discs)
+        reaches.append(got.reach)
         residuals.append(got.residuals)
     status[t[:, None] >= completed_at[None, :]] = Status.COMPLETED
     n_legs = np.array([len(u.route) for u in scenario.uavs], dtype=np.int64)
@@ -183,7 +183,7 @@ def frames_and_gaps(
         control_period_s=h,
         record_period_s=step,
     )
-    return traj, FleetGaps(kind, Discs.concat(discs), Residuals.concat(residuals))
+    return traj, FleetGaps(kind, Reach.concat(reaches), Residuals.concat(residuals))
 
 
 def _within(t: np.ndarray, windows: Sequence[tuple[float, float]]) -> np.ndarray:
