@@ -79,6 +79,20 @@ def test_a_batch_budget_spends_as_one_take_per_sender() -> None:
     assert batched.take_each(["a"], 100.0) == [False]
 
 
+def test_a_batch_budget_is_take_after_take_over_time_and_a_full_table() -> None:
+    """take_each (its loop written out for speed) decides as take does, record by record:
+    refills over time, a clock that steps back, senders repeated in a batch, and the least
+    recently seen sender forgotten when the table is full."""
+    rng = np.random.default_rng(11)
+    alone, batched = SenderBudget(20.0, 3.0, max_senders=6), SenderBudget(20.0, 3.0, 6)
+    wall = 100.0
+    for _ in range(300):
+        wall += float(rng.choice([0.0, 0.01, 0.05, 0.3, -0.02]))
+        senders = [f"u{k}" for k in rng.integers(0, 9, int(rng.integers(0, 12)))]
+        assert batched.take_each(senders, wall) == [alone.take(s, wall) for s in senders]
+        assert batched._buckets == alone._buckets  # the same tokens, times and order
+
+
 def test_a_fleets_bounds_keep_the_detection_radius_and_twice_r_a_plus_r_s() -> None:
     def fleet(r_d: float) -> Bounds:
         return Bounds.of_fleet([TUBE], [(-2.0, 0.0)], r_a=0.5, r_s=0.25, r_d=r_d, v_max=1.0,

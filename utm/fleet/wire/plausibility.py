@@ -371,9 +371,28 @@ class SenderBudget:
         return cls(2.0 * per_second, max(20.0, BACKLOG_WALL * per_second))
 
     def take_each(self, senders: Sequence[str], wall: float) -> list[bool]:
-        """:meth:`take` for each of ``senders`` in turn (a batch's, under one lock)."""
+        """:meth:`take` for each of ``senders`` in turn (a batch's, under one lock; the
+        bucket arithmetic of :meth:`_take` written out in one loop: a host and the manager
+        run it for every record they receive)."""
+        burst, rate, most = self.burst, self.rate, self.max_senders
+        got: list[bool] = []
         with self._lock:
-            return [self._take(sender, wall) for sender in senders]
+            buckets = self._buckets
+            pop, oldest = buckets.pop, iter
+            for sender in senders:
+                held = pop(sender, None)
+                if held is None:
+                    tokens = burst
+                else:
+                    tokens, last = held
+                    if wall > last:
+                        tokens = min(burst, tokens + (wall - last) * rate)
+                ok = tokens >= 1.0
+                buckets[sender] = (tokens - 1.0 if ok else tokens, wall)  # most recent last
+                if len(buckets) > most:
+                    del buckets[next(oldest(buckets))]
+                got.append(ok)
+        return got
 
     def take(self, sender: str, wall: float) -> bool:
         """Spend one message of ``sender`` at wall time ``wall``; False if over budget."""

@@ -31,7 +31,7 @@ import json
 import math
 import re
 from collections.abc import Mapping
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, fields
 from typing import Any, Literal, Protocol
 
 import msgspec
@@ -1125,24 +1125,46 @@ class StateRecords:
             rec[f].tolist() for f in ("seq", "t", "wall", "l", "v_max", "leg")
         )
         p, v, xi, v_c = (list(map(tuple, rec[f].tolist())) for f in ("p", "v", "xi", "v_c"))
-        return [
-            State(
-                uav[i],
-                seq[i],
-                t[i],
-                wall[i],
-                p[i],
-                v[i],
-                xi[i],
-                v_c[i],
-                gain[i],
-                v_max[i],
-                leg[i],
-                tube[i],
-                area[i],
-            )
-            for i in range(len(uav))
-        ]
+        return _make_states(uav, seq, t, wall, p, v, xi, v_c, gain, v_max, leg, tube, area)
+
+
+def _state_maker() -> Any:
+    """A function of :class:`State`'s columns (its fields in order, one list each) to the
+    State of each row, equal to ``State(...)`` of it, in half the time: it sets the slots
+    through their descriptors, where the frozen dataclass's ``__init__`` goes through
+    ``object.__setattr__`` once per field (a host turns about 20,000 records a second into
+    States). The objects stay frozen: ``State.__setattr__`` still refuses."""
+    setters = tuple(getattr(State, name).__set__ for name in State.__slots__)
+    assert tuple(State.__slots__) == tuple(f.name for f in fields(State))
+    s_uav, s_seq, s_t, s_wall, s_p, s_v, s_xi, s_vc, s_l, s_vmax, s_leg, s_tube, s_area = setters
+    new = object.__new__
+
+    def make(*columns: list[Any]) -> list[State]:
+        made = []
+        for uav, seq, t, wall, p, v, xi, v_c, gain, v_max, leg, tube, area in zip(
+            *columns, strict=True
+        ):
+            state = new(State)
+            s_uav(state, uav)
+            s_seq(state, seq)
+            s_t(state, t)
+            s_wall(state, wall)
+            s_p(state, p)
+            s_v(state, v)
+            s_xi(state, xi)
+            s_vc(state, v_c)
+            s_l(state, gain)
+            s_vmax(state, v_max)
+            s_leg(state, leg)
+            s_tube(state, tube)
+            s_area(state, area)
+            made.append(state)
+        return made
+
+    return make
+
+
+_make_states = _state_maker()
 
 
 @dataclass(frozen=True)
