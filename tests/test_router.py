@@ -239,7 +239,7 @@ def test_a_router_stops_when_its_parent_is_gone(tmp_path: Path) -> None:
     endpoint = f"tcp/127.0.0.1:{free_port()}"
     child = processes.spawn(
         "router", "utm.fleet.run.router",
-        ["--listen", endpoint, "--exit-with-parent", "1"],  # this test is not PID 1
+        ["--listen", endpoint, "--insecure", "--exit-with-parent", "1"],  # we are not PID 1
         log=tmp_path / "router.log", ready=True,
     )  # fmt: skip
     try:

@@ -29,6 +29,7 @@ COMMAND_MODULES = (
     "import_commands",
     "planning_commands",
     "report_commands",
+    "router_commands",
     "sim_commands",
 )
 """Modules of utm.cli whose import registers their commands on the application."""

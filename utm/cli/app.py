@@ -7,7 +7,7 @@ Exit codes scripts can rely on: 0 success, 1 invalid input or a failed run, 2 wr
 from __future__ import annotations
 
 import functools
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from typing import ParamSpec, TypeVar
 
 import typer
@@ -56,3 +56,19 @@ def report_errors(command: Callable[P, R]) -> Callable[P, R]:
             raise typer.Exit(130) from None
 
     return wrapper
+
+
+def run_alone(
+    command: Callable[..., None], name: str, prog: str, argv: Sequence[str] | None
+) -> int:
+    """``utm NAME`` (``command``) on ``argv`` as its own program ``prog``, the way ``utm run``
+    starts its managers and routers; the exit code (2: wrong usage)."""
+    alone = typer.Typer(add_completion=False, pretty_exceptions_enable=False)
+    alone.command(name=name)(command)
+    try:
+        typer.main.get_command(alone).main(
+            args=list(argv) if argv is not None else None, prog_name=prog
+        )
+    except SystemExit as done:
+        return done.code if isinstance(done.code, int) else (0 if done.code is None else 1)
+    return 0

@@ -14,14 +14,13 @@ import typer
 from rich.progress import BarColumn, TextColumn, TimeElapsedColumn
 from rich.progress import Progress as Bar
 
-from utm.cli.app import app, err, out, report_errors
+from utm.cli.app import app, err, out, report_errors, run_alone
+from utm.cli.endpoint_options import InsecureOption, check_endpoints, check_secure
 from utm.cli.options import output_directory
 from utm.errors import FleetError
 from utm.fleet.manager.service import ManagerConfig
 from utm.fleet.manager.service import serve as serve_manager
 from utm.fleet.run.logreport import write_log_report
-from utm.fleet.run.router import DEFAULT_ROUTER, RouterConfig
-from utm.fleet.run.router import serve as serve_router
 from utm.fleet.run.runner import (
     MAX_ROUTERS,
     RunOptions,
@@ -86,47 +85,12 @@ ListenOption = Annotated[
         callback=_check_listen,
     ),
 ]
-InsecureOption = Annotated[
-    bool,
-    typer.Option(
-        "--insecure",
-        help="Plain TCP on loopback without certificates or access control (anyone on this "
-        "host can join the fleet): only to compare with the default mutual TLS.",
-    ),
-]
-
-
-def _check_endpoints(values: list[str] | None) -> list[str] | None:
-    for value in values or ():
-        try:
-            split_endpoint(value)
-        except FleetError as error:
-            raise typer.BadParameter(str(error)) from None
-    return values
-
-
-def _check_secure(endpoints: list[str], insecure: bool, what: str) -> None:
-    """A usage error unless every endpoint is ``tls/`` (or ``tcp/`` loopback with insecure)."""
-    for endpoint in endpoints:
-        kind, host, _port = split_endpoint(endpoint)
-        if insecure and (kind != "tcp" or not is_loopback(host)):
-            raise typer.BadParameter(
-                f"--insecure takes only tcp/ loopback endpoints, not {endpoint}",
-                param_hint=what,
-            )
-        if not insecure and kind != "tls":
-            raise typer.BadParameter(
-                f"{endpoint}: the fleet's sessions are mutual TLS, use tls/HOST:PORT",
-                param_hint=what,
-            )
-
-
 ConnectOption = Annotated[
     list[str] | None,
     typer.Option(
         "--connect",
         help="Endpoint of a router run apart (utm router), repeatable.",
-        callback=_check_endpoints,
+        callback=check_endpoints,
     ),
 ]
 
@@ -213,7 +177,7 @@ def serve(
     """
     endpoint = _endpoint(listen, insecure)
     routers = list(connect or [])
-    _check_secure(routers, insecure, "--connect")
+    check_secure(routers, insecure, "--connect")
     _kind, host, _port = split_endpoint(endpoint)
     cred = None
     if not insecure:
@@ -244,80 +208,9 @@ def serve(
         stop.set()
 
 
-serve_app = typer.Typer(add_completion=False, pretty_exceptions_enable=False)
-"""``utm serve`` alone: ``python -m utm.fleet.manager`` (what ``utm run`` starts) runs it."""
-serve_app.command(name="serve")(serve)
-
-
 def run_serve(argv: Sequence[str] | None = None) -> int:
-    """``utm serve`` on ``argv`` as its own program; the exit code (2: wrong usage)."""
-    command = typer.main.get_command(serve_app)
-    try:
-        command.main(
-            args=list(argv) if argv is not None else None, prog_name="python -m utm.fleet.manager"
-        )
-    except SystemExit as done:
-        return done.code if isinstance(done.code, int) else (0 if done.code is None else 1)
-    return 0
-
-
-@app.command()
-@report_errors
-def router(
-    listen: Annotated[
-        list[str],
-        typer.Option(
-            help="Endpoint to listen on (repeatable): tls/HOST:PORT, or tcp/127.0.0.1:PORT "
-            "with --insecure.",
-            callback=_check_endpoints,
-        ),
-    ],
-    connect: Annotated[
-        list[str] | None,
-        typer.Option(
-            help="Another router's endpoint to link to (repeatable; retried until it answers).",
-            callback=_check_endpoints,
-        ),
-    ] = None,
-    name: Annotated[
-        str, typer.Option(help="This router's name: the CN of its certificate.")
-    ] = DEFAULT_ROUTER,
-    fleet: Annotated[str, typer.Option(help="Fleet name, the key prefix utm/<fleet>/.")] = "utm",
-    credentials_dir: Annotated[
-        Path | None,
-        typer.Option(
-            "--credentials",
-            help="Directory with ca.pem, fleet.json and NAME.pem, NAME.key (utm credentials).",
-        ),
-    ] = None,
-    insecure: InsecureOption = False,
-) -> None:
-    """Run a Zenoh router of the fleet apart from the manager (docs/deployment.md).
-
-    Agents (``--mode client``) and the manager (``utm serve --connect``) are its clients;
-    routers given each other's endpoints with --connect form a mesh. It enforces the fleet's
-    access-control rules on everything it receives.
-    """
-    _check_secure([*listen, *(connect or [])], insecure, "--listen/--connect")
-    if not insecure and credentials_dir is None:
-        raise typer.BadParameter(
-            "a router of a secure fleet needs its certificate (or --insecure on loopback)",
-            param_hint="--credentials",
-        )
-    stop = StopSignals()
-    config = RouterConfig(
-        name=name,
-        listen=tuple(listen),
-        connect=tuple(connect or ()),
-        fleet=fleet,
-        credentials=None if insecure else credentials_dir,
-    )
-
-    def stopped(timeout: float) -> bool:
-        return stop.wait(timeout)
-
-    out.print(f"router {name} on {', '.join(listen)}, fleet {fleet!r} (Ctrl-C to stop)")
-    serve_router(config, stopped)
+    """``utm serve`` alone: ``python -m utm.fleet.manager`` (what ``utm run`` starts)."""
+    return run_alone(serve, "serve", "python -m utm.fleet.manager", argv)
 
 
 @app.command(name="credentials")

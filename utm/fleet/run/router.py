@@ -20,7 +20,6 @@ what it has checked).
 
 from __future__ import annotations
 
-import argparse
 import sys
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
@@ -28,11 +27,10 @@ from pathlib import Path
 
 import zenoh
 
-from utm.errors import FleetError, UTMError
+from utm.errors import FleetError
 from utm.fleet.run import processes
 from utm.fleet.wire import protocol
-from utm.fleet.wire.zenoh_config import DEFAULT_LEASE, Security, session_config, split_endpoint
-from utm.stop_signals import StopSignals
+from utm.fleet.wire.zenoh_config import DEFAULT_LEASE, Security, session_config
 
 DEFAULT_ROUTER = "router-0"
 """Name (certificate CN) of a router when none is given."""
@@ -121,47 +119,13 @@ def serve(
         session.close()
 
 
-def endpoint_list(values: Sequence[str] | None) -> tuple[str, ...]:
-    """Endpoints given on a command line, each checked (FleetError if malformed)."""
-    for value in values or ():
-        split_endpoint(value)
-    return tuple(values or ())
-
-
 def main(argv: Sequence[str] | None = None) -> int:
-    """``python -m utm.fleet.run.router``: run a router until SIGTERM, SIGINT or parent death."""
-    stop = StopSignals()  # before the session: no signal may find it unhandled
-    parser = argparse.ArgumentParser(prog="python -m utm.fleet.run.router", description=__doc__)
-    parser.add_argument("--name", default=DEFAULT_ROUTER, help="router name (certificate CN)")
-    parser.add_argument("--listen", action="append", required=True, metavar="ENDPOINT")
-    parser.add_argument("--connect", action="append", metavar="ENDPOINT", help="another router")
-    parser.add_argument("--fleet", default="utm", help="fleet name (key prefix)")
-    parser.add_argument("--credentials", type=Path, default=None, help="credentials directory")
-    parser.add_argument("--lease", type=float, default=DEFAULT_LEASE, help="link lease, s")
-    parser.add_argument("--ready-fd", type=int, default=None, help="pipe told once listening")
-    parser.add_argument(
-        "--exit-with-parent",
-        type=int,
-        metavar="PID",
-        default=None,
-        help="stop when process PID (the runner that started this one) is no longer the parent",
-    )
-    args = parser.parse_args(argv)
-    stop.parent = args.exit_with_parent
-    try:
-        config = RouterConfig(
-            name=args.name,
-            listen=endpoint_list(args.listen),
-            connect=endpoint_list(args.connect),
-            fleet=args.fleet,
-            credentials=args.credentials,
-            lease=args.lease,
-        )
-        serve(config, stop.wait, ready_fd=args.ready_fd)
-    except UTMError as error:
-        print(f"error: {error}", file=sys.stderr, flush=True)
-        return 1
-    return 0
+    """``python -m utm.fleet.run.router``: ``utm router`` alone (``utm.cli.router_commands``),
+    the way ``utm run`` starts its routers (with the hidden runner options --ready-fd and
+    --exit-with-parent); the exit code. It runs until SIGTERM, SIGINT or its parent's death."""
+    from utm.cli.router_commands import run_router
+
+    return run_router(argv)
 
 
 __all__ = ["DEFAULT_ROUTER", "RouterConfig", "main", "open_router", "serve"]

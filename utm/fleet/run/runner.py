@@ -549,6 +549,8 @@ class FleetRun:
                 args += ["--connect", other]
         if self.credentials is not None:
             args += ["--credentials", str(self.credentials)]
+        else:
+            args += ["--insecure"]  # utm run --insecure: plain TCP on loopback
         child = processes.spawn(
             router_name(index),
             "utm.fleet.run.router",
