@@ -460,32 +460,42 @@ class Host:
     # -- one step --------------------------------------------------------------------------
 
     def _step(self, k: int, t: float) -> None:
+        phase = self.stats.phase  # each part's wall time, kept with the slowest steps
+        phase("")
         for kind, uav, present in self.tokens.drain():
             self.table.token(kind, uav, present, t)
         for state in self.last.take():
             self.table.offer_last(state, t)
         for state, _ in self.inbox.take(t):
             self.table.offer(state, t)
+        phase("table")
         self.silent.step(self.table, self.session, self.names[k % len(self.names)], t, self.bounds)
         for info in self.log.drain():  # logged as events (thinned out: RejectionLog)
             self._event(0, "rejected", t, info=info)
         self._arrivals(t)
         self._goodbye(t)  # from the step it lands in, as an agent
+        phase("arrivals")
         heard = self._heard(t)
+        phase("heard")
         for row in map(int, self.pilot.departures(t, heard)):
             self.p[row] = self.pilot.starts[row]
             self.v[row] = self.pilot.v0[row]
             self._event(row, "departed", t)
         self.stats.max_neighbours = max(self.stats.max_neighbours, len(heard.xi))
         self.stats.max_silent = max(self.stats.max_silent, self.table.silent)
+        phase("departures")
         got = self.pilot.commands(k, t, self.p, self.v, heard)
         self._say_detours(t)
         self.v_c[got.rows] = got.v_c
         rows = got.rows
+        phase("commands")
         self._publish_rows(rows, t, self.p[rows], self.v[rows], got.xi, got.v_c, got.area)
         self._send()
+        phase("send")
         self._subscribe()
+        phase("subscribe")
         self._flush(0.0)
+        phase("events")
 
     def _say_detours(self, t: float) -> None:
         """A ``rerouted`` event for each row whose route the pilot changed since the last

@@ -42,8 +42,22 @@ class LoopStats:
     window_steps: int = WINDOW_STEPS
     windows: dict[int, list[int]] = field(default_factory=dict)
     """Window w (steps ``w * window_steps`` on) -> [steps due, missed] in it."""
-    slowest: list[tuple[float, int, float]] = field(default_factory=list)
-    """The ``SLOWEST`` longest steps: a heap of (work, step, lateness), wall s."""
+    slowest: list[tuple[float, int, float, dict[str, float]]] = field(default_factory=list)
+    """The ``SLOWEST`` longest steps: a heap of (work, step, lateness, its parts), wall s."""
+    parts: dict[str, float] = field(default_factory=dict)
+    """The wall time of each named part of the step running now (:meth:`phase`)."""
+    _mark: float = 0.0
+
+    def phase(self, name: str) -> None:
+        """Called by a step between its parts: the time since the last call is part
+        ``name``'s (``""``: the step begins). Kept with the step if it is one of the slowest:
+        which part of a long step took the time."""
+        now = time.perf_counter()
+        if name:
+            self.parts[name] = self.parts.get(name, 0.0) + now - self._mark
+        else:
+            self.parts = {}
+        self._mark = now
 
     def timed(
         self, due: float, begin: float, end: float, h_wall: float, k: int | None = None
@@ -59,11 +73,12 @@ class LoopStats:
             self.missed += 1
         if k is not None:
             self._count(k, k + 1, missed)
-            entry = (end - begin, k, begin - due)
-            if len(self.slowest) < SLOWEST:
-                heapq.heappush(self.slowest, entry)
-            elif entry > self.slowest[0]:
-                heapq.heapreplace(self.slowest, entry)
+            if len(self.slowest) < SLOWEST or end - begin > self.slowest[0][0]:
+                entry = (end - begin, k, begin - due, self.parts)  # k is unique: no dict compared
+                if len(self.slowest) < SLOWEST:
+                    heapq.heappush(self.slowest, entry)
+                else:
+                    heapq.heapreplace(self.slowest, entry)
 
     def catch_up(self, k: int, epoch: float, h_wall: float) -> int:
         """The step to run after step ``k - 1``: ``k``, or, more than a whole period late, the
@@ -94,11 +109,11 @@ class LoopStats:
         return {
             "window_steps": self.window_steps,
             "windows": [[w * self.window_steps, *self.windows[w]] for w in sorted(self.windows)],
-            # [step, work ms, lateness ms] of the longest steps, in step order: when a loop
-            # stalled, and whether in its own work or before it began.
+            # [step, work ms, lateness ms, {part: ms}] of the longest steps, in step order:
+            # when a loop stalled, whether in its own work or before it began, and where.
             "slowest_steps": [
-                [k, round(work * 1e3, 1), round(late * 1e3, 1)]
-                for work, k, late in sorted(self.slowest, key=lambda e: e[1])
+                [k, _ms(work), _ms(late), {name: _ms(x) for name, x in parts.items()}]
+                for work, k, late, parts in sorted(self.slowest, key=lambda e: e[1])
             ],
         }
 
@@ -157,3 +172,8 @@ class LoopStats:
             "neighbours_refused": table.refused,
             "states_rejected": rejections.summary() if rejections is not None else {},
         }
+
+
+def _ms(seconds: float) -> float:
+    """Seconds as milliseconds, to 0.1 ms."""
+    return round(seconds * 1e3, 1)

@@ -6,6 +6,9 @@ from __future__ import annotations
 
 import time
 
+import numpy as np
+import pytest
+
 from agents.statistics import LoopStats
 
 
@@ -39,4 +42,23 @@ def test_the_longest_steps_are_kept_with_their_index() -> None:
     slow = stats.by_window()["slowest_steps"]
     assert len(slow) == 10 and [s[0] for s in slow] == sorted(s[0] for s in slow)
     assert {7, 40, 93} <= {s[0] for s in slow}
-    assert [s[1:] for s in slow if s[0] == 40] == [[500.0, 2.0]]
+    assert [s[1:] for s in slow if s[0] == 40] == [[500.0, 2.0, {}]]
+
+
+def test_a_slow_step_keeps_the_time_of_each_of_its_parts(monkeypatch: pytest.MonkeyPatch) -> None:
+    clock = iter(np.arange(0.0, 100.0, 0.001))  # perf_counter: 1 ms a call, then jumps
+    now = [0.0]
+    monkeypatch.setattr("agents.statistics.time.perf_counter", lambda: now[0])
+    stats = LoopStats()
+    for k in range(30):
+        now[0] = next(clock)
+        stats.phase("")
+        now[0] += 0.002
+        stats.phase("table")
+        now[0] += 0.300 if k == 12 else 0.001  # step 12 stalls sending
+        stats.phase("send")
+        now[0] += 0.001
+        stats.phase("table")  # a part named twice adds up
+        stats.timed(float(k), float(k), float(k) + (0.304 if k == 12 else 0.004), 1.0, k)
+    twelve = [s for s in stats.by_window()["slowest_steps"] if s[0] == 12]
+    assert twelve == [[12, 304.0, 0.0, {"table": 3.0, "send": 300.0}]]
