@@ -51,3 +51,20 @@ def test_os_errors_are_told_by_name_not_number() -> None:
         for m in re.finditer(r"errno\s*[!=]=\s*\d+", text)
     ]
     assert numbered == []
+
+
+def test_every_test_marked_slow_by_name_still_exists() -> None:
+    # conftest.SLOW_TESTS marks tests by node id prefix: a renamed test would silently fall
+    # back into the unit tests' minute (-m "not fleet and not slow").
+    from tests.conftest import SLOW_TESTS
+
+    stale = []
+    for prefix in SLOW_TESTS:
+        path, _, name = prefix.partition("::")
+        source = ROOT / path
+        tests = (
+            re.findall(r"^def (test\w*)", source.read_text(), flags=re.M) if source.exists() else []
+        )
+        if not any(t.startswith(name) for t in tests):
+            stale.append(prefix)
+    assert stale == []
