@@ -198,3 +198,14 @@ def test_a_long_hole_near_the_tube_edge_may_hide_a_tube_violation() -> None:
     six = flight("uav6", range(41), lambda k, p: (-0.2, 0.0), p0=(1.0, Y + 0.65), v_max=0.2,
                  lost=(11, 12))  # fmt: skip
     assert _report(six, t_end=40 * H)[0]["unverifiable"]["tube_possible"] == 0
+
+
+def test_two_states_lost_keep_xi_within_one_move_of_the_segment() -> None:
+    # Steps 15 and 18 (states 11, 12) lost between steps 10 and 25: two moves of 1 cm each
+    # at most, so xi stays within 1 cm of the segment between its known points (a disc
+    # around one of them would take 2 cm).
+    steps = [*range(11), 15, 18, *range(25, 41)]
+    m, _, _ = _report(_pair(steps, lost=(11, 12)), t_end=40 * H)
+    un = m["unverifiable"]
+    assert un["radius_max_m"] == pytest.approx(0.01) and un["separation_possible"] == 0
+    assert un["min_filtered_separation_bound_m"] == pytest.approx(0.36, abs=1e-6)

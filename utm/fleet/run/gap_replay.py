@@ -36,11 +36,13 @@ So each frame of a UAV is one of:
     (the time-out) and publishes one state per command. So over a hole of m states xi is
     within ``v_cap min(m h, t - t1)`` of where it was at t1, one period after the state
     before (its own command known to that time), and within ``v_cap min(m h, t2 - t)`` of
-    the next state's, at t2; of the two discs the smaller, which holds the region in both.
-    Where m is unknown (a replay that missed, numbers that restart, a silence in an outage)
-    only the elapsed times bound it. Where m = 1 (most holes: one state lost) xi went straight
-    from the one known point to the other in that command's period and stood still before and
-    after it, so it was on the segment between them.
+    the next state's, at t2: of the two discs the smaller, which holds the region in both.
+    Each unseen command moves xi straight by at most v_cap h, so with k of them done xi is
+    within k v_cap h of the first point and (m - k) v_cap h of the second: within m/2 v_cap h
+    of the segment between them, and on it where m = 1 (most holes: one state lost; the one
+    move is the difference of the two points). Of the disc and this the one that spreads
+    less is kept. Where m is unknown (a replay that missed, numbers that restart, a silence
+    in an outage) only the elapsed times bound it.
 """
 
 from __future__ import annotations
@@ -330,10 +332,15 @@ def _reach(
     centre = np.where(second[:, None], c2, c1)
     end = centre.copy()
     radius = np.where(second, r2, r1)
-    # One command unseen: xi went straight from one known point to the other, in its one
-    # period, and stood still before and after; it was on that segment.
-    one = a & b & (cap_of == 1)
-    centre[one], end[one], radius[one] = c1[one], c2[one], 0.0
+    # m commands unseen, each moving xi straight by at most v_cap h: every point it passed
+    # is within min(k, m - k) v_cap h of one end or the other (k moves done), so within
+    # m/2 v_cap h of the segment between the two known points; for m = 1 on it (the one
+    # move is the difference). Taken where it spreads less than the disc.
+    m = np.where(a & b, cap_of, np.inf)
+    width = np.where(m == 1, 0.0, 0.5 * m * s.v_cap * h)
+    spread = 0.5 * norm(np.nan_to_num(c2 - c1)) + width
+    line = np.isfinite(m) & (spread < radius)
+    centre[line], end[line], radius[line] = c1[line], c2[line], width[line]
     last_leg = max(n_legs - 1, 0)
     lo = np.where(a, s.leg[np.maximum(before, 0)], 0)
     hi = np.where(b, s.leg[np.minimum(before + 1, n - 1)], last_leg)
