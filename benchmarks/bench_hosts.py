@@ -2,7 +2,10 @@
 
 Run: ``.venv/bin/python benchmarks/bench_hosts.py [--fleets 100 300 1000] [--uavs-per-process
 50 [K ...]] [--routers 0] [--seconds 90] [--full 100] [--partition region] [--cell-size 44]
-[--trees DIR ...] [--rounds 1] [--warm-cache] [--startup-s 30] [--out DIR]``
+[--trees DIR ...] [--rounds 1] [--warm-cache] [--startup-s 30] [--out DIR]``; ``--read RUN
+[--every-s 60]`` flies nothing and prints where the hosts of the run in RUN (any ``utm run``
+directory) missed their deadlines: per span of their loops, and their slowest steps, each with
+its three longest parts.
 
 For each fleet size N, a city scenario is generated on the shipped Voronoi city
 (``utm generate demand airspaces/cities/city_voronoi.yaml --uavs N --seed 1 --poisson N/60``:
@@ -142,6 +145,53 @@ def startup_split(stats: list[dict[str, Any]], startup_s: float, period: float) 
     }
 
 
+def host_stats(run: Path) -> list[dict[str, Any]]:
+    """Each host's loop statistics, the line it printed at exit (``--print-stats``)."""
+    stats = []
+    for log in sorted((run / "logs").glob("host-*.log")):
+        lines = [x for x in log.read_text().splitlines() if x.startswith('{"host"')]
+        if lines:
+            stats.append(json.loads(lines[-1]))
+    return stats
+
+
+def read_run(run: Path, every_s: float, startup_s: float) -> None:
+    """Print where a run's hosts missed their deadlines (a ``utm run`` directory, e.g. a
+    full flight's): missed per ``every_s`` of each host's loop, the start-up split, and its
+    slowest steps with the time of each part."""
+    stats = host_stats(run)
+    if not stats:
+        raise SystemExit(f"{run}: no host statistics in logs/host-*.log")
+    split = startup_split(stats, startup_s, PERIOD)
+
+    def pct(x: float | None) -> str:
+        return "n/a" if x is None else f"{100 * x:.2f} %"
+
+    start, after = pct(split["startup_missed"]), pct(split["after_startup_missed"])
+    print(f"{run}: missed over the first {startup_s:g} s of the loops {start}, after {after}")
+    per = max(1, round(every_s / PERIOD))
+    for s in stats:
+        got = s.get("missed_by_window") or {}
+        due = s["steps"] + s["skipped_steps"]
+        print(f"{s['host']}: missed {s['missed_deadlines']} of {due} "
+              f"({100 * s['missed_fraction']:.2f} %)")  # fmt: skip
+        spans: dict[int, list[int]] = {}
+        for step, n_due, n_missed in got.get("windows", []):
+            span = spans.setdefault(step // per, [0, 0])
+            span[0] += n_due
+            span[1] += n_missed
+        if not spans:
+            print("  (no missed_by_window: a tree before 7297785)")
+        print("  " + ", ".join(
+            f"{k * per * PERIOD:.0f}-{(k + 1) * per * PERIOD:.0f} s {100 * m / d:.1f} %"
+            for k, (d, m) in sorted(spans.items()) if d
+        ))  # fmt: skip
+        for step, work, late, parts in got.get("slowest_steps", []):
+            top = sorted(parts.items(), key=lambda x: -x[1])[:3]
+            print(f"  step {step} (t = {step * PERIOD:.2f} s): work {work} ms, began "
+                  f"{late} ms late; " + ", ".join(f"{n} {ms} ms" for n, ms in top))  # fmt: skip
+
+
 def fly(
     scenario: Path,
     out: Path,
@@ -201,11 +251,7 @@ def fly(
         used["all"] += seconds_cpu
         if role in used:
             used[role] += spent if role == "hosts" else seconds_cpu
-    stats = []
-    for log in sorted((out / "logs").glob("host-*.log")):
-        lines = [x for x in log.read_text().splitlines() if x.startswith('{"host"')]
-        if lines:
-            stats.append(json.loads(lines[-1]))
+    stats = host_stats(out)
     steps = sum(s["steps"] + s["skipped_steps"] for s in stats)
     missed = sum(s["missed_deadlines"] for s in stats)
     p50 = [s["latency_p50_ms"] for s in stats if s["latency_p50_ms"] is not None]
@@ -279,7 +325,13 @@ def main() -> None:
                     help="the user's numba cache (default: an empty one per run)")  # fmt: skip
     ap.add_argument("--startup-s", type=float, default=STARTUP_S,
                     help=f"the start-up window of each host's loop, s ({STARTUP_S:g})")  # fmt: skip
+    ap.add_argument("--read", type=Path, metavar="RUN",
+                    help="fly nothing: where the hosts of run RUN missed deadlines")  # fmt: skip
+    ap.add_argument("--every-s", type=float, default=60.0, help="--read's span, s (60)")
     args = ap.parse_args()
+    if args.read is not None:
+        read_run(args.read, args.every_s, args.startup_s)
+        return
     trees = [t.resolve() for t in args.trees]
     for tree in trees:
         if not (tree / "agents" / "host.py").is_file():
