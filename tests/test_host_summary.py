@@ -44,7 +44,7 @@ def test_only_the_hosts_last_completion_carries_the_timings() -> None:
         row = np.array([k], dtype=np.intp)
         return SimpleNamespace(arrived=row, completed=row, left=host.leg[row].copy())
 
-    host.pilot.arrivals = arrivals  # type: ignore[method-assign]
+    host.pilot.arrivals = arrivals  # type: ignore[method-assign,assignment]
     host.phase[:] = FLYING
     host._arrivals(10.0)
     host.phase[0] = DONE
