@@ -102,6 +102,10 @@ class _Reader:
         self.bad_defaults: set[str] = set()
         self.eps_0: float | None = None  # the arrival tolerance, known before the UAVs
         self.derived: frozenset[str] = frozenset()  # parameters for_scale gave, not the file
+        # Each origin-destination route found once per file (weight too): every UAV's is read
+        # twice (its first tube places its start), and a city's UAVs share pairs; a file of
+        # 1,000 took 2,000 Dijkstra searches, seconds in every process of a fleet run.
+        self._od_routes: dict[tuple[str, str, str], tuple[str, ...] | Exception] = {}
 
     def scenario(self) -> Scenario | None:
         top = self.top
@@ -646,12 +650,18 @@ class _Reader:
         if weight not in ("length", "time"):
             m["weight"].problem(f"weight must be 'length' or 'time', got {weight!r}")
             return None
-        try:
-            tubes = find_route(airspace, origin, destination, weight=weight)
-        except (NoRouteError, UnknownNameError) as e:
-            item.problem(str(e))
+        key = (origin, destination, weight)
+        found = self._od_routes.get(key)
+        if found is None:
+            try:
+                found = tuple(t.id for t in find_route(airspace, origin, destination, weight))
+            except (NoRouteError, UnknownNameError) as e:
+                found = e
+            self._od_routes[key] = found
+        if isinstance(found, Exception):
+            item.problem(str(found))
             return None
-        return tuple(t.id for t in tubes)
+        return found
 
     def _loop(
         self, item: Item, airspace: Airspace, start: tuple[float, float]
