@@ -55,6 +55,7 @@ from agents.config import (
     PLAIN_ENDPOINT,
     ROUTE_TIMEOUT,
 )
+from agents.flight_log import FlightLog
 from agents.goodbye import Goodbyes
 from agents.link import (
     CellPublisher,
@@ -139,6 +140,9 @@ class HostConfig:
         Take the routes' geometry from the scenario instead of asking the route service.
     print_stats : bool
         Print the loop statistics as one JSON line at exit.
+    flight_log : Path or None
+        Append every state it publishes to this file (``agents.flight_log``: its UAVs'
+        onboard log, for the states the manager's log misses); None: none.
     cell_side : float or None
         Side of the fleet's state cells, m (docs/protocol.md, "Cells"; one number for the
         whole fleet); None: r_d, as the agents' default.
@@ -166,6 +170,7 @@ class HostConfig:
     detour_after: float = DETOUR_AFTER_S
     local_route: bool = False
     print_stats: bool = False
+    flight_log: Path | None = None
     cell_side: float | None = None
     batch: bool = True
 
@@ -310,6 +315,7 @@ class Host:
         self._route_said = [list(r) for r in self.tube_ids]
         self._regions_signature: tuple[bytes, bytes] | None = None  # of _regions_now
         self._regions_now: tuple[FloatArray, FloatArray] | None = None
+        self.flight_log: FlightLog | None = None  # opened by run()
 
     # -- clock -----------------------------------------------------------------------------
 
@@ -327,6 +333,8 @@ class Host:
         """Open the session, fly every UAV, close; the exit code."""
         cfg = self.cfg
         warm_up(law_only=True)
+        if cfg.flight_log is not None:
+            self.flight_log = FlightLog(cfg.flight_log)
         session = open_session(cfg.mode, cfg.connect, cfg.lease, cfg.security)
         self.session = session
         try:
@@ -353,6 +361,8 @@ class Host:
                 if token is not None:
                     token.undeclare()
             session.close()
+            if self.flight_log is not None:
+                self.flight_log.close()
 
     def _fly(self) -> int:
         try:
@@ -728,6 +738,8 @@ class Host:
             return
         rec = np.concatenate(self._outbox) if len(self._outbox) > 1 else self._outbox[0]
         self._outbox = []
+        if self.flight_log is not None:
+            self.flight_log.append(rec)  # as published (a writer thread writes it)
         fine = np.floor(rec["p"] / self.cell_side).astype(np.int64)
         if not self.cfg.batch:
             for n, state in enumerate(proto.StateRecords(self.cfg.name, rec).states()):
@@ -828,6 +840,10 @@ class Host:
     def _summary(self, timings: bool = True) -> dict[str, Any]:
         """The host's loop statistics (``LoopStats.summary``), for all its UAVs."""
         info = self.stats.summary(self.inbox, self.table, self.rejections, timings)
+        if self.flight_log is not None:
+            log = self.flight_log
+            info["flight_log"] = {"written": log.written, "dropped": log.dropped,
+                                  "failed": log.failed}  # fmt: skip
         info["host"] = self.cfg.name
         info["host_uavs"] = len(self.names)
         return info
@@ -893,6 +909,8 @@ def build_parser() -> argparse.ArgumentParser:
     ap.add_argument("--local-route", action="store_true", help="do not ask the route service")
     ap.add_argument("--exit-with-parent", type=int, metavar="PID")
     ap.add_argument("--print-stats", action="store_true", help="print loop statistics at exit")
+    ap.add_argument("--flight-log", type=Path, metavar="FILE",
+                    help="append every state published to FILE (an onboard log)")  # fmt: skip
     return ap
 
 
@@ -938,6 +956,7 @@ def config_from_args(args: argparse.Namespace) -> HostConfig:
         detour_after=args.detour_after,
         local_route=args.local_route,
         print_stats=bool(args.print_stats),
+        flight_log=args.flight_log,
         cell_side=args.cell_size,
         batch=not args.single_states,
     )

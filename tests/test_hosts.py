@@ -22,6 +22,7 @@ import pytest
 import zenoh
 from typer.testing import CliRunner
 
+from agents.flight_log import read_flight_log
 from agents.host import _cell_codes, _cell_of_code
 from tests.fleet_support import free_port, wait_no_descendants, write_scenario
 from tests.test_agent_junction import ROOT, SMALL_T
@@ -75,19 +76,31 @@ def test_a_fleet_of_hosts_ends_as_the_simulator_does(tmp_path: Path) -> None:
     assert run["hosts"] == {"host-0": ["uav1", "uav2", "uav3"], "host-1": ["uav4"]}
     assert run["host_exit_codes"] == {"host-0": 0, "host-1": 0}
     assert sorted(p.name for p in (out / "logs").iterdir()) == [
-        "host-0.log", "host-1.log", "manager.log",
+        "host-0.log", "host-0.states", "host-1.log", "host-1.states", "manager.log",
     ]  # fmt: skip
+    # Each host's flight log holds every state its UAVs published: all the manager logged.
+    flown = {
+        (uav.decode(), int(seq))
+        for host in ("host-0", "host-1")
+        for uav, seq in read_flight_log(out / "logs" / f"{host}.states")[["uav", "seq"]].tolist()
+    }
     # uav3 overtakes the slow uav2 of its own host: it can only have avoided it by hearing
     # uav2's states back from Zenoh. host-0 received far more states than uav4 published.
     db = sqlite3.connect(out / "fleet.sqlite")
     try:
         (uav4_states,) = db.execute("select count(*) from states where uav = 'uav4'").fetchone()
+        logged = set(db.execute("select uav, seq from states").fetchall())
         served = {
             json.loads(d)["request"]["uav"]
             for (d,) in db.execute("select detail from events where kind = 'route_served'")
         }
     finally:
         db.close()
+    assert logged and logged <= flown, sorted(logged - flown)[:5]
+    assert {u for u, _ in flown} == {"uav1", "uav2", "uav3", "uav4"}
+    flight_log = _stats(out / "logs" / "host-0.log")["flight_log"]
+    assert isinstance(flight_log, dict) and flight_log["dropped"] == 0, flight_log
+    assert flight_log["failed"] is None and flight_log["written"] > 0
     received = _stats(out / "logs" / "host-0.log")["states_received"]
     assert isinstance(received, int) and received > 2 * uav4_states
     # ...and each host heard the other's UAVs (uav4 starts 1.6 m behind uav3, r_d = 3 m).
