@@ -469,7 +469,8 @@ class FleetRun:
             for name in _REPORT_FILES:
                 (self.out / name).unlink(missing_ok=True)
             # (.manager-* : the hand-shake files of runs before the pipes, issue 11.)
-            for old in [*self.logs.glob("*.log"), *self.out.glob(".manager-*")]:
+            for old in [*self.logs.glob("*.log"), *self.logs.glob("*.states"),
+                        *self.out.glob(".manager-*")]:  # fmt: skip
                 old.unlink()
         except OSError as error:
             raise FleetError(f"cannot write the report to {self.out}: {error}") from error
@@ -632,7 +633,8 @@ class FleetRun:
         for i, (name, group) in enumerate(self.groups.items()):
             args = [
                 name, "--indices", ",".join(map(str, group)), "--seed", str(i),
-                "--print-stats", *common, *self._connect_args(i),
+                "--print-stats", "--flight-log", str(self.logs / f"{name}.states"),
+                *common, *self._connect_args(i),
             ]  # fmt: skip
             self.agents[name] = processes.spawn(
                 f"host {name}", "agents.host", args, log=self.logs / f"{name}.log"
