@@ -8,8 +8,8 @@ real UAV keeps an onboard log: the report can then take the states the manager m
 their publisher. The loop never waits on the disk: a writer thread does the writing, and if it
 falls :data:`MAX_QUEUED` steps behind, further steps are counted as dropped, not queued.
 
-File: :data:`MAGIC`, then the records back to back (``read_flight_log``). A process killed
-mid-write leaves a last partial record, which the reader ignores.
+File: ``utm.fleet.wire.flight_log`` (:data:`MAGIC`, then the records back to back), read back
+by its ``read_flight_log``, which the fleet report uses (re-exported here).
 """
 
 from __future__ import annotations
@@ -19,14 +19,11 @@ import threading
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 from numpy.typing import NDArray
 
 from utm.errors import FleetError
+from utm.fleet.wire.flight_log import MAGIC, read_flight_log
 from utm.fleet.wire.protocol import RECORD
-
-MAGIC = b"utm flight log 1\n"
-"""The file's first bytes: format and version (records are ``protocol.RECORD``)."""
 
 MAX_QUEUED = 200
 """Steps the writer may fall behind (10 s at 20 Hz) before steps are dropped."""
@@ -82,17 +79,6 @@ class FlightLog:
             except OSError as error:
                 self.failed = str(error.strerror)
         self._file.flush()
-
-
-def read_flight_log(path: Path) -> NDArray[Any]:
-    """The records of a flight log, in the order written (a last partial record is left
-    out: the process died writing it); FleetError if the file is not a flight log."""
-    data = Path(path).read_bytes()
-    if not data.startswith(MAGIC):
-        raise FleetError(f"{path} is not a utm flight log (version 1)")
-    body = len(data) - len(MAGIC)
-    whole = body - body % RECORD.itemsize
-    return np.frombuffer(data, RECORD, count=whole // RECORD.itemsize, offset=len(MAGIC))
 
 
 __all__ = ["MAGIC", "MAX_QUEUED", "FlightLog", "read_flight_log"]

@@ -44,6 +44,7 @@ from utm.control import Area
 from utm.errors import FleetError
 from utm.fleet.manager import recorder
 from utm.fleet.manager.recorder import EventRow, StateRow
+from utm.fleet.run.flight_log_states import states_from_flight_logs
 from utm.fleet.run.frame_accounting import accounting_keys
 from utm.fleet.run.gap_replay import FleetGaps, Reach, Residuals, StateArrays, uav_frames
 from utm.fleet.uav.reroute import rerouting_summary, with_flown_routes
@@ -394,7 +395,13 @@ def write_log_report(directory: Path, *, figures: bool = True) -> dict[str, Any]
     t_end = run.get("t_end_s")
     states, events, out_of_time = within_run(scenario, states, events, t_end)
     blind = [(o["from_t_s"], o["to_t_s"]) for o in outages(meta, events)]
-    traj, gaps = frames_and_gaps(scenario, states, events, t_end=t_end, blind=blind)
+    # States the manager missed, from the hosts' own flight logs: logged, for the frames.
+    published, from_hosts = states_from_flight_logs(
+        directory, states, {u.name for u in scenario.uavs}
+    )
+    published = within_run(scenario, published, [], t_end)[0]
+    framed = states + published
+    traj, gaps = frames_and_gaps(scenario, framed, events, t_end=t_end, blind=blind)
     acc = replay_metrics(traj, scenario.airspace, scenario)
     # Exact completion times from the agents' events, not rounded to the frame period.
     for e in events:
@@ -415,6 +422,7 @@ def write_log_report(directory: Path, *, figures: bool = True) -> dict[str, Any]
     }
     metrics.update(fleet_metrics(scenario, meta, states, events, run))
     metrics["log_rows_out_of_time"] = out_of_time
+    metrics.update(from_hosts)
     metrics.update(accounting_keys(traj, gaps, metrics, scenario))
     rerouting = rerouting_summary(events)
     if rerouting is not None:
