@@ -23,10 +23,14 @@ MAGIC = b"utm flight log 1\n"
 
 def read_flight_log(path: Path) -> NDArray[Any]:
     """The records of a flight log, in the order written (a last partial record is left
-    out: the process died writing it); FleetError if the file is not a flight log."""
-    data = Path(path).read_bytes()
-    if not data.startswith(MAGIC):
+    out: the process died writing it), mapped from the file, not read into memory (a host's
+    log of a 1,000-s flight is about 1 GB); FleetError if the file is not a flight log."""
+    path = Path(path)
+    with path.open("rb") as file:
+        head = file.read(len(MAGIC))
+    if head != MAGIC:
         raise FleetError(f"{path} is not a utm flight log (version 1)")
-    body = len(data) - len(MAGIC)
-    whole = body - body % RECORD.itemsize
-    return np.frombuffer(data, RECORD, count=whole // RECORD.itemsize, offset=len(MAGIC))
+    n = (path.stat().st_size - len(MAGIC)) // RECORD.itemsize
+    if n == 0:
+        return np.zeros(0, RECORD)
+    return np.memmap(path, RECORD, mode="r", offset=len(MAGIC), shape=(n,))
