@@ -32,10 +32,14 @@ def _scenario():
     return load_scenario(shipped_file("scenarios", "three_tubes.yaml"))
 
 
-def _report(states: list[StateRow], t_end: float, blind=()) -> tuple[dict, object, object]:
+def _report(
+    states: list[StateRow], t_end: float, blind=(), completed: float | None = None
+) -> tuple[dict, object, object]:
     sc = _scenario()
     states = sorted(states, key=lambda r: r.t)
     events = [EventRow(wall=0.0, kind="departed", t=0.0, uav=u) for u in ("uav1", "uav6")]
+    if completed is not None:
+        events.append(EventRow(wall=0.0, kind="completed", t=completed, uav="uav6"))
     traj, gaps = frames_and_gaps(sc, states, events, t_end=t_end, blind=blind)
     metrics = replay_metrics(traj, sc.airspace, sc).result(steps=len(traj.t), wall_s=0.0)
     return {**metrics, **accounting_keys(traj, gaps, metrics, sc)}, traj, gaps
@@ -145,6 +149,10 @@ def test_a_silent_uav_is_held_where_it_braked_but_not_in_an_outage() -> None:
         p, _ = truth.state(k * H)
         truth.command(k * H, np.array(_flipping(+1.0)(k, p)))
     np.testing.assert_allclose(traj.p[30, SIX], truth.state(30 * H)[0], atol=1e-6)
+    # Silent, then its completion logged: it flew on and its states are lost; unverifiable.
+    _, traj, gaps = _report(six, t_end=40 * H, completed=1.5)
+    assert (gaps.kind[12:30, SIX] == UNVERIFIABLE).all() and traj.status[12:30, SIX].max() == 0
+    assert (traj.status[30:, SIX] == 2).all()
     # The same silence inside a manager outage: nobody could hear it; unverifiable.
     _, traj, gaps = _report(six, t_end=40 * H, blind=[(0.6, 2.0)])
     assert (gaps.kind[12:, SIX] == UNVERIFIABLE).all() and traj.status[12:, SIX].max() == 0

@@ -23,13 +23,14 @@ So each frame of a UAV is one of:
     stamp lands on the second state within :data:`REPLAY_TOLERANCE`; or within the one
     period after a state in which its own command is known to be held whatever followed;
 ``HELD``
-    after a UAV's last state, not landed, while the log listened: a hung or lost agent, held
-    where it braked (its neighbours hold it so, docs/agents.md); a landed one for
-    :data:`MAX_STATE_AGE_PERIODS` periods;
+    after a UAV's last state, not landed, while the log listened, and it never completed: a
+    hung or lost agent, held where it braked (its neighbours hold it so, docs/agents.md); a
+    landed one for :data:`MAX_STATE_AGE_PERIODS` periods;
 ``UNVERIFIABLE``
     everything else in flight the log cannot tell: after the held period of a state followed
     by a hole in the numbers, a gap whose replay misses its next state, before a first state
-    that is not the UAV's first, and a silence inside a manager outage. No position is made
+    that is not the UAV's first, a silence inside a manager outage, and one after which the
+    UAV completed (it flew on: its states are lost). No position is made
     up for it; :class:`Reach` bound where its filtered position xi may have been. xi moves
     only while a command is held (d(xi)/dt = v_c), at most ``v_cap`` (the largest of v_max
     and every |v_c| it logged), and a host or agent holds each command one period at most
@@ -265,8 +266,10 @@ def uav_frames(
     kind[last & in_period] = REPLAYED
     silent = last & ~in_period
     kind[silent & landed & (age <= MAX_STATE_AGE_PERIODS * h + EXACT)] = HELD
-    kind[silent & ~landed & ~blind] = HELD
-    kind[silent & ~landed & blind] = UNVERIFIABLE
+    # Silent to the end of its flight but it completed later: it flew on, its states lost.
+    lost = blind | np.isfinite(completed_at)
+    kind[silent & ~landed & ~lost] = HELD
+    kind[silent & ~landed & lost] = UNVERIFIABLE
     kind[exact] = LOGGED
     if n and s.seq[0] >= 1:  # its first states are not in the log: it flew unseen until then
         kind[~has & (t >= flew_from)] = UNVERIFIABLE
