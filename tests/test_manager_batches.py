@@ -16,9 +16,9 @@ from utm.fleet.wire import protocol as proto
 from utm.scenario import load_scenario
 
 
-def _manager(tmp_path: Path, name: str) -> Manager:
+def _manager(tmp_path: Path, name: str, epoch: float) -> Manager:
     scenario = write_scenario(tmp_path)
-    config = ManagerConfig(scenario=scenario, log=tmp_path / f"{name}.sqlite", epoch=time.time())
+    config = ManagerConfig(scenario=scenario, log=tmp_path / f"{name}.sqlite", epoch=epoch)
     return Manager(config, load_scenario(scenario))
 
 
@@ -45,7 +45,10 @@ def _states(t: float) -> list[proto.State]:
 
 
 def test_a_batch_is_checked_counted_and_logged_as_its_states_alone(tmp_path: Path) -> None:
-    batched, alone = _manager(tmp_path, "batch"), _manager(tmp_path, "alone")
+    # One epoch: both managers put the same states at the same age (each its own epoch, the
+    # second one started later; on a loaded machine by more than the oldest age taken).
+    epoch = time.time()
+    batched, alone = _manager(tmp_path, "batch", epoch), _manager(tmp_path, "alone", epoch)
     try:
         logged: dict[int, list[StateRow]] = {id(batched): [], id(alone): []}
         for m in (batched, alone):
