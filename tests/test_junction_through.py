@@ -114,3 +114,28 @@ def test_traffic_through_two_close_clusters_completes(
     m = simulate(load_scenario(tmp_path / "s.yaml")).metrics
     assert m["completed"] == len(uavs)
     assert m["separation_violations"] == 0 == m["tube_violations"]
+
+
+def test_a_tight_arm_holds_nobody(geometry: junctions.JunctionGeometry) -> None:
+    # AB is B's arm and too short for B's stop line beyond A's core: a UAV held on it would
+    # stand in A's core, so its stop line is its start and every UAV on it is committed.
+    g = geometry
+    k = g.arm_of_tube["AB"]
+    assert g.arm_wall[k] >= 35.0
+    w = _walls(g, 0.1, [(5.0, 0.0, "AB"), (20.0, 0.0, "AB")])
+    assert w.committed[1] and w.committed[2] and not w.hold[1:].any()
+
+
+def test_into_a_tight_exit_only_while_the_next_cluster_is_free_for_it(
+    geometry: junctions.JunctionGeometry,
+) -> None:
+    g = geometry
+    # A committed UAV of B's arm SBB (2 m before B): B is busy with another arm, so X, whose
+    # UAV would go on through B unheld, waits at A's stop line; not for room (no detour).
+    w = _walls(g, 0.1, [(35.0, -6.0, "SBB")])
+    assert w.hold[0] and w.no_room is not None and not w.no_room[0]
+    # Once B is free, X goes.
+    assert not _walls(g, 0.1, [(35.0, -30.0, "SBB")]).hold[0]
+    # A UAV on AB (B's own arm, committed there): a tight exit's room is 1, one at a time.
+    w = _walls(g, 0.1, [(20.0, 0.0, "AB")])
+    assert w.hold[0] and w.no_room is not None and w.no_room[0]

@@ -21,11 +21,12 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+import shapely
 import yaml
 from numpy.typing import NDArray
 
 from utm import yamlcompose
-from utm.airspace.model import Airspace, Tube
+from utm.airspace.model import Airspace, Node, Tube
 from utm.errors import Problem
 from utm.gcpause import gc_paused
 from utm.tube_frame import tube_axes
@@ -37,6 +38,13 @@ MAX_CLUSTER_NODES = 12
 BATCH_CAP = 4
 """Most committed UAVs of one arm in a cluster where some movement turns back (below)."""
 
+UNHELD_TIGHT = True
+"""Tight arms (shorter than their stop line needs, between two clusters the cap kept apart)
+hold nobody: every UAV on one is committed at its cluster."""
+
+CLEAR_STANDING = True
+"""Stop lines and exit queues lie where a standing UAV is out of avoidance range of other tubes."""
+
 MIN_ANGLE_DEG = 10.0
 """Two tubes at a node closer in direction than this run together: a warning."""
 
@@ -44,6 +52,7 @@ UNLIMITED = np.iinfo(np.int32).max
 """The room of an exit no queue can stand on, and the batch cap where none applies."""
 
 _SAMPLES = 17  # points across a band's cross-section when measuring band separations
+_STEP = 1.0  # m: spacing of the points along an arm where standing UAVs are checked
 _FAR = 1.0e4  # m: separation distances are capped here (tubes that never part)
 
 
@@ -426,6 +435,114 @@ def _pass_through(net: _Network) -> set[str]:
     }
 
 
+def _exposed(
+    net: _Network, chains: Sequence[_Chain], start: Sequence[float], r_s: float, r_a: float
+) -> list[NDArray[np.float64]]:
+    """Per chain, the along-chain distances (from its node, at least ``start``, every
+    :data:`_STEP` m) where a UAV standing on it could be within avoidance range of a UAV in
+    another tube: a tube sharing no node with the chain's tube there, not of the chain, and
+    not at either end node of the chain (beyond those nodes' cores the core parts them by
+    ``gap``; the stop line lies beyond the node's core, the claim region short of the far
+    node's, see ``short``). A UAV keeps xi within r_t - r_s of its tube's
+    centreline, and two UAVs interact below r_a + r_s, so a point at centreline distance
+    ``d`` from a foreign tube is exposed when ``d < r_t + r_t' + r_a - r_s`` (plus half a
+    step for the sampling). Sorted arrays, possibly empty.
+    """
+    tubes = list(net.airspace.tubes.values())
+    if not chains or not tubes:
+        return [np.zeros(0) for _ in chains]
+    index = {t.id: k for k, t in enumerate(tubes)}
+    seg_a = np.array([t.start for t in tubes], dtype=float).reshape(-1, 2)
+    seg_b = np.array([t.end for t in tubes], dtype=float).reshape(-1, 2)
+    hw = np.array([t.half_width for t in tubes], dtype=float)
+    node_id: dict[str, int] = {}
+    frm = np.array([node_id.setdefault(t.from_node, len(node_id)) for t in tubes])
+    to = np.array([node_id.setdefault(t.to_node, len(node_id)) for t in tubes])
+    tree = shapely.STRtree(shapely.linestrings(np.stack([seg_a, seg_b], axis=1)))
+    pts: list[NDArray[np.float64]] = []
+    on: list[NDArray[np.intp]] = []
+    along: list[NDArray[np.float64]] = []
+    owner: list[NDArray[np.intp]] = []
+    for c, (ch, s0) in enumerate(zip(chains, start, strict=True)):
+        s = np.arange(s0, ch.length + _STEP, _STEP)
+        s = s[s <= ch.length]
+        if not s.size:
+            continue
+        off = np.array(ch.offsets)
+        k = np.clip(np.searchsorted(off, s, side="right") - 1, 0, len(off) - 1)
+        ids = np.array([index[t.id] for t in ch.tubes])[k]
+        u = (seg_b[ids] - seg_a[ids]) / np.maximum(
+            np.linalg.norm(seg_b[ids] - seg_a[ids], axis=1), 1e-12
+        )[:, None]
+        back = np.minimum(s - off[k], np.linalg.norm(seg_b[ids] - seg_a[ids], axis=1))
+        pts.append(seg_b[ids] - back[:, None] * u)
+        on.append(ids)
+        along.append(s)
+        owner.append(np.full(len(s), c, dtype=np.intp))
+    out = [np.zeros(0) for _ in chains]
+    if not pts:
+        return out
+    p, ids, s, who = (np.concatenate(v) for v in (pts, on, along, owner))
+    reach = 2.0 * float(hw.max()) + r_a - r_s + _STEP
+    i, j = tree.query(shapely.points(p), predicate="dwithin", distance=reach)
+    mine = ids[i]
+    keep = (frm[j] != frm[mine]) & (frm[j] != to[mine]) & (to[j] != frm[mine]) & (to[j] != to[mine])
+    # Nor a tube of the chain itself (a straight street's waypoint tubes), nor one at either
+    # end node of the chain (the cores' business).
+    ends = [(ch.tubes[0].to_node, ch.far) for ch in chains]
+    own = np.concatenate(
+        [
+            c * len(tubes)
+            + np.array(
+                [index[t.id] for t in ch.tubes]
+                + [index[t.id] for n in ends[c] for t in (*net.ins[n], *net.outs[n])]
+            )
+            for c, ch in enumerate(chains)
+        ]
+    )
+    keep &= ~np.isin(who[i] * len(tubes) + j, own)
+    i, j = i[keep], j[keep]
+    ab = seg_b[j] - seg_a[j]
+    w = np.clip(
+        np.einsum("kj,kj->k", p[i] - seg_a[j], ab)
+        / np.maximum(np.einsum("kj,kj->k", ab, ab), 1e-12),
+        0.0,
+        1.0,
+    )
+    d = np.linalg.norm(p[i] - (seg_a[j] + w[:, None] * ab), axis=1)
+    hit = d < hw[ids[i]] + hw[j] + r_a - r_s + 0.5 * _STEP
+    hit_s, hit_who = s[i[hit]], who[i[hit]]
+    order = np.lexsort((hit_s, hit_who))
+    hit_s, hit_who = hit_s[order], hit_who[order]
+    bounds = np.searchsorted(hit_who, np.arange(len(chains) + 1))
+    for c in range(len(chains)):
+        out[c] = np.unique(hit_s[bounds[c] : bounds[c + 1]])
+    return out
+
+
+def _to_segment(node: Node, tube: Tube) -> float:
+    """Distance from a node to a tube's centreline segment, m."""
+    px, py = node.x, node.y
+    (ax, ay), (bx, by) = tube.start, tube.end
+    dx, dy = bx - ax, by - ay
+    w = max(0.0, min(1.0, ((px - ax) * dx + (py - ay) * dy) / max(dx * dx + dy * dy, 1e-12)))
+    return math.hypot(px - ax - w * dx, py - ay - w * dy)
+
+
+def _clear_hold(exposed: NDArray[np.float64], base: float, need: float) -> tuple[float, float]:
+    """The first stop line at or beyond ``base`` whose next ``need`` m are unexposed, and
+    where the next exposed point beyond that stretch lies (inf: none)."""
+    wall = base
+    for e in exposed.tolist():
+        if e < wall:
+            continue
+        if e <= wall + need:
+            wall = e + _STEP
+            continue
+        return wall, e
+    return wall, math.inf
+
+
 def compile_junctions(
     airspace: Airspace,
     r_s: float,
@@ -482,9 +599,6 @@ def _compile(
     for n in all_nodes:
         radius.setdefault(n, gap)
 
-    def wall(t: Tube) -> float:
-        return radius[t.to_node] + r_a
-
     chains: dict[str, _Chain] = {}
 
     def chain(t: Tube) -> _Chain:
@@ -493,6 +607,24 @@ def _compile(
         if found is None:
             found = chains[t.id] = _chain(net, t, pass_through, r_a)
         return found
+
+    # Stop lines where a UAV standing behind them is out of avoidance range of every other
+    # tube (docs/junctions.md, "Standing places are clear"): R_c + r_a before the node, or
+    # further back where another tube passes close to the hold region.
+    ends_at = [t for n in all_nodes if n not in pass_through for t in ins[n]]
+    heads = [chain(t) for t in ends_at]
+    base = [radius[t.to_node] + r_a for t in ends_at]
+    hold = dict.fromkeys((t.id for t in ends_at), (0.0, math.inf))
+    if CLEAR_STANDING:
+        for t, b, exposed in zip(ends_at, base, _exposed(net, heads, base, r_s, r_a), strict=True):
+            hold[t.id] = _clear_hold(exposed, b, 2 * r_s + claim)
+    else:
+        hold = {t.id: (b, math.inf) for t, b in zip(ends_at, base, strict=True)}
+
+    def wall(t: Tube) -> float:
+        """Distance of the stop line of the arm ending with ``t`` before its node."""
+        found = hold.get(t.id)
+        return found[0] if found is not None else radius[t.to_node] + r_a
 
     ends: dict[str, str] = {}
 
@@ -587,19 +719,33 @@ def _compile(
                 if cluster_of.get(ch.far) == c:
                     interior.update(dict.fromkeys((u.id for u in ch.tubes), c))
                     continue
-                reach = wall(t) + 2 * r_s + claim
+                # A tight arm (too short, the cap stopped the merge with the cluster it comes
+                # from) holds nobody: a UAV held on it would stand in that cluster's core.
+                # Its stop line is its start, so every UAV on it is committed
+                # (docs/junctions.md, "Tight arms hold nobody").
+                unheld = UNHELD_TIGHT and ch.far in cluster_of and short(ch)
+                stop = ch.length + r_s if unheld else wall(t)
+                reach = stop + 2 * r_s + claim
                 # The arm's tubes: the chain up to the one holding the claim region's far end.
                 covers = [
                     off + net.length[u.id] >= reach
                     for off, u in zip(ch.offsets, ch.tubes, strict=True)
                 ]
                 n_tubes = covers.index(True) + 1 if True in covers else len(ch.tubes)
+                # Further back, the tubes of the chain that pass through a core of this
+                # cluster are the arm's too: a queue standing there waits for this cluster,
+                # and counted as its occupant it would keep its own arm out for good.
+                for k in range(n_tubes, len(ch.tubes)):
+                    if any(
+                        _to_segment(airspace.nodes[n], ch.tubes[k]) < radius[n] for n in members
+                    ):
+                        n_tubes = k + 1
                 for k in range(n_tubes):
                     arm_tubes.append(ch.tubes[k].id)
                     arm_cluster.append(c)
                     arm_rank.append(rank)
                     arm_path.append(n_paths)
-                    arm_wall.append(wall(t) - ch.offsets[k])
+                    arm_wall.append(stop - ch.offsets[k])
                     arm_last.append(k == n_tubes - 1)
                 rank += 1
                 n_paths += 1
@@ -635,7 +781,7 @@ def _compile(
         turn.append(turn_factor * 2.0 * longest / v_ref)
 
     exit_of_tube, exit_capacity, exit_cluster, exit_last, exit_room_length = _exits(
-        net, clusters, cluster_of, interior, pass_through, radius, r_s, r_a
+        net, clusters, cluster_of, interior, pass_through, radius, r_s, r_a, hold
     )
     # An exit that is the whole chain of another cluster's arm feeds that arm; it is tight
     # when that arm's stop line, commit margin and claim region reach back into this core.
@@ -697,6 +843,7 @@ def _exits(
     radius: dict[str, float],
     r_s: float,
     r_a: float,
+    hold: dict[str, tuple[float, float]] | None = None,
 ) -> tuple[dict[str, int], list[int], list[int], list[str], list[float]]:
     """The exit chains of every cluster and how many UAVs each has room for; and each
     exit's cluster, its chain's last tube and its length beyond its node's core.
@@ -739,9 +886,16 @@ def _exits(
                 if not net.outs[nxt]:
                     capacity.append(UNLIMITED)  # a dead end: every UAV on it lands there
                     continue
-                head = radius[nxt] + r_a if nxt in cluster_of else 0.0
+                head, tail = (
+                    (hold or {}).get(t.id, (radius[nxt] + r_a, math.inf))
+                    if nxt in cluster_of
+                    else (0.0, math.inf)
+                )
+                # A queue stands from the stop line back to this core, or to where another
+                # tube first passes within avoidance range of it (a standing UAV there would
+                # stop that tube's traffic).
                 lanes = math.floor(2 * max(narrowest - r_s, 0.0) / gap) + 1
-                room = lanes * math.floor((length - radius[node] - head) / gap)
+                room = lanes * math.floor((min(length - radius[node], tail) - head) / gap)
                 capacity.append(max(1, room))
     return exit_of_tube, capacity, cluster, last, beyond
 

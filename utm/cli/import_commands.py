@@ -105,5 +105,7 @@ def streets(
     _say(
         f"junctions (r_s {r_s:g}, r_a {r_a:g} m): {g.n_clusters} clusters, the largest of "
         f"{largest} nodes ({MAX_CLUSTER_NODES} is the cap); {short} arms shorter than their "
-        "stop line needs (utm validate lists them)"
+        f"stop line needs (utm validate lists them); {int(g.exit_tight.sum())} exits are "
+        "the whole arm of the next cluster, too short to hold anyone (tight: those arms "
+        "hold nobody, docs/junctions.md)"
     )

@@ -21,7 +21,7 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.spatial import cKDTree
 
-from utm.airspace.junctions import JunctionGeometry, compile_junctions
+from utm.airspace.junctions import UNHELD_TIGHT, JunctionGeometry, compile_junctions
 from utm.scenario import Scenario
 
 FloatArray = NDArray[np.float64]
@@ -169,7 +169,11 @@ def junction_walls(
         if on_exit is not None and next_exit is not None:
             nxt = next_exit[on_arm[cand]]
             room, ahead = _room(g, on_exit, nxt, ca, own, s[cand] - g.arm_wall[ca])
-            room &= _room_beyond(g, nxt, then_exit, on_arm[cand], on_exit, ca, occ_arm)
+            beyond, next_free = _room_beyond(
+                g, nxt, then_exit, on_arm[cand], on_exit, ca, occ_arm, occ_cluster, unattributed
+            )
+            room &= beyond
+            go &= next_free
             no_room = np.zeros(m, dtype=bool)
             no_room[on_arm[cand][~room]] = True
             room_only = np.zeros(m, dtype=bool)
@@ -203,28 +207,41 @@ def _room_beyond(
     on_exit: IntArray,
     ca: IntArray,
     occ_arm: IntArray,
-) -> NDArray[np.bool_]:
-    """Per candidate (rows ``rows``, next exits ``nxt``): where its exit is tight (it feeds an
-    arm p of another cluster B that cannot hold it beyond this core), has the exit its route
-    then takes out of B room for it, p's committed UAVs and p's candidates? (True elsewhere
-    or where that exit is unknown.) Don't block the next box either."""
+    occ_cluster: IntArray,
+    unattributed: IntArray,
+) -> tuple[NDArray[np.bool_], NDArray[np.bool_]]:
+    """Per candidate (rows ``rows``, next exits ``nxt``) whose exit is tight (it feeds an
+    arm p of another cluster B that cannot hold it beyond this core): has the exit its route
+    then takes out of B room for it, p's committed UAVs and p's candidates (don't block the
+    next box either)? And is B free for p now (every occupant of B a committed UAV of p:
+    a tight arm holds nobody, so the UAV goes on through B)? Both True elsewhere; the room
+    also where that exit is unknown."""
     n = len(nxt)
     room = np.ones(n, dtype=bool)
-    if then_exit is None or not len(g.exit_tight):
-        return room
+    free = np.ones(n, dtype=bool)
+    if not len(g.exit_tight):
+        return room, free
     known = nxt >= 0
     tight = np.zeros(n, dtype=bool)
     tight[known] = g.exit_tight[nxt[known]]
+    if UNHELD_TIGHT:
+        j = np.flatnonzero(tight)
+        p = g.exit_feeds[nxt[j]]
+        b = np.zeros(g.n_paths, dtype=np.intp)
+        b[g.arm_path] = g.arm_cluster
+        free[j] = (unattributed[b[p]] == 0) & (occ_cluster[b[p]] == occ_arm[p])
+    if then_exit is None:
+        return room, free
     after = then_exit[rows]
     j = np.flatnonzero(tight & (after >= 0))
     if not j.size:
-        return room
+        return room, free
     p = g.exit_feeds[nxt[j]]
     queued = np.bincount(on_exit[on_exit >= 0], minlength=len(g.exit_capacity))
     cand_p = np.bincount(g.arm_path[ca], minlength=g.n_paths)
     e = after[j]
     room[j] = queued[e] + occ_arm[p] + cand_p[p] + 1 <= g.exit_capacity[e]
-    return room
+    return room, free
 
 
 def _late_occupants(
