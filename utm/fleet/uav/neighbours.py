@@ -641,10 +641,18 @@ class NeighbourTable:
         # A sender from which nothing arrived for the time-out is hung and braked: its reach
         # stops growing. One whose states arrive late is not: its age is its lag.
         horizon = self.timeout + np.array([self.lag(s.uav) for s in states], dtype=float)
-        centre, reach = heard_now(xi, v_c, v_max, age, self.period, horizon)
+        braked = age > horizon
+        # One whose session ended (alive token gone, no landing) publishes nothing more: silent
+        # (no state stamped T after its last could still be on the way, the lag says), it
+        # published its last within T - h of it and braked a period later, v_max (T - h) at
+        # most from the prediction. Its lag said when, not how far: grown by it, a dead UAV
+        # beside a lane walls it for good (tests/test_faults.py, killed agent).
+        ended = np.fromiter((self._alive.get(s.uav) is False for s in states), bool, len(states))
+        grows_to = np.where(braked & ended, self.timeout, horizon)
+        centre, reach = heard_now(xi, v_c, v_max, age, self.period, grows_to)
         p = np.array([s.p for s in states], dtype=float).reshape(-1, 2)
         tubes, uavs = [s.tube for s in states], [s.uav for s in states]
-        return Heard(centre, reach, age, p, tubes, uavs, age > horizon)
+        return Heard(centre, reach, age, p, tubes, uavs, braked)
 
     def arrays(self, t_now: float) -> tuple[NDArray[np.float64], NDArray[np.float64], list[str]]:
         """``xi``, ``p`` and ``tubes`` of :meth:`heard`."""
