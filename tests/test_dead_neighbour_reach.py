@@ -6,8 +6,8 @@ Its lag (age on arrival) is at least a period (states are taken at the next step
 after one late message (10 ms of wall time at speed-up 5), so its held reach v_max (T + lag - h)
 was 0.30 m: more than the 0.27 m of room, and uav2's remedy stopped it behind the dead UAV
 until the time limit (2 of 3 runs under load). Once silent, a sender whose session ended
-published its last state within T - h of the one held (a later one would have arrived by now)
-and braked a period after: v_max (T - h), whatever its lag.
+published its last state within T - h of the one held (a later one would have arrived by now,
+if it was published where we listen) and braked a period after: v_max (T - h), whatever its lag.
 """
 
 from __future__ import annotations
@@ -28,9 +28,9 @@ S = State(
 )  # fmt: skip
 
 
-def _table_hearing(s: State) -> NeighbourTable:
+def _table_hearing(s: State, r_d: float = 3.0) -> NeighbourTable:
     table = NeighbourTable(T, period=H, hold_silent=True)
-    table.listen((1.99, -0.73), 3.0)
+    table.listen((1.99, -0.73), r_d)  # uav2, 1.69 m from uav3
     table.offer(s, s.t + LAG)  # one late message: its lag is two periods
     return table
 
@@ -62,3 +62,13 @@ def test_a_silent_neighbour_whose_session_lives_keeps_its_lag_in_its_reach() -> 
     assert np.isclose(_reach(table, S.t + 11.0), 1.0 * (T + LAG - H))
     table.offer(replace(S, seq=2, t=S.t + 11.0), S.t + 11.0 + H)
     assert np.isclose(_reach(table, S.t + 11.0 + H), 0.0, atol=1e-12)  # fresh: exact
+
+
+def test_a_dead_neighbour_that_may_have_left_earshot_first_keeps_its_lag() -> None:
+    # Its states of the next T + lag may have been published where we do not listen: that
+    # none came says nothing of how far it flew before it died.
+    table = _table_hearing(S, r_d=1.69 + 0.3)
+    table.token("alive", S.uav, False, S.t + 0.25)
+    heard = table.heard(S.t + 10.0)
+    assert heard.uavs == [S.uav]  # held for good all the same
+    assert np.isclose(heard.reach[0], 1.0 * (T + LAG - H))
