@@ -642,17 +642,41 @@ class NeighbourTable:
         # stops growing. One whose states arrive late is not: its age is its lag.
         horizon = self.timeout + np.array([self.lag(s.uav) for s in states], dtype=float)
         braked = age > horizon
-        # One whose session ended (alive token gone, no landing) publishes nothing more: silent
-        # (no state stamped T after its last could still be on the way, the lag says), it
-        # published its last within T - h of it and braked a period later, v_max (T - h) at
-        # most from the prediction. Its lag said when, not how far: grown by it, a dead UAV
-        # beside a lane walls it for good (tests/test_faults.py, killed agent).
-        ended = np.fromiter((self._alive.get(s.uav) is False for s in states), bool, len(states))
-        grows_to = np.where(braked & ended, self.timeout, horizon)
-        centre, reach = heard_now(xi, v_c, v_max, age, self.period, grows_to)
         p = np.array([s.p for s in states], dtype=float).reshape(-1, 2)
+        dead = self._dead_in_earshot(states, braked, p, horizon)
+        grows_to = np.where(dead, self.timeout, horizon)
+        centre, reach = heard_now(xi, v_c, v_max, age, self.period, grows_to)
         tubes, uavs = [s.tube for s in states], [s.uav for s in states]
         return Heard(centre, reach, age, p, tubes, uavs, braked)
+
+    def _dead_in_earshot(
+        self,
+        states: list[State],
+        braked: NDArray[np.bool_],
+        p: NDArray[np.float64],
+        horizon: NDArray[np.float64],
+    ) -> NDArray[np.bool_]:
+        """Per state held, braked (silent), its ``alive`` token gone without a landing, and every
+        state it may have published since within the disks we listen to.
+
+        Such a sender published nothing more: a state stamped T or more after the one held
+        would have come by now (within its lag; unless T's worth in a row were lost), so it
+        published its last within T - h of it and braked a period later: its reach is
+        ``v_max (T - h)``. Its lag says when its states come, not how far it flew; grown by
+        it, a dead UAV beside a lane walls the lane for good (tests/test_faults.py, the
+        killed agent: 0.30 m of reach where 0.27 m of room was left). One that may have flown
+        out of earshot first published states we do not hear: it keeps the lag."""
+        dead = braked & np.fromiter(
+            (self._alive.get(s.uav) is False for s in states), bool, len(states)
+        )
+        if not dead.any():
+            return dead
+        rows = np.flatnonzero(dead)
+        s_of = [states[k] for k in rows]
+        fastest = np.array([max(s.v_max, math.hypot(*s.v_c), math.hypot(*s.v)) for s in s_of])
+        flown = fastest * horizon[rows]  # how far its states may have gone before it braked
+        dead[rows] = self._nearest_gap(p[rows]) + flown <= self._radius
+        return dead
 
     def arrays(self, t_now: float) -> tuple[NDArray[np.float64], NDArray[np.float64], list[str]]:
         """``xi``, ``p`` and ``tubes`` of :meth:`heard`."""
