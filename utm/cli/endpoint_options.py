@@ -45,3 +45,19 @@ def check_secure(endpoints: list[str], insecure: bool, what: str) -> None:
                 f"{endpoint}: the fleet's sessions are mutual TLS, use tls/HOST:PORT",
                 param_hint=what,
             )
+
+
+ExitWithParentOption = Annotated[
+    int | None,
+    typer.Option(
+        metavar="PID",
+        hidden=True,
+        help="Stop when process PID (the runner that started this one) is no longer the parent.",
+    ),
+]
+"""A process the runner starts (manager, router) stops with the runner."""
+
+ReadyFdOption = Annotated[
+    int | None, typer.Option(hidden=True, help="Pipe told 'ready' once listening (runner).")
+]
+"""The runner's pipe, told 'ready' once the process listens."""

@@ -15,7 +15,13 @@ from rich.progress import BarColumn, TextColumn, TimeElapsedColumn
 from rich.progress import Progress as Bar
 
 from utm.cli.app import app, err, out, report_errors, run_alone
-from utm.cli.endpoint_options import InsecureOption, check_endpoints, check_secure
+from utm.cli.endpoint_options import (
+    ExitWithParentOption,
+    InsecureOption,
+    ReadyFdOption,
+    check_endpoints,
+    check_secure,
+)
 from utm.cli.options import output_directory
 from utm.errors import FleetError
 from utm.fleet.manager.service import ManagerConfig
@@ -144,18 +150,8 @@ def serve(
     ] = None,
     insecure: InsecureOption = False,
     connect: ConnectOption = None,
-    exit_with_parent: Annotated[
-        int | None,
-        typer.Option(
-            metavar="PID",
-            hidden=True,
-            help="Stop when process PID (the runner that started this one) is no longer the "
-            "parent.",
-        ),
-    ] = None,
-    ready_fd: Annotated[
-        int | None, typer.Option(hidden=True, help="Pipe told 'ready' once listening (runner).")
-    ] = None,
+    exit_with_parent: ExitWithParentOption = None,
+    ready_fd: ReadyFdOption = None,
     go_fd: Annotated[
         int | None,
         typer.Option(hidden=True, help="Hot standby: wait for a go line on this pipe (runner)."),

@@ -15,7 +15,13 @@ from typing import Annotated
 import typer
 
 from utm.cli.app import app, out, report_errors, run_alone
-from utm.cli.endpoint_options import InsecureOption, check_endpoints, check_secure
+from utm.cli.endpoint_options import (
+    ExitWithParentOption,
+    InsecureOption,
+    ReadyFdOption,
+    check_endpoints,
+    check_secure,
+)
 from utm.fleet.run.router import DEFAULT_ROUTER, RouterConfig
 from utm.fleet.run.router import serve as serve_router
 from utm.stop_signals import StopSignals
@@ -51,18 +57,8 @@ def router(
         ),
     ] = None,
     insecure: InsecureOption = False,
-    exit_with_parent: Annotated[
-        int | None,
-        typer.Option(
-            metavar="PID",
-            hidden=True,
-            help="Stop when process PID (the runner that started this one) is no longer the "
-            "parent.",
-        ),
-    ] = None,
-    ready_fd: Annotated[
-        int | None, typer.Option(hidden=True, help="Pipe told 'ready' once listening (runner).")
-    ] = None,
+    exit_with_parent: ExitWithParentOption = None,
+    ready_fd: ReadyFdOption = None,
 ) -> None:
     """Run a Zenoh router of the fleet apart from the manager (docs/deployment.md).
 
